@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.25)
+project(voxscene VERSION 0.1.0 LANGUAGES CXX C)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+# Order matters: TBB before OpenVDB; OpenVDB ships only a Find module.
+find_package(Torch REQUIRED)
+find_package(TBB CONFIG REQUIRED COMPONENTS tbb)
+list(APPEND CMAKE_MODULE_PATH "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB")
+find_package(OpenVDB REQUIRED COMPONENTS openvdb)
+find_package(embree 3 REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(tinyobjloader REQUIRED)
+# libzip's CMake config names tools Debian ships separately; pkg-config is enough.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+find_package(nlohmann_json REQUIRED)
+find_package(glm REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+
+# The core library: every subcommand is a call into it. Sources are globbed so that
+# a new concept is a new file pair, nothing else to edit.
+file(GLOB_RECURSE VOXSCENE_CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+list(FILTER VOXSCENE_CORE_SOURCES EXCLUDE REGEX "/src/cli/")
+add_library(voxscene_core STATIC ${VOXSCENE_CORE_SOURCES})
+target_include_directories(voxscene_core PUBLIC include PRIVATE src)
+target_compile_options(voxscene_core PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_compile_definitions(voxscene_core PUBLIC
+  VOXSCENE_VERSION="${PROJECT_VERSION}"
+  VOXSCENE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(voxscene_core
+  PUBLIC glm::glm nlohmann_json::nlohmann_json spdlog::spdlog
+  PRIVATE ${TORCH_LIBRARIES} OpenVDB::openvdb TBB::tbb embree TinyGLTF::TinyGLTF
+          tinyobjloader::tinyobjloader PkgConfig::LIBZIP)
+
+# The binary: thin subcommands over the core.
+file(GLOB VOXSCENE_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
+add_executable(voxscene ${VOXSCENE_CLI_SOURCES})
+target_include_directories(voxscene PRIVATE src)
+target_link_libraries(voxscene PRIVATE voxscene_core CLI11::CLI11)
+
+option(VOXSCENE_BUILD_TESTS "Build the Catch2 suite" ON)
+if(VOXSCENE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+option(VOXSCENE_BUILD_BENCH "Build the benchmarks" ON)
+if(VOXSCENE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,1 @@
+# Benchmarks: programs that print a table; never timed unit tests.

@@ -1,0 +1,21 @@
+// Simple polygons in the floor plane, as [x, z] pairs (room frame, metres).
+#pragma once
+
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace voxscene {
+
+using Polygon2 = std::vector<glm::vec2>;  // [N] (x, z), no repeated closing vertex
+
+// Signed area (positive when counter-clockwise in the x–z plane).
+double signedArea(const Polygon2& poly);
+// Returns a copy oriented counter-clockwise, with a repeated closing vertex removed.
+Polygon2 normalisePolygon(const Polygon2& poly);
+// Even-odd point-in-polygon test; points on the boundary may go either way.
+bool pointInPolygon(const Polygon2& poly, const glm::vec2& p);
+// True when no two non-adjacent edges intersect.
+bool isSimplePolygon(const Polygon2& poly);
+
+}  // namespace voxscene

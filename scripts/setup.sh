@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs every Debian package voxscene needs, then configures and builds it in
+# build/ (Release, ccache, Ninja). Idempotent: a second run only rebuilds what changed.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PACKAGES=(
+  build-essential cmake pkg-config ninja-build ccache git
+  libtorch-dev libopenblas0-openmp libgloo-dev
+  libopenvdb-dev libopenvdb-tools libtbb-dev libblosc-dev libboost-iostreams-dev
+  libembree-dev libtinygltf-dev libstb-dev libtinyobjloader-dev
+  libglm-dev libflann-dev liblz4-dev
+  libopenimageio-dev openimageio-tools libopencv-core-dev
+  nlohmann-json3-dev catch2 libcli11-dev libspdlog-dev libzip-dev
+  sweethome3d-furniture
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${#missing[@]} packages: ${missing[*]}"
+  SUDO=""
+  [[ $(id -u) -ne 0 ]] && SUDO="sudo"
+  $SUDO apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+# libtorch's small 3D convolutions go through BLAS: make sure it is OpenBLAS.
+blas=$(readlink -f /usr/lib/"$(gcc -dumpmachine)"/libblas.so.3 || true)
+[[ $blas == *openblas* ]] || echo "setup: warning: libblas.so.3 is $blas, not OpenBLAS (3D convolutions will be slow)"
+
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
+ninja -C build -j"${VOXSCENE_JOBS:-2}"
+echo "setup: built build/voxscene"

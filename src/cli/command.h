@@ -1,0 +1,40 @@
+// The subcommand table: each subcommand is one file in src/cli/ that adds its own flags
+// to a CLI11 sub-app and calls into the core library. Shared flags live here, once.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace voxscene::cli {
+
+// Flags every subcommand accepts (declared on the top-level app, usable after the
+// subcommand name too).
+struct CommonOptions {
+  int threads = 0;               // 0 = one per hardware thread
+  unsigned long long seed = 0;
+  std::string device = "cpu";    // cpu | cuda
+  std::string config;            // configs/*.json; empty = built-in defaults
+  std::string log_level = "info";
+  bool quiet = false;
+};
+
+struct Command {
+  const char* name;
+  const char* summary;
+  // Adds flags to `sub`; returns the action to run once parsing is complete (after
+  // logging and the runtime settings are applied). `common` outlives the action.
+  std::function<std::function<void()>(CLI::App& sub, const CommonOptions& common)> setup;
+};
+
+// Every subcommand, in the order `--help` lists them.
+const std::vector<Command>& commandTable();
+
+// Subcommand setup functions (one per file).
+using Action = std::function<void()>;
+Action setupDoctor(CLI::App& sub, const CommonOptions& common);
+Action setupVoxelize(CLI::App& sub, const CommonOptions& common);
+Action setupVoxelizeMesh(CLI::App& sub, const CommonOptions& common);
+
+}  // namespace voxscene::cli

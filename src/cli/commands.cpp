@@ -1,0 +1,12 @@
+#include "cli/command.h"
+
+namespace voxscene::cli {
+
+const std::vector<Command>& commandTable() {
+  static const std::vector<Command> table = {
+      {"doctor", "Print the version and the runtime settings in force (threads, BLAS, malloc)", setupDoctor},
+  };
+  return table;
+}
+
+}  // namespace voxscene::cli

@@ -1,0 +1,54 @@
+// voxscene: one binary, subcommands from one table, errors caught once here.
+#include <cstdlib>
+#include <iostream>
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "cli/command.h"
+#include "voxscene/error.h"
+#include "voxscene/util/runtime.h"
+
+int main(int argc, char** argv) {
+  using namespace voxscene;
+  // Diagnostics go to stderr; results go to stdout or files.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("voxscene"));
+  spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
+
+  CLI::App app{"voxscene: anchor-conditioned voxel diffusion for indoor scene arrangement"};
+  app.require_subcommand(1);
+  app.fallthrough();
+  app.set_version_flag("--version", std::string("voxscene ") + VOXSCENE_VERSION);
+
+  cli::CommonOptions common;
+  app.add_option("--threads", common.threads, "Worker threads (0 = one per hardware thread)");
+  app.add_option("--seed", common.seed, "Random seed");
+  app.add_option("--device", common.device, "cpu or cuda")->check(CLI::IsMember({"cpu", "cuda"}));
+  app.add_option("--config", common.config, "Config file (configs/*.json)");
+  app.add_option("--log-level", common.log_level, "trace|debug|info|warn|error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  app.add_flag("--quiet,-q", common.quiet, "Only warnings and errors");
+
+  std::vector<std::pair<CLI::App*, cli::Action>> actions;
+  for (const auto& cmd : cli::commandTable()) {
+    CLI::App* sub = app.add_subcommand(cmd.name, cmd.summary);
+    actions.emplace_back(sub, cmd.setup(*sub, common));
+  }
+
+  try {
+    app.parse(argc, argv);
+    spdlog::set_level(common.quiet ? spdlog::level::warn : spdlog::level::from_str(common.log_level));
+    applyRuntimeSettings(common.threads);
+    for (auto& [sub, action] : actions)
+      if (sub->parsed()) action();
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const Error& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    spdlog::critical("internal error: {}", e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,56 @@
+#include "voxscene/geometry/polygon.h"
+
+#include <algorithm>
+
+namespace voxscene {
+
+double signedArea(const Polygon2& p) {
+  double a = 0;
+  for (std::size_t i = 0, n = p.size(); i < n; ++i) {
+    const glm::vec2 u = p[i], v = p[(i + 1) % n];
+    a += static_cast<double>(u.x) * v.y - static_cast<double>(v.x) * u.y;
+  }
+  return 0.5 * a;
+}
+
+Polygon2 normalisePolygon(const Polygon2& in) {
+  Polygon2 p = in;
+  if (p.size() > 1 && p.front() == p.back()) p.pop_back();
+  if (signedArea(p) < 0) std::reverse(p.begin(), p.end());
+  return p;
+}
+
+bool pointInPolygon(const Polygon2& p, const glm::vec2& q) {
+  bool inside = false;
+  for (std::size_t i = 0, n = p.size(), j = n - 1; i < n; j = i++) {
+    const glm::vec2 a = p[i], b = p[j];
+    if ((a.y > q.y) != (b.y > q.y)) {
+      const float x = a.x + (q.y - a.y) * (b.x - a.x) / (b.y - a.y);
+      if (q.x < x) inside = !inside;
+    }
+  }
+  return inside;
+}
+
+namespace {
+double cross(glm::dvec2 o, glm::dvec2 a, glm::dvec2 b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+bool segmentsIntersect(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, glm::dvec2 d) {
+  const double d1 = cross(c, d, a), d2 = cross(c, d, b), d3 = cross(a, b, c), d4 = cross(a, b, d);
+  return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
+}
+}  // namespace
+
+bool isSimplePolygon(const Polygon2& p) {
+  const std::size_t n = p.size();
+  if (n < 3) return false;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (j == i + 1 || (i == 0 && j == n - 1)) continue;
+      if (segmentsIntersect(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n])) return false;
+    }
+  return true;
+}
+
+}  // namespace voxscene

@@ -1,0 +1,93 @@
+#include "voxscene/io/obj_io.h"
+
+#include <fstream>
+#include <sstream>
+
+#include <spdlog/spdlog.h>
+#include <tiny_obj_loader.h>
+
+#include "voxscene/error.h"
+#include "voxscene/io/atomic_file.h"
+
+namespace voxscene {
+namespace fs = std::filesystem;
+
+Mesh readObj(const fs::path& path, ObjReadReport* report) {
+  if (!fs::is_regular_file(path)) throw IoError("mesh not found: " + path.string());
+  tinyobj::ObjReaderConfig cfg;
+  cfg.triangulate = true;
+  cfg.vertex_color = false;
+  cfg.mtl_search_path = path.parent_path().string();
+  tinyobj::ObjReader reader;
+  if (!reader.ParseFromFile(path.string(), cfg))
+    throw FormatError(path.string() + ": cannot parse OBJ: " + reader.Error());
+
+  const auto& attrib = reader.GetAttrib();
+  Mesh mesh;
+  mesh.vertices.reserve(attrib.vertices.size() / 3);
+  for (std::size_t i = 0; i + 2 < attrib.vertices.size(); i += 3)
+    mesh.vertices.emplace_back(attrib.vertices[i], attrib.vertices[i + 1], attrib.vertices[i + 2]);
+  for (const auto& m : reader.GetMaterials()) {
+    Material mat;
+    mat.name = m.name;
+    mat.diffuse = glm::vec3(m.diffuse[0], m.diffuse[1], m.diffuse[2]);
+    mat.opacity = m.dissolve;
+    mesh.materials.push_back(mat);
+  }
+  const int nverts = static_cast<int>(mesh.vertices.size());
+  for (const auto& shape : reader.GetShapes()) {
+    const auto& idx = shape.mesh.indices;
+    for (std::size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f) {
+      if (shape.mesh.num_face_vertices[f] != 3 || 3 * f + 2 >= idx.size()) continue;
+      glm::ivec3 t(idx[3 * f].vertex_index, idx[3 * f + 1].vertex_index, idx[3 * f + 2].vertex_index);
+      if (t.x < 0 || t.y < 0 || t.z < 0 || t.x >= nverts || t.y >= nverts || t.z >= nverts)
+        throw FormatError(path.string() + ": face " + std::to_string(f) + " of shape '" + shape.name +
+                          "' references a vertex out of range");
+      int mat = f < shape.mesh.material_ids.size() ? shape.mesh.material_ids[f] : -1;
+      if (mat >= static_cast<int>(mesh.materials.size())) mat = -1;
+      mesh.triangles.push_back(t);
+      mesh.triangle_material.push_back(mat);
+    }
+  }
+  const std::size_t dropped = mesh.removeDegenerate(0.f);
+  if (report) {
+    report->dropped_triangles = dropped;
+    report->warnings = reader.Warning();
+  }
+  if (mesh.empty())
+    throw FormatError(path.string() + ": no valid triangle (empty mesh" +
+                      (dropped ? ", " + std::to_string(dropped) + " degenerate or non-finite dropped" : std::string()) +
+                      ")");
+  return mesh;
+}
+
+void writeObj(const fs::path& path, const Mesh& mesh) {
+  fs::path mtl = path;
+  mtl.replace_extension(".mtl");
+  std::ostringstream m;
+  for (std::size_t i = 0; i < mesh.materials.size(); ++i) {
+    const auto& mat = mesh.materials[i];
+    m << "newmtl " << (mat.name.empty() ? "m" + std::to_string(i) : mat.name) << "\n"
+      << "Kd " << mat.diffuse.r << " " << mat.diffuse.g << " " << mat.diffuse.b << "\n"
+      << "d " << mat.opacity << "\n\n";
+  }
+  std::ostringstream o;
+  o.precision(7);
+  if (!mesh.materials.empty()) o << "mtllib " << mtl.filename().string() << "\n";
+  for (const auto& v : mesh.vertices) o << "v " << v.x << " " << v.y << " " << v.z << "\n";
+  int current = -2;
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    const int mat = i < mesh.triangle_material.size() ? mesh.triangle_material[i] : -1;
+    if (mat != current && mat >= 0) {
+      const auto& name = mesh.materials[mat].name;
+      o << "usemtl " << (name.empty() ? "m" + std::to_string(mat) : name) << "\n";
+    }
+    current = mat;
+    const auto& t = mesh.triangles[i];
+    o << "f " << t.x + 1 << " " << t.y + 1 << " " << t.z + 1 << "\n";
+  }
+  if (!mesh.materials.empty()) writeFileAtomic(mtl, m.str());
+  writeFileAtomic(path, o.str());
+}
+
+}  // namespace voxscene

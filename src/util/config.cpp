@@ -1,0 +1,146 @@
+#include "voxscene/config.h"
+
+#include <set>
+
+#include "voxscene/error.h"
+#include "voxscene/io/json_io.h"
+
+namespace voxscene {
+namespace {
+
+// Reads fields from a JSON object, remembering which keys were used so that the rest
+// can be reported as unknown.
+class Reader {
+ public:
+  Reader(const Json& j, std::string where) : j_(j), where_(std::move(where)) {
+    if (!j_.is_object()) throw ConfigError(where_ + ": expected a JSON object");
+  }
+
+  template <class T>
+  void operator()(const char* key, T& value) {
+    auto it = j_.find(key);
+    if (it == j_.end()) return;
+    used_.insert(key);
+    read(*it, value, where_ + "." + key);
+  }
+
+  template <class S>
+  void section(const char* key, S& sub) {
+    auto it = j_.find(key);
+    if (it == j_.end()) return;
+    used_.insert(key);
+    Reader r(*it, where_ + "." + key);
+    sub.visit(r);
+    r.finish();
+  }
+
+  void finish() const {
+    for (auto it = j_.begin(); it != j_.end(); ++it)
+      if (!used_.count(it.key()))
+        throw ConfigError(where_ + ": unknown key '" + it.key() + "'");
+  }
+
+ private:
+  static void read(const Json& v, float& out, const std::string& w) {
+    if (!v.is_number()) throw ConfigError(w + ": expected a number, got " + v.dump());
+    out = v.get<float>();
+  }
+  static void read(const Json& v, int& out, const std::string& w) {
+    if (!v.is_number_integer()) throw ConfigError(w + ": expected an integer, got " + v.dump());
+    out = v.get<int>();
+  }
+  static void read(const Json& v, bool& out, const std::string& w) {
+    if (!v.is_boolean()) throw ConfigError(w + ": expected true or false, got " + v.dump());
+    out = v.get<bool>();
+  }
+  static void read(const Json& v, std::string& out, const std::string& w) {
+    if (!v.is_string()) throw ConfigError(w + ": expected a string, got " + v.dump());
+    out = v.get<std::string>();
+  }
+  static void read(const Json& v, glm::ivec3& out, const std::string& w) {
+    if (!v.is_array() || v.size() != 3 || !v[0].is_number_integer() || !v[1].is_number_integer() ||
+        !v[2].is_number_integer())
+      throw ConfigError(w + ": expected three integers [x, y, z], got " + v.dump());
+    out = {v[0].get<int>(), v[1].get<int>(), v[2].get<int>()};
+  }
+
+  const Json& j_;
+  std::string where_;
+  std::set<std::string> used_;
+};
+
+class Writer {
+ public:
+  explicit Writer(Json& j) : j_(j) {}
+  template <class T>
+  void operator()(const char* key, const T& value) {
+    j_[key] = value;
+  }
+  void operator()(const char* key, const glm::ivec3& v) { j_[key] = {v.x, v.y, v.z}; }
+  template <class S>
+  void section(const char* key, S& sub) {
+    Json s = Json::object();
+    Writer w(s);
+    sub.visit(w);
+    j_[key] = s;
+  }
+
+ private:
+  Json& j_;
+};
+
+void require(bool ok, const std::string& where, const std::string& what) {
+  if (!ok) throw ConfigError(where + ": " + what);
+}
+
+}  // namespace
+
+void VoxelConfig::validate(const std::string& w) const {
+  require(voxel_size > 0.f && voxel_size < 10.f, w + ".voxel_size", "must be in (0, 10) metres");
+  require(surface_band >= 0.f && surface_band <= 4.f, w + ".surface_band", "must be in [0, 4] voxels");
+  require(default_room_height > 0.f, w + ".default_room_height", "must be positive");
+}
+
+void BlockConfig::validate(const std::string& w) const {
+  require(size >= 8 && size % 4 == 0, w + ".size", "must be a multiple of 4, at least 8");
+  for (int a = 0; a < 3; ++a)
+    require(shift_extent[a] >= 0 && 2 * shift_extent[a] < size, w + ".shift_extent",
+            "each component must be in [0, size/2)");
+}
+
+void ProjectConfig::validate(const std::string& w) const {
+  voxel.validate(w + ".voxel");
+  block.validate(w + ".block");
+}
+
+ProjectConfig configFromJson(const Json& j, const std::string& origin) {
+  ProjectConfig cfg;
+  Reader r(j, origin);
+  cfg.visit(r);
+  r.finish();
+  cfg.validate(origin);
+  return cfg;
+}
+
+ProjectConfig loadConfig(const std::filesystem::path& path) {
+  Json j;
+  try {
+    j = readJsonFile(path);
+  } catch (const IoError& e) {
+    throw ConfigError(std::string("config: ") + e.what());
+  }
+  return configFromJson(j, path.string());
+}
+
+Json configToJson(const ProjectConfig& cfg) {
+  Json j = Json::object();
+  Writer w(j);
+  const_cast<ProjectConfig&>(cfg).visit(w);
+  return j;
+}
+
+void saveResolvedConfig(const ProjectConfig& cfg, const std::filesystem::path& dir) {
+  writeJsonFileAtomic(dir / "config.json", configToJson(cfg));
+}
+
+}  // namespace voxscene
