@@ -1,0 +1,54 @@
+// Per-room-type class vocabularies and the 3D-FUTURE category -> class tables
+// (ATISS, FORMATS.md §3). One JSON file a room type in `configsDir()/classes/`:
+//   {"room_type": "bedroom", "classes": [ordered vocabulary],
+//    "categories": {"<lower-cased 3D-FUTURE category>": "<class>", ...}}
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace voxscene {
+
+// The project's configs folder: $VOXSCENE_CONFIGS if set (and not empty), else the
+// source tree's `configs/` (VOXSCENE_SOURCE_DIR, defined by CMake).
+std::filesystem::path configsDir();
+
+// The form a 3D-FUTURE category is looked up in: trimmed, lower-cased, " / " -> "/"
+// ("Lounge Chair / Cafe Chair / Office Chair" -> "lounge chair/cafe chair/office chair").
+std::string normaliseCategory(const std::string& category);
+
+// Room-type selection by substring of the lower-cased dataset type (FORMATS.md §2):
+// bedroom <- "bed", livingroom <- "living", diningroom <- "dining", library <- "library".
+// "LivingDiningRoom" matches both livingroom and diningroom. Any other `room_type`
+// (shelf, unknown) matches nothing.
+bool roomTypeMatches(const std::string& dataset_type, const std::string& room_type);
+
+class ClassTable {
+ public:
+  // Reads `configsDir()/classes/<room_type>.json`. Throws ConfigError naming the room
+  // type and the folder when no such file exists, and as `fromFile` otherwise.
+  static ClassTable load(const std::string& room_type);
+  // Throws IoError when unreadable, FormatError on JSON syntax errors, ConfigError naming
+  // the file and key for unknown keys, wrong types, duplicate classes, or a category
+  // mapped to a class that is not in the vocabulary.
+  static ClassTable fromFile(const std::filesystem::path& path);
+
+  const std::string& roomType() const { return room_type_; }
+  // The ordered vocabulary; a class's index is its position here.
+  const std::vector<std::string>& classes() const { return classes_; }
+  // Class of a 3D-FUTURE category (normalised first); nullopt when this room type has none.
+  std::optional<std::string> classOf(const std::string& future_category) const;
+  // Index of a class name in `classes()`, or -1.
+  int indexOf(const std::string& cls) const;
+
+ private:
+  std::string room_type_;
+  std::vector<std::string> classes_;
+  std::unordered_map<std::string, int> class_index_;
+  std::unordered_map<std::string, std::string> categories_;  // normalised category -> class
+};
+
+}  // namespace voxscene

@@ -1,0 +1,135 @@
+#include "voxscene/io/class_table.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+
+#include "voxscene/error.h"
+#include "voxscene/io/json_io.h"
+
+namespace voxscene {
+namespace fs = std::filesystem;
+
+fs::path configsDir() {
+  const char* env = std::getenv("VOXSCENE_CONFIGS");
+  if (env && *env) return fs::path(env);
+  return fs::path(VOXSCENE_SOURCE_DIR "/configs");
+}
+
+namespace {
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return {};
+  const auto e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+}  // namespace
+
+std::string normaliseCategory(const std::string& category) {
+  std::string s = lower(trim(category));
+  std::string out;
+  out.reserve(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s.compare(i, 3, " / ") == 0) {
+      out += '/';
+      i += 2;
+    } else {
+      out += s[i];
+    }
+  }
+  return out;
+}
+
+bool roomTypeMatches(const std::string& dataset_type, const std::string& room_type) {
+  const std::string t = lower(dataset_type);
+  const char* key = nullptr;
+  if (room_type == "bedroom") key = "bed";
+  else if (room_type == "livingroom") key = "living";
+  else if (room_type == "diningroom") key = "dining";
+  else if (room_type == "library") key = "library";
+  return key && t.find(key) != std::string::npos;
+}
+
+ClassTable ClassTable::load(const std::string& room_type) {
+  const fs::path dir = configsDir() / "classes";
+  // Names only: a room type never selects a file outside the folder.
+  const bool plain = !room_type.empty() &&
+                     std::all_of(room_type.begin(), room_type.end(), [](unsigned char c) {
+                       return std::isalnum(c) || c == '_' || c == '-';
+                     });
+  const fs::path path = dir / (room_type + ".json");
+  std::error_code ec;
+  if (!plain || !fs::is_regular_file(path, ec))
+    throw ConfigError("unknown room type '" + room_type + "': no class table " + path.string() +
+                      " (set VOXSCENE_CONFIGS to the configs folder if it moved)");
+  return fromFile(path);
+}
+
+ClassTable ClassTable::fromFile(const fs::path& path) {
+  const std::string file = path.string();
+  Json j;
+  try {
+    j = readJsonFile(path);
+  } catch (const Json::exception& e) {  // e.g. a number overflow, not a syntax error
+    throw FormatError(file + ": " + e.what());
+  }
+  if (!j.is_object()) throw ConfigError(file + ": expected a JSON object");
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (it.key() != "room_type" && it.key() != "classes" && it.key() != "categories")
+      throw ConfigError(file + ": unknown key '" + it.key() + "'");
+  for (const char* key : {"room_type", "classes", "categories"})
+    if (!j.contains(key)) throw ConfigError(file + ": missing key '" + key + "'");
+
+  ClassTable t;
+  if (!j["room_type"].is_string()) throw ConfigError(file + ": room_type: expected a string");
+  t.room_type_ = j["room_type"].get<std::string>();
+
+  const Json& classes = j["classes"];
+  if (!classes.is_array() || classes.empty())
+    throw ConfigError(file + ": classes: expected a non-empty list of names");
+  for (std::size_t i = 0; i < classes.size(); ++i) {
+    const std::string where = file + ": classes[" + std::to_string(i) + "]";
+    if (!classes[i].is_string() || classes[i].get<std::string>().empty())
+      throw ConfigError(where + ": expected a non-empty string, got " + classes[i].dump());
+    const std::string name = classes[i].get<std::string>();
+    if (!t.class_index_.emplace(name, static_cast<int>(i)).second)
+      throw ConfigError(where + ": duplicate class '" + name + "'");
+    t.classes_.push_back(name);
+  }
+
+  const Json& cats = j["categories"];
+  if (!cats.is_object()) throw ConfigError(file + ": categories: expected an object");
+  for (auto it = cats.begin(); it != cats.end(); ++it) {
+    const std::string where = file + ": categories['" + it.key() + "']";
+    if (!it.value().is_string())
+      throw ConfigError(where + ": expected a class name, got " + it.value().dump());
+    const std::string cls = it.value().get<std::string>();
+    if (!t.class_index_.count(cls))
+      throw ConfigError(where + ": class '" + cls + "' is not in classes");
+    const std::string key = normaliseCategory(it.key());
+    // Two spellings of one category must agree, else lookups would depend on key order.
+    auto [pos, inserted] = t.categories_.emplace(key, cls);
+    if (!inserted && pos->second != cls)
+      throw ConfigError(where + ": normalises to '" + key + "', already mapped to '" + pos->second + "'");
+  }
+  return t;
+}
+
+std::optional<std::string> ClassTable::classOf(const std::string& future_category) const {
+  auto it = categories_.find(normaliseCategory(future_category));
+  if (it == categories_.end()) return std::nullopt;
+  return it->second;
+}
+
+int ClassTable::indexOf(const std::string& cls) const {
+  auto it = class_index_.find(cls);
+  return it == class_index_.end() ? -1 : it->second;
+}
+
+}  // namespace voxscene

@@ -1,0 +1,547 @@
+#include "voxscene/io/front_reader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <unordered_map>
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "voxscene/error.h"
+#include "voxscene/geometry/box.h"
+#include "voxscene/io/atomic_file.h"
+#include "voxscene/io/json_io.h"
+
+namespace voxscene {
+namespace fs = std::filesystem;
+
+const char* toString(FrontSkipReason r) {
+  switch (r) {
+    case FrontSkipReason::kInvalid: return "invalid";
+    case FrontSkipReason::kMissingJid: return "missing_jid";
+    case FrontSkipReason::kUnknownCategory: return "unknown_category";
+    case FrontSkipReason::kMeshUnreadable: return "mesh_unreadable";
+    case FrontSkipReason::kUnresolvedRef: return "unresolved_ref";
+  }
+  return "?";
+}
+
+int FrontReadReport::count(FrontSkipReason r) const {
+  return static_cast<int>(std::count_if(skipped.begin(), skipped.end(),
+                                        [r](const FrontSkip& s) { return s.reason == r; }));
+}
+
+std::string FrontReadReport::toString() const {
+  std::ostringstream o;
+  int objects = 0;
+  for (const auto& r : rooms) objects += r.objects;
+  o << houses << " houses, " << rooms_seen << " rooms seen, " << rooms.size() << " selected, "
+    << rooms_without_floor.size() << " dropped without floor, " << objects << " objects, "
+    << skipped.size() << " children skipped (";
+  const FrontSkipReason all[] = {FrontSkipReason::kInvalid, FrontSkipReason::kMissingJid,
+                                 FrontSkipReason::kUnknownCategory, FrontSkipReason::kMeshUnreadable,
+                                 FrontSkipReason::kUnresolvedRef};
+  for (std::size_t i = 0; i < std::size(all); ++i)
+    o << (i ? ", " : "") << voxscene::toString(all[i]) << " " << count(all[i]);
+  o << ")\n";
+  for (const auto& r : rooms)
+    o << "  " << r.scene_id << " (" << r.raw_type << "): " << r.objects << " objects, " << r.skipped
+      << " skipped\n";
+  return o.str();
+}
+
+namespace {
+
+// ---------------------------------------------------------------------------------
+// JSON access. Python's json writes NaN/Infinity bare, which is not JSON: such tokens
+// become strings first so the number readers can name the field that holds them.
+
+std::string quoteNonFiniteTokens(const std::string& text) {
+  if (text.find("NaN") == std::string::npos && text.find("Infinity") == std::string::npos) return text;
+  std::string out;
+  out.reserve(text.size() + 64);
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      out += c;
+      if (c == '\\' && i + 1 < text.size()) out += text[++i];
+      else if (c == '"') in_string = false;
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+      out += c;
+      continue;
+    }
+    bool replaced = false;
+    for (const char* tok : {"-Infinity", "Infinity", "NaN"}) {
+      const std::size_t n = std::char_traits<char>::length(tok);
+      if (text.compare(i, n, tok) == 0) {
+        out += '"';
+        out += tok;
+        out += '"';
+        i += n - 1;
+        replaced = true;
+        break;
+      }
+    }
+    if (!replaced) out += c;
+  }
+  return out;
+}
+
+bool isNonFiniteToken(const Json& v) {
+  if (!v.is_string()) return false;
+  const auto& s = v.get_ref<const std::string&>();
+  return s == "NaN" || s == "Infinity" || s == "-Infinity";
+}
+
+float finiteNumber(const Json& v, const std::string& where) {
+  if (isNonFiniteToken(v))
+    throw FormatError(where + ": value is not finite (" + v.get<std::string>() + ")");
+  if (!v.is_number()) throw FormatError(where + ": expected a number, got " + v.dump());
+  const double d = v.get<double>();
+  if (!std::isfinite(d) || std::abs(d) > 3.0e38) throw FormatError(where + ": value is not finite");
+  return static_cast<float>(d);
+}
+
+template <int N>
+glm::vec<N, float> finiteVec(const Json& v, const std::string& where) {
+  if (!v.is_array() || v.size() != N)
+    throw FormatError(where + ": expected " + std::to_string(N) + " numbers, got " + v.dump());
+  glm::vec<N, float> out;
+  for (int i = 0; i < N; ++i) out[i] = finiteNumber(v[i], where + "[" + std::to_string(i) + "]");
+  return out;
+}
+
+const Json* findKey(const Json& obj, const char* key) {
+  if (!obj.is_object()) return nullptr;
+  auto it = obj.find(key);
+  return it == obj.end() ? nullptr : &*it;
+}
+
+std::optional<std::string> optionalString(const Json& obj, const char* key) {
+  const Json* v = findKey(obj, key);
+  if (!v || !v->is_string()) return std::nullopt;
+  return v->get<std::string>();
+}
+
+// ---------------------------------------------------------------------------------
+// Architecture meshes: flat xyz (house frame) and flat 0-based triangle faces.
+
+struct ArchMesh {
+  std::string type;
+  std::vector<glm::vec3> xyz;
+  std::vector<glm::ivec3> faces;
+};
+
+ArchMesh parseArchMesh(const Json& m, const std::string& where) {
+  ArchMesh out;
+  out.type = optionalString(m, "type").value_or("");
+  const Json& xyz = requireKey(m, "xyz", where);
+  if (!xyz.is_array() || xyz.size() % 3 != 0)
+    throw FormatError(where + ".xyz: expected a flat list of 3 numbers a vertex");
+  out.xyz.resize(xyz.size() / 3);
+  for (std::size_t i = 0; i < xyz.size(); ++i)
+    out.xyz[i / 3][static_cast<int>(i % 3)] = finiteNumber(xyz[i], where + ".xyz[" + std::to_string(i) + "]");
+  const Json& faces = requireKey(m, "faces", where);
+  if (!faces.is_array() || faces.size() % 3 != 0)
+    throw FormatError(where + ".faces: expected a flat list of 3 indices a triangle");
+  out.faces.resize(faces.size() / 3);
+  const auto nv = static_cast<std::int64_t>(out.xyz.size());
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    const Json& f = faces[i];
+    if (!f.is_number_integer() || f.get<std::int64_t>() < 0 || f.get<std::int64_t>() >= nv)
+      throw FormatError(where + ".faces[" + std::to_string(i) + "]: expected a vertex index in [0, " +
+                        std::to_string(nv) + "), got " + f.dump());
+    out.faces[i / 3][static_cast<int>(i % 3)] = static_cast<int>(f.get<std::int64_t>());
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------
+// Floor outline: boundary edges of the floor triangles, chained into loops.
+
+constexpr double kWeldEps = 1e-4;  // metres: vertices closer than this are one
+
+// Welds points in the x–z plane with a hash grid of cell kWeldEps (checks the 3x3
+// neighbourhood, so any two points within kWeldEps meet).
+class Welder {
+ public:
+  int add(const glm::dvec2& p) {
+    const std::int64_t cx = cell(p.x), cz = cell(p.y);
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dz = -1; dz <= 1; ++dz) {
+        auto it = grid_.find(key(cx + dx, cz + dz));
+        if (it == grid_.end()) continue;
+        for (int id : it->second)
+          if (glm::length(points_[id] - p) <= kWeldEps) return id;
+      }
+    const int id = static_cast<int>(points_.size());
+    points_.push_back(p);
+    grid_[key(cx, cz)].push_back(id);
+    return id;
+  }
+  const std::vector<glm::dvec2>& points() const { return points_; }
+
+ private:
+  static std::int64_t cell(double v) { return static_cast<std::int64_t>(std::floor(v / kWeldEps)); }
+  static std::uint64_t key(std::int64_t a, std::int64_t b) {
+    return (static_cast<std::uint64_t>(a) * 0x9E3779B97F4A7C15ull) ^ static_cast<std::uint64_t>(b);
+  }
+  std::vector<glm::dvec2> points_;
+  std::unordered_map<std::uint64_t, std::vector<int>> grid_;
+};
+
+double cross2(const glm::dvec2& a, const glm::dvec2& b) { return a.x * b.y - a.y * b.x; }
+
+double loopArea(const std::vector<int>& loop, const std::vector<glm::dvec2>& p) {
+  double a = 0;
+  for (std::size_t i = 0; i < loop.size(); ++i)
+    a += cross2(p[loop[i]], p[loop[(i + 1) % loop.size()]]);
+  return 0.5 * a;
+}
+
+// The largest boundary loop (house frame, x–z, counter-clockwise), collinear vertices
+// removed; empty when the triangles have no closed boundary.
+std::vector<glm::dvec2> floorOutline(const std::vector<const ArchMesh*>& floors) {
+  Welder welder;
+  std::vector<glm::ivec3> tris;
+  for (const ArchMesh* m : floors) {
+    std::vector<int> ids(m->xyz.size());
+    for (std::size_t i = 0; i < m->xyz.size(); ++i) ids[i] = welder.add({m->xyz[i].x, m->xyz[i].z});
+    for (const auto& f : m->faces) tris.emplace_back(ids[f.x], ids[f.y], ids[f.z]);
+  }
+  const auto& p = welder.points();
+
+  // Orient every triangle counter-clockwise so that shared edges run both ways.
+  std::vector<std::pair<int, int>> edges;
+  for (auto t : tris) {
+    const double a = cross2(p[t.y] - p[t.x], p[t.z] - p[t.x]);
+    if (t.x == t.y || t.y == t.z || t.x == t.z || std::abs(a) < 1e-12) continue;
+    if (a < 0) std::swap(t.y, t.z);
+    edges.emplace_back(t.x, t.y);
+    edges.emplace_back(t.y, t.z);
+    edges.emplace_back(t.z, t.x);
+  }
+
+  // Split edges at vertices lying on them (T-junctions between floor pieces), so that
+  // the pieces' shared edges cancel. Quadratic, so only for floor-sized inputs.
+  if (edges.size() * p.size() <= 20'000'000) {
+    std::vector<std::pair<int, int>> split;
+    for (const auto& [a, b] : edges) {
+      const glm::dvec2 d = p[b] - p[a];
+      const double len2 = glm::dot(d, d);
+      std::vector<std::pair<double, int>> on;
+      for (int v = 0; v < static_cast<int>(p.size()); ++v) {
+        if (v == a || v == b) continue;
+        const double t = glm::dot(p[v] - p[a], d) / len2;
+        if (t <= 0 || t >= 1) continue;
+        if (std::abs(cross2(d, p[v] - p[a])) / std::sqrt(len2) <= kWeldEps) on.emplace_back(t, v);
+      }
+      std::sort(on.begin(), on.end());
+      int prev = a;
+      for (const auto& tv : on) {
+        split.emplace_back(prev, tv.second);
+        prev = tv.second;
+      }
+      split.emplace_back(prev, b);
+    }
+    edges.swap(split);
+  }
+
+  // Boundary edges: directed edges not cancelled by their reverse.
+  std::map<std::pair<int, int>, int> count;
+  for (const auto& e : edges) ++count[e];
+  std::vector<std::vector<int>> out(p.size());  // outgoing boundary edges, by target
+  for (const auto& [e, n] : count) {
+    auto rev = count.find({e.second, e.first});
+    const int m = n - (rev == count.end() ? 0 : rev->second);
+    for (int k = 0; k < m; ++k) out[e.first].push_back(e.second);
+  }
+
+  // Chain into loops. At a vertex with several ways on, take the leftmost turn: with the
+  // floor on the left, that keeps loops that touch at a vertex apart.
+  auto turn = [&](int u, int v, int w) {
+    if (w == u) return -10.0;  // a U-turn only as the last resort
+    const glm::dvec2 din = p[v] - p[u], dout = p[w] - p[v];
+    return std::atan2(cross2(din, dout), glm::dot(din, dout));
+  };
+  std::vector<int> best_loop;
+  double best_area = 0;
+  for (int s = 0; s < static_cast<int>(p.size()); ++s) {
+    while (!out[s].empty()) {
+      const int first = out[s].back();
+      out[s].pop_back();
+      std::vector<int> loop = {s};
+      int u = s, v = first;
+      bool closed = false;
+      while (true) {
+        if (v == s) {
+          // Close unless another way on from s turns further left than the first edge.
+          double best_other = -1e9;
+          for (int w : out[s]) best_other = std::max(best_other, turn(u, v, w));
+          if (out[s].empty() || turn(u, v, first) >= best_other) {
+            closed = true;
+            break;
+          }
+        }
+        if (out[v].empty()) break;  // open chain: not a boundary loop, dropped
+        loop.push_back(v);
+        std::size_t pick = 0;
+        for (std::size_t k = 1; k < out[v].size(); ++k)
+          if (turn(u, v, out[v][k]) > turn(u, v, out[v][pick])) pick = k;
+        const int w = out[v][pick];
+        out[v].erase(out[v].begin() + static_cast<std::ptrdiff_t>(pick));
+        u = v;
+        v = w;
+        if (loop.size() > edges.size() + 1) break;  // cannot happen; guards the loop
+      }
+      if (!closed || loop.size() < 3) continue;
+      const double area = loopArea(loop, p);
+      if (std::abs(area) > std::abs(best_area)) {
+        best_area = area;
+        best_loop = std::move(loop);
+      }
+    }
+  }
+
+  // Drop vertices where the outline runs straight on (triangulation seams, T-junctions).
+  std::vector<glm::dvec2> poly;
+  const std::size_t n = best_loop.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::dvec2 a = p[best_loop[(i + n - 1) % n]], b = p[best_loop[i]], c = p[best_loop[(i + 1) % n]];
+    const glm::dvec2 d1 = b - a, d2 = c - b;
+    const bool straight = std::abs(cross2(d1, d2)) <= 1e-9 * glm::length(d1) * glm::length(d2) &&
+                          glm::dot(d1, d2) > 0;
+    if (!straight) poly.push_back(b);
+  }
+  if (best_area < 0) std::reverse(poly.begin(), poly.end());
+  return poly;
+}
+
+// ---------------------------------------------------------------------------------
+
+const std::vector<std::string> kRoomTypes = {"bedroom", "livingroom", "diningroom", "library"};
+
+struct Placement {
+  glm::vec3 pos{0.f}, scale{1.f};
+  glm::quat rot{1.f, 0.f, 0.f, 0.f};
+};
+
+Placement parsePlacement(const Json& child, const std::string& where) {
+  Placement pl;
+  pl.pos = finiteVec<3>(requireKey(child, "pos", where), where + ".pos");
+  const glm::vec4 q = finiteVec<4>(requireKey(child, "rot", where), where + ".rot");
+  pl.scale = finiteVec<3>(requireKey(child, "scale", where), where + ".scale");
+  const float norm = glm::length(q);
+  if (!(norm > 1e-6f)) throw FormatError(where + ".rot: zero quaternion");
+  pl.rot = glm::quat(q.w / norm, q.x / norm, q.y / norm, q.z / norm);  // file order x,y,z,w
+  return pl;
+}
+
+std::vector<RoomScene> readHouse(const fs::path& path, const Json& j, const FutureDatabase& db,
+                                 const ClassTable& table, const FrontReadOptions& opt,
+                                 FrontReadReport& report) {
+  const std::string file = path.string();
+  if (!j.is_object()) throw FormatError(file + ": expected a JSON object (a 3D-FRONT house)");
+  const std::string house_id = optionalString(j, "uid").value_or(path.stem().string());
+
+  // uid -> index for furniture and architecture meshes.
+  auto indexByUid = [&](const char* key) {
+    std::unordered_map<std::string, std::size_t> idx;
+    const Json* list = findKey(j, key);
+    if (!list) return idx;
+    if (!list->is_array()) throw FormatError(file + ": " + key + ": expected a list");
+    for (std::size_t i = 0; i < list->size(); ++i)
+      if (auto uid = optionalString((*list)[i], "uid")) idx.emplace(*uid, i);
+    return idx;
+  };
+  const auto furniture_idx = indexByUid("furniture");
+  const auto mesh_idx = indexByUid("mesh");
+  std::unordered_map<std::size_t, ArchMesh> meshes;  // parsed on first reference
+  auto archMesh = [&](std::size_t i) -> const ArchMesh& {
+    auto it = meshes.find(i);
+    if (it != meshes.end()) return it->second;
+    return meshes.emplace(i, parseArchMesh(j["mesh"][i], file + ": mesh[" + std::to_string(i) + "]"))
+        .first->second;
+  };
+
+  const Json& scene = requireKey(j, "scene", file);
+  const Json& rooms = requireKey(scene, "room", file + ": scene");
+  if (!rooms.is_array()) throw FormatError(file + ": scene.room: expected a list");
+
+  std::vector<RoomScene> result;
+  for (std::size_t r = 0; r < rooms.size(); ++r) {
+    const std::string rpath = "scene.room[" + std::to_string(r) + "]";
+    const Json& room = rooms[r];
+    if (!room.is_object()) throw FormatError(file + ": " + rpath + ": expected an object");
+    ++report.rooms_seen;
+    const std::string raw_type = optionalString(room, "type").value_or("");
+    if (!roomTypeMatches(raw_type, opt.room_type)) continue;
+
+    RoomScene rs;
+    rs.room_type = opt.room_type;
+    rs.raw_type = raw_type;
+    rs.scene_id = house_id + "_" + optionalString(room, "instanceid").value_or("room" + std::to_string(r));
+    const Json* children = findKey(room, "children");
+    if (children && !children->is_array())
+      throw FormatError(file + ": " + rpath + ".children: expected a list");
+    const std::size_t nchildren = children ? children->size() : 0;
+
+    // Architecture first: floor, centroid and height define the room frame.
+    std::vector<const ArchMesh*> floors;
+    float height = -std::numeric_limits<float>::max();
+    for (std::size_t c = 0; c < nchildren; ++c) {
+      const auto ref = optionalString((*children)[c], "ref");
+      if (!ref) continue;
+      auto it = mesh_idx.find(*ref);
+      if (it == mesh_idx.end()) continue;
+      const ArchMesh& m = archMesh(it->second);
+      if (m.type == "Floor") floors.push_back(&m);
+      if (m.type == "Ceiling" || m.type == "WallInner" || m.type == "WallOuter")
+        for (const auto& v : m.xyz) height = std::max(height, v.y);
+    }
+    Aabb floor_box;
+    for (const ArchMesh* m : floors)
+      for (const auto& v : m->xyz) floor_box.add(v);
+    if (floor_box.empty()) {
+      report.rooms_without_floor.push_back(rs.scene_id);
+      continue;
+    }
+    const glm::vec3 centroid(floor_box.centre().x, 0.f, floor_box.centre().z);
+    rs.floor_centroid = centroid;
+    rs.height = height > 0.f ? height : opt.default_height;
+    for (const auto& q : floorOutline(floors))
+      rs.floor.emplace_back(static_cast<float>(q.x - centroid.x), static_cast<float>(q.y - centroid.z));
+    if (rs.floor.size() < 3 || !isSimplePolygon(rs.floor))
+      throw FormatError(file + ": house " + house_id + ", room " + rpath + " (" + rs.scene_id +
+                        "): the floor outline is not a simple polygon (" + std::to_string(rs.floor.size()) +
+                        " vertices)");
+
+    // Furniture.
+    FrontRoomCount counts{rs.scene_id, raw_type, 0, 0};
+    for (std::size_t c = 0; c < nchildren; ++c) {
+      const std::string cpath = rpath + ".children[" + std::to_string(c) + "]";
+      const Json& child = (*children)[c];
+      auto skip = [&](FrontSkipReason why, const std::string& ref, const std::string& jid,
+                      const std::string& detail) {
+        report.skipped.push_back({rs.scene_id, cpath, ref, jid, why, detail});
+        ++counts.skipped;
+      };
+      const auto ref = optionalString(child, "ref");
+      if (!ref) {
+        skip(FrontSkipReason::kUnresolvedRef, "", "", "no ref");
+        continue;
+      }
+      if (mesh_idx.count(*ref)) continue;
+      auto fit = furniture_idx.find(*ref);
+      if (fit == furniture_idx.end()) {
+        skip(FrontSkipReason::kUnresolvedRef, *ref, "", "not a furniture or mesh uid");
+        continue;
+      }
+      const Placement pl = parsePlacement(child, file + ": " + cpath);
+      const Json& f = j["furniture"][fit->second];
+      const Json* valid = findKey(f, "valid");
+      const auto jid = optionalString(f, "jid");
+      if (!valid || !valid->is_boolean() || !valid->get<bool>() || !jid || jid->empty()) {
+        skip(FrontSkipReason::kInvalid, *ref, jid.value_or(""),
+             !jid ? "no jid" : (valid ? "valid: " + valid->dump() : "no valid flag"));
+        continue;
+      }
+      const FutureModel* model = db.find(*jid);
+      if (!model) {
+        skip(FrontSkipReason::kMissingJid, *ref, *jid, "not in " + db.root().string());
+        continue;
+      }
+      const auto cls = table.classOf(model->category);
+      if (!cls) {
+        skip(FrontSkipReason::kUnknownCategory, *ref, *jid, model->category);
+        continue;
+      }
+
+      SceneObject obj;
+      Aabb raw;
+      try {
+        if (opt.load_meshes) {
+          obj.mesh = db.loadMesh(*jid);
+          raw = obj.mesh->bounds();
+        } else {
+          raw = db.modelBounds(*jid);
+        }
+      } catch (const Error& e) {
+        skip(FrontSkipReason::kMeshUnreadable, *ref, *jid, e.what());
+        continue;
+      }
+      if (raw.empty()) {
+        skip(FrontSkipReason::kMeshUnreadable, *ref, *jid, "no vertex");
+        continue;
+      }
+      obj.category = *cls;
+      obj.model_id = *jid;
+      obj.mesh_path = model->obj_path.string();
+      obj.instance_id = optionalString(child, "instanceid").value_or(*ref);
+      const glm::mat4 rot = glm::mat4_cast(pl.rot);
+      obj.transform = glm::translate(glm::mat4(1.f), pl.pos - centroid) * rot *
+                      glm::scale(glm::mat4(1.f), pl.scale);
+      obj.box.position = glm::vec3(obj.transform * glm::vec4(raw.centre(), 1.f));
+      obj.box.size = 0.5f * raw.extent() * glm::abs(pl.scale);
+      obj.box.angle = yawFromMatrix(glm::mat3(rot));
+      obj.box.category = *cls;
+      rs.objects.push_back(std::move(obj));
+      ++counts.objects;
+    }
+    report.rooms.push_back(counts);
+    result.push_back(std::move(rs));
+  }
+  return result;
+}
+
+}  // namespace
+
+std::vector<RoomScene> readFrontHouse(const fs::path& house_json, const FutureDatabase& db,
+                                      const ClassTable& table, const FrontReadOptions& opt,
+                                      FrontReadReport* report) {
+  if (std::find(kRoomTypes.begin(), kRoomTypes.end(), opt.room_type) == kRoomTypes.end())
+    throw ConfigError("3D-FRONT reader: room type '" + opt.room_type +
+                      "' is not one of bedroom, livingroom, diningroom, library");
+  std::error_code ec;
+  if (!fs::is_regular_file(house_json, ec)) throw IoError("3D-FRONT house not found: " + house_json.string());
+  const std::string file = house_json.string();
+  try {
+    const Json j = parseJson(quoteNonFiniteTokens(readFileBytes(house_json)), file);
+    // Into a fresh report, merged only on success, so a failed house leaves no trace.
+    FrontReadReport rep;
+    auto rooms = readHouse(house_json, j, db, table, opt, rep);
+    if (report) {
+      ++report->houses;
+      report->rooms_seen += rep.rooms_seen;
+      report->rooms.insert(report->rooms.end(), rep.rooms.begin(), rep.rooms.end());
+      report->skipped.insert(report->skipped.end(), rep.skipped.begin(), rep.skipped.end());
+      report->rooms_without_floor.insert(report->rooms_without_floor.end(),
+                                         rep.rooms_without_floor.begin(), rep.rooms_without_floor.end());
+    }
+    return rooms;
+  } catch (const Json::exception& e) {
+    // Anything the checks above missed (a wrong type deep inside, a number overflow).
+    throw FormatError(file + ": " + e.what());
+  }
+}
+
+std::vector<fs::path> listFrontHouses(const fs::path& path) {
+  std::error_code ec;
+  if (fs::is_regular_file(path, ec)) return {path};
+  if (!fs::is_directory(path, ec)) throw IoError("3D-FRONT input not found: " + path.string());
+  std::vector<fs::path> out;
+  for (const auto& e : fs::directory_iterator(path, ec))
+    if (e.is_regular_file(ec) && e.path().extension() == ".json") out.push_back(e.path());
+  if (ec) throw IoError("cannot list " + path.string() + ": " + ec.message());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace voxscene
