@@ -1,0 +1,282 @@
+#include "voxscene/voxel/voxelizer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <embree3/rtcore.h>
+
+#include "voxscene/error.h"
+
+namespace voxscene {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5);
+// returns the squared distance.
+float pointTriangleDistance2(const glm::vec3& p, const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
+  const glm::vec3 ab = b - a, ac = c - a, ap = p - a;
+  const float d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
+  auto d2of = [&](const glm::vec3& q) {
+    const glm::vec3 d = p - q;
+    return glm::dot(d, d);
+  };
+  if (d1 <= 0.f && d2 <= 0.f) return d2of(a);
+  const glm::vec3 bp = p - b;
+  const float d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
+  if (d3 >= 0.f && d4 <= d3) return d2of(b);
+  const float vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.f && d1 >= 0.f && d3 <= 0.f) return d2of(a + ab * (d1 / (d1 - d3)));
+  const glm::vec3 cp = p - c;
+  const float d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
+  if (d6 >= 0.f && d5 <= d6) return d2of(c);
+  const float vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.f && d2 >= 0.f && d6 <= 0.f) return d2of(a + ac * (d2 / (d2 - d6)));
+  const float va = d3 * d6 - d5 * d4;
+  if (va <= 0.f && (d4 - d3) >= 0.f && (d5 - d6) >= 0.f)
+    return d2of(b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))));
+  const float denom = 1.f / (va + vb + vc);
+  return d2of(a + ab * (vb * denom) + ac * (vc * denom));
+}
+
+// Marks every voxel whose centre lies within `band` of a triangle. Vertices are in
+// local voxel units: voxel (x,y,z) has its centre at (x,y,z).
+void markSurfaceBand(const std::vector<glm::vec3>& v, const std::vector<glm::ivec3>& tris, float band,
+                     OccupancyGrid& surf) {
+  const glm::ivec3 dmax = surf.dims - 1;
+  const float band2 = band * band;
+  for (const auto& t : tris) {
+    const glm::vec3 a = v[t.x], b = v[t.y], c = v[t.z];
+    const glm::ivec3 lo = glm::max(glm::ivec3(glm::ceil(glm::min(a, glm::min(b, c)) - band)), glm::ivec3(0));
+    const glm::ivec3 hi = glm::min(glm::ivec3(glm::floor(glm::max(a, glm::max(b, c)) + band)), dmax);
+    glm::vec3 n = glm::cross(b - a, c - a);
+    const float nlen = glm::length(n);
+    if (!(nlen > 0.f)) continue;
+    n /= nlen;
+    const float plane = glm::dot(n, a);
+    for (int z = lo.z; z <= hi.z; ++z)
+      for (int y = lo.y; y <= hi.y; ++y)
+        for (int x = lo.x; x <= hi.x; ++x) {
+          const glm::vec3 p(x, y, z);
+          // Cheap reject by the plane distance before the exact test.
+          const float dp = glm::dot(n, p) - plane;
+          if (dp * dp > band2) continue;
+          std::uint8_t& cell = surf.data[surf.offset(x, y, z)];
+          if (cell) continue;
+          if (pointTriangleDistance2(p, a, b, c) <= band2) cell = 1;
+        }
+  }
+}
+
+// Exterior flood fill: 6-connected from the border through non-surface voxels.
+// Returns the mask of exterior voxels.
+OccupancyGrid floodExterior(const OccupancyGrid& surf) {
+  OccupancyGrid ext(surf.lo, surf.dims, 0);
+  const glm::ivec3 d = surf.dims;
+  std::vector<glm::ivec3> stack;
+  auto push = [&](int x, int y, int z) {
+    const std::size_t o = surf.offset(x, y, z);
+    if (surf.data[o] || ext.data[o]) return;
+    ext.data[o] = 1;
+    stack.emplace_back(x, y, z);
+  };
+  for (int z = 0; z < d.z; ++z)
+    for (int y = 0; y < d.y; ++y)
+      for (int x = 0; x < d.x; ++x)
+        if (x == 0 || y == 0 || z == 0 || x == d.x - 1 || y == d.y - 1 || z == d.z - 1) push(x, y, z);
+  while (!stack.empty()) {
+    const glm::ivec3 p = stack.back();
+    stack.pop_back();
+    if (p.x > 0) push(p.x - 1, p.y, p.z);
+    if (p.x < d.x - 1) push(p.x + 1, p.y, p.z);
+    if (p.y > 0) push(p.x, p.y - 1, p.z);
+    if (p.y < d.y - 1) push(p.x, p.y + 1, p.z);
+    if (p.z > 0) push(p.x, p.y, p.z - 1);
+    if (p.z < d.z - 1) push(p.x, p.y, p.z + 1);
+  }
+  return ext;
+}
+
+RTCDevice embreeDevice() {
+  // One device for the process; Embree devices are thread-safe.
+  static RTCDevice device = [] {
+    RTCDevice d = rtcNewDevice("threads=1");
+    if (!d) throw std::runtime_error("Embree: cannot create a device");
+    return d;
+  }();
+  return device;
+}
+
+// Intersection context that records every hit distance and rejects it, so that one
+// traversal reports all crossings of the ray.
+struct HitCollector {
+  RTCIntersectContext ctx;
+  std::vector<float>* hits;
+};
+
+void collectHit(const RTCFilterFunctionNArguments* args) {
+  auto* col = reinterpret_cast<HitCollector*>(args->context);
+  col->hits->push_back(RTCRayN_tfar(args->ray, args->N, 0));
+  args->valid[0] = 0;
+}
+
+// Parity votes along one axis: for each column, shoot a ray through the voxel centres,
+// collect the crossings, and where their count is even vote inside/outside per voxel.
+void parityVotes(RTCScene scene, const glm::ivec3& dims, int axis, std::vector<std::uint8_t>& valid,
+                 std::vector<std::uint8_t>& inside, const OccupancyGrid& grid) {
+  const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+  std::vector<float> hits;
+  HitCollector col;
+  rtcInitIntersectContext(&col.ctx);
+  col.ctx.filter = collectHit;
+  col.hits = &hits;
+  for (int j = 0; j < dims[w]; ++j)
+    for (int i = 0; i < dims[u]; ++i) {
+      RTCRayHit rh{};
+      float org[3];
+      org[axis] = -1.f;
+      org[u] = static_cast<float>(i);
+      org[w] = static_cast<float>(j);
+      rh.ray.org_x = org[0];
+      rh.ray.org_y = org[1];
+      rh.ray.org_z = org[2];
+      rh.ray.dir_x = axis == 0 ? 1.f : 0.f;
+      rh.ray.dir_y = axis == 1 ? 1.f : 0.f;
+      rh.ray.dir_z = axis == 2 ? 1.f : 0.f;
+      rh.ray.tnear = 0.f;
+      rh.ray.tfar = static_cast<float>(dims[axis] + 2);
+      rh.ray.mask = 0xffffffffu;
+      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      hits.clear();
+      rtcIntersect1(scene, &col.ctx, &rh);
+      if (hits.empty()) {
+        // A ray that meets nothing is a valid "outside" vote for the whole column.
+        for (int c = 0; c < dims[axis]; ++c) {
+          glm::ivec3 l;
+          l[axis] = c;
+          l[u] = i;
+          l[w] = j;
+          valid[grid.offset(l.x, l.y, l.z)]++;
+        }
+        continue;
+      }
+      std::sort(hits.begin(), hits.end());
+      // Merge crossings closer than 1e-4 voxels: shared edges and duplicated faces.
+      std::size_t n = 1;
+      for (std::size_t k = 1; k < hits.size(); ++k)
+        if (hits[k] - hits[n - 1] > 1e-4f) hits[n++] = hits[k];
+      hits.resize(n);
+      if (n % 2) continue;  // an odd count means the ray went through an opening: abstain
+      std::size_t next = 0;
+      for (int c = 0; c < dims[axis]; ++c) {
+        const float t = static_cast<float>(c) + 1.f;  // ray starts at -1
+        while (next < n && hits[next] < t) ++next;
+        glm::ivec3 l;
+        l[axis] = c;
+        l[u] = i;
+        l[w] = j;
+        const std::size_t o = grid.offset(l.x, l.y, l.z);
+        valid[o]++;
+        if (next % 2) inside[o]++;
+      }
+    }
+}
+
+}  // namespace
+
+OccupancyGrid voxelizeMesh(const Mesh& mesh, const Lattice& lattice, const VoxelizeOptions& opt,
+                           VoxelizeStats* stats) {
+  VoxelizeStats st;
+  st.triangles = mesh.triangles.size();
+  if (mesh.empty()) {
+    if (stats) *stats = st;
+    return OccupancyGrid{};
+  }
+  const float s = lattice.voxel_size;
+  VOX_CHECK(s > 0.f);
+  const float band = std::max(opt.surface_band, 0.f);
+
+  // Lattice coordinates u = (p - origin)/s - 0.5 put voxel centres on integers.
+  const Aabb bounds = mesh.bounds();
+  for (const auto& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const glm::vec3& p = mesh.vertices[t[k]];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        throw FormatError("voxelizeMesh: vertex " + std::to_string(t[k]) + " is not finite");
+    }
+  const glm::vec3 umin = (bounds.lo - lattice.origin) / s - 0.5f;
+  const glm::vec3 umax = (bounds.hi - lattice.origin) / s - 0.5f;
+  const glm::ivec3 lo = glm::ivec3(glm::ceil(umin - band)) - 1;
+  const glm::ivec3 hi = glm::ivec3(glm::floor(umax + band)) + 1;
+  OccupancyGrid surf(lo, hi - lo + 1, 0);
+
+  // Vertices in local voxel units (voxel l's centre at l).
+  std::vector<glm::vec3> local(mesh.vertices.size());
+  const glm::vec3 shift = lattice.origin / s + 0.5f + glm::vec3(lo);
+  for (std::size_t i = 0; i < local.size(); ++i) local[i] = mesh.vertices[i] / s - shift;
+
+  auto t0 = Clock::now();
+  markSurfaceBand(local, mesh.triangles, band, surf);
+  st.ms_band = msSince(t0);
+
+  OccupancyGrid solid = surf;
+  for (auto c : surf.data) st.surface_voxels += c;
+
+  if (opt.hole_fill) {
+    t0 = Clock::now();
+    const OccupancyGrid ext = floodExterior(surf);
+    for (std::size_t i = 0; i < solid.data.size(); ++i)
+      if (!ext.data[i] && !solid.data[i]) {
+        solid.data[i] = 1;
+        ++st.enclosed_voxels;
+      }
+    st.ms_fill = msSince(t0);
+  }
+
+  if (opt.parity) {
+    t0 = Clock::now();
+    RTCScene scene = rtcNewScene(embreeDevice());
+    RTCGeometry geom = rtcNewGeometry(embreeDevice(), RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                           3 * sizeof(float), local.size()));
+    for (std::size_t i = 0; i < local.size(); ++i) {
+      vb[3 * i] = local[i].x;
+      vb[3 * i + 1] = local[i].y;
+      vb[3 * i + 2] = local[i].z;
+    }
+    auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                              3 * sizeof(unsigned), mesh.triangles.size()));
+    for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+      ib[3 * i] = static_cast<unsigned>(mesh.triangles[i].x);
+      ib[3 * i + 1] = static_cast<unsigned>(mesh.triangles[i].y);
+      ib[3 * i + 2] = static_cast<unsigned>(mesh.triangles[i].z);
+    }
+    rtcCommitGeometry(geom);
+    rtcAttachGeometry(scene, geom);
+    rtcReleaseGeometry(geom);
+    rtcSetSceneFlags(scene, RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION | RTC_SCENE_FLAG_ROBUST);
+    rtcCommitScene(scene);
+
+    std::vector<std::uint8_t> valid(solid.size(), 0), inside(solid.size(), 0);
+    for (int axis = 0; axis < 3; ++axis) parityVotes(scene, solid.dims, axis, valid, inside, solid);
+    rtcReleaseScene(scene);
+    for (std::size_t i = 0; i < solid.data.size(); ++i)
+      if (!solid.data[i] && valid[i] >= 2 && inside[i] == valid[i]) {
+        solid.data[i] = 1;
+        ++st.parity_voxels;
+      }
+    st.ms_parity = msSince(t0);
+  }
+  st.solid_voxels = st.surface_voxels + st.enclosed_voxels + st.parity_voxels;
+  if (stats) *stats = st;
+  return solid;
+}
+
+}  // namespace voxscene
