@@ -34,6 +34,7 @@ const std::vector<Command>& commandTable();
 // Subcommand setup functions (one per file).
 using Action = std::function<void()>;
 Action setupDoctor(CLI::App& sub, const CommonOptions& common);
+Action setupAssets(CLI::App& sub, const CommonOptions& common);
 Action setupVoxelize(CLI::App& sub, const CommonOptions& common);
 Action setupVoxelizeMesh(CLI::App& sub, const CommonOptions& common);
 

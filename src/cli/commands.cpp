@@ -5,6 +5,7 @@ namespace voxscene::cli {
 const std::vector<Command>& commandTable() {
   static const std::vector<Command> table = {
       {"doctor", "Print the version and the runtime settings in force (threads, BLAS, malloc)", setupDoctor},
+      {"assets", "CAD database tools: import-sh3d", setupAssets},
   };
   return table;
 }

@@ -1,0 +1,57 @@
+// `voxscene assets <tool>`: CAD database tools. Nested subcommands: import-sh3d.
+#include <iostream>
+#include <memory>
+
+#include <spdlog/spdlog.h>
+
+#include "cli/command.h"
+#include "voxscene/assets/sh3d_import.h"
+#include "voxscene/error.h"
+
+namespace voxscene::cli {
+
+namespace {
+
+struct ImportSh3dFlags {
+  std::vector<std::string> catalogs;
+  std::string out;
+  std::string classes;
+  bool only_classified = true;
+};
+
+void runImportSh3d(const ImportSh3dFlags& f) {
+  std::vector<std::filesystem::path> catalogs(f.catalogs.begin(), f.catalogs.end());
+  if (catalogs.empty()) catalogs = defaultSh3dCatalogs();
+  if (catalogs.empty())
+    throw ConfigError("import-sh3d: no catalog given and none in /usr/share/sweethome3d/furniture "
+                      "(install sweethome3d-furniture)");
+  Sh3dImportOptions opt;
+  opt.out_dir = f.out;
+  opt.only_classified = f.only_classified;
+  const std::filesystem::path classes = f.classes.empty() ? defaultSh3dClassTablePath() : std::filesystem::path(f.classes);
+  opt.classes = readSh3dClassTable(classes);
+  spdlog::info("import-sh3d: {} catalogs -> {} (classes {}, {} entries, only classified: {})", catalogs.size(),
+               opt.out_dir.string(), classes.string(), opt.classes.size(), opt.only_classified);
+  const Sh3dImportReport report = importSh3dCatalogs(catalogs, opt);
+  std::cout << report.toString();
+}
+
+}  // namespace
+
+Action setupAssets(CLI::App& sub, const CommonOptions&) {
+  sub.require_subcommand(1);
+  auto flags = std::make_shared<ImportSh3dFlags>();
+  CLI::App* imp = sub.add_subcommand("import-sh3d", "Convert Sweet Home 3D catalogs (.sh3f) into a CAD folder");
+  imp->add_option("catalogs", flags->catalogs,
+                  "Catalogs (default: every /usr/share/sweethome3d/furniture/*.sh3f)")
+      ->check(CLI::ExistingFile);
+  imp->add_option("--out", flags->out, "Output CAD folder (3D-FUTURE layout)")->required();
+  imp->add_option("--classes", flags->classes, "Model id -> category table (default configs/sh3d_classes.json)");
+  imp->add_flag("--only-classified,!--all-models", flags->only_classified,
+                "Write only models whose category maps to a class (default on; --all-models writes every model)");
+  return [flags, imp] {
+    if (imp->parsed()) runImportSh3d(*flags);
+  };
+}
+
+}  // namespace voxscene::cli
