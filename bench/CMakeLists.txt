@@ -1,1 +1,18 @@
-# Benchmarks: programs that print a table; never timed unit tests.
+# Benchmarks: programs that print a table; never timed unit tests, never in ctest.
+
+# OpenVDB's mesh-to-solid path, the reference the voxelizer is measured against.
+add_library(voxscene_openvdb_reference STATIC openvdb_reference.cpp)
+target_include_directories(voxscene_openvdb_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(voxscene_openvdb_reference PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(voxscene_openvdb_reference PUBLIC voxscene_core PRIVATE OpenVDB::openvdb TBB::tbb)
+
+add_executable(voxscene_bench_voxelize voxelize_bench.cpp)
+target_compile_options(voxscene_bench_voxelize PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(voxscene_bench_voxelize PRIVATE voxscene_openvdb_reference voxscene_core TBB::tbb
+                      PkgConfig::LIBZIP CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)
+
+# Its tests (tests/test_openvdb_reference.cpp, tag [bench]) compile only when this
+# library's include folder is visible, so the suite still builds with the bench off.
+if(TARGET voxscene_tests)
+  target_link_libraries(voxscene_tests PRIVATE voxscene_openvdb_reference)
+endif()
