@@ -2,6 +2,8 @@
 
 #include <set>
 
+#include <spdlog/fmt/fmt.h>
+
 #include "voxscene/error.h"
 #include "voxscene/io/json_io.h"
 
@@ -77,6 +79,8 @@ class Writer {
     j_[key] = value;
   }
   void operator()(const char* key, const glm::ivec3& v) { j_[key] = {v.x, v.y, v.z}; }
+  // Floats through their shortest decimal form, so 0.075 stays 0.075 in the JSON.
+  void operator()(const char* key, const float& v) { j_[key] = std::stod(fmt::format("{}", v)); }
   template <class S>
   void section(const char* key, S& sub) {
     Json s = Json::object();

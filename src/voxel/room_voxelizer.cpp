@@ -52,12 +52,14 @@ RoomGrid voxelizeRoom(const RoomScene& scene, const VoxelConfig& cfg, const std:
   }
   if (bounds.empty()) throw FormatError(scene.scene_id + ": no floor and no geometry to voxelise");
 
-  // Lattice with y = 0 on a voxel boundary (the floor), one voxel of wall around.
+  // Lattice with y = 0 on a voxel boundary (the floor). Rooms get one voxel of wall
+  // around the floor plan and end at the ceiling; shelves one free voxel all around.
   Lattice lattice;
   lattice.voxel_size = s;
   lattice.origin = glm::vec3(0.f);
-  const glm::ivec3 lo = lattice.indexOf(bounds.lo) - glm::ivec3(1, scene.floor.empty() ? 1 : 0, 1);
-  const glm::ivec3 hi = lattice.indexOf(bounds.hi) + 1;
+  const bool room = !scene.floor.empty();
+  const glm::ivec3 lo = glm::ivec3(glm::floor(bounds.lo / s)) - glm::ivec3(1, room ? 0 : 1, 1);
+  const glm::ivec3 hi = glm::ivec3(glm::ceil(bounds.hi / s)) - glm::ivec3(0, room ? 1 : 0, 0);
 
   RoomGrid out;
   out.grid = InstanceGrid(lattice, lo, hi - lo + 1);

@@ -1,0 +1,93 @@
+#include <iostream>
+
+#include <spdlog/spdlog.h>
+
+#include "cli/command.h"
+#include "voxscene/config.h"
+#include "voxscene/error.h"
+#include "voxscene/io/obj_io.h"
+#include "voxscene/voxel/room_voxelizer.h"
+#include "voxscene/voxel/vdb_io.h"
+#include "voxscene/voxel/voxelize_job.h"
+#include "voxscene/voxel/voxelizer.h"
+
+namespace voxscene::cli {
+
+ProjectConfig resolveConfig(const CommonOptions& common) {
+  return common.config.empty() ? ProjectConfig{} : loadConfig(common.config);
+}
+
+Action setupVoxelize(CLI::App& sub, const CommonOptions& common) {
+  auto opt = std::make_shared<VoxelizeJobOptions>();
+  sub.add_option("--front", opt->front, "3D-FRONT house JSON, or a folder of them")->required();
+  sub.add_option("--future", opt->future, "3D-FUTURE-format model folder")->required();
+  sub.add_option("--room-type", opt->room_type, "bedroom|livingroom|diningroom|library")
+      ->check(CLI::IsMember({"bedroom", "livingroom", "diningroom", "library"}));
+  sub.add_option("--out", opt->out, "Output folder (one sub-folder per room)")->required();
+  sub.add_flag("--overwrite", opt->overwrite, "Redo rooms whose output exists (default: skip them)");
+  return [opt, &common] {
+    opt->config = resolveConfig(common);
+    opt->threads = common.threads;
+    spdlog::info("config: {}", configToJson(opt->config).dump());
+    const VoxelizeJobResult r = runVoxelizeJob(*opt);
+    std::cout << "voxelized " << r.rooms_written << " rooms (" << r.objects << " objects) into " << opt->out.string()
+              << "; " << r.rooms_existing << " already there, " << r.rooms_failed << " rooms and " << r.houses_failed
+              << " houses failed, " << r.objects_skipped << " furniture entries skipped\n";
+    if (r.rooms_failed || r.houses_failed) throw Error("some rooms failed (see the log above)");
+  };
+}
+
+Action setupVoxelizeMesh(CLI::App& sub, const CommonOptions& common) {
+  struct Args {
+    std::string mesh, out;
+    float voxel_size = 0.f;
+    int resolution = 0;
+    float band = -1.f;
+    bool no_parity = false, no_hole_fill = false;
+  };
+  auto a = std::make_shared<Args>();
+  sub.add_option("mesh", a->mesh, "Mesh file (.obj)")->required();
+  sub.add_option("--voxel-size", a->voxel_size, "Voxel size in mesh units (default: from --config)");
+  sub.add_option("--resolution", a->resolution, "Voxels on the largest extent (instead of --voxel-size)");
+  sub.add_option("--band", a->band, "Surface band in voxels (default: from --config)");
+  sub.add_flag("--no-parity", a->no_parity, "Disable Embree ray parity");
+  sub.add_flag("--no-hole-fill", a->no_hole_fill, "Disable the exterior flood fill");
+  sub.add_option("--out", a->out, "Output .vdb")->required();
+  return [a, &common] {
+    const ProjectConfig cfg = resolveConfig(common);
+    ObjReadReport rep;
+    const Mesh mesh = readObj(a->mesh, &rep);
+    if (rep.dropped_triangles) spdlog::warn("{}: {} degenerate triangles dropped", a->mesh, rep.dropped_triangles);
+    Lattice lat;
+    const Aabb b = mesh.bounds();
+    lat.voxel_size = cfg.voxel.voxel_size;
+    if (a->voxel_size > 0.f) lat.voxel_size = a->voxel_size;
+    if (a->resolution > 0) {
+      const glm::vec3 e = b.extent();
+      lat.voxel_size = std::max(e.x, std::max(e.y, e.z)) / static_cast<float>(a->resolution);
+      lat.origin = b.lo;
+    }
+    if (!(lat.voxel_size > 0.f)) throw ConfigError("voxelize-mesh: the voxel size must be positive");
+    VoxelizeOptions vo = voxelizeOptions(cfg.voxel);
+    if (a->band >= 0.f) vo.surface_band = a->band;
+    if (a->no_parity) vo.parity = false;
+    if (a->no_hole_fill) vo.hole_fill = false;
+    VoxelizeStats st;
+    const OccupancyGrid occ = voxelizeMesh(mesh, lat, vo, &st);
+    writeOccupancyVdb(a->out, occ, lat);
+    std::cout << nlohmann::json{{"mesh", a->mesh},
+                                {"out", a->out},
+                                {"voxel_size", lat.voxel_size},
+                                {"dims", {occ.dims.x, occ.dims.y, occ.dims.z}},
+                                {"triangles", st.triangles},
+                                {"surface_voxels", st.surface_voxels},
+                                {"enclosed_voxels", st.enclosed_voxels},
+                                {"parity_voxels", st.parity_voxels},
+                                {"solid_voxels", st.solid_voxels},
+                                {"ms", st.ms_band + st.ms_fill + st.ms_parity}}
+                     .dump()
+              << "\n";
+  };
+}
+
+}  // namespace voxscene::cli
