@@ -7,6 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "voxscene/config.h"
+
 namespace voxscene::cli {
 
 // Flags every subcommand accepts (declared on the top-level app, usable after the
@@ -27,6 +29,9 @@ struct Command {
   // logging and the runtime settings are applied). `common` outlives the action.
   std::function<std::function<void()>(CLI::App& sub, const CommonOptions& common)> setup;
 };
+
+// The config of --config over the built-in defaults.
+ProjectConfig resolveConfig(const CommonOptions& common);
 
 // Every subcommand, in the order `--help` lists them.
 const std::vector<Command>& commandTable();
