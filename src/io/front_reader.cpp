@@ -418,7 +418,13 @@ std::vector<RoomScene> readHouse(const fs::path& path, const Json& j, const Futu
     rs.height = height > 0.f ? height : opt.default_height;
     for (const auto& q : floorOutline(floors))
       rs.floor.emplace_back(static_cast<float>(q.x - centroid.x), static_cast<float>(q.y - centroid.z));
-    if (rs.floor.size() < 3 || !isSimplePolygon(rs.floor))
+    // The loop may pass a vertex twice (folded or overlapping triangles), which the
+    // edge-crossing test alone does not see.
+    Polygon2 sorted = rs.floor;
+    std::sort(sorted.begin(), sorted.end(),
+              [](const glm::vec2& a, const glm::vec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+    const bool repeats = std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end();
+    if (rs.floor.size() < 3 || repeats || !isSimplePolygon(rs.floor))
       throw FormatError(file + ": house " + house_id + ", room " + rpath + " (" + rs.scene_id +
                         "): the floor outline is not a simple polygon (" + std::to_string(rs.floor.size()) +
                         " vertices)");
