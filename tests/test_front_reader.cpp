@@ -447,6 +447,8 @@ TEST_CASE("bad 3D-FRONT input fails with the file and field", "[front]") {
     CHECK_THROWS_AS(read(dir.path / "absent.json"), IoError);
     const FrontReadOptions shelf{"shelf"};
     CHECK_THROWS_AS(readFrontHouse(kTiny / "house.json", db, bedroom, shelf, nullptr), ConfigError);
+    const FrontReadOptions living{"livingroom"};
+    CHECK_THROWS_AS(readFrontHouse(kTiny / "house.json", db, bedroom, living, nullptr), ConfigError);
   }
   SECTION("wrong shapes") {
     CHECK_THROWS_AS(read(dir.write("list.json", "[1, 2]")), FormatError);

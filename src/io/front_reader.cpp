@@ -515,6 +515,9 @@ std::vector<RoomScene> readFrontHouse(const fs::path& house_json, const FutureDa
   if (std::find(kRoomTypes.begin(), kRoomTypes.end(), opt.room_type) == kRoomTypes.end())
     throw ConfigError("3D-FRONT reader: room type '" + opt.room_type +
                       "' is not one of bedroom, livingroom, diningroom, library");
+  if (table.roomType() != opt.room_type)
+    throw ConfigError("3D-FRONT reader: class table of room type '" + table.roomType() +
+                      "' given for room type '" + opt.room_type + "'");
   std::error_code ec;
   if (!fs::is_regular_file(house_json, ec)) throw IoError("3D-FRONT house not found: " + house_json.string());
   const std::string file = house_json.string();

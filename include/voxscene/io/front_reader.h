@@ -70,7 +70,8 @@ struct FrontReadReport {
 // Architecture children ignore their pos/rot/scale: mesh xyz are in the house frame.
 // Throws IoError when the file is missing, FormatError naming the file and JSON path
 // for malformed content (syntax, wrong types, NaN/inf in pos/rot/scale/xyz, bad face
-// indices, a floor outline that is not a simple polygon), ConfigError for a bad room type.
+// indices, a floor outline that is not a simple polygon), ConfigError for a bad room type
+// or a `table` whose roomType() is not `opt.room_type`.
 // `report` may be null.
 std::vector<RoomScene> readFrontHouse(const std::filesystem::path& house_json,
                                       const FutureDatabase& db, const ClassTable& table,
