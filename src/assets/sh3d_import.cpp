@@ -227,8 +227,8 @@ struct ImportContext {
 };
 
 // Converts one piece; returns the skip reason ("" when imported).
-std::string importPiece(ImportContext& ctx, const Sh3dArchive& archive, const Sh3dCatalog& cat,
-                        const std::string& catalog_name, const Sh3dPiece& piece, const Sh3dClassEntry& cls) {
+std::string importPiece(ImportContext& ctx, const Sh3dArchive& archive, const std::string& catalog_name,
+                        const Sh3dPiece& piece, const Sh3dClassEntry& cls) {
   const std::string model_id = sh3dModelId(piece.id);
   if (!ctx.model_ids.insert(model_id).second) return "model id collision";
   const fs::path model_path(piece.model);
@@ -240,10 +240,16 @@ std::string importPiece(ImportContext& ctx, const Sh3dArchive& archive, const Sh
   const fs::path work = ctx.work_dir / model_id;
   fs::remove_all(work);
   const std::string folder = model_path.parent_path().generic_string();
-  if (folder.empty())
-    writeFileAtomic(work / model_path.filename(), archive.read(piece.model));
-  else
-    archive.extractFolder(folder, work);
+  try {
+    if (folder.empty())
+      writeFileAtomic(work / model_path.filename(), archive.read(piece.model));
+    else
+      archive.extractFolder(folder, work);
+  } catch (const Error& e) {
+    fs::remove_all(work);
+    spdlog::warn("skip {} ({}): {}", piece.id, catalog_name, e.what());
+    return "model files unreadable in zip";
+  }
   Mesh mesh;
   try {
     ObjReadReport rep;
@@ -298,7 +304,7 @@ Sh3dCatalogReport importCatalog(ImportContext& ctx, const fs::path& path) {
     cat = readSh3dCatalog(*archive);
   } catch (const Error& e) {
     spdlog::error("skip catalog {}: {}", path.string(), e.what());
-    report.skipped[std::string(dynamic_cast<const IoError*>(&e) ? "unreadable zip" : "no catalog properties")] = 1;
+    report.skipped[std::string(dynamic_cast<const IoError*>(&e) ? "unreadable zip" : "catalog properties missing or malformed")] = 1;
     return report;
   }
   report.models = cat.pieces.size() + cat.invalid.size();
@@ -317,9 +323,9 @@ Sh3dCatalogReport importCatalog(ImportContext& ctx, const fs::path& path) {
       ++report.unclassified;
       continue;
     }
-    const std::string reason = importPiece(ctx, *archive, cat, report.catalog, piece, cls);
+    const std::string reason = importPiece(ctx, *archive, report.catalog, piece, cls);
     if (!reason.empty()) {
-      if (reason != "OBJ unreadable, empty or non-finite") spdlog::warn("skip {} ({}): {}", piece.id, report.catalog, reason);
+      if (reason.rfind("OBJ", 0) != 0 && reason.rfind("model files", 0) != 0) spdlog::warn("skip {} ({}): {}", piece.id, report.catalog, reason);
       ++report.skipped[reason];
     } else {
       ++report.imported;

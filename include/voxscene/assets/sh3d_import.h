@@ -64,7 +64,9 @@ struct Sh3dCatalogReport {
   std::size_t models = 0;                           // pieces listed, valid or not
   std::size_t imported = 0;
   std::size_t unclassified = 0;                     // left out by only_classified
-  std::map<std::string, std::size_t> skipped;       // reason -> count (failures)
+  // reason -> count of failures; a catalog that cannot be opened or has no properties
+  // counts once ("unreadable zip", "catalog properties missing or malformed").
+  std::map<std::string, std::size_t> skipped;
   std::map<std::string, std::size_t> per_class;     // atiss/small class -> imported count
   std::size_t skippedTotal() const;
 };
