@@ -395,17 +395,18 @@ void printTable(const std::vector<ModelResult>& res, const BenchOptions& o, std:
   std::printf("speed-up of ours over (b): %.1fx (ratio of medians), %.1fx median per model, %.1fx min\n",
               med_ours > 0 ? median(ms_b) / med_ours : 0, median(su_b),
               su_b.empty() ? 0.0 : *std::min_element(su_b.begin(), su_b.end()));
-  std::vector<double> vdb_a, vdb_b, ph_band, ph_fill, ph_par;
+  std::vector<double> vdb_a, vdb_b, ph_band, ph_fill, ph_par, ph_bvh;
   for (const auto& r : res) {
     vdb_a.push_back(r.a.ms_openvdb);
     vdb_b.push_back(r.b.ms_openvdb);
     ph_band.push_back(r.stats.ms_band);
     ph_fill.push_back(r.stats.ms_fill);
     ph_par.push_back(r.stats.ms_parity);
+    ph_bvh.push_back(r.stats.ms_bvh);
   }
-  std::printf("ours by phase (VoxelizeStats, median / p90 ms): band %.2f / %.2f, fill %.2f / %.2f, parity %.2f / %.2f\n",
+  std::printf("ours by phase (VoxelizeStats, median / p90 ms): band %.2f / %.2f, fill %.2f / %.2f, parity %.2f / %.2f (BVH build %.2f / %.2f)\n",
               median(ph_band), percentile(ph_band, 90), median(ph_fill), percentile(ph_fill, 90), median(ph_par),
-              percentile(ph_par, 90));
+              percentile(ph_par, 90), median(ph_bvh), percentile(ph_bvh, 90));
   std::printf("of which inside OpenVDB calls (median ms): (a) %.2f, (b) %.2f; the rest is the dense copy and "
               "flood fill\n",
               median(vdb_a), median(vdb_b));

@@ -84,6 +84,9 @@ Action setupVoxelizeMesh(CLI::App& sub, const CommonOptions& common) {
                                 {"enclosed_voxels", st.enclosed_voxels},
                                 {"parity_voxels", st.parity_voxels},
                                 {"solid_voxels", st.solid_voxels},
+                                {"ms_band", st.ms_band},
+                                {"ms_fill", st.ms_fill},
+                                {"ms_parity", st.ms_parity},
                                 {"ms", st.ms_band + st.ms_fill + st.ms_parity}}
                      .dump()
               << "\n";

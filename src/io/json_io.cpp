@@ -29,6 +29,8 @@ Json parseJson(const std::string& text, const std::string& origin) {
   } catch (const Json::parse_error& e) {
     throw FormatError(origin + ": malformed JSON at " + positionOf(text, e.byte ? e.byte - 1 : 0) +
                       " (byte " + std::to_string(e.byte) + "): " + e.what());
+  } catch (const Json::exception& e) {  // e.g. a number out of range (1e999)
+    throw FormatError(origin + ": malformed JSON: " + e.what());
   }
 }
 

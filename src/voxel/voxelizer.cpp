@@ -115,78 +115,183 @@ RTCDevice embreeDevice() {
 }
 
 // Intersection context that records every hit distance and rejects it, so that one
-// traversal reports all crossings of the ray.
+// traversal reports all crossings of each ray. Rays carry their packet lane in `id`.
+constexpr int kPacket = 16;
 struct HitCollector {
   RTCIntersectContext ctx;
-  std::vector<float>* hits;
+  std::vector<float>* hits;  // [kPacket] lists
 };
 
-void collectHit(const RTCFilterFunctionNArguments* args) {
+void collectHits(const RTCFilterFunctionNArguments* args) {
   auto* col = reinterpret_cast<HitCollector*>(args->context);
-  col->hits->push_back(RTCRayN_tfar(args->ray, args->N, 0));
-  args->valid[0] = 0;
+  for (unsigned k = 0; k < args->N; ++k) {
+    if (args->valid[k] != -1) continue;
+    col->hits[RTCRayN_id(args->ray, args->N, k)].push_back(RTCRayN_tfar(args->ray, args->N, k));
+    args->valid[k] = 0;
+  }
 }
 
-// Parity votes along one axis: for each column, shoot a ray through the voxel centres,
-// collect the crossings, and where their count is even vote inside/outside per voxel.
-void parityVotes(RTCScene scene, const glm::ivec3& dims, int axis, std::vector<std::uint8_t>& valid,
-                 std::vector<std::uint8_t>& inside, const OccupancyGrid& grid) {
+// Strides of the three axes in a grid's linear layout.
+glm::ivec3 strides(const glm::ivec3& d) { return {1, d.x, d.x * d.y}; }
+
+// Voxels that parity could possibly add: not yet solid and "sandwiched" (occupied
+// voxels both before and after on the column) along at least two axes. A ray's
+// crossing at p lies within 0.5 voxel of a centre of its column, which is surface when
+// b >= 0.5; so an inside vote needs a sandwich, and two votes need two. Prunes most
+// rays (and often the whole BVH build) without changing the result.
+std::vector<std::uint8_t> parityCandidates(const OccupancyGrid& solid) {
+  const glm::ivec3 d = solid.dims, st = strides(d);
+  std::vector<std::uint8_t> sandwiched(solid.size(), 0);
+  std::vector<std::uint8_t> before;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+    before.assign(static_cast<std::size_t>(d[axis]), 0);
+    for (int j = 0; j < d[w]; ++j)
+      for (int i = 0; i < d[u]; ++i) {
+        const std::size_t base = static_cast<std::size_t>(i) * st[u] + static_cast<std::size_t>(j) * st[w];
+        bool seen = false;
+        for (int c = 0; c < d[axis]; ++c) {
+          before[c] = seen;
+          seen = seen || solid.data[base + static_cast<std::size_t>(c) * st[axis]];
+        }
+        seen = false;
+        for (int c = d[axis] - 1; c >= 0; --c) {
+          const std::size_t o = base + static_cast<std::size_t>(c) * st[axis];
+          if (!solid.data[o] && seen && before[c]) sandwiched[o]++;
+          seen = seen || solid.data[o];
+        }
+      }
+  }
+  for (auto& v : sandwiched) v = v >= 2;
+  return sandwiched;
+}
+
+// Parity votes along one axis for the candidate voxels: one ray per column that holds
+// a candidate, through the voxel centres; with an even number of crossings each
+// candidate gets a valid vote, inside when an odd number of crossings precede it.
+void parityVotes(RTCScene scene, const glm::ivec3& d, int axis, const std::vector<std::uint8_t>& candidate,
+                 std::vector<std::uint8_t>& valid, std::vector<std::uint8_t>& inside) {
   const int u = (axis + 1) % 3, w = (axis + 2) % 3;
-  std::vector<float> hits;
+  const glm::ivec3 st = strides(d);
+  // Columns that hold a candidate, as (i, j) in the (u, w) plane.
+  std::vector<glm::ivec2> columns;
+  for (int j = 0; j < d[w]; ++j)
+    for (int i = 0; i < d[u]; ++i) {
+      const std::size_t base = static_cast<std::size_t>(i) * st[u] + static_cast<std::size_t>(j) * st[w];
+      for (int c = 0; c < d[axis]; ++c)
+        if (candidate[base + static_cast<std::size_t>(c) * st[axis]]) {
+          columns.emplace_back(i, j);
+          break;
+        }
+    }
+
+  std::vector<float> hits[kPacket];
   HitCollector col;
   rtcInitIntersectContext(&col.ctx);
-  col.ctx.filter = collectHit;
-  col.hits = &hits;
-  for (int j = 0; j < dims[w]; ++j)
-    for (int i = 0; i < dims[u]; ++i) {
-      RTCRayHit rh{};
+  col.ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  col.ctx.filter = collectHits;
+  col.hits = hits;
+  // Neighbouring parallel rays in packets of 16: coherent traversal.
+  for (std::size_t first = 0; first < columns.size(); first += kPacket) {
+    const int n = static_cast<int>(std::min<std::size_t>(kPacket, columns.size() - first));
+    RTCRayHit16 rh;
+    int lane_valid[kPacket];
+    for (int k = 0; k < kPacket; ++k) {
+      lane_valid[k] = k < n ? -1 : 0;
+      const glm::ivec2 cw = columns[first + static_cast<std::size_t>(std::min(k, n - 1))];
       float org[3];
-      org[axis] = -1.f;
-      org[u] = static_cast<float>(i);
-      org[w] = static_cast<float>(j);
-      rh.ray.org_x = org[0];
-      rh.ray.org_y = org[1];
-      rh.ray.org_z = org[2];
-      rh.ray.dir_x = axis == 0 ? 1.f : 0.f;
-      rh.ray.dir_y = axis == 1 ? 1.f : 0.f;
-      rh.ray.dir_z = axis == 2 ? 1.f : 0.f;
-      rh.ray.tnear = 0.f;
-      rh.ray.tfar = static_cast<float>(dims[axis] + 2);
-      rh.ray.mask = 0xffffffffu;
-      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-      hits.clear();
-      rtcIntersect1(scene, &col.ctx, &rh);
-      if (hits.empty()) {
-        // A ray that meets nothing is a valid "outside" vote for the whole column.
-        for (int c = 0; c < dims[axis]; ++c) {
-          glm::ivec3 l;
-          l[axis] = c;
-          l[u] = i;
-          l[w] = j;
-          valid[grid.offset(l.x, l.y, l.z)]++;
-        }
-        continue;
-      }
-      std::sort(hits.begin(), hits.end());
+      org[axis] = -1.f;  // one voxel before the grid
+      org[u] = static_cast<float>(cw.x);
+      org[w] = static_cast<float>(cw.y);
+      rh.ray.org_x[k] = org[0];
+      rh.ray.org_y[k] = org[1];
+      rh.ray.org_z[k] = org[2];
+      rh.ray.dir_x[k] = axis == 0 ? 1.f : 0.f;
+      rh.ray.dir_y[k] = axis == 1 ? 1.f : 0.f;
+      rh.ray.dir_z[k] = axis == 2 ? 1.f : 0.f;
+      rh.ray.tnear[k] = 0.f;
+      rh.ray.tfar[k] = static_cast<float>(d[axis] + 2);
+      rh.ray.time[k] = 0.f;
+      rh.ray.mask[k] = 0xffffffffu;
+      rh.ray.id[k] = static_cast<unsigned>(k);
+      rh.ray.flags[k] = 0;
+      rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+      hits[k].clear();
+    }
+    rtcIntersect16(lane_valid, scene, &col.ctx, &rh);
+
+    for (int k = 0; k < n; ++k) {
+      std::vector<float>& h = hits[k];
+      std::sort(h.begin(), h.end());
       // Merge crossings closer than 1e-4 voxels: shared edges and duplicated faces.
-      std::size_t n = 1;
-      for (std::size_t k = 1; k < hits.size(); ++k)
-        if (hits[k] - hits[n - 1] > 1e-4f) hits[n++] = hits[k];
-      hits.resize(n);
-      if (n % 2) continue;  // an odd count means the ray went through an opening: abstain
+      std::size_t m = h.empty() ? 0 : 1;
+      for (std::size_t q = 1; q < h.size(); ++q)
+        if (h[q] - h[m - 1] > 1e-4f) h[m++] = h[q];
+      if (m % 2) continue;  // an odd count means the ray went through an opening: abstain
+      const glm::ivec2 cw = columns[first + static_cast<std::size_t>(k)];
+      const std::size_t base = static_cast<std::size_t>(cw.x) * st[u] + static_cast<std::size_t>(cw.y) * st[w];
       std::size_t next = 0;
-      for (int c = 0; c < dims[axis]; ++c) {
-        const float t = static_cast<float>(c) + 1.f;  // ray starts at -1
-        while (next < n && hits[next] < t) ++next;
-        glm::ivec3 l;
-        l[axis] = c;
-        l[u] = i;
-        l[w] = j;
-        const std::size_t o = grid.offset(l.x, l.y, l.z);
+      for (int c = 0; c < d[axis]; ++c) {
+        const float t = static_cast<float>(c) + 1.f;  // distance from the ray origin to centre c
+        while (next < m && h[next] < t) ++next;
+        const std::size_t o = base + static_cast<std::size_t>(c) * st[axis];
+        if (!candidate[o]) continue;
         valid[o]++;
         if (next % 2) inside[o]++;
       }
     }
+  }
+}
+
+// Adds the voxels that ray parity finds inside (see the header), returns how many.
+std::size_t addParityInterior(const std::vector<glm::vec3>& local, const std::vector<glm::ivec3>& tris, float band,
+                              OccupancyGrid& solid, double& ms_bvh) {
+  std::vector<std::uint8_t> candidate;
+  if (band >= 0.5f) {
+    candidate = parityCandidates(solid);
+    if (std::find(candidate.begin(), candidate.end(), 1) == candidate.end()) return 0;
+  } else {
+    candidate.resize(solid.size());
+    for (std::size_t i = 0; i < solid.size(); ++i) candidate[i] = !solid.data[i];
+  }
+
+  const auto t0 = Clock::now();
+  RTCDevice device = embreeDevice();
+  RTCScene scene = rtcNewScene(device);
+  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* vb = static_cast<float*>(
+      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), local.size()));
+  for (std::size_t i = 0; i < local.size(); ++i) {
+    vb[3 * i] = local[i].x;
+    vb[3 * i + 1] = local[i].y;
+    vb[3 * i + 2] = local[i].z;
+  }
+  auto* ib = static_cast<unsigned*>(
+      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), tris.size()));
+  for (std::size_t i = 0; i < tris.size(); ++i) {
+    ib[3 * i] = static_cast<unsigned>(tris[i].x);
+    ib[3 * i + 1] = static_cast<unsigned>(tris[i].y);
+    ib[3 * i + 2] = static_cast<unsigned>(tris[i].z);
+  }
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(scene, geom);
+  rtcReleaseGeometry(geom);
+  // A low-quality (Morton) BVH: building costs as much as the few thousand rays.
+  rtcSetSceneFlags(scene, RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
+  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_LOW);
+  rtcCommitScene(scene);
+  ms_bvh = msSince(t0);
+
+  std::vector<std::uint8_t> valid(solid.size(), 0), inside(solid.size(), 0);
+  for (int axis = 0; axis < 3; ++axis) parityVotes(scene, solid.dims, axis, candidate, valid, inside);
+  rtcReleaseScene(scene);
+  std::size_t added = 0;
+  for (std::size_t i = 0; i < solid.size(); ++i)
+    if (candidate[i] && valid[i] >= 2 && inside[i] == valid[i]) {
+      solid.data[i] = 1;
+      ++added;
+    }
+  return added;
 }
 
 }  // namespace
@@ -242,36 +347,7 @@ OccupancyGrid voxelizeMesh(const Mesh& mesh, const Lattice& lattice, const Voxel
 
   if (opt.parity) {
     t0 = Clock::now();
-    RTCScene scene = rtcNewScene(embreeDevice());
-    RTCGeometry geom = rtcNewGeometry(embreeDevice(), RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                           3 * sizeof(float), local.size()));
-    for (std::size_t i = 0; i < local.size(); ++i) {
-      vb[3 * i] = local[i].x;
-      vb[3 * i + 1] = local[i].y;
-      vb[3 * i + 2] = local[i].z;
-    }
-    auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                              3 * sizeof(unsigned), mesh.triangles.size()));
-    for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
-      ib[3 * i] = static_cast<unsigned>(mesh.triangles[i].x);
-      ib[3 * i + 1] = static_cast<unsigned>(mesh.triangles[i].y);
-      ib[3 * i + 2] = static_cast<unsigned>(mesh.triangles[i].z);
-    }
-    rtcCommitGeometry(geom);
-    rtcAttachGeometry(scene, geom);
-    rtcReleaseGeometry(geom);
-    rtcSetSceneFlags(scene, RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION | RTC_SCENE_FLAG_ROBUST);
-    rtcCommitScene(scene);
-
-    std::vector<std::uint8_t> valid(solid.size(), 0), inside(solid.size(), 0);
-    for (int axis = 0; axis < 3; ++axis) parityVotes(scene, solid.dims, axis, valid, inside, solid);
-    rtcReleaseScene(scene);
-    for (std::size_t i = 0; i < solid.data.size(); ++i)
-      if (!solid.data[i] && valid[i] >= 2 && inside[i] == valid[i]) {
-        solid.data[i] = 1;
-        ++st.parity_voxels;
-      }
+    st.parity_voxels = addParityInterior(local, mesh.triangles, band, solid, st.ms_bvh);
     st.ms_parity = msSince(t0);
   }
   st.solid_voxels = st.surface_voxels + st.enclosed_voxels + st.parity_voxels;

@@ -33,7 +33,8 @@ struct VoxelizeStats {
   std::size_t enclosed_voxels = 0;  // added by the flood fill (not surface)
   std::size_t parity_voxels = 0;    // added by parity only (neither surface nor enclosed)
   std::size_t solid_voxels = 0;
-  double ms_band = 0, ms_fill = 0, ms_parity = 0;
+  double ms_band = 0, ms_fill = 0, ms_parity = 0;  // phases (parity includes the BVH)
+  double ms_bvh = 0;                                 // Embree BVH build, part of ms_parity
 };
 
 // Voxelises `mesh` (vertices in metres, any frame aligned with the lattice) on
