@@ -166,25 +166,50 @@ std::vector<std::uint8_t> parityCandidates(const OccupancyGrid& solid) {
   return sandwiched;
 }
 
-// Parity votes along one axis for the candidate voxels: one ray per column that holds
-// a candidate, through the voxel centres; with an even number of crossings each
-// candidate gets a valid vote, inside when an odd number of crossings precede it.
-void parityVotes(RTCScene scene, const glm::ivec3& d, int axis, const std::vector<std::uint8_t>& candidate,
-                 std::vector<std::uint8_t>& valid, std::vector<std::uint8_t>& inside) {
+// Columns along `axis` that hold a candidate, as (i, j) in the (u, w) plane, u = axis+1
+// and w = axis+2 (mod 3); `mask` gets the same as a [d[u] x d[w]] bitmap.
+std::vector<glm::ivec2> candidateColumns(const glm::ivec3& d, int axis, const std::vector<std::uint8_t>& candidate,
+                                         std::vector<std::uint8_t>& mask) {
   const int u = (axis + 1) % 3, w = (axis + 2) % 3;
   const glm::ivec3 st = strides(d);
-  // Columns that hold a candidate, as (i, j) in the (u, w) plane.
   std::vector<glm::ivec2> columns;
+  mask.assign(static_cast<std::size_t>(d[u]) * d[w], 0);
   for (int j = 0; j < d[w]; ++j)
     for (int i = 0; i < d[u]; ++i) {
       const std::size_t base = static_cast<std::size_t>(i) * st[u] + static_cast<std::size_t>(j) * st[w];
       for (int c = 0; c < d[axis]; ++c)
         if (candidate[base + static_cast<std::size_t>(c) * st[axis]]) {
           columns.emplace_back(i, j);
+          mask[static_cast<std::size_t>(j) * d[u] + i] = 1;
           break;
         }
     }
+  return columns;
+}
 
+// Whether the triangle's projection along `axis` may cover a column of `mask` (its 2D
+// bounding box holds one): the triangles that no ray can meet stay out of the BVH.
+bool touchesColumns(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::ivec3& d, int axis,
+                    const std::vector<std::uint8_t>& mask) {
+  const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+  const int i0 = std::max(0, static_cast<int>(std::ceil(std::min({a[u], b[u], c[u]}))));
+  const int i1 = std::min(d[u] - 1, static_cast<int>(std::floor(std::max({a[u], b[u], c[u]}))));
+  const int j0 = std::max(0, static_cast<int>(std::ceil(std::min({a[w], b[w], c[w]}))));
+  const int j1 = std::min(d[w] - 1, static_cast<int>(std::floor(std::max({a[w], b[w], c[w]}))));
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i)
+      if (mask[static_cast<std::size_t>(j) * d[u] + i]) return true;
+  return false;
+}
+
+// Parity votes along one axis for the candidate voxels: one ray per column that holds
+// a candidate, through the voxel centres; with an even number of crossings each
+// candidate gets a valid vote, inside when an odd number of crossings precede it.
+void parityVotes(RTCScene scene, const glm::ivec3& d, int axis, const std::vector<glm::ivec2>& columns,
+                 const std::vector<std::uint8_t>& candidate, std::vector<std::uint8_t>& valid,
+                 std::vector<std::uint8_t>& inside) {
+  const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+  const glm::ivec3 st = strides(d);
   std::vector<float> hits[kPacket];
   HitCollector col;
   rtcInitIntersectContext(&col.ctx);
@@ -194,8 +219,9 @@ void parityVotes(RTCScene scene, const glm::ivec3& d, int axis, const std::vecto
   // Neighbouring parallel rays in packets of 16: coherent traversal.
   for (std::size_t first = 0; first < columns.size(); first += kPacket) {
     const int n = static_cast<int>(std::min<std::size_t>(kPacket, columns.size() - first));
-    RTCRayHit16 rh;
-    int lane_valid[kPacket];
+    // Embree requires both 64-byte aligned for 16-wide packets.
+    alignas(64) RTCRayHit16 rh;
+    alignas(64) int lane_valid[kPacket];
     for (int k = 0; k < kPacket; ++k) {
       lane_valid[k] = k < n ? -1 : 0;
       const glm::ivec2 cw = columns[first + static_cast<std::size_t>(std::min(k, n - 1))];
@@ -255,6 +281,19 @@ std::size_t addParityInterior(const std::vector<glm::vec3>& local, const std::ve
     for (std::size_t i = 0; i < solid.size(); ++i) candidate[i] = !solid.data[i];
   }
 
+  const glm::ivec3 d = solid.dims;
+  std::vector<glm::ivec2> columns[3];
+  std::vector<std::uint8_t> masks[3];
+  for (int axis = 0; axis < 3; ++axis) columns[axis] = candidateColumns(d, axis, candidate, masks[axis]);
+  std::vector<glm::ivec3> kept;
+  kept.reserve(tris.size());
+  for (const auto& t : tris) {
+    const glm::vec3 &a = local[t.x], &b = local[t.y], &c = local[t.z];
+    if (touchesColumns(a, b, c, d, 0, masks[0]) || touchesColumns(a, b, c, d, 1, masks[1]) ||
+        touchesColumns(a, b, c, d, 2, masks[2]))
+      kept.push_back(t);
+  }
+
   const auto t0 = Clock::now();
   RTCDevice device = embreeDevice();
   RTCScene scene = rtcNewScene(device);
@@ -267,11 +306,11 @@ std::size_t addParityInterior(const std::vector<glm::vec3>& local, const std::ve
     vb[3 * i + 2] = local[i].z;
   }
   auto* ib = static_cast<unsigned*>(
-      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), tris.size()));
-  for (std::size_t i = 0; i < tris.size(); ++i) {
-    ib[3 * i] = static_cast<unsigned>(tris[i].x);
-    ib[3 * i + 1] = static_cast<unsigned>(tris[i].y);
-    ib[3 * i + 2] = static_cast<unsigned>(tris[i].z);
+      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), kept.size()));
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    ib[3 * i] = static_cast<unsigned>(kept[i].x);
+    ib[3 * i + 1] = static_cast<unsigned>(kept[i].y);
+    ib[3 * i + 2] = static_cast<unsigned>(kept[i].z);
   }
   rtcCommitGeometry(geom);
   rtcAttachGeometry(scene, geom);
@@ -283,7 +322,7 @@ std::size_t addParityInterior(const std::vector<glm::vec3>& local, const std::ve
   ms_bvh = msSince(t0);
 
   std::vector<std::uint8_t> valid(solid.size(), 0), inside(solid.size(), 0);
-  for (int axis = 0; axis < 3; ++axis) parityVotes(scene, solid.dims, axis, candidate, valid, inside);
+  for (int axis = 0; axis < 3; ++axis) parityVotes(scene, d, axis, columns[axis], candidate, valid, inside);
   rtcReleaseScene(scene);
   std::size_t added = 0;
   for (std::size_t i = 0; i < solid.size(); ++i)
