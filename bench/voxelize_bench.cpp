@@ -275,7 +275,7 @@ json rowJson(const MethodRow& r, std::size_t bbox_voxels) {
 json statsJson(const VoxelizeStats& s) {
   return {{"triangles", s.triangles},     {"surface_voxels", s.surface_voxels}, {"enclosed_voxels", s.enclosed_voxels},
           {"parity_voxels", s.parity_voxels}, {"solid_voxels", s.solid_voxels},  {"ms_band", s.ms_band},
-          {"ms_fill", s.ms_fill},         {"ms_parity", s.ms_parity}};
+          {"ms_fill", s.ms_fill},         {"ms_parity", s.ms_parity}, {"ms_bvh", s.ms_bvh}};
 }
 
 ModelResult measure(const ModelRef& ref, const Mesh& mesh, const BenchOptions& o) {
