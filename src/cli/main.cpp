@@ -18,7 +18,11 @@ int main(int argc, char** argv) {
   CLI::App app{"voxscene: anchor-conditioned voxel diffusion for indoor scene arrangement"};
   app.require_subcommand(1);
   app.fallthrough();
-  app.set_version_flag("--version", std::string("voxscene ") + VOXSCENE_VERSION);
+  // --version also shows the libtorch settings in force (as `doctor` does).
+  app.set_version_flag("--version", [] {
+    applyRuntimeSettings(0);
+    return std::string("voxscene ") + VOXSCENE_VERSION + "\n" + runtimeReport().toString();
+  });
 
   cli::CommonOptions common;
   app.add_option("--threads", common.threads, "Worker threads (0 = one per hardware thread)");
