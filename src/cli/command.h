@@ -42,5 +42,6 @@ Action setupDoctor(CLI::App& sub, const CommonOptions& common);
 Action setupAssets(CLI::App& sub, const CommonOptions& common);
 Action setupVoxelize(CLI::App& sub, const CommonOptions& common);
 Action setupVoxelizeMesh(CLI::App& sub, const CommonOptions& common);
+Action setupSynth(CLI::App& sub, const CommonOptions& common);
 
 }  // namespace voxscene::cli

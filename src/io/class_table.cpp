@@ -53,6 +53,7 @@ bool roomTypeMatches(const std::string& dataset_type, const std::string& room_ty
   else if (room_type == "livingroom") key = "living";
   else if (room_type == "diningroom") key = "dining";
   else if (room_type == "library") key = "library";
+  else if (room_type == "shelf") key = "shelf";  // M3D-Shelf style scenes written by `synth`
   return key && t.find(key) != std::string::npos;
 }
 

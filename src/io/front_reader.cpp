@@ -328,7 +328,12 @@ std::vector<glm::dvec2> floorOutline(const std::vector<const ArchMesh*>& floors)
 
 // ---------------------------------------------------------------------------------
 
-const std::vector<std::string> kRoomTypes = {"bedroom", "livingroom", "diningroom", "library"};
+const std::vector<std::string> kRoomTypes = {"bedroom", "livingroom", "diningroom", "library", "shelf"};
+
+// In shelf scenes the shelf body is fixed geometry (FORMATS.md §3: largeshelf is structure).
+bool isStructureClass(const std::string& room_type, const std::string& cls) {
+  return room_type == "shelf" && cls == "largeshelf";
+}
 
 struct Placement {
   glm::vec3 pos{0.f}, scale{1.f};
@@ -500,6 +505,10 @@ std::vector<RoomScene> readHouse(const fs::path& path, const Json& j, const Futu
       obj.box.size = 0.5f * raw.extent() * glm::abs(pl.scale);
       obj.box.angle = yawFromMatrix(glm::mat3(rot));
       obj.box.category = *cls;
+      if (isStructureClass(opt.room_type, *cls)) {
+        rs.structure.push_back(std::move(obj));
+        continue;
+      }
       rs.objects.push_back(std::move(obj));
       ++counts.objects;
     }
@@ -516,7 +525,7 @@ std::vector<RoomScene> readFrontHouse(const fs::path& house_json, const FutureDa
                                       FrontReadReport* report) {
   if (std::find(kRoomTypes.begin(), kRoomTypes.end(), opt.room_type) == kRoomTypes.end())
     throw ConfigError("3D-FRONT reader: room type '" + opt.room_type +
-                      "' is not one of bedroom, livingroom, diningroom, library");
+                      "' is not one of bedroom, livingroom, diningroom, library, shelf");
   if (table.roomType() != opt.room_type)
     throw ConfigError("3D-FRONT reader: class table of room type '" + table.roomType() +
                       "' given for room type '" + opt.room_type + "'");

@@ -21,9 +21,9 @@ std::filesystem::path configsDir();
 std::string normaliseCategory(const std::string& category);
 
 // Room-type selection by substring of the lower-cased dataset type (FORMATS.md §2):
-// bedroom <- "bed", livingroom <- "living", diningroom <- "dining", library <- "library".
-// "LivingDiningRoom" matches both livingroom and diningroom. Any other `room_type`
-// (shelf, unknown) matches nothing.
+// bedroom <- "bed", livingroom <- "living", diningroom <- "dining", library <- "library",
+// shelf <- "shelf". "LivingDiningRoom" matches both livingroom and diningroom. Any other
+// `room_type` matches nothing.
 bool roomTypeMatches(const std::string& dataset_type, const std::string& room_type);
 
 class ClassTable {

@@ -13,8 +13,9 @@
 namespace voxscene {
 
 struct FrontReadOptions {
-  // bedroom | livingroom | diningroom | library: selects rooms by substring of the
-  // lower-cased dataset type (roomTypeMatches). Anything else is a ConfigError.
+  // bedroom | livingroom | diningroom | library | shelf: selects rooms by substring of
+  // the lower-cased dataset type (roomTypeMatches). Anything else is a ConfigError.
+  // In shelf rooms, objects of class largeshelf go to RoomScene::structure.
   std::string room_type;
   float default_height = 2.8f;  // metres, for rooms with no Ceiling/Wall mesh
   // Attach the raw meshes to the objects (shared via the database cache). When false,

@@ -1,0 +1,49 @@
+#include <iomanip>
+#include <iostream>
+
+#include <spdlog/spdlog.h>
+
+#include "cli/command.h"
+#include "voxscene/synth/synth.h"
+#include "voxscene/voxel/room_voxelizer.h"
+
+namespace voxscene::cli {
+
+Action setupSynth(CLI::App& sub, const CommonOptions& common) {
+  auto opt = std::make_shared<SynthOptions>();
+  sub.add_option("--room-type", opt->room_type, "bedroom|livingroom|diningroom|shelf")
+      ->required()
+      ->check(CLI::IsMember({"bedroom", "livingroom", "diningroom", "shelf"}));
+  sub.add_option("--count", opt->count, "Number of scenes")->required()->check(CLI::PositiveNumber);
+  sub.add_option("--future", opt->future, "Input CAD folder (3D-FUTURE format, e.g. from assets import-sh3d)")
+      ->required();
+  sub.add_option("--out", opt->out, "Output folder (houses/, future/, anchors/, splits.json)")->required();
+  sub.add_option("--noise-profiles", opt->noise_profiles, "Noise profiles (default configs/noise_profiles.json)");
+  sub.add_option("--holdout", opt->holdout_share, "Share of each class's models seen only in test scenes")
+      ->check(CLI::Range(0.0, 0.99));
+  sub.add_option("--ascii", opt->ascii_views, "Print ASCII top views of the first N scenes");
+  return [opt, &common] {
+    opt->seed = common.seed;
+    opt->threads = common.threads;
+    // The collision check runs at the voxel size the scenes will be voxelised at: the
+    // --config's when one is given, else the room type's default config.
+    if (!common.config.empty()) {
+      const ProjectConfig cfg = resolveConfig(common);
+      opt->voxel_size = cfg.voxel.voxel_size;
+      opt->voxelize = voxelizeOptions(cfg.voxel);
+    }
+    const SynthResult r = runSynth(*opt);
+    std::cout << r.ascii;
+    int per_split[3] = {0, 0, 0};
+    for (const auto& s : r.scenes) per_split[s.split == "train" ? 0 : s.split == "val" ? 1 : 2]++;
+    std::cout << "synth " << opt->room_type << ": " << r.scenes.size() << " scenes (train " << per_split[0] << ", val "
+              << per_split[1] << ", test " << per_split[2] << ") into " << opt->out.string() << " in " << std::fixed
+              << std::setprecision(2) << r.seconds << " s (" << r.scenes.size() / std::max(r.seconds, 1e-9)
+              << " scenes/s); " << r.models_used << " models, " << r.voxelizations << " voxelisations, "
+              << r.candidates << " candidates, " << r.rejected << " rejected by the voxel check\n";
+    for (const auto& [k, v] : r.stats)
+      if (k.rfind("class_", 0) != 0) std::cout << "  " << k << " = " << std::setprecision(3) << v << "\n";
+  };
+}
+
+}  // namespace voxscene::cli

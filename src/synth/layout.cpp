@@ -1,0 +1,521 @@
+// Designer rules for rooms and shelves. Every candidate goes through Placer::place,
+// which snaps it to the lattice and accepts it only when its voxels are free.
+#include <algorithm>
+#include <cmath>
+
+#include "synth/synth_detail.h"
+
+namespace voxscene::synth {
+namespace {
+
+constexpr float kWallGap = 0.07f;  // metres between a back and the wall, before snapping
+
+int kFromDir(glm::vec2 d) {
+  if (std::abs(d.x) > std::abs(d.y)) return d.x > 0 ? 1 : 3;
+  return d.y > 0 ? 0 : 2;
+}
+glm::vec2 frontOf(int k) { return rotateQuarter(k, {0.f, 1.f}); }
+glm::vec2 rightOf(int k) { return rotateQuarter(k, {1.f, 0.f}); }
+glm::vec2 xz(const glm::vec3& v) { return {v.x, v.z}; }
+
+struct Wall {
+  glm::vec2 a, u, n;  // start, unit direction, inward normal
+  float len = 0;
+  int k = 0;  // quarter turn that makes an object's front face n
+};
+
+std::vector<Wall> wallsOf(const Polygon2& floor) {
+  std::vector<Wall> out;
+  for (std::size_t i = 0; i < floor.size(); ++i) {
+    Wall w;
+    w.a = floor[i];
+    const glm::vec2 d = floor[(i + 1) % floor.size()] - w.a;
+    w.len = glm::length(d);
+    if (w.len < 1e-4f) continue;
+    w.u = d / w.len;
+    w.n = glm::vec2(-w.u.y, w.u.x);
+    if (!pointInPolygon(floor, w.a + 0.5f * d + 0.02f * w.n)) w.n = -w.n;
+    w.k = kFromDir(w.n);
+    out.push_back(w);
+  }
+  return out;
+}
+
+class Placer {
+ public:
+  Placer(const LayoutContext& ctx, Plan& plan, Rng& rng, VoxelWorld& world)
+      : ctx_(ctx), plan_(plan), rng_(rng), world_(world), walls_(wallsOf(plan.floor)) {}
+
+  const std::vector<Wall>& walls() const { return walls_; }
+  bool test() const { return plan_.split == "test"; }
+  int count() const { return static_cast<int>(plan_.objects.size()); }
+  Rng& rng() { return rng_; }
+
+  const ModelEntry* pick(const std::string& cls) { return ctx_.pool.pick(cls, rng_, test()); }
+  template <class F>
+  const ModelEntry* pick(const std::string& cls, F f) {
+    return ctx_.pool.pick(cls, rng_, test(), f);
+  }
+  // First class of `classes` (in a shuffled order) that has a model.
+  const ModelEntry* pickAny(std::vector<std::string> classes) {
+    std::shuffle(classes.begin(), classes.end(), rng_);
+    for (const auto& c : classes)
+      if (const ModelEntry* m = pick(c)) return m;
+    return nullptr;
+  }
+
+  // Places `m` turned by k with its box centred at `centre` (x, z), pos.y = `pos_y`.
+  // Returns the placement's index, or -1.
+  int place(const ModelEntry& m, int k, glm::vec2 centre, float pos_y, int contact_y = -1, float support = -1.f) {
+    const float s = ctx_.voxel_size;
+    const glm::vec2 c_raw(m.bounds.centre().x, m.bounds.centre().z);
+    const glm::vec2 p = centre - rotateQuarter(k, c_raw);
+    const int i = static_cast<int>(std::lround(p.x / s)), kz = static_cast<int>(std::lround(p.y / s));
+    int j;
+    std::int64_t res;
+    splitHeight(pos_y, s, j, res);
+    ++plan_.candidates;
+    const auto occ = ctx_.cache.get(m.id, k, res);
+    const glm::ivec3 shift(i, j, kz);
+    if (!world_.fits(*occ, shift, contact_y)) {
+      ++plan_.rejected;
+      return -1;
+    }
+    Placement pl;
+    pl.model = &m;
+    pl.model_id = m.id;
+    pl.cls = m.cls;
+    pl.k = k;
+    pl.pos = glm::vec3(i * s, static_cast<float>(j * static_cast<double>(s) + res * 1e-5), kz * s);
+    pl.box = placementBox(m.bounds, k, pl.pos, m.cls);
+    pl.support_y = support;
+    world_.add(*occ, shift, count() + 1);
+    plan_.objects.push_back(pl);
+    return count() - 1;
+  }
+  int placeOnFloor(const ModelEntry& m, int k, glm::vec2 centre) { return place(m, k, centre, -m.bounds.lo.y); }
+  int placeFromCeiling(const ModelEntry& m, int k, glm::vec2 centre) {
+    return place(m, k, centre, plan_.height - m.bounds.hi.y);
+  }
+  // Back against wall `w` at distance t along it (t = the box centre's coordinate).
+  int atWall(const ModelEntry& m, const Wall& w, float t, float extra_gap = 0.f) {
+    const glm::vec3 h = m.half();
+    if (t < h.x + 0.02f || t > w.len - h.x - 0.02f) return -1;
+    const float gap = kWallGap + 0.5f * ctx_.voxel_size + extra_gap;
+    return placeOnFloor(m, w.k, w.a + w.u * t + w.n * (gap + h.z));
+  }
+  // Up to `tries` random walls and positions; returns the index or -1.
+  int anyWall(const ModelEntry& m, int tries = 12, int* wall_out = nullptr, float* t_out = nullptr) {
+    const glm::vec3 h = m.half();
+    for (int i = 0; i < tries; ++i) {
+      const int wi = uniformInt(rng_, 0, static_cast<int>(walls_.size()) - 1);
+      const Wall& w = walls_[wi];
+      if (w.len < 2 * h.x + 0.1f) continue;
+      // Corners are popular: a third of the tries hug one end of the wall.
+      float t;
+      const double r = uniform(rng_, 0, 1);
+      if (r < 0.17) t = h.x + 0.05f;
+      else if (r < 0.33) t = w.len - h.x - 0.05f;
+      else t = static_cast<float>(uniform(rng_, h.x + 0.05, w.len - h.x - 0.05));
+      const int idx = atWall(m, w, t);
+      if (idx >= 0) {
+        if (wall_out) *wall_out = wi;
+        if (t_out) *t_out = t;
+        return idx;
+      }
+    }
+    return -1;
+  }
+  const Placement& at(int i) const { return plan_.objects[static_cast<std::size_t>(i)]; }
+  float height() const { return plan_.height; }
+
+ private:
+  const LayoutContext& ctx_;
+  Plan& plan_;
+  Rng& rng_;
+  VoxelWorld& world_;
+  std::vector<Wall> walls_;
+};
+
+// --- floor plans -------------------------------------------------------------------
+
+Polygon2 makeFloor(Rng& rng, double lo, double hi, double l_shape_prob) {
+  const double w = uniform(rng, lo, hi), d = uniform(rng, lo, hi);
+  Polygon2 p;
+  if (chance(rng, l_shape_prob)) {
+    const double a = w * uniform(rng, 0.3, 0.5), b = d * uniform(rng, 0.3, 0.5);
+    p = {{0, 0}, {w, 0}, {w, d - b}, {w - a, d - b}, {w - a, d}, {0, d}};
+  } else {
+    p = {{0, 0}, {w, 0}, {w, d}, {0, d}};
+  }
+  const int k = uniformInt(rng, 0, 3);
+  for (auto& v : p) v = rotateQuarter(k, v - glm::vec2(w / 2, d / 2));
+  return normalisePolygon(p);
+}
+
+float roomHeight(Rng& rng, float s) {
+  // (n + 1/2) voxels, so a ceiling lamp's top voxel is the top layer of the room grid.
+  const double h = uniform(rng, 2.6, 3.0);
+  return static_cast<float>((std::round(h / s - 0.5) + 0.5) * s);
+}
+
+// --- furniture groups --------------------------------------------------------------
+
+// A table with chairs around it, all facing it; returns the table's index or -1.
+int diningSet(Placer& p, const std::string& table_cls, const std::string& chair_cls, glm::vec2 centre, int k,
+              int max_objects) {
+  const ModelEntry* table = p.pick(table_cls);
+  if (!table) return -1;
+  const int ti = p.placeOnFloor(*table, k, centre);
+  if (ti < 0) return -1;
+  const ModelEntry* chair = p.pick(chair_cls);
+  if (!chair) return ti;
+  const glm::vec3 th = table->half(), ch = chair->half();
+  const glm::vec2 c = xz(p.at(ti).box.position);
+  struct Seat {
+    glm::vec2 local;  // chair centre in the table's frame (before the chair's own depth)
+    glm::vec2 out;    // outward direction in the table's frame
+  };
+  std::vector<Seat> seats;
+  const int per_side = std::clamp(static_cast<int>(2 * th.x / (2 * ch.x + 0.12f)), 1, 3);
+  for (int side : {1, -1})
+    for (int i = 0; i < per_side; ++i)
+      seats.push_back({{-th.x + (i + 0.5f) * 2 * th.x / per_side, side * th.z}, {0.f, float(side)}});
+  if (chance(p.rng(), 0.5))
+    for (int side : {1, -1}) seats.push_back({{side * th.x, 0.f}, {float(side), 0.f}});
+  for (const auto& seat : seats) {
+    if (p.count() >= max_objects) break;
+    const glm::vec2 out = rotateQuarter(k, seat.out);
+    const int ck = kFromDir(-out);  // the chair faces the table
+    for (float tuck : {0.6f * ch.z, 0.3f * ch.z, 0.05f, -0.05f}) {
+      const glm::vec2 at = c + rotateQuarter(k, seat.local) + out * (ch.z - tuck);
+      if (p.placeOnFloor(*chair, ck, at) >= 0) break;
+    }
+  }
+  return ti;
+}
+
+// A desk against a wall with a chair in front of it.
+void deskSet(Placer& p, const std::string& chair_cls, int max_objects) {
+  const ModelEntry* desk = p.pick("desk");
+  if (!desk) return;
+  const int di = p.anyWall(*desk);
+  if (di < 0 || p.count() >= max_objects) return;
+  const ModelEntry* chair = p.pick(chair_cls);
+  if (!chair) return;
+  const Placement& d = p.at(di);
+  const glm::vec2 f = frontOf(d.k);
+  for (float tuck : {0.5f * chair->half().z, 0.2f * chair->half().z, 0.05f, -0.1f}) {
+    const glm::vec2 at = xz(d.box.position) + f * (desk->half().z + chair->half().z - tuck);
+    if (p.placeOnFloor(*chair, (d.k + 2) % 4, at) >= 0) break;
+  }
+}
+
+void lampAbove(Placer& p, glm::vec2 where, int max_objects) {
+  if (p.count() >= max_objects) return;
+  const ModelEntry* lamp = p.pickAny({"pendant_lamp", "ceiling_lamp"});
+  if (lamp) p.placeFromCeiling(*lamp, uniformInt(p.rng(), 0, 3), where);
+}
+
+void againstWalls(Placer& p, const std::vector<std::pair<std::string, double>>& items, int max_objects) {
+  for (const auto& [cls, prob] : items) {
+    if (p.count() >= max_objects) return;
+    if (!chance(p.rng(), prob)) continue;
+    if (const ModelEntry* m = p.pick(cls)) p.anyWall(*m);
+  }
+}
+
+// A sofa against a wall, a coffee table in front, a TV stand on the opposite wall,
+// armchairs at the table's sides. Returns the coffee table's index (or the sofa's).
+int sofaSet(Placer& p, const std::vector<std::string>& sofa_classes, const std::string& armchair_cls,
+            const std::string& side_table_cls, int max_objects) {
+  const ModelEntry* sofa = p.pickAny(sofa_classes);
+  if (!sofa) return -1;
+  int wall = -1;
+  float t = 0;
+  const int si = p.anyWall(*sofa, 16, &wall, &t);
+  if (si < 0) return -1;
+  const Placement s = p.at(si);
+  const glm::vec2 f = frontOf(s.k), r = rightOf(s.k);
+  int focus = si;
+  // Side tables at the sofa's ends.
+  if (const ModelEntry* st = p.pick(side_table_cls))
+    for (float side : {1.f, -1.f})
+      if (p.count() < max_objects && chance(p.rng(), 0.35))
+        p.atWall(*st, p.walls()[wall], t + side * (sofa->half().x + 0.06f + st->half().x));
+  // Coffee table in front.
+  if (const ModelEntry* ct = p.pick("coffee_table"); ct && p.count() < max_objects && chance(p.rng(), 0.85)) {
+    for (float gap : {0.4f, 0.3f, 0.5f}) {
+      const glm::vec2 at = xz(s.box.position) + f * (sofa->half().z + gap + ct->half().z);
+      const int ci = p.placeOnFloor(*ct, s.k, at);
+      if (ci >= 0) {
+        focus = ci;
+        break;
+      }
+    }
+  }
+  // TV stand on the opposite wall, facing the sofa.
+  if (const ModelEntry* tv = p.pick("tv_stand"); tv && p.count() < max_objects && chance(p.rng(), 0.75)) {
+    for (const Wall& w : p.walls()) {
+      if (glm::dot(w.n, f) > -0.99f) continue;
+      const float tt = glm::dot(xz(s.box.position) - w.a, w.u);
+      if (p.atWall(*tv, w, tt) >= 0) break;
+    }
+  }
+  // Armchairs beside the coffee table, facing it.
+  if (const ModelEntry* ac = p.pick(armchair_cls); ac && focus != si) {
+    const Placement c = p.at(focus);
+    for (float side : {1.f, -1.f}) {
+      if (p.count() >= max_objects || !chance(p.rng(), 0.45)) continue;
+      const glm::vec2 out = r * side;
+      const float half_x = c.k % 2 == s.k % 2 ? p.at(focus).model->half().x : p.at(focus).model->half().z;
+      const glm::vec2 at = xz(c.box.position) + out * (half_x + 0.35f + ac->half().z);
+      p.placeOnFloor(*ac, kFromDir(-out), at);
+    }
+  }
+  return focus;
+}
+
+glm::vec2 roomCentre(Placer& p, double spread) {
+  return {static_cast<float>(uniform(p.rng(), -spread, spread)), static_cast<float>(uniform(p.rng(), -spread, spread))};
+}
+
+bool layoutBedroom(Placer& p, int max_objects) {
+  // The bed: headboard against a wall, preferring walls with room for nightstands.
+  const double r = uniform(p.rng(), 0, 1);
+  const std::string bed_cls = r < 0.6 ? "double_bed" : (r < 0.8 ? "single_bed" : "kids_bed");
+  const ModelEntry* bed = p.pick(bed_cls);
+  if (!bed) bed = p.pickAny({"double_bed", "single_bed", "kids_bed"});
+  if (!bed) return false;
+  const ModelEntry* ns = p.pick("nightstand");
+  const float want = 2 * bed->half().x + (ns ? 4 * ns->half().x + 0.3f : 0.4f);
+  int bi = -1, wall = -1;
+  float t = 0;
+  for (int i = 0; i < 24 && bi < 0; ++i) {
+    const int wi = uniformInt(p.rng(), 0, static_cast<int>(p.walls().size()) - 1);
+    const Wall& w = p.walls()[wi];
+    if (w.len < (i < 12 ? want : 2 * bed->half().x + 0.1f)) continue;
+    const float margin = (w.len - 2 * bed->half().x) / 2 - 0.05f;
+    t = w.len / 2 + static_cast<float>(uniform(p.rng(), -0.6, 0.6)) * std::max(0.f, margin);
+    bi = p.atWall(*bed, w, t);
+    wall = wi;
+  }
+  if (bi < 0) return false;
+  // Nightstands beside it, on the same wall, one model for both.
+  if (ns)
+    for (float side : {-1.f, 1.f})
+      if (chance(p.rng(), 0.8))
+        for (float gap : {0.05f, 0.12f})
+          if (p.atWall(*ns, p.walls()[wall], t + side * (bed->half().x + gap + ns->half().x)) >= 0) break;
+  const Placement b = p.at(bi);
+  // A bench or stool at the foot of the bed.
+  if (chance(p.rng(), 0.15))
+    if (const ModelEntry* st = p.pick("stool"))
+      p.placeOnFloor(*st, b.k, xz(b.box.position) + frontOf(b.k) * (bed->half().z + 0.12f + st->half().z));
+  // Lamp above the bed.
+  const bool lamp_bed = chance(p.rng(), 0.5);
+  if (lamp_bed) lampAbove(p, xz(b.box.position), max_objects);
+  againstWalls(p, {{"wardrobe", 0.75}, {"wardrobe", 0.15}}, max_objects);
+  if (chance(p.rng(), 0.45)) deskSet(p, "chair", max_objects);
+  if (chance(p.rng(), 0.25) && p.count() < max_objects) {
+    if (const ModelEntry* dt = p.pick("dressing_table")) {
+      const int di = p.anyWall(*dt);
+      if (di >= 0 && p.count() < max_objects)
+        if (const ModelEntry* st = p.pickAny({"dressing_chair", "stool"})) {
+          const Placement d = p.at(di);
+          p.placeOnFloor(*st, (d.k + 2) % 4, xz(d.box.position) + frontOf(d.k) * (dt->half().z + st->half().z));
+        }
+    }
+  }
+  // TV stand facing the bed.
+  if (chance(p.rng(), 0.3))
+    if (const ModelEntry* tv = p.pick("tv_stand"))
+      for (const Wall& w : p.walls()) {
+        if (glm::dot(w.n, frontOf(b.k)) > -0.99f) continue;
+        if (p.atWall(*tv, w, glm::dot(xz(b.box.position) - w.a, w.u)) >= 0) break;
+      }
+  againstWalls(p, {{"bookshelf", 0.3}, {"shelf", 0.25}, {"cabinet", 0.3}, {"children_cabinet", 0.15},
+                   {"armchair", 0.2}, {"table", 0.15}, {"sofa", 0.1}},
+               max_objects);
+  if (!lamp_bed && chance(p.rng(), 0.5)) lampAbove(p, roomCentre(p, 0.3), max_objects);
+  // Fill up to the minimum of three.
+  for (int i = 0; i < 6 && p.count() < 3; ++i)
+    againstWalls(p, {{"cabinet", 1.0}, {"wardrobe", 1.0}, {"shelf", 1.0}, {"armchair", 1.0}}, 3);
+  return p.count() >= 3;
+}
+
+bool layoutLiving(Placer& p, int max_objects) {
+  const int focus = sofaSet(p, {"multi_seat_sofa", "multi_seat_sofa", "loveseat_sofa", "l_shaped_sofa", "lazy_sofa"},
+                            chance(p.rng(), 0.5) ? "armchair" : "lounge_chair", "corner_side_table", max_objects);
+  if (focus < 0) return false;
+  if (chance(p.rng(), 0.5)) lampAbove(p, xz(p.at(focus).box.position), max_objects);
+  // A dining corner in larger rooms.
+  if (chance(p.rng(), 0.35)) {
+    for (int i = 0; i < 6; ++i)
+      if (diningSet(p, "dining_table", "dining_chair", roomCentre(p, 1.5), uniformInt(p.rng(), 0, 1), max_objects) >= 0)
+        break;
+  }
+  againstWalls(p, {{"bookshelf", 0.4}, {"shelf", 0.3}, {"cabinet", 0.35}, {"wine_cabinet", 0.2},
+                   {"console_table", 0.2}, {"armchair", 0.2}, {"lounge_chair", 0.15}, {"stool", 0.1},
+                   {"corner_side_table", 0.2}},
+               max_objects);
+  if (chance(p.rng(), 0.2)) deskSet(p, "lounge_chair", max_objects);
+  if (chance(p.rng(), 0.4)) lampAbove(p, roomCentre(p, 0.5), max_objects);
+  for (int i = 0; i < 6 && p.count() < 3; ++i)
+    againstWalls(p, {{"cabinet", 1.0}, {"bookshelf", 1.0}, {"shelf", 1.0}, {"armchair", 1.0}}, 3);
+  return p.count() >= 3;
+}
+
+bool layoutDining(Placer& p, int max_objects) {
+  int ti = -1;
+  for (int i = 0; i < 10 && ti < 0; ++i)
+    ti = diningSet(p, "dining_table", "dining_chair", roomCentre(p, i < 5 ? 0.4 : 1.2), uniformInt(p.rng(), 0, 1),
+                   max_objects);
+  if (ti < 0) return false;
+  if (chance(p.rng(), 0.8)) lampAbove(p, xz(p.at(ti).box.position), max_objects);
+  againstWalls(p, {{"cabinet", 0.5}, {"wine_cabinet", 0.35}, {"console_table", 0.35}, {"bookshelf", 0.25},
+                   {"shelf", 0.25}, {"cabinet", 0.2}, {"corner_side_table", 0.2}},
+               max_objects);
+  if (chance(p.rng(), 0.25))
+    sofaSet(p, {"multi_seat_sofa", "loveseat_sofa"}, "armchair", "corner_side_table", max_objects);
+  for (int i = 0; i < 6 && p.count() < 3; ++i)
+    againstWalls(p, {{"cabinet", 1.0}, {"bookshelf", 1.0}, {"shelf", 1.0}, {"armchair", 1.0}}, 3);
+  return p.count() >= 3;
+}
+
+}  // namespace
+
+bool layoutRoom(const LayoutContext& ctx, Rng& rng, Plan& plan) {
+  plan.objects.clear();
+  const bool bedroom = plan.room_type == "bedroom";
+  plan.floor = bedroom ? makeFloor(rng, 3.0, 5.8, 0.3) : makeFloor(rng, 3.5, 8.0, 0.35);
+  plan.height = roomHeight(rng, ctx.voxel_size);
+  const int top = static_cast<int>(std::floor(plan.height / ctx.voxel_size));
+  VoxelWorld world(ctx.voxel_size, plan.floor, top);
+  Placer p(ctx, plan, rng, world);
+  const int max_objects = bedroom ? 13 : 21;
+  if (bedroom) return layoutBedroom(p, max_objects);
+  if (plan.room_type == "livingroom") return layoutLiving(p, max_objects);
+  return layoutDining(p, max_objects);
+}
+
+// --- shelves -------------------------------------------------------------------------
+
+namespace {
+
+void appendBox(Mesh& m, glm::vec3 lo, glm::vec3 hi) {
+  const int base = static_cast<int>(m.vertices.size());
+  for (int i = 0; i < 8; ++i)
+    m.vertices.emplace_back((i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z);
+  const int faces[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+  for (const auto& q : faces) {
+    m.triangles.emplace_back(base + q[0], base + q[1], base + q[2]);
+    m.triangles.emplace_back(base + q[0], base + q[2], base + q[3]);
+    m.triangle_material.push_back(0);
+    m.triangle_material.push_back(0);
+  }
+}
+
+struct Bay {
+  float y = 0;          // board top (multiple of the voxel size)
+  float clearance = 0;  // up to the next board's bottom
+};
+
+}  // namespace
+
+bool layoutShelf(const LayoutContext& ctx, Rng& rng, Plan& plan) {
+  plan.objects.clear();
+  plan.structure.clear();
+  plan.generated.clear();
+  const float s = ctx.voxel_size;
+  auto snap = [s](double v) { return static_cast<float>(std::max(1.0, std::round(v / s)) * s); };
+  // The parametric board shelf (canonical frame: centred in x/z, bottom at y = 0, open
+  // front +Z), every board top on the lattice.
+  const float W = snap(uniform(rng, 0.6, 1.2)), D = snap(uniform(rng, 0.28, 0.4));
+  const float side = s, back = s, board = s;
+  const int boards = uniformInt(rng, 2, 5);
+  std::vector<Bay> bays;
+  float y = snap(0.06);  // plinth top: the lowest board
+  for (int i = 0; i < boards; ++i) {
+    const float clearance = snap(uniform(rng, 0.24, 0.38));
+    bays.push_back({y, clearance});
+    y += clearance + board;
+  }
+  const float H = y;  // the top board's top
+  auto mesh = std::make_shared<Mesh>();
+  mesh->materials.push_back({"wood", glm::vec3(0.62f, 0.46f, 0.3f), 1.f});
+  const float x0 = -W / 2, x1 = W / 2, z0 = -D / 2, z1 = D / 2;
+  appendBox(*mesh, {x0, 0, z0}, {x0 + side, H, z1});              // left side
+  appendBox(*mesh, {x1 - side, 0, z0}, {x1, H, z1});              // right side
+  appendBox(*mesh, {x0 + side, 0, z0}, {x1 - side, H, z0 + back});  // back
+  appendBox(*mesh, {x0 + side, 0, z0 + back}, {x1 - side, bays[0].y, z1});  // plinth
+  for (const auto& b : bays)
+    appendBox(*mesh, {x0 + side, b.y + b.clearance, z0 + back}, {x1 - side, b.y + b.clearance + board, z1});
+  const std::string shelf_id = "synth-shelf-" + plan.house_id;
+  plan.generated.emplace_back(shelf_id, mesh);
+
+  // The scene around it: a floor a little larger than the shelf, the ceiling above it.
+  const float m = 0.1f;
+  plan.floor = normalisePolygon({{x0 - m, z0 - m}, {x1 + m, z0 - m}, {x1 + m, z1 + m}, {x0 - m, z1 + m}});
+  plan.height = static_cast<float>((std::round((H + 0.1f) / s) + 0.5) * s);
+  VoxelWorld world(s, plan.floor, static_cast<int>(std::floor(plan.height / s)));
+  Lattice lat;
+  lat.voxel_size = s;
+  world.addStructure(voxelizeMesh(*mesh, lat, VoxelizeOptions{}));
+  Placement st;
+  st.model_id = shelf_id;
+  st.cls = "largeshelf";
+  st.box = placementBox(mesh->bounds(), 0, glm::vec3(0.f), "largeshelf");
+  plan.structure.push_back(st);
+
+  // Items on the boards, left to right, a theme a board.
+  Placer p(ctx, plan, rng, world);
+  const std::vector<std::vector<std::string>> themes = {
+      {"bookcolumn", "bookcolumn", "bookstack"},
+      {"bottle", "jar", "can", "cup", "wineglass", "foodbox", "foodbag"},
+      {"bowl", "plate", "pot", "pan", "cup", "jar"},
+      {"natureshelftrinkets", "jar", "bowl", "hardware", "bookstack"}};
+  const int target = uniformInt(rng, 3, 20);
+  const float in_x0 = x0 + side + s, in_x1 = x1 - side - s, in_z0 = z0 + back + s, in_z1 = z1 - s;
+  std::vector<int> order(bays.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::shuffle(order.begin(), order.end(), rng);
+  for (int pass = 0; pass < 2 && p.count() < target; ++pass)
+    for (int bi : order) {
+      if (p.count() >= target) break;
+      const Bay& bay = bays[static_cast<std::size_t>(bi)];
+      const auto& theme = themes[static_cast<std::size_t>(uniformInt(rng, 0, static_cast<int>(themes.size()) - 1))];
+      const int contact = static_cast<int>(std::lround(bay.y / s));
+      float cursor = in_x0;
+      int fails = 0;
+      while (p.count() < target && fails < 6) {
+        const std::string& cls = theme[static_cast<std::size_t>(uniformInt(rng, 0, static_cast<int>(theme.size()) - 1))];
+        const bool book = cls == "bookcolumn" || cls == "bookstack";
+        const int k = book ? 0 : uniformInt(rng, 0, 3);
+        const ModelEntry* item = p.pick(cls, [&](const ModelEntry& e) {
+          const glm::vec3 h = e.half();
+          const float hx = k % 2 ? h.z : h.x, hz = k % 2 ? h.x : h.z;
+          return 2 * h.y <= bay.clearance - 2 * s && 2 * hz <= in_z1 - in_z0 && 2 * hx <= (in_x1 - in_x0) / 2;
+        });
+        if (!item) {
+          ++fails;
+          continue;
+        }
+        const glm::vec3 h = item->half();
+        const float hx = k % 2 ? h.z : h.x, hz = k % 2 ? h.x : h.z;
+        const float x = cursor + static_cast<float>(uniform(rng, 0.0, book ? 0.01 : 0.06)) + hx;
+        if (x + hx > in_x1) break;  // the board is full
+        const float z = book ? in_z0 + hz : static_cast<float>(uniform(rng, in_z0 + hz, std::max(in_z0 + hz, in_z1 - hz)));
+        const int idx = p.place(*item, k, {x, z}, bay.y - item->bounds.lo.y, contact, bay.y);
+        if (idx >= 0) {
+          cursor = x + hx;
+        } else {
+          cursor += 2 * s;
+          ++fails;
+        }
+      }
+    }
+  return p.count() >= 3;
+}
+
+}  // namespace voxscene::synth

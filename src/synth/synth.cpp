@@ -1,0 +1,666 @@
+#include "voxscene/synth/synth.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <spdlog/spdlog.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include "synth/synth_detail.h"
+#include "voxscene/config.h"
+#include "voxscene/error.h"
+#include "voxscene/io/anchors.h"
+#include "voxscene/io/atomic_file.h"
+#include "voxscene/io/class_table.h"
+#include "voxscene/io/json_io.h"
+#include "voxscene/io/obj_io.h"
+#include "voxscene/synth/noise.h"
+#include "voxscene/util/progress.h"
+
+namespace voxscene {
+namespace fs = std::filesystem;
+
+namespace synth {
+
+std::uint64_t mixSeed(std::uint64_t a, std::uint64_t b) {
+  // splitmix64 of a combination: well spread, the same on every platform.
+  std::uint64_t z = a * 0x9E3779B97F4A7C15ull + b + 0x632BE59BD9B4E019ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+// Own distributions: the standard ones are not specified bit for bit across libraries.
+double uniform(Rng& rng, double lo, double hi) {
+  const double u = static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0);
+  return lo + (hi - lo) * u;
+}
+bool chance(Rng& rng, double p) { return uniform(rng, 0, 1) < p; }
+int uniformInt(Rng& rng, int lo, int hi) {
+  if (hi <= lo) return lo;
+  return lo + static_cast<int>(rng() % static_cast<std::uint64_t>(hi - lo + 1));
+}
+
+bool ModelPool::has(const std::string& cls) const {
+  auto it = by_class.find(cls);
+  return it != by_class.end() && !it->second.empty();
+}
+
+float quarterAngle(int k) {
+  static const float a[4] = {0.f, static_cast<float>(M_PI_2), -static_cast<float>(M_PI), -static_cast<float>(M_PI_2)};
+  return a[((k % 4) + 4) % 4];
+}
+
+glm::vec2 rotateQuarter(int k, glm::vec2 v) {
+  // x' = cos·x + sin·z, z' = −sin·x + cos·z with exact quarter-turn cos/sin.
+  switch (((k % 4) + 4) % 4) {
+    case 1: return {v.y, -v.x};
+    case 2: return {-v.x, -v.y};
+    case 3: return {-v.y, v.x};
+    default: return v;
+  }
+}
+
+glm::mat4 quarterMatrix(int k) {
+  const glm::vec2 ex = rotateQuarter(k, {1.f, 0.f}), ez = rotateQuarter(k, {0.f, 1.f});
+  glm::mat4 m(1.f);
+  m[0] = glm::vec4(ex.x, 0.f, ex.y, 0.f);
+  m[2] = glm::vec4(ez.x, 0.f, ez.y, 0.f);
+  return m;
+}
+
+Box placementBox(const Aabb& raw, int k, const glm::vec3& pos, const std::string& cls) {
+  Box b;
+  const glm::vec3 c = raw.centre();
+  const glm::vec2 cxz = rotateQuarter(k, {c.x, c.z});
+  b.position = pos + glm::vec3(cxz.x, c.y, cxz.y);
+  b.size = 0.5f * raw.extent();
+  b.angle = quarterAngle(k);
+  b.category = cls;
+  return b;
+}
+
+void splitHeight(float y, float s, int& j, std::int64_t& residue_q) {
+  j = static_cast<int>(std::floor(y / s));
+  residue_q = std::llround((static_cast<double>(y) - j * static_cast<double>(s)) * 1e5);
+  if (residue_q >= std::llround(s * 1e5)) {  // rounding hit the next voxel
+    ++j;
+    residue_q = 0;
+  }
+}
+
+std::shared_ptr<const OccupancyGrid> VoxelCache::get(const std::string& key, const Mesh& mesh, int k,
+                                                     std::int64_t residue_q) {
+  const auto id = std::make_tuple(key, k, residue_q);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = cache_.find(id);
+    if (it != cache_.end()) return it->second;
+  }
+  Mesh placed = mesh;
+  placed.transform(glm::translate(glm::mat4(1.f), glm::vec3(0.f, static_cast<float>(residue_q * 1e-5), 0.f)) *
+                   quarterMatrix(k));
+  Lattice lat;
+  lat.voxel_size = s_;
+  auto occ = std::make_shared<const OccupancyGrid>(voxelizeMesh(placed, lat, opt_));
+  std::lock_guard<std::mutex> lock(mutex_);
+  return cache_.emplace(id, occ).first->second;  // a racing thread's equal grid may win
+}
+
+std::shared_ptr<const OccupancyGrid> VoxelCache::get(const std::string& model_id, int k, std::int64_t residue_q) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = cache_.find(std::make_tuple(model_id, k, residue_q));
+    if (it != cache_.end()) return it->second;
+  }
+  return get(model_id, *db_.loadMesh(model_id), k, residue_q);
+}
+
+int VoxelCache::voxelizations() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return static_cast<int>(cache_.size());
+}
+
+VoxelWorld::VoxelWorld(float s, const Polygon2& floor, int top) : s_(s) {
+  Aabb b;
+  for (const auto& p : floor) b.add(glm::vec3(p.x, 0.f, p.y));
+  const glm::ivec3 lo(static_cast<int>(std::floor(b.lo.x / s)) - 2, 0, static_cast<int>(std::floor(b.lo.z / s)) - 2);
+  const glm::ivec3 hi(static_cast<int>(std::ceil(b.hi.x / s)) + 2, top, static_cast<int>(std::ceil(b.hi.z / s)) + 2);
+  ids_ = DenseGrid<std::int32_t>(lo, hi - lo + 1, 0);
+  Lattice lat;
+  lat.voxel_size = s;
+  // Columns whose centre is outside the floor are wall, as in voxelizeRoom.
+  for (int z = 0; z < ids_.dims.z; ++z)
+    for (int x = 0; x < ids_.dims.x; ++x) {
+      const glm::vec3 c = lat.centre(lo + glm::ivec3(x, 0, z));
+      if (pointInPolygon(floor, {c.x, c.z})) continue;
+      for (int y = 0; y < ids_.dims.y; ++y) ids_.data[ids_.offset(x, y, z)] = -1;
+    }
+}
+
+void VoxelWorld::addStructure(const OccupancyGrid& occ) { add(occ, glm::ivec3(0), -1); }
+
+bool VoxelWorld::fits(const OccupancyGrid& occ, glm::ivec3 shift, int contact_y) const {
+  const glm::ivec3 base = occ.lo + shift;
+  for (int z = 0; z < occ.dims.z; ++z)
+    for (int y = 0; y < occ.dims.y; ++y) {
+      const int ly = base.y + y;
+      if (ly < 0) continue;  // below the floor: outside every room grid
+      for (int x = 0; x < occ.dims.x; ++x) {
+        if (!occ.data[occ.offset(x, y, z)]) continue;
+        const glm::ivec3 ijk = base + glm::ivec3(x, y, z);
+        if (!ids_.contains(ijk)) return false;
+        const std::int32_t v = ids_.at(ijk);
+        if (v > 0 || (v < 0 && ly > contact_y)) return false;
+      }
+    }
+  return true;
+}
+
+void VoxelWorld::add(const OccupancyGrid& occ, glm::ivec3 shift, int id) {
+  const glm::ivec3 base = occ.lo + shift;
+  for (int z = 0; z < occ.dims.z; ++z)
+    for (int y = 0; y < occ.dims.y; ++y)
+      for (int x = 0; x < occ.dims.x; ++x) {
+        if (!occ.data[occ.offset(x, y, z)]) continue;
+        const glm::ivec3 ijk = base + glm::ivec3(x, y, z);
+        if (!ids_.contains(ijk)) continue;
+        std::int32_t& v = ids_.at(ijk);
+        if (v == 0 || id < 0) v = id;
+      }
+}
+
+}  // namespace synth
+
+namespace {
+using namespace synth;
+
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+double r6(double v) { return std::round(v * 1e6) / 1e6; }
+
+const char* rawTypeOf(const std::string& room_type) {
+  if (room_type == "bedroom") return "Bedroom";
+  if (room_type == "livingroom") return "LivingRoom";
+  if (room_type == "diningroom") return "DiningRoom";
+  return "Shelf";
+}
+
+// Ear clipping of a simple counter-clockwise polygon (floor plans have a few vertices).
+std::vector<glm::ivec3> triangulate(const Polygon2& poly) {
+  std::vector<int> idx(poly.size());
+  std::iota(idx.begin(), idx.end(), 0);
+  std::vector<glm::ivec3> tris;
+  auto cross = [](glm::vec2 a, glm::vec2 b, glm::vec2 c) {
+    return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+  };
+  while (idx.size() > 3) {
+    bool clipped = false;
+    for (std::size_t i = 0; i < idx.size(); ++i) {
+      const int a = idx[(i + idx.size() - 1) % idx.size()], b = idx[i], c = idx[(i + 1) % idx.size()];
+      if (cross(poly[a], poly[b], poly[c]) <= 0) continue;  // reflex or flat
+      bool empty = true;
+      for (int v : idx) {
+        if (v == a || v == b || v == c) continue;
+        if (cross(poly[a], poly[b], poly[v]) >= 0 && cross(poly[b], poly[c], poly[v]) >= 0 &&
+            cross(poly[c], poly[a], poly[v]) >= 0) {
+          empty = false;
+          break;
+        }
+      }
+      if (!empty) continue;
+      tris.emplace_back(a, b, c);
+      idx.erase(idx.begin() + static_cast<std::ptrdiff_t>(i));
+      clipped = true;
+      break;
+    }
+    VOX_CHECK(clipped);
+  }
+  tris.emplace_back(idx[0], idx[1], idx[2]);
+  return tris;
+}
+
+Json archMesh(const std::string& uid, const std::string& type, const std::vector<glm::vec3>& xyz,
+              const std::vector<glm::ivec3>& faces) {
+  Json jx = Json::array(), jf = Json::array();
+  for (const auto& v : xyz) {
+    jx.push_back(r6(v.x));
+    jx.push_back(r6(v.y));
+    jx.push_back(r6(v.z));
+  }
+  for (const auto& f : faces) {
+    jf.push_back(f.x);
+    jf.push_back(f.y);
+    jf.push_back(f.z);
+  }
+  return Json{{"uid", uid}, {"type", type}, {"xyz", std::move(jx)}, {"faces", std::move(jf)}};
+}
+
+Json vec3(const glm::vec3& v) { return Json::array({r6(v.x), r6(v.y), r6(v.z)}); }
+
+// The 3D-FRONT house of one plan (FORMATS.md §2): one room, house frame = room frame +
+// house_offset.
+Json houseJson(const Plan& plan) {
+  const glm::vec3 off = plan.house_offset;
+  Json furniture = Json::array(), meshes = Json::array(), children = Json::array();
+  // Architecture: floor, ceiling, one inner wall quad an edge.
+  std::vector<glm::vec3> floor_xyz, ceil_xyz;
+  for (const auto& p : plan.floor) {
+    floor_xyz.emplace_back(p.x + off.x, 0.f, p.y + off.z);
+    ceil_xyz.emplace_back(p.x + off.x, plan.height, p.y + off.z);
+  }
+  const auto tris = triangulate(plan.floor);
+  std::vector<glm::ivec3> ceil_tris;
+  for (const auto& t : tris) ceil_tris.emplace_back(t.x, t.z, t.y);  // facing down
+  meshes.push_back(archMesh("mesh-floor", "Floor", floor_xyz, tris));
+  meshes.push_back(archMesh("mesh-ceiling", "Ceiling", ceil_xyz, ceil_tris));
+  for (std::size_t i = 0; i < plan.floor.size(); ++i) {
+    const glm::vec3 a = floor_xyz[i], b = floor_xyz[(i + 1) % plan.floor.size()];
+    const glm::vec3 up(0.f, plan.height, 0.f);
+    meshes.push_back(archMesh("mesh-wall-" + std::to_string(i), "WallInner", {a, b, b + up, a + up},
+                              {{0, 1, 2}, {0, 2, 3}}));
+  }
+  for (std::size_t i = 0; i < meshes.size(); ++i)
+    children.push_back(Json{{"ref", meshes[i]["uid"]},
+                            {"instanceid", "mesh/" + std::to_string(i)},
+                            {"pos", Json::array({0, 0, 0})},
+                            {"rot", Json::array({0, 0, 0, 1})},
+                            {"scale", Json::array({1, 1, 1})}});
+  // Furniture: structure first, then the objects.
+  std::vector<const Placement*> all;
+  for (const auto& p : plan.structure) all.push_back(&p);
+  for (const auto& p : plan.objects) all.push_back(&p);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const Placement& p = *all[i];
+    const std::string uid = "furniture-" + std::to_string(i);
+    furniture.push_back(Json{{"uid", uid},
+                             {"jid", p.model_id},
+                             {"valid", true},
+                             {"title", p.cls},
+                             {"size", vec3(2.f * p.box.size)}});
+    const double half = 0.5 * static_cast<double>(quarterAngle(p.k));
+    children.push_back(Json{{"ref", uid},
+                            {"instanceid", "furniture/" + std::to_string(i)},
+                            {"pos", vec3(p.pos + off)},
+                            {"rot", Json::array({0, r6(std::sin(half)), 0, r6(std::cos(half))})},
+                            {"scale", Json::array({1, 1, 1})}});
+  }
+  double area = std::abs(signedArea(plan.floor));
+  Json room{{"type", plan.raw_type},
+            {"instanceid", plan.room_instance},
+            {"size", r6(area)},
+            {"pos", Json::array({0, 0, 0})},
+            {"rot", Json::array({0, 0, 0, 1})},
+            {"scale", Json::array({1, 1, 1})},
+            {"children", std::move(children)}};
+  return Json{{"uid", plan.house_id},
+              {"jobid", "voxscene-synth"},
+              {"furniture", std::move(furniture)},
+              {"mesh", std::move(meshes)},
+              {"scene", Json{{"uid", plan.house_id}, {"room", Json::array({std::move(room)})}}}};
+}
+
+AnchorScene anchorsOf(const Plan& plan, const std::vector<Box>& objects) {
+  AnchorScene a;
+  a.scene_id = plan.house_id + "_" + plan.room_instance;
+  a.room_type = plan.room_type;
+  a.floor = plan.floor;
+  a.height = plan.height;
+  for (const auto& s : plan.structure)
+    a.structure.push_back({s.cls, "../future/" + s.model_id + "/raw_model.obj", s.box});
+  a.objects = objects;
+  return a;
+}
+
+std::vector<Box> boxesOf(const Plan& plan) {
+  std::vector<Box> out;
+  for (const auto& o : plan.objects) out.push_back(o.box);
+  return out;
+}
+
+// Distance from a point to the floor outline (x–z).
+float distanceToWalls(const Polygon2& poly, glm::vec2 p) {
+  float best = 1e30f;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const glm::vec2 a = poly[i], b = poly[(i + 1) % poly.size()];
+    const glm::vec2 d = b - a;
+    const float t = std::clamp(glm::dot(p - a, d) / glm::dot(d, d), 0.f, 1.f);
+    best = std::min(best, glm::length(p - (a + t * d)));
+  }
+  return best;
+}
+
+bool isBed(const std::string& cls) { return cls == "double_bed" || cls == "single_bed" || cls == "kids_bed"; }
+
+// A character map of the plan seen from above, 0.15 m a cell: '#' wall, '.' free, a
+// letter for the largest object covering the cell (lower case = its front half), '*' a
+// lamp over free floor.
+std::string asciiView(const Plan& plan) {
+  Aabb b;
+  for (const auto& p : plan.floor) b.add(glm::vec3(p.x, 0.f, p.y));
+  const float cell = plan.room_type == "shelf" ? 0.03f : 0.15f;
+  std::ostringstream o;
+  o << plan.house_id << "_" << plan.room_instance << " (" << plan.split << ", " << plan.objects.size()
+    << " objects; +x right, +z down):\n";
+  std::map<std::string, char> legend;
+  for (float z = b.lo.z + cell / 2; z < b.hi.z; z += cell) {
+    for (float x = b.lo.x + cell / 2; x < b.hi.x; x += cell) {
+      char c = pointInPolygon(plan.floor, {x, z}) ? '.' : '#';
+      float best = -1;
+      const auto consider = [&](const Placement& p, bool lamp) {
+        const glm::vec3 l = p.box.toLocal(glm::vec3(x, p.box.position.y, z));
+        if (std::abs(l.x) > p.box.size.x || std::abs(l.z) > p.box.size.z) return;
+        if (lamp) {
+          if (c == '.') c = '*';
+          return;
+        }
+        if (p.box.volume() <= best) return;
+        best = p.box.volume();
+        char ch = static_cast<char>(std::toupper(static_cast<unsigned char>(p.cls[0])));
+        if (p.cls == "double_bed" || p.cls == "single_bed" || p.cls == "kids_bed") ch = 'B';
+        if (p.cls == "nightstand") ch = 'N';
+        if (p.cls == "chair" || p.cls == "dining_chair" || p.cls == "lounge_chair") ch = 'H';
+        if (l.z > 0) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+        legend[std::string(1, static_cast<char>(std::toupper(static_cast<unsigned char>(ch))))] = ch;
+        c = ch;
+      };
+      for (const auto& p : plan.structure) consider(p, false);
+      for (const auto& p : plan.objects) consider(p, p.cls.find("lamp") != std::string::npos);
+      o << c;
+    }
+    o << "\n";
+  }
+  o << "  objects:";
+  for (const auto& p : plan.objects) o << " " << p.cls;
+  o << "\n";
+  return o.str();
+}
+
+// Hard-links (or copies) every file of a model folder.
+void linkModel(const fs::path& from, const fs::path& to) {
+  fs::create_directories(to);
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(from)) {
+    if (!e.is_regular_file()) continue;
+    const fs::path dest = to / e.path().filename();
+    fs::remove(dest, ec);
+    fs::create_hard_link(e.path(), dest, ec);
+    if (ec) {
+      ec.clear();
+      fs::copy_file(e.path(), dest, fs::copy_options::overwrite_existing, ec);
+      if (ec) throw IoError("cannot copy " + e.path().string() + " to " + dest.string() + ": " + ec.message());
+    }
+  }
+}
+
+}  // namespace
+
+SynthResult runSynth(const SynthOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<std::string> types = {"bedroom", "livingroom", "diningroom", "shelf"};
+  if (std::find(types.begin(), types.end(), opt.room_type) == types.end())
+    throw ConfigError("synth: --room-type '" + opt.room_type + "' is not one of bedroom, livingroom, diningroom, shelf");
+  if (opt.count < 1) throw ConfigError("synth: --count must be at least 1");
+  for (float share : {opt.holdout_share, opt.val_share, opt.test_share})
+    if (!(share >= 0.f && share < 1.f)) throw ConfigError("synth: shares must be in [0, 1)");
+  if (opt.val_share + opt.test_share >= 1.f) throw ConfigError("synth: val_share + test_share must be below 1");
+  const bool shelf = opt.room_type == "shelf";
+  float s = opt.voxel_size;
+  if (!(s > 0.f)) s = loadConfig(configsDir() / (shelf ? "shelf_cpu.json" : "room_cpu.json")).voxel.voxel_size;
+  const fs::path profiles_path = opt.noise_profiles.empty() ? configsDir() / "noise_profiles.json" : opt.noise_profiles;
+  const std::vector<NoiseProfile> profiles = loadNoiseProfiles(profiles_path);
+
+  // Model pools: every classified model of the CAD folder, with its bounds.
+  const FutureDatabase db = FutureDatabase::open(opt.future);
+  const ClassTable table = ClassTable::load(opt.room_type);
+  ModelPool pool;
+  for (const auto& m : db.models()) {
+    const auto cls = table.classOf(m.category);
+    if (!cls || (shelf && *cls == "largeshelf")) continue;  // shelves are generated
+    Aabb b;
+    try {
+      b = db.modelBounds(m.model_id);
+    } catch (const Error& e) {
+      spdlog::warn("synth: {} skipped: {}", m.model_id, e.what());
+      continue;
+    }
+    const glm::vec3 e = b.extent();
+    if (b.empty() || std::min({e.x, e.y, e.z}) < 0.005f || std::max({e.x, e.y, e.z}) > 6.f) {
+      spdlog::warn("synth: {} skipped: implausible size {:.3f} x {:.3f} x {:.3f} m", m.model_id, e.x, e.y, e.z);
+      continue;
+    }
+    pool.by_class[*cls].push_back({m.model_id, *cls, b, false});
+  }
+  // The hold-out: a seeded share of each class's models, seen only in test scenes.
+  Json holdout = Json::object();
+  for (auto& [cls, models] : pool.by_class) {
+    const int n = static_cast<int>(models.size());
+    int held = n >= 2 && opt.holdout_share > 0.f
+                   ? std::max(1, static_cast<int>(std::lround(opt.holdout_share * n)))
+                   : 0;
+    held = std::min(held, n - 1);
+    std::vector<int> order(static_cast<std::size_t>(n));
+    std::iota(order.begin(), order.end(), 0);
+    Rng rng(mixSeed(opt.seed, fnv1a("holdout/" + cls)));
+    std::shuffle(order.begin(), order.end(), rng);
+    Json ids = Json::array();
+    for (int i = 0; i < held; ++i) models[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])].held_out = true;
+    for (const auto& m : models)
+      if (m.held_out) ids.push_back(m.id);
+    holdout[cls] = std::move(ids);
+  }
+  const std::vector<std::string> needed =
+      opt.room_type == "bedroom" ? std::vector<std::string>{"double_bed|single_bed|kids_bed"}
+      : opt.room_type == "livingroom"
+          ? std::vector<std::string>{"multi_seat_sofa|loveseat_sofa|l_shaped_sofa|lazy_sofa"}
+      : opt.room_type == "diningroom" ? std::vector<std::string>{"dining_table"}
+                                      : std::vector<std::string>{};
+  for (const auto& alternatives : needed) {
+    bool any = false;
+    std::stringstream ss(alternatives);
+    for (std::string c; std::getline(ss, c, '|');) any = any || pool.has(c);
+    if (!any)
+      throw ConfigError("synth: " + opt.future.string() + " has no model of class " + alternatives + " (room type " +
+                        opt.room_type + ")");
+  }
+  if (shelf && pool.by_class.empty())
+    throw ConfigError("synth: " + opt.future.string() + " has no model of a shelf item class");
+
+  // Splits: a seeded permutation of the scene indices.
+  std::vector<std::string> split(static_cast<std::size_t>(opt.count), "train");
+  {
+    std::vector<int> perm(static_cast<std::size_t>(opt.count));
+    std::iota(perm.begin(), perm.end(), 0);
+    Rng rng(mixSeed(opt.seed, fnv1a("splits")));
+    std::shuffle(perm.begin(), perm.end(), rng);
+    int n_test = static_cast<int>(std::lround(opt.test_share * opt.count));
+    int n_val = static_cast<int>(std::lround(opt.val_share * opt.count));
+    if (opt.count >= 3 && opt.test_share > 0.f) n_test = std::max(n_test, 1);
+    if (opt.count >= 3 && opt.val_share > 0.f) n_val = std::max(n_val, 1);
+    for (int i = 0; i < opt.count; ++i)
+      if (i < n_test) split[static_cast<std::size_t>(perm[static_cast<std::size_t>(i)])] = "test";
+      else if (i < n_test + n_val) split[static_cast<std::size_t>(perm[static_cast<std::size_t>(i)])] = "val";
+  }
+
+  // Layouts, in parallel; each scene has its own generator, so threads do not matter.
+  VoxelCache cache(db, s, opt.voxelize);
+  const LayoutContext ctx{pool, cache, db, s, opt.seed};
+  std::vector<Plan> plans(static_cast<std::size_t>(opt.count));
+  std::vector<std::string> failures(plans.size());
+  Progress progress("synth " + opt.room_type, plans.size());
+  {
+    const int nthreads =
+        opt.threads > 0 ? opt.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(nthreads));
+    tbb::parallel_for(std::size_t(0), plans.size(), [&](std::size_t i) {
+      Plan& plan = plans[i];
+      plan.index = static_cast<int>(i);
+      plan.split = split[i];
+      plan.room_type = opt.room_type;
+      plan.raw_type = rawTypeOf(opt.room_type);
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "synth-%s-s%llu-%05zu", opt.room_type.c_str(),
+                    static_cast<unsigned long long>(opt.seed), i);
+      plan.house_id = buf;
+      plan.room_instance = plan.raw_type + "-" + std::to_string(i);
+      Rng rng(mixSeed(opt.seed, i));
+      plan.house_offset = glm::vec3(uniformInt(rng, -40, 40) * 0.5f, 0.f, uniformInt(rng, -40, 40) * 0.5f);
+      bool ok = false;
+      try {
+        for (plan.attempts = 1; plan.attempts <= 40 && !ok; ++plan.attempts)
+          ok = shelf ? layoutShelf(ctx, rng, plan) : layoutRoom(ctx, rng, plan);
+        --plan.attempts;
+        if (!ok) failures[i] = "no layout met the rules in 40 attempts";
+      } catch (const std::exception& e) {
+        failures[i] = e.what();
+      }
+      progress.step();
+    });
+  }
+  progress.done();
+  for (std::size_t i = 0; i < plans.size(); ++i)
+    if (!failures[i].empty())
+      throw Error("synth: scene " + plans[i].house_id + ": " + failures[i]);
+
+  // The CAD folder: used input models (linked), then the generated ones.
+  const fs::path out_future = opt.out / "future";
+  fs::create_directories(out_future);
+  fs::create_directories(opt.out / "houses");
+  fs::create_directories(opt.out / "anchors");
+  std::set<std::string> used;
+  for (const auto& p : plans)
+    for (const auto& o : p.objects) used.insert(o.model_id);
+  const Json info_in = readJsonFile(opt.future / "model_info.json");
+  Json info_out = Json::array();
+  for (const auto& e : info_in)
+    if (e.is_object() && e.contains("model_id") && e["model_id"].is_string() &&
+        used.count(e["model_id"].get<std::string>())) {
+      const std::string id = e["model_id"].get<std::string>();
+      linkModel(opt.future / id, out_future / id);
+      info_out.push_back(e);
+      used.erase(id);  // a repeated entry: the first one, as FutureDatabase does
+    }
+  for (const auto& p : plans)
+    for (const auto& [id, mesh] : p.generated) {
+      fs::create_directories(out_future / id);
+      writeObj(out_future / id / "raw_model.obj", *mesh);
+      info_out.push_back(Json{{"model_id", id},
+                              {"super-category", "Cabinet/Shelf/Desk"},
+                              {"category", "Shelf"},
+                              {"style", nullptr},
+                              {"theme", nullptr},
+                              {"material", "Wood"},
+                              {"name", "parametric board shelf"},
+                              {"creator", "voxscene synth"},
+                              {"license", "CC0-1.0"}});
+    }
+  writeJsonFileAtomic(out_future / "model_info.json", info_out);
+  if (fs::exists(opt.future / "ATTRIBUTION.md"))
+    fs::copy_file(opt.future / "ATTRIBUTION.md", out_future / "ATTRIBUTION.md", fs::copy_options::overwrite_existing);
+
+  // Houses, statistics, anchors, splits.
+  SynthResult result;
+  result.models_used = static_cast<int>(info_out.size());
+  result.voxelizations = cache.voxelizations();
+  Json splits{{"format", "voxscene-splits"}, {"version", 1}, {"room_type", opt.room_type},
+              {"seed", opt.seed}, {"train", Json::array()}, {"val", Json::array()}, {"test", Json::array()}};
+  std::vector<AnchorScene> gt;
+  std::map<std::string, std::vector<AnchorScene>> noisy;
+  double objects = 0, beds = 0, beds_wall = 0, ns = 0, ns_by_bed = 0, wall_items = 0, wall_items_ok = 0, lshape = 0;
+  std::map<std::string, double> class_counts;
+  for (const auto& p : plans) {
+    const std::string house_file = "houses/" + p.house_id + ".json";
+    writeJsonFileAtomic(opt.out / house_file, houseJson(p));
+    const std::string scene_id = p.house_id + "_" + p.room_instance;
+    result.scenes.push_back({scene_id, house_file, p.split, static_cast<int>(p.objects.size()), p.attempts});
+    result.candidates += p.candidates;
+    result.rejected += p.rejected;
+    splits[p.split].push_back(scene_id);
+    const auto boxes = boxesOf(p);
+    gt.push_back(anchorsOf(p, boxes));
+    for (const auto& prof : profiles)
+      noisy[prof.name].push_back(
+          anchorsOf(p, applyNoise(boxes, prof, mixSeed(mixSeed(opt.seed, static_cast<std::uint64_t>(p.index)),
+                                                        fnv1a("noise/" + prof.name)))));
+    // Statistics: how often the rules hold in the result.
+    objects += static_cast<double>(p.objects.size());
+    if (p.floor.size() > 4) ++lshape;
+    for (const auto& o : p.objects) {
+      class_counts["class_" + o.cls] += 1;
+      const glm::vec2 f = rotateQuarter(o.k, {0.f, 1.f});
+      const glm::vec2 back = glm::vec2(o.box.position.x, o.box.position.z) - f * o.box.size.z;
+      const bool at_wall = distanceToWalls(p.floor, back) <= 0.2f;
+      if (isBed(o.cls)) {
+        ++beds;
+        beds_wall += at_wall;
+      }
+      if (o.cls == "wardrobe" || o.cls == "bookshelf" || o.cls == "tv_stand") {
+        ++wall_items;
+        wall_items_ok += at_wall;
+      }
+      if (o.cls == "nightstand") {
+        ++ns;
+        // Beside a bed: next to its long side, in its head half.
+        bool beside = false;
+        for (const auto& b : p.objects) {
+          if (!isBed(b.cls)) continue;
+          const glm::vec3 l = b.box.toLocal(o.box.position);
+          beside = beside || (std::abs(l.x) <= b.box.size.x + o.box.size.x + 0.3f && std::abs(l.x) >= b.box.size.x &&
+                              l.z <= 0.f);
+        }
+        ns_by_bed += beside;
+      }
+    }
+    if (p.index < opt.ascii_views) result.ascii += asciiView(p);
+  }
+  const double n = static_cast<double>(plans.size());
+  result.stats["scenes"] = n;
+  result.stats["objects_per_scene_mean"] = objects / n;
+  result.stats["l_shaped_share"] = lshape / n;
+  if (beds > 0) result.stats["beds_against_wall_share"] = beds_wall / beds;
+  if (beds > 0) result.stats["beds_per_bedroom"] = beds / n;
+  if (ns > 0) result.stats["nightstands_beside_bed_share"] = ns_by_bed / ns;
+  if (wall_items > 0) result.stats["wardrobe_bookshelf_tv_against_wall_share"] = wall_items_ok / wall_items;
+  for (const auto& [k, v] : class_counts) result.stats[k] = v;
+  int mn = 1 << 30, mx = 0;
+  for (const auto& sc : result.scenes) {
+    mn = std::min(mn, sc.objects);
+    mx = std::max(mx, sc.objects);
+  }
+  result.stats["objects_min"] = mn;
+  result.stats["objects_max"] = mx;
+
+  writeJsonFileAtomic(opt.out / "holdout.json", Json{{"seed", opt.seed}, {"share", r6(opt.holdout_share)},
+                                                     {"models", std::move(holdout)}});
+  writeAnchors(opt.out / "anchors" / "gt.json", gt);
+  for (const auto& prof : profiles) writeAnchors(opt.out / "anchors" / (prof.name + ".json"), noisy[prof.name]);
+  Json stats = Json::object();
+  for (const auto& [k, v] : result.stats) stats[k] = r6(v);
+  writeJsonFileAtomic(opt.out / "synth.json",
+                      Json{{"room_type", opt.room_type},
+                           {"count", opt.count},
+                           {"seed", opt.seed},
+                           {"voxel_size", r6(s)},
+                           {"future", opt.future.string()},
+                           {"noise_profiles", profiles_path.string()},
+                           {"holdout_share", r6(opt.holdout_share)},
+                           {"val_share", r6(opt.val_share)},
+                           {"test_share", r6(opt.test_share)},
+                           {"stats", std::move(stats)}});
+  writeJsonFileAtomic(opt.out / "splits.json", splits);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace voxscene

@@ -1,0 +1,344 @@
+// synth: invariants of generated scenes, read back through the 3D-FRONT reader and the
+// room voxelizer, on a tiny CAD folder of inline boxes.
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <catch2/catch.hpp>
+#include <unistd.h>
+
+#include "test_meshes.h"
+#include "voxscene/config.h"
+#include "voxscene/io/anchors.h"
+#include "voxscene/io/class_table.h"
+#include "voxscene/io/front_reader.h"
+#include "voxscene/io/json_io.h"
+#include "voxscene/io/obj_io.h"
+#include "voxscene/synth/noise.h"
+#include "voxscene/synth/synth.h"
+#include "voxscene/voxel/room_voxelizer.h"
+
+using namespace voxscene;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path tempDir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("voxscene_test_synth_" + std::to_string(::getpid())) / name;
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+// A CAD folder of boxes: {id, category, width, height, depth} (metres, bottom at y = 0).
+fs::path tinyCad() {
+  static const fs::path root = [] {
+    const fs::path r = tempDir("cad");
+    struct M {
+      const char* id;
+      const char* category;
+      float w, h, d;
+    };
+    const M models[] = {
+        {"bed-a", "King-size Bed", 1.6f, 0.5f, 2.0f},      {"bed-b", "King-size Bed", 1.4f, 0.6f, 2.0f},
+        {"bed-c", "Single bed", 1.0f, 0.5f, 2.0f},         {"ns-a", "Nightstand", 0.45f, 0.5f, 0.4f},
+        {"ns-b", "Nightstand", 0.5f, 0.55f, 0.4f},         {"wardrobe-a", "Wardrobe", 1.2f, 2.0f, 0.6f},
+        {"wardrobe-b", "Wardrobe", 1.0f, 2.1f, 0.55f},     {"desk-a", "Desk", 1.2f, 0.75f, 0.6f},
+        {"chair-a", "Lounge Chair / Cafe Chair / Office Chair", 0.5f, 0.9f, 0.5f},
+        {"lamp-a", "Pendant Lamp", 0.4f, 0.5f, 0.4f},      {"lamp-b", "Ceiling Lamp", 0.5f, 0.15f, 0.5f},
+        {"sofa-a", "Three-Seat / Multi-seat Sofa", 2.0f, 0.8f, 0.9f},
+        {"ct-a", "Coffee Table", 1.0f, 0.45f, 0.6f},       {"tv-a", "TV Stand", 1.6f, 0.5f, 0.4f},
+        {"table-a", "Dining Table", 1.6f, 0.75f, 0.9f},    {"dchair-a", "Dining Chair", 0.45f, 0.9f, 0.5f},
+        {"book-a", "Book", 0.04f, 0.24f, 0.17f},           {"book-b", "Book", 0.03f, 0.2f, 0.15f},
+        {"bottle-a", "Bottle", 0.08f, 0.3f, 0.08f},        {"cup-a", "Cup", 0.09f, 0.1f, 0.09f},
+        {"bowl-a", "Bowl", 0.16f, 0.07f, 0.16f},           {"jar-a", "Jar", 0.1f, 0.16f, 0.1f},
+        {"plant-a", "Plant", 0.15f, 0.2f, 0.15f}};
+    Json info = Json::array();
+    for (const auto& m : models) {
+      fs::create_directories(r / m.id);
+      writeObj(r / m.id / "raw_model.obj", testmesh::box({-m.w / 2, 0, -m.d / 2}, {m.w / 2, m.h, m.d / 2}));
+      info.push_back(Json{{"model_id", m.id}, {"super-category", nullptr}, {"category", m.category},
+                          {"style", nullptr}, {"theme", nullptr}, {"material", nullptr}});
+    }
+    writeJsonFileAtomic(r / "model_info.json", info);
+    return r;
+  }();
+  return root;
+}
+
+SynthOptions options(const std::string& room_type, const fs::path& out, int count = 4, int threads = 2) {
+  SynthOptions o;
+  o.room_type = room_type;
+  o.count = count;
+  o.seed = 7;
+  o.future = tinyCad();
+  o.out = out;
+  o.threads = threads;
+  return o;
+}
+
+std::map<std::string, std::string> filesOf(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    std::ifstream in(e.path(), std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    out[fs::relative(e.path(), dir).string()] = ss.str();
+  }
+  return out;
+}
+
+// Reads every house of a synth output; checks one room a house and the anchors.
+std::vector<RoomScene> readAll(const fs::path& out, const std::string& room_type, const SynthResult& r) {
+  const FutureDatabase db = FutureDatabase::open(out / "future");
+  const ClassTable table = ClassTable::load(room_type);
+  const auto gt = readAnchors(out / "anchors" / "gt.json");
+  REQUIRE(gt.size() == r.scenes.size());
+  std::vector<RoomScene> scenes;
+  for (std::size_t i = 0; i < r.scenes.size(); ++i) {
+    FrontReadReport rep;
+    auto rooms = readFrontHouse(out / r.scenes[i].house_file, db, table, FrontReadOptions{room_type}, &rep);
+    REQUIRE(rooms.size() == 1);
+    CHECK(rep.skipped.empty());
+    const RoomScene& s = rooms[0];
+    CHECK(s.scene_id == r.scenes[i].scene_id);
+    CHECK(gt[i].scene_id == s.scene_id);
+    REQUIRE(gt[i].objects.size() == s.objects.size());
+    REQUIRE(gt[i].structure.size() == s.structure.size());
+    // The anchors are in the reader's room frame.
+    for (std::size_t k = 0; k < s.objects.size(); ++k) {
+      CHECK(gt[i].objects[k].category == s.objects[k].category);
+      CHECK(glm::length(gt[i].objects[k].position - s.objects[k].box.position) < 1e-3f);
+      CHECK(glm::length(gt[i].objects[k].size - s.objects[k].box.size) < 1e-3f);
+      CHECK(std::abs(wrapAngle(gt[i].objects[k].angle - s.objects[k].box.angle)) < 1e-3f);
+    }
+    REQUIRE(gt[i].floor.size() == s.floor.size());
+    CHECK(std::abs(gt[i].height - s.height) < 1e-4f);
+    scenes.push_back(std::move(rooms[0]));
+  }
+  return scenes;
+}
+
+// Every object keeps >= 95 % of its voxels in the room grid: nothing contested, nothing
+// in the walls. For shelves, voxels lost to the structure (the board under an item)
+// do not count; voxels lost to other items do.
+void checkVoxels(const RoomScene& s, const std::string& config, bool shelf) {
+  const ProjectConfig cfg = loadConfig(configsDir() / config);
+  const ClassTable table = ClassTable::load(s.room_type);
+  const RoomGrid g = voxelizeRoom(s, cfg.voxel, table.classes(), 1);
+  Lattice lat;
+  lat.voxel_size = cfg.voxel.voxel_size;
+  for (std::size_t i = 0; i < s.objects.size(); ++i) {
+    const OccupancyGrid occ = voxelizeMesh(s.objects[i].worldMesh(), lat, voxelizeOptions(cfg.voxel));
+    std::size_t in = 0, lost = 0;
+    for (int z = 0; z < occ.dims.z; ++z)
+      for (int y = 0; y < occ.dims.y; ++y)
+        for (int x = 0; x < occ.dims.x; ++x) {
+          if (!occ.data[occ.offset(x, y, z)]) continue;
+          const glm::ivec3 ijk = occ.lo + glm::ivec3(x, y, z);
+          if (!g.grid.contains(ijk)) continue;
+          ++in;
+          const std::int32_t id = g.grid.id(ijk);
+          if (id == static_cast<std::int32_t>(i) + 1) continue;
+          if (shelf && id == InstanceGrid::kStructure) continue;
+          ++lost;
+        }
+    INFO(s.scene_id << " object " << i << " (" << s.objects[i].category << "): " << lost << " of " << in
+                    << " voxels lost");
+    REQUIRE(in > 0);
+    CHECK(lost <= in / 20);
+  }
+}
+
+void checkInsideFloor(const RoomScene& s) {
+  for (const auto& o : s.objects)
+    for (const auto& c : o.box.corners()) {
+      INFO(s.scene_id << " " << o.category << " corner " << c.x << ", " << c.z);
+      // Corners pulled 1 mm towards the centre, so a box flush with a wall passes.
+      const glm::vec3 in = c + 0.001f * glm::normalize(o.box.position - c);
+      CHECK(pointInPolygon(s.floor, {in.x, in.z}));
+      CHECK(c.y >= -1e-4f);
+      CHECK(c.y <= s.height + 1e-4f);
+    }
+}
+
+}  // namespace
+
+TEST_CASE("synth bedrooms: readable, collision-free, inside the floor, a bed each", "[synth]") {
+  const fs::path out = tempDir("bedroom");
+  const SynthResult r = runSynth(options("bedroom", out, 5));
+  REQUIRE(r.scenes.size() == 5);
+  const auto scenes = readAll(out, "bedroom", r);
+  for (const auto& s : scenes) {
+    CHECK(s.objects.size() >= 3);
+    CHECK(s.objects.size() <= 13);
+    const int beds = static_cast<int>(std::count_if(s.objects.begin(), s.objects.end(), [](const SceneObject& o) {
+      return o.category == "double_bed" || o.category == "single_bed" || o.category == "kids_bed";
+    }));
+    CHECK(beds >= 1);
+    checkInsideFloor(s);
+    checkVoxels(s, "room_cpu.json", false);
+    // Lamps hang from the ceiling.
+    for (const auto& o : s.objects)
+      if (o.category == "pendant_lamp" || o.category == "ceiling_lamp")
+        CHECK(std::abs(o.box.position.y + o.box.size.y - s.height) < 1e-3f);
+  }
+  // Beds stand with their headboard (-Z, the back) at a wall.
+  CHECK(r.stats.at("beds_against_wall_share") == 1.0);
+  // Noisy anchors exist for every profile and read back.
+  for (const char* p : {"exact", "jitter", "heavy"}) {
+    const auto a = readAnchors(out / "anchors" / (std::string(p) + ".json"));
+    CHECK(a.size() == 5);
+  }
+}
+
+TEST_CASE("synth living and dining rooms read back collision-free", "[synth]") {
+  for (const char* rt : {"livingroom", "diningroom"}) {
+    const fs::path out = tempDir(rt);
+    const SynthResult r = runSynth(options(rt, out, 3));
+    const auto scenes = readAll(out, rt, r);
+    for (const auto& s : scenes) {
+      CHECK(s.objects.size() >= 3);
+      CHECK(s.objects.size() <= 21);
+      checkInsideFloor(s);
+      checkVoxels(s, "room_cpu.json", false);
+    }
+  }
+}
+
+TEST_CASE("synth shelves: items rest on boards, the shelf is structure", "[synth]") {
+  const fs::path out = tempDir("shelf");
+  const SynthResult r = runSynth(options("shelf", out, 3));
+  const auto scenes = readAll(out, "shelf", r);
+  for (const auto& s : scenes) {
+    REQUIRE(s.structure.size() == 1);
+    CHECK(s.structure[0].category == "largeshelf");
+    CHECK(s.objects.size() >= 3);
+    CHECK(s.objects.size() <= 20);
+    // Board tops: the y of upward faces of the shelf mesh.
+    const Mesh shelf = s.structure[0].worldMesh();
+    std::set<float> tops;
+    for (std::size_t t = 0; t < shelf.triangles.size(); ++t) {
+      const auto& tri = shelf.triangles[t];
+      const glm::vec3 a = shelf.vertices[tri.x], b = shelf.vertices[tri.y], c = shelf.vertices[tri.z];
+      const glm::vec3 n = glm::cross(b - a, c - a);
+      if (n.y > 0 && std::abs(n.x) < 1e-6f && std::abs(n.z) < 1e-6f) tops.insert(a.y);
+    }
+    const Box& sb = s.structure[0].box;
+    for (const auto& o : s.objects) {
+      const float bottom = o.box.position.y - o.box.size.y;
+      const bool on_board = std::any_of(tops.begin(), tops.end(), [&](float y) { return std::abs(y - bottom) < 2e-3f; });
+      INFO(s.scene_id << " " << o.category << " bottom " << bottom);
+      CHECK(on_board);
+      for (const auto& c : o.box.corners()) CHECK(sb.contains(c, 1e-3f));
+    }
+    checkVoxels(s, "shelf_cpu.json", true);
+  }
+  // The structure's mesh path in the anchors points at the written model.
+  const auto gt = readAnchors(out / "anchors" / "gt.json");
+  REQUIRE(!gt[0].structure.empty());
+  CHECK(fs::exists(gt[0].structure[0].mesh));
+}
+
+TEST_CASE("synth is deterministic in the seed, whatever the threads", "[synth]") {
+  const fs::path a = tempDir("det_a"), b = tempDir("det_b"), c = tempDir("det_c");
+  runSynth(options("bedroom", a, 4, 1));
+  runSynth(options("bedroom", b, 4, 2));
+  auto oc = options("bedroom", c, 4, 2);
+  oc.seed = 8;
+  runSynth(oc);
+  const auto fa = filesOf(a), fb = filesOf(b), fc = filesOf(c);
+  REQUIRE(fa.size() == fb.size());
+  for (const auto& [name, bytes] : fa) {
+    INFO(name);
+    REQUIRE(fb.count(name));
+    CHECK(fb.at(name) == bytes);
+  }
+  CHECK(fa.at("anchors/gt.json") != fc.at("anchors/gt.json"));
+}
+
+TEST_CASE("synth splits and the model hold-out", "[synth]") {
+  const fs::path out = tempDir("splits");
+  auto o = options("bedroom", out, 10);
+  o.holdout_share = 0.5f;
+  const SynthResult r = runSynth(o);
+  const Json splits = readJsonFile(out / "splits.json");
+  CHECK(splits["train"].size() + splits["val"].size() + splits["test"].size() == 10);
+  CHECK(splits["test"].size() >= 1);
+  CHECK(splits["val"].size() >= 1);
+  const Json holdout = readJsonFile(out / "holdout.json");
+  std::set<std::string> held;
+  for (const auto& [cls, ids] : holdout["models"].items())
+    for (const auto& id : ids) held.insert(id.get<std::string>());
+  CHECK(!held.empty());
+  const FutureDatabase db = FutureDatabase::open(out / "future");
+  const ClassTable table = ClassTable::load("bedroom");
+  for (const auto& sc : r.scenes) {
+    if (sc.split == "test") continue;
+    for (const auto& room : readFrontHouse(out / sc.house_file, db, table, FrontReadOptions{"bedroom"}))
+      for (const auto& obj : room.objects) {
+        INFO(sc.scene_id << " uses " << obj.model_id);
+        CHECK(held.count(obj.model_id) == 0);
+      }
+  }
+}
+
+TEST_CASE("synth rejects bad options and CAD folders without the needed classes", "[synth]") {
+  const fs::path out = tempDir("bad");
+  auto o = options("kitchen", out);
+  CHECK_THROWS_AS(runSynth(o), ConfigError);
+  o = options("bedroom", out);
+  o.count = 0;
+  CHECK_THROWS_AS(runSynth(o), ConfigError);
+  // The front_tiny fixture has beds but no sofa.
+  o = options("livingroom", out);
+  o.future = fs::path(VOXSCENE_TEST_DATA) / "front_tiny" / "future";
+  CHECK_THROWS_WITH(runSynth(o), Catch::Contains("sofa"));
+}
+
+TEST_CASE("noise profiles: exact is the identity, heavy flips and pushes", "[synth]") {
+  const auto profiles = loadNoiseProfiles(configsDir() / "noise_profiles.json");
+  auto find = [&](const std::string& n) {
+    return *std::find_if(profiles.begin(), profiles.end(), [&](const NoiseProfile& p) { return p.name == n; });
+  };
+  std::vector<Box> boxes;
+  for (int i = 0; i < 40; ++i) {
+    Box b;
+    b.position = glm::vec3(0.7f * (i % 8), 0.4f, 0.9f * (i / 8));
+    b.size = glm::vec3(0.3f, 0.4f, 0.2f);
+    b.category = "nightstand";
+    boxes.push_back(b);
+  }
+  const auto exact = applyNoise(boxes, find("exact"), 1);
+  for (std::size_t i = 0; i < boxes.size(); ++i) CHECK(exact[i].position == boxes[i].position);
+  const auto j1 = applyNoise(boxes, find("jitter"), 1), j2 = applyNoise(boxes, find("jitter"), 1);
+  double moved = 0;
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    CHECK(j1[i].position == j2[i].position);  // seeded
+    moved += glm::length(j1[i].position - boxes[i].position);
+    CHECK(std::abs(wrapAngle(j1[i].angle)) < 0.3f);  // no flips in jitter
+  }
+  CHECK(moved / boxes.size() > 0.01);
+  CHECK(moved / boxes.size() < 0.2);
+  const auto h = applyNoise(boxes, find("heavy"), 3);
+  int flips = 0;
+  for (const auto& b : h) flips += std::abs(wrapAngle(b.angle)) > 0.9f;
+  CHECK(flips >= 1);
+  CHECK(flips <= 20);
+}
+
+TEST_CASE("bad noise profile files are ConfigErrors naming the key", "[synth]") {
+  const fs::path dir = tempDir("noise");
+  writeJsonFileAtomic(dir / "a.json", Json{{"profiles", Json::array({Json{{"name", "x"}, {"flip_prob", 2.0}}})}});
+  CHECK_THROWS_WITH(loadNoiseProfiles(dir / "a.json"), Catch::Contains("flip_prob"));
+  writeJsonFileAtomic(dir / "b.json", Json{{"profiles", Json::array({Json{{"name", "x"}, {"sigma", 1.0}}})}});
+  CHECK_THROWS_WITH(loadNoiseProfiles(dir / "b.json"), Catch::Contains("sigma"));
+}
+
+TEST_CASE("shelf rooms are selected by type", "[synth][front]") {
+  CHECK(roomTypeMatches("Shelf", "shelf"));
+  CHECK_FALSE(roomTypeMatches("Bedroom", "shelf"));
+}
