@@ -342,3 +342,25 @@ TEST_CASE("shelf rooms are selected by type", "[synth][front]") {
   CHECK(roomTypeMatches("Shelf", "shelf"));
   CHECK_FALSE(roomTypeMatches("Bedroom", "shelf"));
 }
+
+// The same invariants on the real Sweet Home 3D models (the CAD folder of the preamble,
+// $VOXSCENE_CAD or /tmp/cad); skipped where it does not exist.
+TEST_CASE("synth on the real CAD folder keeps the invariants", "[synth][.slow]") {
+  const char* env = std::getenv("VOXSCENE_CAD");
+  const fs::path cad = env && *env ? fs::path(env) : fs::path("/tmp/cad");
+  if (!fs::exists(cad / "model_info.json")) {
+    WARN("no CAD folder at " << cad.string() << ": skipped");
+    return;
+  }
+  for (const char* rt : {"bedroom", "livingroom", "diningroom", "shelf"}) {
+    const fs::path out = tempDir(std::string("real_") + rt);
+    auto o = options(rt, out, 6);
+    o.future = cad;
+    const SynthResult r = runSynth(o);
+    const auto scenes = readAll(out, rt, r);
+    for (const auto& s : scenes) {
+      checkInsideFloor(s);
+      checkVoxels(s, std::string(rt) == "shelf" ? "shelf_cpu.json" : "room_cpu.json", std::string(rt) == "shelf");
+    }
+  }
+}
