@@ -46,16 +46,48 @@ struct BlockConfig {
   void validate(const std::string& where) const;
 };
 
+// CAD retrieval (Method: "Anisotropy Asset Retrieval", "Style Clustering").
+struct RetrieveConfig {
+  // K_A: assets (and queries) are compared in the unit cube at K_A^3. The paper's
+  // K_A is unstated; 32 resolves legs and backrests of the 3D-FRONT classes and
+  // keeps an asset's distance grid at 64 KB. Part of the asset index's key.
+  int asset_resolution = 32;
+  // Gaussian tolerance of the Soft Chamfer Score, K_A voxels: one voxel forgives the
+  // discretisation noise of the generated voxels without blurring shapes together.
+  float sigma = 1.0f;
+  // t_a: a candidate is discarded when the per-axis scale factors that fit it to the
+  // box differ by more than this factor (max_a f_a / min_a f_a, f_a = box / asset
+  // half extent; uniform scaling is free). 1.5 allows a chair 22 % wider and 18 %
+  // lower than its model before it is rejected as visibly stretched.
+  float anisotropy_threshold = 1.5f;
+  float style_iou = 0.3f;         // t_IoU (paper, 3D-FRONT)
+  float style_size_ratio = 1.1f;  // t_s: axis-wise size ratio of two instances (paper)
+  int top_k = 5;                  // ranked candidates kept per object (for later choosers)
+
+  template <class V>
+  void visit(V& v) {
+    v("asset_resolution", asset_resolution);
+    v("sigma", sigma);
+    v("anisotropy_threshold", anisotropy_threshold);
+    v("style_iou", style_iou);
+    v("style_size_ratio", style_size_ratio);
+    v("top_k", top_k);
+  }
+  void validate(const std::string& where) const;
+};
+
 struct ProjectConfig {
   std::string name = "room_cpu";
   VoxelConfig voxel;
   BlockConfig block;
+  RetrieveConfig retrieve;
 
   template <class V>
   void visit(V& v) {
     v("name", name);
     v.section("voxel", voxel);
     v.section("block", block);
+    v.section("retrieve", retrieve);
   }
   void validate(const std::string& where) const;
 };

@@ -1,4 +1,4 @@
-// `voxscene assets <tool>`: CAD database tools. Nested subcommands: import-sh3d.
+// `voxscene assets <tool>`: CAD database tools. Nested subcommands: import-sh3d, index.
 #include <iostream>
 #include <memory>
 
@@ -7,6 +7,8 @@
 #include "cli/command.h"
 #include "voxscene/assets/sh3d_import.h"
 #include "voxscene/error.h"
+#include "voxscene/io/future_db.h"
+#include "voxscene/retrieve/asset_index.h"
 
 namespace voxscene::cli {
 
@@ -38,7 +40,7 @@ void runImportSh3d(const ImportSh3dFlags& f) {
 
 }  // namespace
 
-Action setupAssets(CLI::App& sub, const CommonOptions&) {
+Action setupAssets(CLI::App& sub, const CommonOptions& common) {
   sub.require_subcommand(1);
   auto flags = std::make_shared<ImportSh3dFlags>();
   CLI::App* imp = sub.add_subcommand("import-sh3d", "Convert Sweet Home 3D catalogs (.sh3f) into a CAD folder");
@@ -49,8 +51,24 @@ Action setupAssets(CLI::App& sub, const CommonOptions&) {
   imp->add_option("--classes", flags->classes, "Model id -> category table (default configs/sh3d_classes.json)");
   imp->add_flag("--only-classified,!--all-models", flags->only_classified,
                 "Write only models whose category maps to a class (default on; --all-models writes every model)");
-  return [flags, imp] {
+  auto index_future = std::make_shared<std::string>(), index_out = std::make_shared<std::string>();
+  CLI::App* idx = sub.add_subcommand("index", "Build the retrieval index of a CAD folder (unit-space grids at K_A^3)");
+  idx->add_option("--future", *index_future, "3D-FUTURE-format CAD folder")->required();
+  idx->add_option("--out", *index_out, "Index file to write")->required();
+  return [flags, imp, idx, index_future, index_out, &common] {
     if (imp->parsed()) runImportSh3d(*flags);
+    if (idx->parsed()) {
+      const ProjectConfig cfg = resolveConfig(common);
+      const FutureDatabase db = FutureDatabase::open(*index_future);
+      AssetIndexBuildReport rep;
+      const AssetIndex index = AssetIndex::build(db, cfg, common.threads, &rep);
+      index.save(*index_out);
+      std::cout << nlohmann::json{{"out", *index_out}, {"models", rep.models}, {"indexed", rep.indexed},
+                                  {"unclassified", rep.unclassified}, {"failed", rep.failed},
+                                  {"resolution", index.resolution()}, {"key", index.key()},
+                                  {"seconds", rep.seconds}}.dump()
+                << "\n";
+    }
   };
 }
 

@@ -43,5 +43,8 @@ Action setupAssets(CLI::App& sub, const CommonOptions& common);
 Action setupVoxelize(CLI::App& sub, const CommonOptions& common);
 Action setupVoxelizeMesh(CLI::App& sub, const CommonOptions& common);
 Action setupSynth(CLI::App& sub, const CommonOptions& common);
+Action setupRender(CLI::App& sub, const CommonOptions& common);
+Action setupRetrieve(CLI::App& sub, const CommonOptions& common);
+Action setupGtResult(CLI::App& sub, const CommonOptions& common);
 
 }  // namespace voxscene::cli

@@ -112,9 +112,20 @@ void BlockConfig::validate(const std::string& w) const {
             "each component must be in [0, size/2)");
 }
 
+void RetrieveConfig::validate(const std::string& w) const {
+  // Squared grid distances are stored as uint16: 3 (K_A - 1)^2 must stay below 65536.
+  require(asset_resolution >= 8 && asset_resolution <= 128, w + ".asset_resolution", "must be in [8, 128]");
+  require(sigma > 0.f && sigma <= 16.f, w + ".sigma", "must be in (0, 16] voxels");
+  require(anisotropy_threshold >= 1.f, w + ".anisotropy_threshold", "must be at least 1");
+  require(style_iou >= 0.f && style_iou <= 1.f, w + ".style_iou", "must be in [0, 1]");
+  require(style_size_ratio >= 1.f, w + ".style_size_ratio", "must be at least 1");
+  require(top_k >= 1, w + ".top_k", "must be at least 1");
+}
+
 void ProjectConfig::validate(const std::string& w) const {
   voxel.validate(w + ".voxel");
   block.validate(w + ".block");
+  retrieve.validate(w + ".retrieve");
 }
 
 ProjectConfig configFromJson(const Json& j, const std::string& origin) {

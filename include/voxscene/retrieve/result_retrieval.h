@@ -1,0 +1,47 @@
+// `voxscene retrieve` and `voxscene gt-result` as library calls over result folders
+// (FORMATS.md §5: objects.json + layout.vdb).
+//
+// objects.json is edited as JSON, not re-serialised from a struct, so that keys of other
+// stages (and "gt_model_id" of gt-result folders) survive.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "voxscene/config.h"
+#include "voxscene/retrieve/asset_index.h"
+#include "voxscene/retrieve/retriever.h"
+
+namespace voxscene {
+
+struct ResultRetrievalStats {
+  int objects = 0;     // in objects.json
+  int placed = 0;      // status "placed": the ones retrieval fills in
+  int retrieved = 0;   // given an asset
+  int fallbacks = 0;   // no candidate within t_a: least distorted model
+  int no_model = 0;    // class without any model in the index (left without asset)
+  int clustered = 0;   // took another member's model through style clustering
+  int gt_known = 0;    // objects with "gt_model_id"
+  int gt_top1 = 0;     // ... whose retrieved model is that one
+  double ms_query = 0;     // building the unit shapes of the queries
+  double ms_retrieve = 0;  // ranking, clustering, placement
+  ResultRetrievalStats& operator+=(const ResultRetrievalStats& o);
+};
+
+// Fills `asset` {model_id, path (absolute), score} and `matrix` (row-major 4x4) of every
+// placed object of the result folder `dir` and rewrites objects.json atomically. The
+// chamfer method uses each object's `box` (else its anchor) and its voxels in
+// layout.vdb (instance id index + 1); the size method the anchor. Throws IoError naming
+// the file when objects.json or layout.vdb is missing, or when a chosen asset's
+// raw_model.obj is gone; FormatError naming the file and key for malformed JSON.
+ResultRetrievalStats retrieveResultFolder(const std::filesystem::path& dir, const AssetIndex& index,
+                                          const ProjectConfig& cfg, const RetrieveOptions& opt);
+
+// Turns a `voxscene voxelize` room folder (grid.vdb + objects.json sidecar) into a
+// result folder at `out`: layout.vdb = grid.vdb, box = anchor = the ground-truth box,
+// status "placed" (or "empty" for objects without voxels), "gt_model_id" kept. Written
+// under a temporary name and renamed into place (an existing `out` is replaced).
+// Returns the number of objects.
+int gtResultFromRoomFolder(const std::filesystem::path& room_dir, const std::filesystem::path& out);
+
+}  // namespace voxscene

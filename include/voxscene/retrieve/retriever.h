@@ -1,0 +1,108 @@
+// CAD retrieval for generated (or ground-truth) voxel objects (Method, "Anisotropy
+// Asset Retrieval" and "Style Clustering").
+//
+// Per object: its voxels are resampled into the canonical unit space of its box
+// (inverse yaw, then the box's half extents scaled per axis onto the unit cube, K_A^3
+// cells: queryShapeFromGrid). Candidates are the index's assets of the object's class
+// for the room type. A candidate is discarded when fitting it to the box would distort
+// it more than t_a (anisotropy() below); the rest are ranked by the Soft Chamfer Score.
+// When no candidate survives the threshold the least distorted one is used, with a
+// warning: an object always gets a model when its class has any.
+//
+// Style clustering: within a class, two objects are connected when the occupancy IoU of
+// their unit shapes exceeds t_IoU and every axis-wise ratio of their box sizes is within
+// t_s; each connected component takes the top-1 model of its best-scoring member.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "voxscene/config.h"
+#include "voxscene/geometry/box.h"
+#include "voxscene/retrieve/asset_index.h"
+#include "voxscene/retrieve/soft_chamfer.h"
+#include "voxscene/voxel/instance_grid.h"
+
+namespace voxscene {
+
+// The distortion of scaling an asset of half extents `asset_half` to `box_half`
+// (both metres, canonical axes): with f_a = box_half[a] / asset_half[a],
+// max_a f_a / min_a f_a. 1 for any uniform scaling; 2 when one axis must stretch twice
+// as much as another. Half extents below 1 mm count as 1 mm.
+float anisotropy(const glm::vec3& box_half, const glm::vec3& asset_half);
+
+// Unit shape of instance `id` of `grid` inside `box` (room frame): cell (x,y,z) is
+// occupied when the room voxel containing the room-frame image of its centre,
+// box.toWorld(((x,y,z) + 0.5) / K * 2 - 1) * box.size), holds `id`.
+UnitShape queryShapeFromGrid(const InstanceGrid& grid, std::int32_t id, const Box& box, int resolution);
+
+// Raw model vertices -> room frame: scales the asset's bounding box onto `box`
+// (per axis), rotates by box.angle, centres at box.position.
+glm::mat4 placementMatrix(const IndexedAsset& asset, const Box& box);
+
+enum class RetrievalMethod { kChamfer, kSize };
+
+struct RetrievalObject {
+  std::string category;  // class of the room type's vocabulary
+  Box box;               // room frame: the target of scaling and placement
+  UnitShape shape;       // queryShapeFromGrid (may be empty: then ranked by size)
+};
+
+struct RankedCandidate {
+  int asset = -1;         // index into AssetIndex::assets()
+  double score = 0.0;     // Soft Chamfer Score (kSize: -L2 distance of half sizes)
+  float anisotropy = 1.f;
+};
+
+struct Placement {
+  int asset = -1;                    // -1: the class has no model in the index
+  double score = 0.0;                // S of this object against the chosen model
+  bool fallback = false;             // no candidate passed t_a: least distorted one
+  int cluster = -1;                  // style cluster (index of its representative), or -1
+  std::vector<RankedCandidate> top;  // up to top_k, best first
+  glm::mat4 matrix{1.f};             // placementMatrix(chosen, box)
+};
+
+struct RetrieveOptions {
+  RetrievalMethod method = RetrievalMethod::kChamfer;
+  DistanceBackend backend = DistanceBackend::kDistanceTransform;
+  bool style_cluster = true;  // only with kChamfer
+};
+
+class Retriever {
+ public:
+  // `index` must outlive the retriever. Throws ConfigError when the index's resolution
+  // differs from cfg.asset_resolution.
+  Retriever(const AssetIndex& index, std::string room_type, const RetrieveConfig& cfg);
+
+  const AssetIndex& index() const { return index_; }
+  // Indices of the assets of a class for this room type (empty if none).
+  const std::vector<int>& candidates(const std::string& cls) const;
+
+  // Candidates of `cls` that pass t_a for `box_half`, ranked by S (best first, ties by
+  // asset order); when none pass, the least distorted one alone with *fallback = true.
+  std::vector<RankedCandidate> rank(const UnitShape& query, const std::string& cls, const glm::vec3& box_half,
+                                    DistanceBackend backend = DistanceBackend::kDistanceTransform,
+                                    bool* fallback = nullptr) const;
+  // The baseline: the candidate whose half size is nearest to `box_half` in L2.
+  std::vector<RankedCandidate> rankBySize(const std::string& cls, const glm::vec3& box_half) const;
+
+  // Retrieval for every object of a scene, with style clustering when asked.
+  std::vector<Placement> retrieve(const std::vector<RetrievalObject>& objects, const RetrieveOptions& opt) const;
+
+  // Style clusters: per object the index of its component's first member, or -1 for
+  // objects of classes with no candidate. Exposed for tests.
+  std::vector<int> styleComponents(const std::vector<RetrievalObject>& objects) const;
+
+ private:
+  const AssetIndex& index_;
+  std::string room_type_;
+  RetrieveConfig cfg_;
+  GaussianTable table_;
+  std::map<std::string, std::vector<int>> by_class_;
+};
+
+}  // namespace voxscene

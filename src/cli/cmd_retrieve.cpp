@@ -1,0 +1,98 @@
+// `voxscene retrieve`: CAD models for the placed objects of result folders.
+// `voxscene gt-result`: a `voxelize` room folder as a result folder (ground truth), so
+// retrieval can be measured before `generate` exists.
+#include <iostream>
+
+#include <spdlog/spdlog.h>
+
+#include "cli/command.h"
+#include "voxscene/error.h"
+#include "voxscene/retrieve/asset_index.h"
+#include "voxscene/retrieve/result_retrieval.h"
+
+namespace voxscene::cli {
+namespace fs = std::filesystem;
+namespace {
+
+// `dir` itself when it holds `marker`, else its sub-folders that do (sorted).
+std::vector<fs::path> foldersWith(const fs::path& dir, const char* marker) {
+  if (fs::exists(dir / marker)) return {dir};
+  std::vector<fs::path> out;
+  if (fs::is_directory(dir))
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.is_directory() && fs::exists(e.path() / marker)) out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  if (out.empty()) throw IoError(dir.string() + ": no " + marker + " in it or in its sub-folders");
+  return out;
+}
+
+}  // namespace
+
+Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
+  struct Args {
+    std::string result, index, method = "chamfer", distance = "edt";
+    bool no_style_cluster = false;
+  };
+  auto a = std::make_shared<Args>();
+  sub.add_option("--result", a->result, "Result folder, or a folder of them")->required();
+  sub.add_option("--index", a->index, "Asset index (voxscene assets index)")->required();
+  sub.add_option("--method", a->method, "chamfer (Soft Chamfer, the paper) | size (nearest half size)")
+      ->check(CLI::IsMember({"chamfer", "size"}));
+  sub.add_option("--distance", a->distance, "edt (distance transforms, default) | flann (kd-tree reference)")
+      ->check(CLI::IsMember({"edt", "flann"}));
+  sub.add_flag("--no-style-cluster", a->no_style_cluster, "Disable style clustering (ablation)");
+  return [a, &common] {
+    const ProjectConfig cfg = resolveConfig(common);
+    const auto t0 = std::chrono::steady_clock::now();
+    const AssetIndex index = AssetIndex::load(a->index, cfg);
+    const double ms_load = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    spdlog::info("retrieve: index {} ({} models, K={}) loaded in {:.0f} ms", a->index, index.assets().size(),
+                 index.resolution(), ms_load);
+    RetrieveOptions opt;
+    opt.method = a->method == "size" ? RetrievalMethod::kSize : RetrievalMethod::kChamfer;
+    opt.backend = a->distance == "flann" ? DistanceBackend::kKdTree : DistanceBackend::kDistanceTransform;
+    opt.style_cluster = !a->no_style_cluster;
+    ResultRetrievalStats total;
+    const auto dirs = foldersWith(a->result, "objects.json");
+    for (const auto& d : dirs) total += retrieveResultFolder(d, index, cfg, opt);
+    const double per = total.placed ? (total.ms_query + total.ms_retrieve) / total.placed : 0.0;
+    nlohmann::json j = {{"folders", dirs.size()},
+                        {"method", a->method},
+                        {"distance", a->distance},
+                        {"style_cluster", opt.style_cluster},
+                        {"objects", total.objects},
+                        {"placed", total.placed},
+                        {"retrieved", total.retrieved},
+                        {"fallbacks", total.fallbacks},
+                        {"no_model", total.no_model},
+                        {"clustered", total.clustered},
+                        {"index_load_ms", ms_load},
+                        {"ms_per_object", per},
+                        {"ms_query_per_object", total.placed ? total.ms_query / total.placed : 0.0},
+                        {"ms_rank_per_object", total.placed ? total.ms_retrieve / total.placed : 0.0}};
+    if (total.gt_known) {
+      j["gt_known"] = total.gt_known;
+      j["gt_top1"] = total.gt_top1;
+      j["gt_top1_rate"] = static_cast<double>(total.gt_top1) / total.gt_known;
+    }
+    std::cout << j.dump() << "\n";
+  };
+}
+
+Action setupGtResult(CLI::App& sub, const CommonOptions&) {
+  struct Args {
+    std::string grid, out;
+  };
+  auto a = std::make_shared<Args>();
+  sub.add_option("--grid", a->grid, "A `voxscene voxelize` room folder, or its output folder of rooms")->required();
+  sub.add_option("--out", a->out, "Result folder (or a folder of them, one per room)")->required();
+  return [a] {
+    const auto rooms = foldersWith(a->grid, "grid.vdb");
+    int objects = 0;
+    const bool single = rooms.size() == 1 && rooms[0] == fs::path(a->grid);
+    for (const auto& r : rooms) objects += gtResultFromRoomFolder(r, single ? fs::path(a->out) : a->out / r.filename());
+    std::cout << "gt-result: " << rooms.size() << " result folders (" << objects << " objects) in " << a->out << "\n";
+  };
+}
+
+}  // namespace voxscene::cli

@@ -1,0 +1,251 @@
+#include "voxscene/retrieve/asset_index.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include <spdlog/fmt/fmt.h>
+#include <spdlog/spdlog.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include "voxscene/error.h"
+#include "voxscene/io/atomic_file.h"
+#include "voxscene/io/class_table.h"
+#include "voxscene/io/future_db.h"
+#include "voxscene/io/json_io.h"
+#include "voxscene/util/progress.h"
+#include "voxscene/voxel/room_voxelizer.h"
+
+namespace voxscene {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr char kMagic[8] = {'V', 'O', 'X', 'S', 'I', 'D', 'X', '1'};
+
+std::uint64_t fnv1a(const std::string& bytes) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+std::string hex(std::uint64_t v) { return fmt::format("{:016x}", v); }
+
+std::vector<ClassTable> allClassTables() {
+  std::vector<ClassTable> tables;
+  const fs::path dir = configsDir() / "classes";
+  std::vector<fs::path> files;
+  if (fs::is_directory(dir))
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().extension() == ".json") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) tables.push_back(ClassTable::fromFile(f));
+  if (tables.empty()) throw ConfigError("assets index: no class tables in " + dir.string());
+  return tables;
+}
+
+Json vec3Json(const glm::vec3& v) { return {v.x, v.y, v.z}; }
+
+}  // namespace
+
+std::string assetIndexKey(const ProjectConfig& cfg) {
+  const VoxelizeOptions o = voxelizeOptions(cfg.voxel);
+  const std::string what = fmt::format("asset_resolution={};surface_band={};parity={};hole_fill={}",
+                                       cfg.retrieve.asset_resolution, o.surface_band, o.parity, o.hole_fill);
+  return hex(fnv1a(what));
+}
+
+std::string fileHash(const fs::path& path) { return hex(fnv1a(readFileBytes(path))); }
+
+std::string assetClass(const IndexedAsset& a, const std::string& room_type) {
+  auto it = a.classes.find(room_type);
+  return it == a.classes.end() ? std::string() : it->second;
+}
+
+UnitShape voxelizeUnitShape(const Mesh& mesh, int k, const VoxelizeOptions& opt, Aabb* bounds) {
+  const Aabb b = mesh.bounds();
+  if (bounds) *bounds = b;
+  std::vector<std::uint8_t> occ(static_cast<std::size_t>(k) * k * k, 0);
+  if (b.empty()) return UnitShape::fromOccupancy(occ, k);
+  // Per-axis map of the bounding box onto [0, K]^3 (cell units, lattice of size 1).
+  const glm::vec3 ext = glm::max(b.extent(), glm::vec3(1e-3f));
+  const glm::vec3 lo = b.centre() - 0.5f * ext;
+  Mesh unit = mesh;
+  for (auto& v : unit.vertices) v = (v - lo) / ext * static_cast<float>(k);
+  Lattice lat;
+  lat.voxel_size = 1.f;
+  const OccupancyGrid g = voxelizeMesh(unit, lat, opt);
+  for (int z = 0; z < k; ++z)
+    for (int y = 0; y < k; ++y)
+      for (int x = 0; x < k; ++x) occ[(static_cast<std::size_t>(z) * k + y) * k + x] = g.get({x, y, z}, 0);
+  return UnitShape::fromOccupancy(occ, k);
+}
+
+AssetIndex AssetIndex::build(const FutureDatabase& db, const ProjectConfig& cfg, int threads,
+                             AssetIndexBuildReport* report) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<ClassTable> tables = allClassTables();
+  AssetIndexBuildReport rep;
+  rep.models = static_cast<int>(db.models().size());
+
+  // Models whose category has a class in some room type.
+  std::vector<IndexedAsset> todo;
+  for (const FutureModel& m : db.models()) {
+    IndexedAsset a;
+    a.model_id = m.model_id;
+    a.category = normaliseCategory(m.category);
+    a.obj_path = fs::absolute(m.obj_path);
+    for (const ClassTable& t : tables)
+      if (auto c = t.classOf(m.category)) a.classes[t.roomType()] = *c;
+    if (a.classes.empty()) {
+      ++rep.unclassified;
+      continue;
+    }
+    todo.push_back(std::move(a));
+  }
+
+  const int k = cfg.retrieve.asset_resolution;
+  const VoxelizeOptions vopt = voxelizeOptions(cfg.voxel);
+  std::vector<char> ok(todo.size(), 0);
+  Progress progress("assets index", todo.size());
+  {
+    const int n = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n));
+    tbb::parallel_for(std::size_t(0), todo.size(), [&](std::size_t i) {
+      IndexedAsset& a = todo[i];
+      try {
+        const auto mesh = db.loadMesh(a.model_id);
+        Aabb b;
+        a.shape = voxelizeUnitShape(*mesh, k, vopt, &b);
+        if (b.empty() || a.shape.empty()) throw FormatError(a.obj_path.string() + ": empty mesh");
+        a.centre = b.centre();
+        a.half_size = 0.5f * b.extent();
+        ok[i] = 1;
+      } catch (const Error& e) {
+        spdlog::warn("assets index: skipping {}: {}", a.model_id, e.what());
+      }
+      progress.step();
+    });
+  }
+  progress.done();
+
+  AssetIndex idx;
+  idx.resolution_ = k;
+  idx.key_ = assetIndexKey(cfg);
+  idx.future_root_ = fs::absolute(db.root());
+  idx.model_info_hash_ = fileHash(db.root() / "model_info.json");
+  for (std::size_t i = 0; i < todo.size(); ++i) {
+    if (ok[i])
+      idx.assets_.push_back(std::move(todo[i]));
+    else
+      ++rep.failed;
+  }
+  rep.indexed = static_cast<int>(idx.assets_.size());
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (report) *report = rep;
+  return idx;
+}
+
+AssetIndex AssetIndex::fromAssets(std::vector<IndexedAsset> assets, int resolution, std::string key) {
+  AssetIndex idx;
+  idx.resolution_ = resolution;
+  idx.key_ = std::move(key);
+  for (const auto& a : assets) VOX_CHECK_EQ(a.shape.resolution, resolution);
+  idx.assets_ = std::move(assets);
+  return idx;
+}
+
+void AssetIndex::save(const fs::path& path) const {
+  Json models = Json::array();
+  for (const auto& a : assets_)
+    models.push_back({{"model_id", a.model_id},
+                      {"category", a.category},
+                      {"classes", a.classes},
+                      {"centre", vec3Json(a.centre)},
+                      {"half_size", vec3Json(a.half_size)},
+                      {"voxels", a.shape.points.size()}});
+  const Json header = {{"format", "voxscene-asset-index"}, {"version", 1},
+                       {"resolution", resolution_},        {"key", key_},
+                       {"future_root", future_root_.string()}, {"model_info_hash", model_info_hash_},
+                       {"models", models}};
+  const std::string h = header.dump();
+  std::string bytes(kMagic, 8);
+  const std::uint64_t n = h.size();
+  bytes.append(reinterpret_cast<const char*>(&n), 8);
+  bytes += h;
+  const std::size_t cells = static_cast<std::size_t>(resolution_) * resolution_ * resolution_;
+  for (const auto& a : assets_) {
+    VOX_CHECK_EQ(a.shape.sq_dist.size(), cells);
+    bytes.append(reinterpret_cast<const char*>(a.shape.sq_dist.data()), cells * sizeof(std::uint16_t));
+  }
+  writeFileAtomic(path, bytes);
+}
+
+AssetIndex AssetIndex::load(const fs::path& path, const ProjectConfig& cfg) {
+  const std::string where = "asset index " + path.string();
+  if (!fs::exists(path))
+    throw IoError(where + ": no such file (build it with `voxscene assets index --future DIR --out " + path.string() +
+                  "`)");
+  const std::string bytes = readFileBytes(path);
+  if (bytes.size() < 16 || std::memcmp(bytes.data(), kMagic, 8) != 0)
+    throw FormatError(where + ": not an asset index (bad magic)");
+  std::uint64_t n = 0;
+  std::memcpy(&n, bytes.data() + 8, 8);
+  if (n > bytes.size() - 16) throw FormatError(where + ": truncated header");
+  const Json h = parseJson(bytes.substr(16, n), where);
+  const auto str = [&](const char* key) {
+    const Json& v = requireKey(h, key, where);
+    if (!v.is_string()) throw FormatError(where + ": '" + key + "' must be a string");
+    return v.get<std::string>();
+  };
+  if (str("format") != "voxscene-asset-index") throw FormatError(where + ": format is not voxscene-asset-index");
+  AssetIndex idx;
+  idx.resolution_ = requireKey(h, "resolution", where).get<int>();
+  idx.key_ = str("key");
+  idx.future_root_ = str("future_root");
+  idx.model_info_hash_ = str("model_info_hash");
+
+  // Staleness: config, then the CAD folder.
+  if (idx.key_ != assetIndexKey(cfg) || idx.resolution_ != cfg.retrieve.asset_resolution)
+    throw ConfigError(where + ": stale, built with another config (resolution " + std::to_string(idx.resolution_) +
+                      ", key " + idx.key_ + "; this config: resolution " +
+                      std::to_string(cfg.retrieve.asset_resolution) + ", key " + assetIndexKey(cfg) +
+                      "); rebuild it with `voxscene assets index`");
+  const fs::path info = idx.future_root_ / "model_info.json";
+  if (!fs::exists(info))
+    throw ConfigError(where + ": stale, its CAD folder's " + info.string() + " is gone; rebuild the index");
+  if (fileHash(info) != idx.model_info_hash_)
+    throw ConfigError(where + ": stale, " + info.string() + " changed since the index was built; rebuild it");
+
+  const Json& models = requireKey(h, "models", where);
+  const std::size_t cells = static_cast<std::size_t>(idx.resolution_) * idx.resolution_ * idx.resolution_;
+  if (bytes.size() != 16 + n + models.size() * cells * 2)
+    throw FormatError(where + ": truncated (" + std::to_string(bytes.size()) + " bytes, expected " +
+                      std::to_string(16 + n + models.size() * cells * 2) + ")");
+  const char* grid = bytes.data() + 16 + n;
+  idx.assets_.reserve(models.size());
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    const Json& m = models[i];
+    const std::string w = where + ": models[" + std::to_string(i) + "]";
+    IndexedAsset a;
+    a.model_id = requireKey(m, "model_id", w).get<std::string>();
+    a.category = requireKey(m, "category", w).get<std::string>();
+    a.classes = requireKey(m, "classes", w).get<std::map<std::string, std::string>>();
+    a.centre = requireVec3(requireKey(m, "centre", w), w + ".centre");
+    a.half_size = requireVec3(requireKey(m, "half_size", w), w + ".half_size");
+    a.obj_path = idx.future_root_ / a.model_id / "raw_model.obj";
+    std::vector<std::uint16_t> sq(cells);
+    std::memcpy(sq.data(), grid + i * cells * 2, cells * 2);
+    a.shape = UnitShape::fromSquaredDistances(std::move(sq), idx.resolution_);
+    idx.assets_.push_back(std::move(a));
+  }
+  return idx;
+}
+
+}  // namespace voxscene

@@ -1,0 +1,187 @@
+#include "voxscene/retrieve/result_retrieval.h"
+
+#include <chrono>
+
+#include <spdlog/spdlog.h>
+
+#include "voxscene/error.h"
+#include "voxscene/io/atomic_file.h"
+#include "voxscene/io/json_io.h"
+#include "voxscene/voxel/vdb_io.h"
+
+namespace voxscene {
+namespace fs = std::filesystem;
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+Box boxFromJson(const Json& j, const std::string& where) {
+  Box b;
+  b.position = requireVec3(requireKey(j, "position", where), where + ".position");
+  b.size = requireVec3(requireKey(j, "size", where), where + ".size");
+  b.angle = requireFiniteFloat(requireKey(j, "angle", where), where + ".angle");
+  return b;
+}
+
+std::string requireString(const Json& obj, const std::string& key, const std::string& where) {
+  const Json& v = requireKey(obj, key, where);
+  if (!v.is_string()) throw FormatError(where + "." + key + ": expected a string, got " + v.dump());
+  return v.get<std::string>();
+}
+
+Json matrixJson(const glm::mat4& m) {
+  Json rows = Json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back({m[0][r], m[1][r], m[2][r], m[3][r]});  // glm: m[col][row]
+  return rows;
+}
+
+}  // namespace
+
+ResultRetrievalStats& ResultRetrievalStats::operator+=(const ResultRetrievalStats& o) {
+  objects += o.objects;
+  placed += o.placed;
+  retrieved += o.retrieved;
+  fallbacks += o.fallbacks;
+  no_model += o.no_model;
+  clustered += o.clustered;
+  gt_known += o.gt_known;
+  gt_top1 += o.gt_top1;
+  ms_query += o.ms_query;
+  ms_retrieve += o.ms_retrieve;
+  return *this;
+}
+
+ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex& index, const ProjectConfig& cfg,
+                                          const RetrieveOptions& opt) {
+  const fs::path objects_path = dir / "objects.json";
+  const fs::path layout_path = dir / "layout.vdb";
+  if (!fs::exists(objects_path)) throw IoError(objects_path.string() + ": no such file (not a result folder?)");
+  Json j = readJsonFile(objects_path);
+  const std::string w = objects_path.string();
+  if (requireString(j, "format", w) != "voxscene-result")
+    throw FormatError(w + ": format is '" + j["format"].get<std::string>() + "', expected voxscene-result");
+  const std::string room_type = requireString(j, "room_type", w);
+  Json& objs = const_cast<Json&>(requireKey(j, "objects", w));
+  if (!objs.is_array()) throw FormatError(w + ".objects: expected an array");
+
+  ResultRetrievalStats st;
+  st.objects = static_cast<int>(objs.size());
+  // The objects to place and their query shapes.
+  std::vector<std::size_t> which;
+  std::vector<RetrievalObject> queries;
+  InstanceGrid grid;
+  bool grid_read = false;
+  const auto t_query = Clock::now();
+  double ms_io = 0;
+  for (std::size_t i = 0; i < objs.size(); ++i) {
+    const Json& o = objs[i];
+    const std::string wo = w + ".objects[" + std::to_string(i) + "]";
+    if (requireString(o, "status", wo) != "placed") continue;
+    RetrievalObject q;
+    q.category = requireString(o, "category", wo);
+    const Box anchor = boxFromJson(requireKey(o, "anchor", wo), wo + ".anchor");
+    q.box = (opt.method == RetrievalMethod::kSize || !o.contains("box")) ? anchor : boxFromJson(o["box"], wo + ".box");
+    if (opt.method == RetrievalMethod::kChamfer) {
+      if (!grid_read) {
+        const auto t_io = Clock::now();
+        if (!fs::exists(layout_path))
+          throw IoError(layout_path.string() + ": no such file (the result folder has no voxels)");
+        grid = readInstanceGridVdb(layout_path);
+        grid_read = true;
+        ms_io += msSince(t_io);
+      }
+      const Json& idx = requireKey(o, "index", wo);
+      if (!idx.is_number_integer()) throw FormatError(wo + ".index: expected an integer");
+      q.shape = queryShapeFromGrid(grid, idx.get<int>() + 1, q.box, cfg.retrieve.asset_resolution);
+    }
+    which.push_back(i);
+    queries.push_back(std::move(q));
+  }
+  st.placed = static_cast<int>(which.size());
+  st.ms_query = msSince(t_query) - ms_io;
+
+  const auto t_ret = Clock::now();
+  const Retriever retriever(index, room_type, cfg.retrieve);
+  const std::vector<Placement> placed = retriever.retrieve(queries, opt);
+  st.ms_retrieve = msSince(t_ret);
+
+  for (std::size_t n = 0; n < which.size(); ++n) {
+    Json& o = objs[which[n]];
+    const Placement& p = placed[n];
+    if (p.asset < 0) {
+      ++st.no_model;
+      o.erase("asset");
+      o.erase("matrix");
+      continue;
+    }
+    const IndexedAsset& a = index.assets()[p.asset];
+    if (!fs::exists(a.obj_path))
+      throw IoError(a.obj_path.string() + ": the mesh of asset " + a.model_id + " is gone (rebuild the index)");
+    ++st.retrieved;
+    st.fallbacks += p.fallback;
+    st.clustered += (!p.top.empty() && p.top[0].asset != p.asset);
+    o["asset"] = {{"model_id", a.model_id}, {"path", a.obj_path.string()}, {"score", p.score}};
+    o["matrix"] = matrixJson(p.matrix);
+    if (o.contains("gt_model_id") && o["gt_model_id"].is_string()) {
+      ++st.gt_known;
+      st.gt_top1 += o["gt_model_id"].get<std::string>() == a.model_id;
+    }
+  }
+  writeJsonFileAtomic(objects_path, j);
+  return st;
+}
+
+int gtResultFromRoomFolder(const fs::path& room_dir, const fs::path& out) {
+  const fs::path side = room_dir / "objects.json";
+  const fs::path grid = room_dir / "grid.vdb";
+  if (!fs::exists(side)) throw IoError(side.string() + ": no such file (not a `voxscene voxelize` room folder?)");
+  if (!fs::exists(grid)) throw IoError(grid.string() + ": no such file (not a `voxscene voxelize` room folder?)");
+  const Json s = readJsonFile(side);
+  const std::string w = side.string();
+  if (requireString(s, "format", w) != "voxscene-room-grid")
+    throw FormatError(w + ": format is not voxscene-room-grid");
+  Json objects = Json::array();
+  const Json& in = requireKey(s, "objects", w);
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const Json& o = in[i];
+    const std::string wo = w + ".objects[" + std::to_string(i) + "]";
+    const Json& box = requireKey(o, "box", wo);
+    boxFromJson(box, wo + ".box");  // validates
+    const std::size_t voxels = requireKey(o, "voxels", wo).get<std::size_t>();
+    Json r = {{"index", requireKey(o, "index", wo)},
+              {"category", requireString(o, "category", wo)},
+              {"anchor", box},
+              {"status", voxels > 0 ? "placed" : "empty"},
+              {"voxels", voxels},
+              {"box", box},
+              {"gt_model_id", requireString(o, "model_id", wo)}};
+    if (voxels == 0) r["reason"] = "no voxel in the ground-truth grid";
+    objects.push_back(r);
+  }
+  const Json result = {{"format", "voxscene-result"},
+                       {"version", 1},
+                       {"scene_id", requireString(s, "scene_id", w)},
+                       {"room_type", requireString(s, "room_type", w)},
+                       {"voxel_size", requireKey(s, "voxel_size", w)},
+                       {"floor", requireKey(s, "floor", w)},
+                       {"height", requireKey(s, "height", w)},
+                       {"structure", Json::array()},
+                       {"objects", objects}};
+  if (!out.parent_path().empty()) fs::create_directories(out.parent_path());
+  const fs::path tmp = temporaryPathFor(out);
+  try {
+    fs::create_directories(tmp);
+    fs::copy_file(grid, tmp / "layout.vdb");
+    writeJsonFileAtomic(tmp / "objects.json", result);
+    if (fs::exists(out)) fs::remove_all(out);
+    fs::rename(tmp, out);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  return static_cast<int>(objects.size());
+}
+
+}  // namespace voxscene

@@ -1,0 +1,198 @@
+#include "voxscene/retrieve/retriever.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <spdlog/spdlog.h>
+
+#include "voxscene/error.h"
+
+namespace voxscene {
+
+float anisotropy(const glm::vec3& box_half, const glm::vec3& asset_half) {
+  const glm::vec3 f = glm::max(box_half, glm::vec3(1e-3f)) / glm::max(asset_half, glm::vec3(1e-3f));
+  return std::max(f.x, std::max(f.y, f.z)) / std::min(f.x, std::min(f.y, f.z));
+}
+
+UnitShape queryShapeFromGrid(const InstanceGrid& grid, std::int32_t id, const Box& box, int k) {
+  std::vector<std::uint8_t> occ(static_cast<std::size_t>(k) * k * k, 0);
+  const glm::mat3 r = yawMatrix(box.angle);
+  const glm::vec3 half = glm::max(box.size, glm::vec3(1e-4f));
+  const Lattice& lat = grid.lattice();
+  const float inv_k = 1.f / static_cast<float>(k);
+  std::size_t i = 0;
+  for (int z = 0; z < k; ++z)
+    for (int y = 0; y < k; ++y)
+      for (int x = 0; x < k; ++x, ++i) {
+        const glm::vec3 u = (glm::vec3(x, y, z) + 0.5f) * inv_k;  // unit cube
+        const glm::vec3 local = (2.f * u - 1.f) * half;            // canonical frame, metres
+        const glm::vec3 world = r * local + box.position;
+        occ[i] = grid.id(lat.indexOf(world)) == id;
+      }
+  return UnitShape::fromOccupancy(occ, k);
+}
+
+glm::mat4 placementMatrix(const IndexedAsset& a, const Box& box) {
+  const glm::vec3 s = box.size / glm::max(a.half_size, glm::vec3(1e-6f));
+  const glm::mat3 r = yawMatrix(box.angle);
+  glm::mat4 m(1.f);
+  // Columns: R * diag(s), translation box.position - R * diag(s) * centre.
+  const glm::mat3 rs(r[0] * s.x, r[1] * s.y, r[2] * s.z);
+  m[0] = glm::vec4(rs[0], 0.f);
+  m[1] = glm::vec4(rs[1], 0.f);
+  m[2] = glm::vec4(rs[2], 0.f);
+  m[3] = glm::vec4(box.position - rs * a.centre, 1.f);
+  return m;
+}
+
+Retriever::Retriever(const AssetIndex& index, std::string room_type, const RetrieveConfig& cfg)
+    : index_(index), room_type_(std::move(room_type)), cfg_(cfg), table_(cfg.sigma, index.resolution()) {
+  if (index.resolution() != cfg.asset_resolution)
+    throw ConfigError("retrieve: the asset index has resolution " + std::to_string(index.resolution()) +
+                      ", the config asks for retrieve.asset_resolution " + std::to_string(cfg.asset_resolution));
+  const auto& assets = index.assets();
+  for (std::size_t i = 0; i < assets.size(); ++i) {
+    const std::string c = assetClass(assets[i], room_type_);
+    if (!c.empty()) by_class_[c].push_back(static_cast<int>(i));
+  }
+}
+
+const std::vector<int>& Retriever::candidates(const std::string& cls) const {
+  static const std::vector<int> none;
+  auto it = by_class_.find(cls);
+  return it == by_class_.end() ? none : it->second;
+}
+
+namespace {
+void sortBest(std::vector<RankedCandidate>& v) {
+  std::stable_sort(v.begin(), v.end(),
+                   [](const RankedCandidate& a, const RankedCandidate& b) { return a.score > b.score; });
+}
+}  // namespace
+
+std::vector<RankedCandidate> Retriever::rank(const UnitShape& query, const std::string& cls, const glm::vec3& box_half,
+                                             DistanceBackend backend, bool* fallback) const {
+  const std::vector<int>& cand = candidates(cls);
+  if (fallback) *fallback = false;
+  std::vector<RankedCandidate> out;
+  std::vector<RankedCandidate> all;
+  all.reserve(cand.size());
+  for (int i : cand) all.push_back({i, 0.0, anisotropy(box_half, index_.assets()[i].half_size)});
+  for (const auto& c : all)
+    if (c.anisotropy <= cfg_.anisotropy_threshold) out.push_back(c);
+  if (out.empty()) {
+    if (all.empty()) return out;
+    // Nothing passes t_a: the least distorted model rather than none.
+    out.push_back(*std::min_element(all.begin(), all.end(), [](const RankedCandidate& a, const RankedCandidate& b) {
+      return a.anisotropy < b.anisotropy;
+    }));
+    if (fallback) *fallback = true;
+  }
+  if (backend == DistanceBackend::kDistanceTransform) {
+    for (auto& c : out) c.score = softChamfer(query, index_.assets()[c.asset].shape, table_);
+  } else {
+    const KdTreeShape qt(query);
+    for (auto& c : out) c.score = softChamfer(qt, KdTreeShape(index_.assets()[c.asset].shape), table_);
+  }
+  sortBest(out);
+  return out;
+}
+
+std::vector<RankedCandidate> Retriever::rankBySize(const std::string& cls, const glm::vec3& box_half) const {
+  std::vector<RankedCandidate> out;
+  for (int i : candidates(cls)) {
+    const IndexedAsset& a = index_.assets()[i];
+    out.push_back({i, -static_cast<double>(glm::length(a.half_size - box_half)), anisotropy(box_half, a.half_size)});
+  }
+  sortBest(out);
+  return out;
+}
+
+std::vector<int> Retriever::styleComponents(const std::vector<RetrievalObject>& objects) const {
+  const std::size_t n = objects.size();
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  const auto find = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  const auto sizesClose = [&](const glm::vec3& a, const glm::vec3& b) {
+    const glm::vec3 lo = glm::max(glm::min(a, b), glm::vec3(1e-6f)), hi = glm::max(a, b);
+    const glm::vec3 r = hi / lo;
+    return r.x <= cfg_.style_size_ratio && r.y <= cfg_.style_size_ratio && r.z <= cfg_.style_size_ratio;
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const auto& a = objects[i];
+      const auto& b = objects[j];
+      if (a.category != b.category || a.shape.empty() || b.shape.empty()) continue;
+      if (!sizesClose(a.box.size, b.box.size)) continue;
+      if (occupancyIoU(a.shape, b.shape) > cfg_.style_iou) parent[find(static_cast<int>(j))] = find(static_cast<int>(i));
+    }
+  // Label each component by its first member.
+  std::vector<int> first(n, -1), out(n, -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (candidates(objects[i].category).empty()) continue;
+    const int r = find(static_cast<int>(i));
+    if (first[r] < 0) first[r] = static_cast<int>(i);
+    out[i] = first[r];
+  }
+  return out;
+}
+
+std::vector<Placement> Retriever::retrieve(const std::vector<RetrievalObject>& objects,
+                                           const RetrieveOptions& opt) const {
+  std::vector<Placement> out(objects.size());
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const RetrievalObject& o = objects[i];
+    Placement& p = out[i];
+    if (candidates(o.category).empty()) {
+      spdlog::warn("retrieve: object {} ({}): the index has no model of this class for room type {}", i, o.category,
+                   room_type_);
+      continue;
+    }
+    if (opt.method == RetrievalMethod::kSize || o.shape.empty()) {
+      if (opt.method == RetrievalMethod::kChamfer)
+        spdlog::warn("retrieve: object {} ({}): no voxel inside its box; chosen by size", i, o.category);
+      p.top = rankBySize(o.category, o.box.size);
+    } else {
+      p.top = rank(o.shape, o.category, o.box.size, opt.backend, &p.fallback);
+      if (p.fallback)
+        spdlog::warn("retrieve: object {} ({}): no model within anisotropy threshold {}; using the least distorted "
+                     "({}, distortion {:.2f})",
+                     i, o.category, cfg_.anisotropy_threshold, index_.assets()[p.top[0].asset].model_id,
+                     p.top[0].anisotropy);
+    }
+    if (p.top.size() > static_cast<std::size_t>(cfg_.top_k)) p.top.resize(cfg_.top_k);
+    p.asset = p.top.front().asset;
+  }
+
+  // Style clusters: every member takes the top-1 model of the best-scoring member.
+  if (opt.style_cluster && opt.method == RetrievalMethod::kChamfer) {
+    const std::vector<int> comp = styleComponents(objects);
+    std::map<int, int> best;  // component -> representative
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      if (comp[i] < 0 || out[i].top.empty()) continue;
+      auto it = best.find(comp[i]);
+      if (it == best.end() || out[i].top[0].score > out[it->second].top[0].score) best[comp[i]] = static_cast<int>(i);
+    }
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      if (comp[i] < 0 || out[i].top.empty()) continue;
+      const int rep = best.at(comp[i]);
+      out[i].cluster = rep;
+      out[i].asset = out[rep].top[0].asset;
+    }
+  }
+
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    Placement& p = out[i];
+    if (p.asset < 0) continue;
+    const IndexedAsset& a = index_.assets()[p.asset];
+    p.score = objects[i].shape.empty() ? 0.0 : softChamfer(objects[i].shape, a.shape, table_);
+    p.matrix = placementMatrix(a, objects[i].box);
+  }
+  return out;
+}
+
+}  // namespace voxscene

@@ -1,0 +1,98 @@
+#include "voxscene/retrieve/unit_shape.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "voxscene/error.h"
+
+namespace voxscene {
+namespace {
+
+constexpr std::uint32_t kInf = std::numeric_limits<std::uint32_t>::max();
+
+// One 1-D pass over n samples with stride: lower envelope of the parabolas
+// (q - v)^2 + f(v) of the finite sites. Integer inputs give integer outputs.
+void distance1d(std::uint32_t* f, int n, std::size_t stride, std::vector<int>& v, std::vector<double>& z,
+                std::vector<std::uint32_t>& tmp) {
+  int k = -1;
+  for (int q = 0; q < n; ++q) {
+    const std::uint32_t fq = f[q * stride];
+    if (fq == kInf) continue;
+    const double hq = static_cast<double>(fq) + static_cast<double>(q) * q;
+    double s = -std::numeric_limits<double>::infinity();
+    while (k >= 0) {
+      const int p = v[k];
+      const double hp = static_cast<double>(f[p * stride]) + static_cast<double>(p) * p;
+      s = (hq - hp) / (2.0 * (q - p));
+      if (s > z[k]) break;
+      --k;
+    }
+    ++k;
+    v[k] = q;
+    z[k] = k == 0 ? -std::numeric_limits<double>::infinity() : s;
+  }
+  if (k < 0) return;  // no site on this line: stays infinite
+  const int last = k;
+  k = 0;
+  for (int q = 0; q < n; ++q) {
+    while (k < last && z[k + 1] < q) ++k;
+    const std::int64_t d = q - v[k];
+    tmp[q] = static_cast<std::uint32_t>(d * d + f[v[k] * stride]);
+  }
+  for (int q = 0; q < n; ++q) f[q * stride] = tmp[q];
+}
+
+}  // namespace
+
+std::vector<std::uint32_t> squaredDistanceTransform(const std::vector<std::uint8_t>& occ, int nx, int ny, int nz) {
+  VOX_CHECK_EQ(occ.size(), static_cast<std::size_t>(nx) * ny * nz);
+  std::vector<std::uint32_t> d(occ.size());
+  for (std::size_t i = 0; i < occ.size(); ++i) d[i] = occ[i] ? 0u : kInf;
+  const int n = std::max(nx, std::max(ny, nz));
+  std::vector<int> v(n);
+  std::vector<double> z(n + 1);
+  std::vector<std::uint32_t> tmp(n);
+  const std::size_t sx = 1, sy = nx, sz = static_cast<std::size_t>(nx) * ny;
+  for (int zz = 0; zz < nz; ++zz)
+    for (int y = 0; y < ny; ++y) distance1d(&d[zz * sz + y * sy], nx, sx, v, z, tmp);
+  for (int zz = 0; zz < nz; ++zz)
+    for (int x = 0; x < nx; ++x) distance1d(&d[zz * sz + x], ny, sy, v, z, tmp);
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x) distance1d(&d[y * sy + x], nz, sz, v, z, tmp);
+  return d;
+}
+
+UnitShape UnitShape::fromOccupancy(const std::vector<std::uint8_t>& occ, int k) {
+  VOX_CHECK(k >= 1 && k <= 147);
+  VOX_CHECK_EQ(occ.size(), static_cast<std::size_t>(k) * k * k);
+  const std::vector<std::uint32_t> d = squaredDistanceTransform(occ, k, k, k);
+  UnitShape s;
+  s.resolution = k;
+  s.sq_dist.resize(d.size());
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    s.sq_dist[i] = d[i] == kInf ? kNoSite : static_cast<std::uint16_t>(d[i]);
+    if (d[i] == 0) s.points.push_back(static_cast<std::uint32_t>(i));
+  }
+  return s;
+}
+
+UnitShape UnitShape::fromSquaredDistances(std::vector<std::uint16_t> sq, int k) {
+  VOX_CHECK_EQ(sq.size(), static_cast<std::size_t>(k) * k * k);
+  UnitShape s;
+  s.resolution = k;
+  s.sq_dist = std::move(sq);
+  for (std::size_t i = 0; i < s.sq_dist.size(); ++i)
+    if (s.sq_dist[i] == 0) s.points.push_back(static_cast<std::uint32_t>(i));
+  return s;
+}
+
+double occupancyIoU(const UnitShape& a, const UnitShape& b) {
+  VOX_CHECK_EQ(a.resolution, b.resolution);
+  if (a.empty() && b.empty()) return 1.0;
+  std::size_t inter = 0;
+  for (std::uint32_t p : a.points) inter += b.occupied(p);
+  const std::size_t uni = a.points.size() + b.points.size() - inter;
+  return static_cast<double>(inter) / static_cast<double>(uni);
+}
+
+}  // namespace voxscene
