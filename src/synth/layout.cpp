@@ -451,7 +451,7 @@ bool layoutShelf(const LayoutContext& ctx, Rng& rng, Plan& plan) {
   appendBox(*mesh, {x0 + side, 0, z0 + back}, {x1 - side, bays[0].y, z1});  // plinth
   for (const auto& b : bays)
     appendBox(*mesh, {x0 + side, b.y + b.clearance, z0 + back}, {x1 - side, b.y + b.clearance + board, z1});
-  const std::string shelf_id = "synth-shelf-" + plan.house_id;
+  const std::string shelf_id = plan.house_id + "-body";
   plan.generated.emplace_back(shelf_id, mesh);
 
   // The scene around it: a floor a little larger than the shelf, the ceiling above it.

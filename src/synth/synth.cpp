@@ -387,6 +387,44 @@ std::string asciiView(const Plan& plan) {
   return o.str();
 }
 
+// Shelves seen from the front, 0.03 m a cell: '=' boards, '|' sides, a letter an item.
+std::string asciiFront(const Plan& plan) {
+  std::vector<Aabb> parts;  // the generated shelf is a list of 8-vertex boxes
+  for (const auto& [id, mesh] : plan.generated)
+    for (std::size_t v = 0; v + 8 <= mesh->vertices.size(); v += 8) {
+      Aabb b;
+      for (std::size_t k = 0; k < 8; ++k) b.add(mesh->vertices[v + k]);
+      parts.push_back(b);
+    }
+  Aabb all;
+  for (const auto& b : parts) all.add(b);
+  const float cell = 0.03f;
+  std::ostringstream o;
+  o << plan.house_id << "_" << plan.room_instance << " (" << plan.split << ", " << plan.objects.size()
+    << " items; front view, +x right, +y up):\n";
+  for (float y = all.hi.y - cell / 2; y > 0.f; y -= cell) {
+    for (float x = all.lo.x + cell / 2; x < all.hi.x; x += cell) {
+      char c = ' ';
+      for (const auto& b : parts) {
+        const glm::vec3 e = b.extent();
+        if (e.z < 0.5f * all.extent().z) continue;  // the back panel
+        if (x >= b.lo.x && x <= b.hi.x && y + cell / 2 >= b.lo.y && y - cell / 2 <= b.hi.y) c = e.y > e.x ? '|' : '=';
+      }
+      for (const auto& p : plan.objects) {
+        Aabb b;
+        for (const auto& corner : p.box.corners()) b.add(corner);
+        if (x >= b.lo.x && x <= b.hi.x && y >= b.lo.y && y <= b.hi.y) c = p.cls[0];
+      }
+      o << c;
+    }
+    o << "\n";
+  }
+  o << "  items:";
+  for (const auto& p : plan.objects) o << " " << p.cls;
+  o << "\n";
+  return o.str();
+}
+
 // Hard-links (or copies) every file of a model folder.
 void linkModel(const fs::path& from, const fs::path& to) {
   fs::create_directories(to);
@@ -622,7 +660,7 @@ SynthResult runSynth(const SynthOptions& opt) {
         ns_by_bed += beside;
       }
     }
-    if (p.index < opt.ascii_views) result.ascii += asciiView(p);
+    if (p.index < opt.ascii_views) result.ascii += shelf ? asciiFront(p) : asciiView(p);
   }
   const double n = static_cast<double>(plans.size());
   result.stats["scenes"] = n;
