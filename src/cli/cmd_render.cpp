@@ -1,0 +1,70 @@
+#include <chrono>
+#include <cmath>
+#include <iostream>
+
+#include <spdlog/spdlog.h>
+
+#include "cli/command.h"
+#include "voxscene/error.h"
+#include "voxscene/io/json_io.h"
+#include "voxscene/render/render_input.h"
+#include "voxscene/render/renderer.h"
+
+namespace voxscene::cli {
+
+Action setupRender(CLI::App& sub, const CommonOptions& common) {
+  struct Args {
+    std::string scene, view = "top", out, palette;
+    int size = 0;
+    float margin = -1.f;
+    bool semantic = false, structure = false, no_boxes = false;
+    RenderInputOptions input;
+  };
+  auto a = std::make_shared<Args>();
+  sub.add_option("scene", a->scene, "3D-FRONT house JSON, result folder (or its objects.json), or .vdb grid / voxelize room folder")
+      ->required();
+  sub.add_option("--view", a->view, "top | front | persp")->check(CLI::IsMember({"top", "front", "persp"}));
+  sub.add_option("--out", a->out, "Output PNG (several rooms: <stem>_<i>.png)")->required();
+  sub.add_option("--size", a->size, "Image size in pixels (default 256; persp 512)");
+  sub.add_option("--margin", a->margin, "Margin as a fraction of the view extent (default 0.05)");
+  sub.add_option("--room-type", a->input.room_type, "3D-FRONT input: bedroom|livingroom|diningroom|library")
+      ->check(CLI::IsMember({"bedroom", "livingroom", "diningroom", "library"}));
+  sub.add_option("--future", a->input.future, "3D-FRONT input: the 3D-FUTURE-format model folder");
+  sub.add_option("--room", a->input.room, "3D-FRONT input: only the room of this index (default: all)");
+  sub.add_option("--palette", a->palette, "Palette JSON (default configs/palette.json)");
+  sub.add_flag("--semantic", a->semantic, "persp: class colours instead of the mesh colours");
+  sub.add_flag("--structure", a->structure, "Voxel grids: draw the room structure voxels too");
+  sub.add_flag("--no-boxes", a->no_boxes, "Result folders: skip objects without an asset (default: draw their box)");
+  return [a, &common] {
+    const RenderView view = parseRenderView(a->view);
+    RenderOptions ro;
+    ro.palette = a->palette.empty() ? Palette::load() : Palette::load(a->palette);
+    const int size = a->size > 0 ? a->size : (view == RenderView::kPersp ? 512 : 256);
+    ro.width = ro.height = size;
+    if (a->margin >= 0.f) ro.margin = a->margin;
+    ro.semantic = a->semantic;
+    ro.threads = common.threads;
+    a->input.grid.skip_room_structure = !a->structure;
+    a->input.result.boxes_for_missing_assets = !a->no_boxes;
+
+    const std::vector<RenderScene> scenes = loadRenderScenes(a->scene, a->input);
+    const std::filesystem::path out(a->out);
+    for (std::size_t i = 0; i < scenes.size(); ++i) {
+      std::filesystem::path dest = out;
+      if (scenes.size() > 1)
+        dest = out.parent_path() / (out.stem().string() + "_" + std::to_string(i) + out.extension().string());
+      const auto t0 = std::chrono::steady_clock::now();
+      const Image img = render(scenes[i], view, ro);
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      writePng(dest, img);
+      std::cout << Json{{"out", dest.string()},        {"scene_id", scenes[i].scene_id},
+                        {"view", toString(view)},      {"width", img.width},
+                        {"height", img.height},        {"triangles", scenes[i].triangleCount()},
+                        {"ms", std::round(ms * 100.) / 100.}}
+                       .dump()
+                << "\n";
+    }
+  };
+}
+
+}  // namespace voxscene::cli

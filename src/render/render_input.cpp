@@ -1,0 +1,114 @@
+#include "voxscene/render/render_input.h"
+
+#include <map>
+
+#include <spdlog/spdlog.h>
+
+#include "voxscene/error.h"
+#include "voxscene/io/class_table.h"
+#include "voxscene/io/front_reader.h"
+#include "voxscene/io/future_db.h"
+#include "voxscene/io/json_io.h"
+#include "voxscene/voxel/vdb_io.h"
+
+namespace voxscene {
+namespace fs = std::filesystem;
+namespace {
+
+// The "format" key of a JSON file, or "" when it has none (a 3D-FRONT house).
+std::string jsonFormat(const fs::path& p) {
+  const Json j = readJsonFile(p);
+  if (j.is_object() && j.contains("format") && j["format"].is_string()) return j["format"].get<std::string>();
+  return "";
+}
+
+fs::path gridFileIn(const fs::path& dir) {
+  for (const char* n : {"grid.vdb", "layout.vdb"})
+    if (fs::exists(dir / n)) return dir / n;
+  return {};
+}
+
+RenderScene gridScene(const fs::path& vdb, const GridRenderOptions& opt) {
+  std::map<std::string, std::string> extra;
+  const InstanceGrid grid = readInstanceGridVdb(vdb, &extra);
+  RenderScene rs = renderSceneFromGrid(grid, opt);
+  if (extra.count("scene_id")) rs.scene_id = extra["scene_id"];
+  if (extra.count("room_type")) rs.room_type = extra["room_type"];
+  // The floor polygon and height from the sidecar, where there is one.
+  const fs::path side = vdb.parent_path() / "objects.json";
+  if (fs::exists(side)) {
+    const Json j = readJsonFile(side);
+    const std::string where = side.string();
+    if (j.is_object() && j.contains("floor") && j["floor"].is_array()) {
+      for (std::size_t i = 0; i < j["floor"].size(); ++i) {
+        const Json& p = j["floor"][i];
+        if (!p.is_array() || p.size() != 2)
+          throw FormatError(where + ": floor[" + std::to_string(i) + "]: expected [x, z]");
+        rs.floor.emplace_back(requireFiniteFloat(p[0], where + ": floor[" + std::to_string(i) + "][0]"),
+                              requireFiniteFloat(p[1], where + ": floor[" + std::to_string(i) + "][1]"));
+      }
+    }
+    if (j.is_object() && j.contains("height")) rs.height = requireFiniteFloat(j["height"], where + ": height");
+    if (rs.scene_id.empty() && j.is_object() && j.contains("scene_id") && j["scene_id"].is_string())
+      rs.scene_id = j["scene_id"].get<std::string>();
+  }
+  return rs;
+}
+
+}  // namespace
+
+const char* toString(RenderInputKind k) {
+  switch (k) {
+    case RenderInputKind::kFrontHouse: return "3D-FRONT house";
+    case RenderInputKind::kResultFolder: return "result folder";
+    case RenderInputKind::kVoxelGrid: return "voxel grid";
+  }
+  return "?";
+}
+
+RenderInputKind detectRenderInput(const fs::path& path) {
+  if (!fs::exists(path)) throw IoError(path.string() + ": no such file or folder");
+  if (fs::is_directory(path)) {
+    const fs::path oj = path / "objects.json";
+    if (fs::exists(oj) && jsonFormat(oj) == kResultFormat) return RenderInputKind::kResultFolder;
+    if (!gridFileIn(path).empty()) return RenderInputKind::kVoxelGrid;
+    throw IoError(path.string() + ": a folder without a result objects.json, grid.vdb or layout.vdb");
+  }
+  if (path.extension() == ".vdb") return RenderInputKind::kVoxelGrid;
+  if (path.extension() == ".json")
+    return jsonFormat(path) == kResultFormat ? RenderInputKind::kResultFolder : RenderInputKind::kFrontHouse;
+  throw IoError(path.string() + ": not a .json, .vdb or folder");
+}
+
+std::vector<RenderScene> loadRenderScenes(const fs::path& path, const RenderInputOptions& opt) {
+  const RenderInputKind kind = detectRenderInput(path);
+  spdlog::debug("render: {} is a {}", path.string(), toString(kind));
+  std::vector<RenderScene> out;
+  switch (kind) {
+    case RenderInputKind::kResultFolder:
+      out.push_back(renderSceneFromResult(path, opt.result));
+      break;
+    case RenderInputKind::kVoxelGrid:
+      out.push_back(gridScene(fs::is_directory(path) ? gridFileIn(path) : path, opt.grid));
+      break;
+    case RenderInputKind::kFrontHouse: {
+      if (opt.future.empty()) throw ConfigError("render: a 3D-FRONT house needs --future (the 3D-FUTURE folder)");
+      if (opt.room_type.empty()) throw ConfigError("render: a 3D-FRONT house needs --room-type");
+      const FutureDatabase db = FutureDatabase::open(opt.future);
+      const ClassTable table = ClassTable::load(opt.room_type);
+      FrontReadOptions fo;
+      fo.room_type = opt.room_type;
+      std::vector<RoomScene> rooms = readFrontHouse(path, db, table, fo);
+      if (rooms.empty()) throw Error(path.string() + ": no room of type " + opt.room_type);
+      if (opt.room >= static_cast<int>(rooms.size()))
+        throw ConfigError("render: --room " + std::to_string(opt.room) + " out of range: " + path.string() + " has " +
+                          std::to_string(rooms.size()) + " " + opt.room_type + " rooms");
+      for (std::size_t i = 0; i < rooms.size(); ++i)
+        if (opt.room < 0 || static_cast<int>(i) == opt.room) out.push_back(renderSceneFromRoom(rooms[i]));
+      break;
+    }
+  }
+  return out;
+}
+
+}  // namespace voxscene

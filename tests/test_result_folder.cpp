@@ -1,0 +1,173 @@
+// objects.json of result folders (FORMATS.md §5): round trips and validation.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+#include "voxscene/error.h"
+#include "voxscene/io/json_io.h"
+#include "voxscene/io/result_folder.h"
+
+namespace fs = std::filesystem;
+using namespace voxscene;
+
+namespace {
+
+ResultScene sample() {
+  ResultScene s;
+  s.scene_id = "Bedroom-803";
+  s.room_type = "bedroom";
+  s.voxel_size = 0.0375f;
+  s.floor = {{-2.f, -1.5f}, {2.f, -1.5f}, {2.f, 1.5f}, {-2.f, 1.5f}};
+  s.height = 2.6f;
+  ResultObject a;
+  a.index = 0;
+  a.category = "double_bed";
+  a.anchor = {{0.f, 0.5f, -0.5f}, {1.f, 0.5f, 1.1f}, 1.5f, ""};
+  a.voxels = 1234;
+  a.box = Box{{0.1f, 0.5f, -0.5f}, {0.9f, 0.5f, 1.f}, 1.5f, ""};
+  a.asset = ResultAsset{"sh3d-bed1", "/tmp/cad/sh3d-bed1/raw_model.obj", 0.83f};
+  glm::mat4 m(1.f);
+  m[0][0] = 0.f, m[2][0] = 1.f, m[0][2] = -1.f, m[2][2] = 0.f;  // a yaw of 90 degrees
+  m[3] = glm::vec4(0.1f, 0.f, -0.5f, 1.f);
+  a.matrix = m;
+  ResultObject b;
+  b.index = 3;
+  b.category = "nightstand";
+  b.anchor = {{1.5f, 0.25f, -1.f}, {0.25f, 0.25f, 0.2f}, 0.f, ""};
+  b.status = ResultStatus::kRejected;
+  b.reason = "outside the floor";
+  b.voxels = 0;
+  s.objects = {a, b};
+  return s;
+}
+
+Json sampleJson() { return resultSceneToJson(sample()); }
+
+void checkFails(Json j, const std::string& fragment) {
+  INFO(j.dump());
+  try {
+    resultSceneFromJson(j, "objects.json");
+    FAIL("accepted");
+  } catch (const FormatError& e) {
+    INFO(e.what());
+    CHECK(std::string(e.what()).find(fragment) != std::string::npos);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("result objects.json: write, read back, same fields", "[result]") {
+  const fs::path d = fs::temp_directory_path() / "voxscene_result_rt";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  writeResultObjects(d, sample());
+  const Json raw = readJsonFile(d / "objects.json");
+  CHECK(raw["format"] == "voxscene-result");
+  CHECK(raw["version"] == 1);
+  CHECK(raw["objects"][0]["matrix"][0][2] == Approx(1.f));  // row-major: r02
+  CHECK(raw["objects"][0]["matrix"][0][3] == Approx(0.1f)); // tx
+  CHECK(raw["objects"][0]["matrix"][3] == Json::array({0.0, 0.0, 0.0, 1.0}));
+  CHECK_FALSE(raw["objects"][1].contains("asset"));
+  const ResultScene r = readResultObjects(d);
+  const ResultScene s = sample();
+  CHECK(r.scene_id == s.scene_id);
+  CHECK(r.room_type == s.room_type);
+  CHECK(r.voxel_size == s.voxel_size);
+  CHECK(r.floor == s.floor);
+  CHECK(r.height == s.height);
+  REQUIRE(r.objects.size() == 2);
+  CHECK(r.objects[0].asset->model_id == "sh3d-bed1");
+  CHECK(*r.objects[0].asset->score == Approx(0.83f));
+  CHECK(*r.objects[0].matrix == *s.objects[0].matrix);
+  CHECK(r.objects[0].box->size == s.objects[0].box->size);
+  CHECK(*r.objects[0].voxels == 1234);
+  CHECK(r.objects[1].status == ResultStatus::kRejected);
+  CHECK(r.objects[1].reason == "outside the floor");
+  CHECK_FALSE(r.objects[1].matrix.has_value());
+  // Written twice: same bytes.
+  CHECK(resultSceneToJson(r).dump() == resultSceneToJson(s).dump());
+  CHECK(resolveResultPath(d, "cube.obj") == d / "cube.obj");
+  CHECK(resolveResultPath(d / "objects.json", "/abs/x.obj") == fs::path("/abs/x.obj"));
+}
+
+TEST_CASE("result objects.json: validation names the field", "[result]") {
+  CHECK_NOTHROW(resultSceneFromJson(sampleJson(), "objects.json"));
+  Json j = sampleJson();
+  j["format"] = "voxscene-anchors";
+  checkFails(j, "format");
+  j = sampleJson();
+  j["version"] = 2;
+  checkFails(j, "version");
+  j = sampleJson();
+  j["room_type"] = "kitchen";
+  checkFails(j, "room_type");
+  j = sampleJson();
+  j["voxel_size"] = 0;
+  checkFails(j, "voxel_size");
+  j = sampleJson();
+  j["floor"] = Json::array({{0, 0}, {1, 1}, {1, 0}, {0, 1}});  // a bow tie
+  checkFails(j, "floor");
+  j = sampleJson();
+  j["floor"] = Json::array();
+  checkFails(j, "floor");
+  j["room_type"] = "shelf";  // shelves may have no floor
+  CHECK_NOTHROW(resultSceneFromJson(j, "objects.json"));
+  j = sampleJson();
+  j["objects"][1].erase("reason");
+  checkFails(j, "objects[1].reason");
+  j = sampleJson();
+  j["objects"][1]["status"] = "lost";
+  checkFails(j, "objects[1].status");
+  j = sampleJson();
+  j["objects"][1]["index"] = 0;
+  checkFails(j, "repeated");
+  j = sampleJson();
+  j["objects"][0]["matrix"][3][3] = 2;
+  checkFails(j, "objects[0].matrix[3]");
+  j = sampleJson();
+  j["objects"][0]["matrix"][1] = Json::array({1, 2, 3});
+  checkFails(j, "objects[0].matrix[1]");
+  j = sampleJson();
+  j["objects"][0].erase("matrix");
+  checkFails(j, "objects[0].matrix");
+  j = sampleJson();
+  j["objects"][0]["anchor"]["size"][1] = -1;
+  checkFails(j, "objects[0].anchor.size");
+  j = sampleJson();
+  j["objects"][0]["anchor"]["angle"] = "north";
+  checkFails(j, "objects[0].anchor.angle");
+  j = sampleJson();
+  j["objects"][0]["voxels"] = -3;
+  checkFails(j, "objects[0].voxels");
+  j = sampleJson();
+  j["objects"][0]["asset"].erase("path");
+  checkFails(j, "objects[0].asset");
+  j = sampleJson();
+  j.erase("structure");
+  checkFails(j, "structure");
+  j = sampleJson();
+  j["structure"] = Json::array({{{"category", "largeshelf"}, {"position", {0, 1, 0}}, {"size", {1, 1}}, {"angle", 0}}});
+  checkFails(j, "structure[0].size");
+  // Writing checks the same rules.
+  ResultScene bad = sample();
+  bad.objects[1].reason.clear();
+  CHECK_THROWS_AS(writeResultObjects(fs::temp_directory_path() / "voxscene_result_bad.json", bad), FormatError);
+  CHECK_THROWS_AS(readResultObjects("/nonexistent/objects.json"), IoError);
+}
+
+TEST_CASE("boxFitMatrix puts a raw mesh's bounds onto a box", "[result]") {
+  Aabb raw;
+  raw.add({-1.f, 0.f, -2.f});
+  raw.add({1.f, 2.f, 2.f});
+  Box b{{3.f, 0.5f, 1.f}, {0.5f, 0.5f, 1.f}, 1.5707963f, "largeshelf"};
+  const glm::mat4 m = boxFitMatrix(raw, b);
+  const glm::vec3 hi = glm::vec3(m * glm::vec4(1.f, 2.f, 2.f, 1.f));
+  // Local corner (+0.5, +0.5, +1) rotated by 90 degrees: x' = z, z' = -x.
+  CHECK(hi.x == Approx(3.f + 1.f));
+  CHECK(hi.y == Approx(1.f));
+  CHECK(hi.z == Approx(1.f - 0.5f));
+  const glm::vec3 c = glm::vec3(m * glm::vec4(0.f, 1.f, 0.f, 1.f));
+  CHECK(c.x == Approx(3.f));
+  CHECK(c.y == Approx(0.5f));
+  CHECK(c.z == Approx(1.f));
+}
