@@ -62,6 +62,15 @@ fs::path tinyCad() {
       info.push_back(Json{{"model_id", m.id}, {"super-category", nullptr}, {"category", m.category},
                           {"style", nullptr}, {"theme", nullptr}, {"material", nullptr}});
     }
+    // An open-front catalog shelf: two sides, a back, three boards (tops off the lattice).
+    Mesh shelf = testmesh::box({-0.4f, 0, -0.175f}, {-0.38f, 0.9f, 0.175f});
+    shelf.append(testmesh::box({0.38f, 0, -0.175f}, {0.4f, 0.9f, 0.175f}));
+    shelf.append(testmesh::box({-0.38f, 0, -0.175f}, {0.38f, 0.9f, -0.16f}));
+    for (float y : {0.f, 0.42f, 0.86f}) shelf.append(testmesh::box({-0.38f, y, -0.16f}, {0.38f, y + 0.035f, 0.175f}));
+    fs::create_directories(r / "shelf-a");
+    writeObj(r / "shelf-a" / "raw_model.obj", shelf);
+    info.push_back(Json{{"model_id", "shelf-a"}, {"super-category", nullptr}, {"category", "Shelf"},
+                        {"style", nullptr}, {"theme", nullptr}, {"material", nullptr}});
     writeJsonFileAtomic(r / "model_info.json", info);
     return r;
   }();
@@ -211,9 +220,11 @@ TEST_CASE("synth living and dining rooms read back collision-free", "[synth]") {
 
 TEST_CASE("synth shelves: items rest on boards, the shelf is structure", "[synth]") {
   const fs::path out = tempDir("shelf");
-  const SynthResult r = runSynth(options("shelf", out, 3));
+  const SynthResult r = runSynth(options("shelf", out, 6));
   const auto scenes = readAll(out, "shelf", r);
+  int catalog = 0;
   for (const auto& s : scenes) {
+    catalog += s.structure.at(0).model_id == "shelf-a";
     REQUIRE(s.structure.size() == 1);
     CHECK(s.structure[0].category == "largeshelf");
     CHECK(s.objects.size() >= 3);
@@ -237,6 +248,9 @@ TEST_CASE("synth shelves: items rest on boards, the shelf is structure", "[synth
     }
     checkVoxels(s, "shelf_cpu.json", true);
   }
+  // Both kinds of shelf: the catalog one (boards found in its voxels) and parametric ones.
+  CHECK(catalog >= 1);
+  CHECK(catalog < 6);
   // The structure's mesh path in the anchors points at the written model.
   const auto gt = readAnchors(out / "anchors" / "gt.json");
   REQUIRE(!gt[0].structure.empty());

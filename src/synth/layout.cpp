@@ -2,6 +2,9 @@
 // which snaps it to the lattice and accepts it only when its voxels are free.
 #include <algorithm>
 #include <cmath>
+#include <map>
+
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "synth/synth_detail.h"
 
@@ -417,9 +420,128 @@ void appendBox(Mesh& m, glm::vec3 lo, glm::vec3 hi) {
 }
 
 struct Bay {
-  float y = 0;          // board top (multiple of the voxel size)
-  float clearance = 0;  // up to the next board's bottom
+  float y = 0;          // board top, metres (room frame)
+  float clearance = 0;  // free height above it
+  float x0 = 0, x1 = 0, z0 = 0, z1 = 0;  // where items may stand (room frame)
+  int contact = -1;     // lattice y up to which the board's voxels may touch an item
 };
+
+// The parametric board shelf (canonical frame: centred in x/z, bottom at y = 0, open
+// front +Z), every board top on the lattice; its mesh is a list of closed boxes.
+std::shared_ptr<Mesh> parametricShelf(Rng& rng, float s, std::vector<Bay>& bays) {
+  auto snap = [s](double v) { return static_cast<float>(std::max(1.0, std::round(v / s)) * s); };
+  const float W = snap(uniform(rng, 0.6, 1.2)), D = snap(uniform(rng, 0.28, 0.4));
+  const float side = s, back = s, board = s;
+  const int boards = uniformInt(rng, 2, 5);
+  const float x0 = -W / 2, x1 = W / 2, z0 = -D / 2, z1 = D / 2;
+  float y = snap(0.06);  // plinth top: the lowest board
+  for (int i = 0; i < boards; ++i) {
+    const float clearance = snap(uniform(rng, 0.24, 0.38));
+    Bay b;
+    b.y = y;
+    b.clearance = clearance;
+    b.x0 = x0 + side + s;
+    b.x1 = x1 - side - s;
+    b.z0 = z0 + back + s;
+    b.z1 = z1 - s;
+    b.contact = static_cast<int>(std::lround(y / s));
+    bays.push_back(b);
+    y += clearance + board;
+  }
+  const float H = y;  // the top board's top
+  auto mesh = std::make_shared<Mesh>();
+  mesh->materials.push_back({"wood", glm::vec3(0.62f, 0.46f, 0.3f), 1.f});
+  appendBox(*mesh, {x0, 0, z0}, {x0 + side, H, z1});                        // left side
+  appendBox(*mesh, {x1 - side, 0, z0}, {x1, H, z1});                        // right side
+  appendBox(*mesh, {x0 + side, 0, z0}, {x1 - side, H, z0 + back});          // back
+  appendBox(*mesh, {x0 + side, 0, z0 + back}, {x1 - side, bays[0].y, z1});  // plinth
+  for (const auto& b : bays)
+    appendBox(*mesh, {x0 + side, b.y + b.clearance, z0 + back}, {x1 - side, b.y + b.clearance + board, z1});
+  return mesh;
+}
+
+// The open compartments of a catalog shelf placed in the room frame, found in its
+// voxels: columns where solid voxels end and at least 0.12 m of free space follows
+// below more solid (enclosed cavities are solid after hole filling, so closed
+// cabinets have none). The board top itself comes from the mesh's upward faces.
+std::vector<Bay> catalogBays(const Mesh& placed, const OccupancyGrid& occ, glm::ivec3 shift, float s) {
+  std::map<int, std::vector<std::pair<glm::ivec2, int>>> supports;  // top layer -> (column, free run)
+  for (int z = 0; z < occ.dims.z; ++z)
+    for (int x = 0; x < occ.dims.x; ++x)
+      for (int y = 0; y + 1 < occ.dims.y; ++y) {
+        if (!occ.data[occ.offset(x, y, z)] || occ.data[occ.offset(x, y + 1, z)]) continue;
+        int run = 0;
+        while (y + 1 + run < occ.dims.y && !occ.data[occ.offset(x, y + 1 + run, z)]) ++run;
+        if (y + 1 + run >= occ.dims.y) continue;  // open to the sky: the shelf's top
+        if (run * s >= 0.12f) supports[y + 1].push_back({{x, z}, run});
+      }
+  std::vector<Bay> bays;
+  for (const auto& [top, cols] : supports) {
+    // Columns per x, and the common z range and clearance.
+    std::map<int, std::pair<int, int>> zr;  // x -> (min z, max z)
+    std::map<int, int> run_of;
+    for (const auto& [c, run] : cols) {
+      auto it = zr.find(c.x);
+      if (it == zr.end()) zr[c.x] = {c.y, c.y};
+      else it->second = {std::min(it->second.first, c.y), std::max(it->second.second, c.y)};
+      run_of[c.x] = run_of.count(c.x) ? std::min(run_of[c.x], run) : run;
+    }
+    // Contiguous x intervals at least 0.12 m deep.
+    int start = -1, prev = -10, zlo = 0, zhi = 1 << 30, run = 1 << 30;
+    auto flush = [&](int end) {
+      if (start < 0) return;
+      const float w = (end - start + 1) * s, d = (zhi - zlo + 1) * s;
+      if (w >= 0.15f && d >= 0.12f) {
+        Bay b;
+        const glm::ivec3 lo = occ.lo + shift;
+        b.x0 = (lo.x + start + 1) * s;
+        b.x1 = (lo.x + end) * s;
+        b.z0 = (lo.z + zlo + 1) * s;
+        b.z1 = (lo.z + zhi) * s;
+        // The exact board top: the highest upward face near the voxel estimate.
+        const float est = (lo.y + top) * s;
+        float best = -1e9f;
+        for (const auto& t : placed.triangles) {
+          const glm::vec3 a = placed.vertices[t.x], bb = placed.vertices[t.y], c = placed.vertices[t.z];
+          const glm::vec3 n = glm::cross(bb - a, c - a);
+          const float len = glm::length(n);
+          if (!(len > 1e-12f) || n.y / len < 0.999f) continue;
+          const glm::vec3 m = (a + bb + c) / 3.f;
+          if (a.y < est - 1.6f * s || a.y > est - 0.2f * s) continue;
+          if (m.x < b.x0 - 0.1f || m.x > b.x1 + 0.1f || m.z < b.z0 - 0.1f || m.z > b.z1 + 0.1f) continue;
+          best = std::max(best, a.y);
+        }
+        if (best > -1e8f) {
+          b.y = best;
+          b.clearance = run * s;
+          b.contact = static_cast<int>(std::floor(best / s)) + 1;
+          bays.push_back(b);
+        }
+      }
+      start = -1;
+      zlo = 0;
+      zhi = 1 << 30;
+      run = 1 << 30;
+    };
+    for (const auto& [x, r] : zr) {
+      const int depth = r.second - r.first + 1;
+      if (depth * s < 0.12f) continue;
+      if (x != prev + 1) flush(prev);
+      if (start < 0) {
+        start = x;
+        zlo = r.first;
+        zhi = r.second;
+      } else {
+        zlo = std::max(zlo, r.first);
+        zhi = std::min(zhi, r.second);
+      }
+      run = std::min(run, run_of[x]);
+      prev = x;
+    }
+    flush(prev);
+  }
+  return bays;
+}
 
 }  // namespace
 
@@ -428,45 +550,60 @@ bool layoutShelf(const LayoutContext& ctx, Rng& rng, Plan& plan) {
   plan.structure.clear();
   plan.generated.clear();
   const float s = ctx.voxel_size;
-  auto snap = [s](double v) { return static_cast<float>(std::max(1.0, std::round(v / s)) * s); };
-  // The parametric board shelf (canonical frame: centred in x/z, bottom at y = 0, open
-  // front +Z), every board top on the lattice.
-  const float W = snap(uniform(rng, 0.6, 1.2)), D = snap(uniform(rng, 0.28, 0.4));
-  const float side = s, back = s, board = s;
-  const int boards = uniformInt(rng, 2, 5);
+  // Half of the scenes take a catalog shelf where the CAD folder has open ones.
+  const bool test = plan.split == "test";
+  const ModelEntry* catalog = chance(rng, 0.5) ? ctx.pool.pick("largeshelf", rng, test) : nullptr;
   std::vector<Bay> bays;
-  float y = snap(0.06);  // plinth top: the lowest board
-  for (int i = 0; i < boards; ++i) {
-    const float clearance = snap(uniform(rng, 0.24, 0.38));
-    bays.push_back({y, clearance});
-    y += clearance + board;
+  std::shared_ptr<const Mesh> placed;
+  std::shared_ptr<const OccupancyGrid> shelf_occ;
+  glm::ivec3 shift(0);
+  Placement st;
+  st.cls = "largeshelf";
+  if (catalog) {
+    // Centred on the room origin, bottom on the floor, snapped to the lattice.
+    const glm::vec3 c = catalog->bounds.centre();
+    const int i = static_cast<int>(std::lround(-c.x / s)), kz = static_cast<int>(std::lround(-c.z / s));
+    int j;
+    std::int64_t res;
+    splitHeight(-catalog->bounds.lo.y, s, j, res);
+    st.model = catalog;
+    st.model_id = catalog->id;
+    st.pos = glm::vec3(i * s, static_cast<float>(j * static_cast<double>(s) + res * 1e-5), kz * s);
+    st.box = placementBox(catalog->bounds, 0, st.pos, "largeshelf");
+    shift = glm::ivec3(i, j, kz);
+    shelf_occ = ctx.cache.get(catalog->id, 0, res);
+    auto m = std::make_shared<Mesh>(*ctx.db.loadMesh(catalog->id));
+    m->transform(glm::translate(glm::mat4(1.f), st.pos));
+    placed = m;
+    bays = catalogBays(*placed, *shelf_occ, shift, s);
+    if (bays.empty()) return false;  // a closed cabinet: try again
+  } else {
+    auto mesh = parametricShelf(rng, s, bays);
+    st.model_id = plan.house_id + "-body";
+    st.box = placementBox(mesh->bounds(), 0, glm::vec3(0.f), "largeshelf");
+    plan.generated.emplace_back(st.model_id, mesh);
+    Lattice lat;
+    lat.voxel_size = s;
+    shelf_occ = std::make_shared<const OccupancyGrid>(voxelizeMesh(*mesh, lat, VoxelizeOptions{}));
+    placed = mesh;
   }
-  const float H = y;  // the top board's top
-  auto mesh = std::make_shared<Mesh>();
-  mesh->materials.push_back({"wood", glm::vec3(0.62f, 0.46f, 0.3f), 1.f});
-  const float x0 = -W / 2, x1 = W / 2, z0 = -D / 2, z1 = D / 2;
-  appendBox(*mesh, {x0, 0, z0}, {x0 + side, H, z1});              // left side
-  appendBox(*mesh, {x1 - side, 0, z0}, {x1, H, z1});              // right side
-  appendBox(*mesh, {x0 + side, 0, z0}, {x1 - side, H, z0 + back});  // back
-  appendBox(*mesh, {x0 + side, 0, z0 + back}, {x1 - side, bays[0].y, z1});  // plinth
-  for (const auto& b : bays)
-    appendBox(*mesh, {x0 + side, b.y + b.clearance, z0 + back}, {x1 - side, b.y + b.clearance + board, z1});
-  const std::string shelf_id = plan.house_id + "-body";
-  plan.generated.emplace_back(shelf_id, mesh);
+  plan.structure.push_back(st);
 
   // The scene around it: a floor a little larger than the shelf, the ceiling above it.
+  const Aabb sb = placed->bounds();
   const float m = 0.1f;
-  plan.floor = normalisePolygon({{x0 - m, z0 - m}, {x1 + m, z0 - m}, {x1 + m, z1 + m}, {x0 - m, z1 + m}});
-  plan.height = static_cast<float>((std::round((H + 0.1f) / s) + 0.5) * s);
+  plan.floor = normalisePolygon({{sb.lo.x - m, sb.lo.z - m}, {sb.hi.x + m, sb.lo.z - m},
+                                 {sb.hi.x + m, sb.hi.z + m}, {sb.lo.x - m, sb.hi.z + m}});
+  // The floor's bounding box is the room frame's centre: keep it at the origin.
+  const glm::vec2 centre(0.5f * (sb.lo.x + sb.hi.x), 0.5f * (sb.lo.z + sb.hi.z));
+  if (glm::length(centre) > 1e-4f) {
+    const float hw = std::max(std::abs(sb.lo.x), std::abs(sb.hi.x)) + m;
+    const float hd = std::max(std::abs(sb.lo.z), std::abs(sb.hi.z)) + m;
+    plan.floor = normalisePolygon({{-hw, -hd}, {hw, -hd}, {hw, hd}, {-hw, hd}});
+  }
+  plan.height = static_cast<float>((std::round((sb.hi.y + 0.1f) / s) + 0.5) * s);
   VoxelWorld world(s, plan.floor, static_cast<int>(std::floor(plan.height / s)));
-  Lattice lat;
-  lat.voxel_size = s;
-  world.addStructure(voxelizeMesh(*mesh, lat, VoxelizeOptions{}));
-  Placement st;
-  st.model_id = shelf_id;
-  st.cls = "largeshelf";
-  st.box = placementBox(mesh->bounds(), 0, glm::vec3(0.f), "largeshelf");
-  plan.structure.push_back(st);
+  world.add(*shelf_occ, shift, -1);
 
   // Items on the boards, left to right, a theme a board.
   Placer p(ctx, plan, rng, world);
@@ -476,7 +613,6 @@ bool layoutShelf(const LayoutContext& ctx, Rng& rng, Plan& plan) {
       {"bowl", "plate", "pot", "pan", "cup", "jar"},
       {"natureshelftrinkets", "jar", "bowl", "hardware", "bookstack"}};
   const int target = uniformInt(rng, 3, 20);
-  const float in_x0 = x0 + side + s, in_x1 = x1 - side - s, in_z0 = z0 + back + s, in_z1 = z1 - s;
   std::vector<int> order(bays.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
   std::shuffle(order.begin(), order.end(), rng);
@@ -485,8 +621,7 @@ bool layoutShelf(const LayoutContext& ctx, Rng& rng, Plan& plan) {
       if (p.count() >= target) break;
       const Bay& bay = bays[static_cast<std::size_t>(bi)];
       const auto& theme = themes[static_cast<std::size_t>(uniformInt(rng, 0, static_cast<int>(themes.size()) - 1))];
-      const int contact = static_cast<int>(std::lround(bay.y / s));
-      float cursor = in_x0;
+      float cursor = bay.x0;
       int fails = 0;
       while (p.count() < target && fails < 6) {
         const std::string& cls = theme[static_cast<std::size_t>(uniformInt(rng, 0, static_cast<int>(theme.size()) - 1))];
@@ -495,7 +630,7 @@ bool layoutShelf(const LayoutContext& ctx, Rng& rng, Plan& plan) {
         const ModelEntry* item = p.pick(cls, [&](const ModelEntry& e) {
           const glm::vec3 h = e.half();
           const float hx = k % 2 ? h.z : h.x, hz = k % 2 ? h.x : h.z;
-          return 2 * h.y <= bay.clearance - 2 * s && 2 * hz <= in_z1 - in_z0 && 2 * hx <= (in_x1 - in_x0) / 2;
+          return 2 * h.y <= bay.clearance - 2 * s && 2 * hz <= bay.z1 - bay.z0 && 2 * hx <= (bay.x1 - bay.x0) / 2;
         });
         if (!item) {
           ++fails;
@@ -504,9 +639,10 @@ bool layoutShelf(const LayoutContext& ctx, Rng& rng, Plan& plan) {
         const glm::vec3 h = item->half();
         const float hx = k % 2 ? h.z : h.x, hz = k % 2 ? h.x : h.z;
         const float x = cursor + static_cast<float>(uniform(rng, 0.0, book ? 0.01 : 0.06)) + hx;
-        if (x + hx > in_x1) break;  // the board is full
-        const float z = book ? in_z0 + hz : static_cast<float>(uniform(rng, in_z0 + hz, std::max(in_z0 + hz, in_z1 - hz)));
-        const int idx = p.place(*item, k, {x, z}, bay.y - item->bounds.lo.y, contact, bay.y);
+        if (x + hx > bay.x1) break;  // the board is full
+        const float z = book ? bay.z0 + hz
+                             : static_cast<float>(uniform(rng, bay.z0 + hz, std::max(bay.z0 + hz, bay.z1 - hz)));
+        const int idx = p.place(*item, k, {x, z}, bay.y - item->bounds.lo.y, bay.contact, bay.y);
         if (idx >= 0) {
           cursor = x + hx;
         } else {

@@ -465,7 +465,7 @@ SynthResult runSynth(const SynthOptions& opt) {
   ModelPool pool;
   for (const auto& m : db.models()) {
     const auto cls = table.classOf(m.category);
-    if (!cls || (shelf && *cls == "largeshelf")) continue;  // shelves are generated
+    if (!cls) continue;
     Aabb b;
     try {
       b = db.modelBounds(m.model_id);
@@ -578,7 +578,9 @@ SynthResult runSynth(const SynthOptions& opt) {
   fs::create_directories(opt.out / "anchors");
   std::set<std::string> used;
   for (const auto& p : plans)
-    for (const auto& o : p.objects) used.insert(o.model_id);
+    for (const auto* list : {&p.objects, &p.structure})
+      for (const auto& o : *list)
+        if (o.model) used.insert(o.model_id);
   const Json info_in = readJsonFile(opt.future / "model_info.json");
   Json info_out = Json::array();
   for (const auto& e : info_in)
