@@ -618,7 +618,7 @@ SynthResult runSynth(const SynthOptions& opt) {
   std::vector<AnchorScene> gt;
   std::map<std::string, std::vector<AnchorScene>> noisy;
   double objects = 0, beds = 0, beds_wall = 0, ns = 0, ns_by_bed = 0, wall_items = 0, wall_items_ok = 0, lshape = 0;
-  std::map<std::string, double> class_counts;
+  std::map<std::string, double> class_counts, facing;
   for (const auto& p : plans) {
     const std::string house_file = "houses/" + p.house_id + ".json";
     writeJsonFileAtomic(opt.out / house_file, houseJson(p));
@@ -649,6 +649,32 @@ SynthResult runSynth(const SynthOptions& opt) {
         ++wall_items;
         wall_items_ok += at_wall;
       }
+      // Seats face what they belong to: chairs the nearest table or desk within 1.2 m,
+      // sofas a coffee table or TV stand in front of them.
+      const bool chair = o.cls == "chair" || o.cls == "dining_chair";
+      const bool sofa = o.cls.find("sofa") != std::string::npos;
+      if (chair || sofa) {
+        float best = 1e9f;
+        const Placement* target = nullptr;
+        for (const auto& t : p.objects) {
+          const bool is_target = chair ? (t.cls == "dining_table" || t.cls == "desk" || t.cls == "table" ||
+                                          t.cls == "dressing_table")
+                                       : (t.cls == "coffee_table" || t.cls == "tv_stand");
+          if (!is_target) continue;
+          const float d = glm::length(glm::vec2(t.box.position.x - o.box.position.x, t.box.position.z - o.box.position.z));
+          if (d < best) {
+            best = d;
+            target = &t;
+          }
+        }
+        const std::string key = chair ? "chairs" : "sofas";
+        if (target && best <= (chair ? 1.2f : 4.f)) {
+          const glm::vec2 to = glm::normalize(
+              glm::vec2(target->box.position.x - o.box.position.x, target->box.position.z - o.box.position.z));
+          facing[key + "_facing_their_table_share"] += glm::dot(to, f) > 0.5f;
+          facing[key + "_with_table"] += 1;
+        }
+      }
       if (o.cls == "nightstand") {
         ++ns;
         // Beside a bed: next to its long side, in its head half.
@@ -673,6 +699,10 @@ SynthResult runSynth(const SynthOptions& opt) {
   if (ns > 0) result.stats["nightstands_beside_bed_share"] = ns_by_bed / ns;
   if (wall_items > 0) result.stats["wardrobe_bookshelf_tv_against_wall_share"] = wall_items_ok / wall_items;
   for (const auto& [k, v] : class_counts) result.stats[k] = v;
+  for (const char* key : {"chairs", "sofas"})
+    if (facing[std::string(key) + "_with_table"] > 0)
+      result.stats[std::string(key) + "_facing_their_table_share"] =
+          facing[std::string(key) + "_facing_their_table_share"] / facing[std::string(key) + "_with_table"];
   int mn = 1 << 30, mx = 0;
   for (const auto& sc : result.scenes) {
     mn = std::min(mn, sc.objects);

@@ -9,7 +9,7 @@
 //                                   with the input entries (verbatim) of every model used,
 //                                   the model folders hard-linked from --future (copied
 //                                   where a link is impossible), plus the generated
-//                                   parametric shelves (synth-shelf-*)
+//                                   parametric shelves (<house uid>-body)
 //   <out>/anchors/gt.json           ground-truth anchors (the boxes the reader computes)
 //   <out>/anchors/<profile>.json    noisy anchors, one file a profile of
 //                                   configs/noise_profiles.json (exact, jitter, heavy, ...)
@@ -69,6 +69,10 @@ struct SynthResult {
   std::string ascii;  // the ASCII top views asked for (SynthOptions::ascii_views)
 };
 
+// Shelf scenes: half of them use an open catalog shelf of class largeshelf (its
+// compartments found in its voxels), the others a parametric board shelf; the shelf is
+// structure (the reader puts it in RoomScene::structure), the items are the objects.
+//
 // Generates and writes everything above. Throws ConfigError for a bad room type, count
 // or share, or a CAD folder without the classes a room type needs (naming them);
 // IoError / FormatError from reading the CAD folder and writing `out`. Files are
