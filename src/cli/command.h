@@ -42,6 +42,7 @@ Action setupDoctor(CLI::App& sub, const CommonOptions& common);
 Action setupAssets(CLI::App& sub, const CommonOptions& common);
 Action setupVoxelize(CLI::App& sub, const CommonOptions& common);
 Action setupVoxelizeMesh(CLI::App& sub, const CommonOptions& common);
+Action setupEvaluate(CLI::App& sub, const CommonOptions& common);
 Action setupSynth(CLI::App& sub, const CommonOptions& common);
 Action setupRender(CLI::App& sub, const CommonOptions& common);
 Action setupRetrieve(CLI::App& sub, const CommonOptions& common);
