@@ -16,3 +16,8 @@ target_link_libraries(voxscene_bench_voxelize PRIVATE voxscene_openvdb_reference
 if(TARGET voxscene_tests)
   target_link_libraries(voxscene_tests PRIVATE voxscene_openvdb_reference)
 endif()
+
+# Retrieval: EDT vs FLANN Soft Chamfer on result folders (bench/retrieve.sh).
+add_executable(voxscene_bench_retrieve retrieve_bench.cpp)
+target_compile_options(voxscene_bench_retrieve PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(voxscene_bench_retrieve PRIVATE voxscene_core CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)

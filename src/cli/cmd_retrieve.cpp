@@ -7,6 +7,7 @@
 
 #include "cli/command.h"
 #include "voxscene/error.h"
+#include "voxscene/io/json_io.h"
 #include "voxscene/retrieve/asset_index.h"
 #include "voxscene/retrieve/result_retrieval.h"
 
@@ -81,16 +82,31 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
 
 Action setupGtResult(CLI::App& sub, const CommonOptions&) {
   struct Args {
-    std::string grid, out;
+    std::string grid, out, anchors;
   };
   auto a = std::make_shared<Args>();
   sub.add_option("--grid", a->grid, "A `voxscene voxelize` room folder, or its output folder of rooms")->required();
   sub.add_option("--out", a->out, "Result folder (or a folder of them, one per room)")->required();
+  sub.add_option("--anchors", a->anchors,
+                 "Anchors file (e.g. synth's anchors/jitter.json): noisy anchors instead of the GT boxes")
+      ->check(CLI::ExistingFile);
   return [a] {
     const auto rooms = foldersWith(a->grid, "grid.vdb");
+    std::map<std::string, AnchorScene> anchors;
+    if (!a->anchors.empty())
+      for (auto& s : readAnchors(a->anchors)) anchors.emplace(s.scene_id, std::move(s));
     int objects = 0;
     const bool single = rooms.size() == 1 && rooms[0] == fs::path(a->grid);
-    for (const auto& r : rooms) objects += gtResultFromRoomFolder(r, single ? fs::path(a->out) : a->out / r.filename());
+    for (const auto& r : rooms) {
+      const AnchorScene* scene = nullptr;
+      if (!a->anchors.empty()) {
+        const std::string id = readJsonFile(r / "objects.json").at("scene_id").get<std::string>();
+        auto it = anchors.find(id);
+        if (it == anchors.end()) throw FormatError(a->anchors + ": no scene " + id + " (room " + r.string() + ")");
+        scene = &it->second;
+      }
+      objects += gtResultFromRoomFolder(r, single ? fs::path(a->out) : a->out / r.filename(), scene);
+    }
     std::cout << "gt-result: " << rooms.size() << " result folders (" << objects << " objects) in " << a->out << "\n";
   };
 }

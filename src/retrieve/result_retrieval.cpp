@@ -7,6 +7,7 @@
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
 #include "voxscene/io/json_io.h"
+#include "voxscene/io/result_folder.h"
 #include "voxscene/voxel/vdb_io.h"
 
 namespace voxscene {
@@ -59,6 +60,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
   if (!fs::exists(objects_path)) throw IoError(objects_path.string() + ": no such file (not a result folder?)");
   Json j = readJsonFile(objects_path);
   const std::string w = objects_path.string();
+  resultSceneFromJson(j, w);  // validation (FORMATS.md §5); the JSON itself is edited below
   if (requireString(j, "format", w) != "voxscene-result")
     throw FormatError(w + ": format is '" + j["format"].get<std::string>() + "', expected voxscene-result");
   const std::string room_type = requireString(j, "room_type", w);
@@ -128,11 +130,12 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
       st.gt_top1 += o["gt_model_id"].get<std::string>() == a.model_id;
     }
   }
+  resultSceneFromJson(j, w);
   writeJsonFileAtomic(objects_path, j);
   return st;
 }
 
-int gtResultFromRoomFolder(const fs::path& room_dir, const fs::path& out) {
+int gtResultFromRoomFolder(const fs::path& room_dir, const fs::path& out, const AnchorScene* anchors) {
   const fs::path side = room_dir / "objects.json";
   const fs::path grid = room_dir / "grid.vdb";
   if (!fs::exists(side)) throw IoError(side.string() + ": no such file (not a `voxscene voxelize` room folder?)");
@@ -143,15 +146,29 @@ int gtResultFromRoomFolder(const fs::path& room_dir, const fs::path& out) {
     throw FormatError(w + ": format is not voxscene-room-grid");
   Json objects = Json::array();
   const Json& in = requireKey(s, "objects", w);
+  if (anchors && anchors->objects.size() != in.size())
+    throw FormatError(w + ": " + std::to_string(in.size()) + " objects, but the anchors of scene " +
+                      anchors->scene_id + " have " + std::to_string(anchors->objects.size()));
   for (std::size_t i = 0; i < in.size(); ++i) {
     const Json& o = in[i];
     const std::string wo = w + ".objects[" + std::to_string(i) + "]";
     const Json& box = requireKey(o, "box", wo);
     boxFromJson(box, wo + ".box");  // validates
     const std::size_t voxels = requireKey(o, "voxels", wo).get<std::size_t>();
+    const std::string category = requireString(o, "category", wo);
+    Json anchor = box;
+    if (anchors) {
+      const Box& a = anchors->objects[i];
+      if (a.category != category)
+        throw FormatError(wo + ": category " + category + ", but anchor objects[" + std::to_string(i) + "] of scene " +
+                          anchors->scene_id + " is " + a.category);
+      anchor = {{"position", {a.position.x, a.position.y, a.position.z}},
+                {"size", {a.size.x, a.size.y, a.size.z}},
+                {"angle", a.angle}};
+    }
     Json r = {{"index", requireKey(o, "index", wo)},
-              {"category", requireString(o, "category", wo)},
-              {"anchor", box},
+              {"category", category},
+              {"anchor", anchor},
               {"status", voxels > 0 ? "placed" : "empty"},
               {"voxels", voxels},
               {"box", box},

@@ -20,16 +20,30 @@ UnitShape queryShapeFromGrid(const InstanceGrid& grid, std::int32_t id, const Bo
   const glm::mat3 r = yawMatrix(box.angle);
   const glm::vec3 half = glm::max(box.size, glm::vec3(1e-4f));
   const Lattice& lat = grid.lattice();
-  const float inv_k = 1.f / static_cast<float>(k);
+  // Cell centre -> grid-local voxel coordinates is affine: g = g0 + x dx + y dy + z dz,
+  // with local = (2 (ijk + 0.5) / K - 1) * half and world = R local + position.
+  const float inv_vs = 1.f / lat.voxel_size;
+  const glm::vec3 lo = glm::vec3(grid.lo());
+  const auto toGrid = [&](const glm::vec3& local) { return (r * local + box.position - lat.origin) * inv_vs - lo; };
+  const float step = 2.f / static_cast<float>(k);
+  const glm::vec3 g0 = toGrid((glm::vec3(0.5f * step) - 1.f) * half);
+  const glm::vec3 dx = r * glm::vec3(step * half.x, 0.f, 0.f) * inv_vs;
+  const glm::vec3 dy = r * glm::vec3(0.f, step * half.y, 0.f) * inv_vs;
+  const glm::vec3 dz = r * glm::vec3(0.f, 0.f, step * half.z) * inv_vs;
+  const DenseGrid<std::int32_t>& ids = grid.ids();
+  const glm::ivec3 dims = ids.dims;
   std::size_t i = 0;
   for (int z = 0; z < k; ++z)
-    for (int y = 0; y < k; ++y)
+    for (int y = 0; y < k; ++y) {
+      const glm::vec3 row = g0 + static_cast<float>(y) * dy + static_cast<float>(z) * dz;
       for (int x = 0; x < k; ++x, ++i) {
-        const glm::vec3 u = (glm::vec3(x, y, z) + 0.5f) * inv_k;  // unit cube
-        const glm::vec3 local = (2.f * u - 1.f) * half;            // canonical frame, metres
-        const glm::vec3 world = r * local + box.position;
-        occ[i] = grid.id(lat.indexOf(world)) == id;
+        const glm::vec3 g = row + static_cast<float>(x) * dx;
+        const int gx = static_cast<int>(std::floor(g.x)), gy = static_cast<int>(std::floor(g.y)),
+                  gz = static_cast<int>(std::floor(g.z));
+        if (gx < 0 || gy < 0 || gz < 0 || gx >= dims.x || gy >= dims.y || gz >= dims.z) continue;
+        occ[i] = ids.data[ids.offset(gx, gy, gz)] == id;
       }
+    }
   return UnitShape::fromOccupancy(occ, k);
 }
 

@@ -18,18 +18,34 @@ GaussianTable::GaussianTable(float sigma, int k) : sigma_(sigma), resolution_(k)
 
 namespace {
 
-// Mean of the kernel over `from`'s points looked up in `to`'s distance transform.
+// Mean of the kernel over `from`'s points, distances from `to`'s distance transform.
+// Points inside `to` (distance 0, kernel exactly 1) are counted by popcount; the others
+// are summed in ascending cell order. The kd-tree path sums in the same order.
 double meanKernel(const UnitShape& from, const UnitShape& to, const GaussianTable& g) {
+  std::size_t inside = 0;
   double sum = 0.0;
   const std::uint16_t* d = to.sq_dist.data();
-  for (std::uint32_t p : from.points) sum += g(d[p]);
-  return sum / static_cast<double>(from.points.size());
+  const std::size_t words = from.bits.size();
+  for (std::size_t w = 0; w < words; ++w) {
+    const std::uint64_t f = from.bits[w], t = to.bits[w];
+    inside += static_cast<std::size_t>(__builtin_popcountll(f & t));
+    for (std::uint64_t m = f & ~t; m; m &= m - 1) sum += g(d[(w << 6) | static_cast<unsigned>(__builtin_ctzll(m))]);
+  }
+  return (static_cast<double>(inside) + sum) / static_cast<double>(from.points.size());
 }
 
+// The same from per-point squared distances in `from.points` order (ascending cells).
 double meanKernel(const std::vector<float>& d2, const GaussianTable& g) {
+  std::size_t inside = 0;
   double sum = 0.0;
-  for (float v : d2) sum += g(static_cast<std::uint32_t>(std::lround(v)));
-  return sum / static_cast<double>(d2.size());
+  for (float v : d2) {
+    const auto i = static_cast<std::uint32_t>(std::lround(v));
+    if (i == 0)
+      ++inside;
+    else
+      sum += g(i);
+  }
+  return (static_cast<double>(inside) + sum) / static_cast<double>(d2.size());
 }
 
 }  // namespace

@@ -47,20 +47,42 @@ void distance1d(std::uint32_t* f, int n, std::size_t stride, std::vector<int>& v
 std::vector<std::uint32_t> squaredDistanceTransform(const std::vector<std::uint8_t>& occ, int nx, int ny, int nz) {
   VOX_CHECK_EQ(occ.size(), static_cast<std::size_t>(nx) * ny * nz);
   std::vector<std::uint32_t> d(occ.size());
-  for (std::size_t i = 0; i < occ.size(); ++i) d[i] = occ[i] ? 0u : kInf;
   const int n = std::max(nx, std::max(ny, nz));
   std::vector<int> v(n);
   std::vector<double> z(n + 1);
   std::vector<std::uint32_t> tmp(n);
-  const std::size_t sx = 1, sy = nx, sz = static_cast<std::size_t>(nx) * ny;
-  for (int zz = 0; zz < nz; ++zz)
-    for (int y = 0; y < ny; ++y) distance1d(&d[zz * sz + y * sy], nx, sx, v, z, tmp);
+  const std::size_t sy = nx, sz = static_cast<std::size_t>(nx) * ny;
+  // X: on a binary input the 1-D transform is two sweeps (distance to the last site on
+  // either side), squared.
+  for (std::size_t line = 0; line < static_cast<std::size_t>(ny) * nz; ++line) {
+    const std::uint8_t* o = &occ[line * nx];
+    std::uint32_t* out = &d[line * nx];
+    int last = -1;
+    for (int x = 0; x < nx; ++x) {
+      if (o[x]) last = x;
+      tmp[x] = last < 0 ? kInf : static_cast<std::uint32_t>(x - last);
+    }
+    last = -1;
+    for (int x = nx - 1; x >= 0; --x) {
+      if (o[x]) last = x;
+      const std::uint32_t b = last < 0 ? kInf : static_cast<std::uint32_t>(last - x);
+      const std::uint32_t m = std::min(tmp[x], b);
+      out[x] = m == kInf ? kInf : m * m;
+    }
+  }
   for (int zz = 0; zz < nz; ++zz)
     for (int x = 0; x < nx; ++x) distance1d(&d[zz * sz + x], ny, sy, v, z, tmp);
   for (int y = 0; y < ny; ++y)
     for (int x = 0; x < nx; ++x) distance1d(&d[y * sy + x], nz, sz, v, z, tmp);
   return d;
 }
+
+namespace {
+void fillBits(UnitShape& s) {
+  s.bits.assign((s.sq_dist.size() + 63) / 64, 0);
+  for (std::uint32_t p : s.points) s.bits[p >> 6] |= std::uint64_t(1) << (p & 63);
+}
+}  // namespace
 
 UnitShape UnitShape::fromOccupancy(const std::vector<std::uint8_t>& occ, int k) {
   VOX_CHECK(k >= 1 && k <= 147);
@@ -73,6 +95,7 @@ UnitShape UnitShape::fromOccupancy(const std::vector<std::uint8_t>& occ, int k) 
     s.sq_dist[i] = d[i] == kInf ? kNoSite : static_cast<std::uint16_t>(d[i]);
     if (d[i] == 0) s.points.push_back(static_cast<std::uint32_t>(i));
   }
+  fillBits(s);
   return s;
 }
 
@@ -83,6 +106,7 @@ UnitShape UnitShape::fromSquaredDistances(std::vector<std::uint16_t> sq, int k) 
   s.sq_dist = std::move(sq);
   for (std::size_t i = 0; i < s.sq_dist.size(); ++i)
     if (s.sq_dist[i] == 0) s.points.push_back(static_cast<std::uint32_t>(i));
+  fillBits(s);
   return s;
 }
 
@@ -90,7 +114,7 @@ double occupancyIoU(const UnitShape& a, const UnitShape& b) {
   VOX_CHECK_EQ(a.resolution, b.resolution);
   if (a.empty() && b.empty()) return 1.0;
   std::size_t inter = 0;
-  for (std::uint32_t p : a.points) inter += b.occupied(p);
+  for (std::size_t w = 0; w < a.bits.size(); ++w) inter += __builtin_popcountll(a.bits[w] & b.bits[w]);
   const std::size_t uni = a.points.size() + b.points.size() - inter;
   return static_cast<double>(inter) / static_cast<double>(uni);
 }

@@ -1,14 +1,16 @@
 // `voxscene retrieve` and `voxscene gt-result` as library calls over result folders
 // (FORMATS.md §5: objects.json + layout.vdb).
 //
-// objects.json is edited as JSON, not re-serialised from a struct, so that keys of other
-// stages (and "gt_model_id" of gt-result folders) survive.
+// objects.json is validated with io/result_folder.h (before and after) but edited as
+// JSON, not re-serialised from ResultScene, so that keys of other stages (and
+// "gt_model_id" of gt-result folders) survive.
 #pragma once
 
 #include <filesystem>
 #include <string>
 
 #include "voxscene/config.h"
+#include "voxscene/io/anchors.h"
 #include "voxscene/retrieve/asset_index.h"
 #include "voxscene/retrieve/retriever.h"
 
@@ -41,7 +43,11 @@ ResultRetrievalStats retrieveResultFolder(const std::filesystem::path& dir, cons
 // result folder at `out`: layout.vdb = grid.vdb, box = anchor = the ground-truth box,
 // status "placed" (or "empty" for objects without voxels), "gt_model_id" kept. Written
 // under a temporary name and renamed into place (an existing `out` is replaced).
+// With `anchors` (the scene of an anchors file with the same scene_id, objects in the
+// room's order), `anchor` is that noisy anchor instead (what an upstream planner gives
+// `--method size`); a count or category mismatch is a FormatError naming both.
 // Returns the number of objects.
-int gtResultFromRoomFolder(const std::filesystem::path& room_dir, const std::filesystem::path& out);
+int gtResultFromRoomFolder(const std::filesystem::path& room_dir, const std::filesystem::path& out,
+                           const AnchorScene* anchors = nullptr);
 
 }  // namespace voxscene

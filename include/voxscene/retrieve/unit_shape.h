@@ -20,6 +20,10 @@ struct UnitShape {
   // Per cell (K^3, x fastest): squared Euclidean distance to the nearest occupied
   // cell centre, cell units (0 on occupied cells; kNoSite everywhere when empty).
   std::vector<std::uint16_t> sq_dist;
+  // Occupancy as a bit set (bit i of word i / 64 = cell i), K^3 bits rounded up to
+  // whole words: exact overlaps are counted by popcount, so only the cells outside the
+  // other shape need a distance lookup.
+  std::vector<std::uint64_t> bits;
 
   static constexpr std::uint16_t kNoSite = 0xFFFF;
 
