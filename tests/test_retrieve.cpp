@@ -5,6 +5,7 @@
 #include <fstream>
 #include <random>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "test_meshes.h"
@@ -14,7 +15,9 @@
 #include "voxscene/retrieve/asset_index.h"
 #include "voxscene/retrieve/retriever.h"
 #include "voxscene/retrieve/soft_chamfer.h"
+#include "voxscene/voxel/voxelize_job.h"
 #include "voxscene/voxel/voxelizer.h"
+#include "voxscene/io/json_io.h"
 
 using namespace voxscene;
 namespace fs = std::filesystem;
@@ -299,4 +302,69 @@ TEST_CASE("the asset index round-trips; a stale or missing index is a clear erro
   CHECK_THROWS_AS(AssetIndex::load(tmp.path / "nope.vsidx", cfg), IoError);
   std::ofstream(tmp.path / "bad.vsidx") << "VOXSIDX1";
   CHECK_THROWS_AS(AssetIndex::load(tmp.path / "bad.vsidx", cfg), FormatError);
+}
+
+namespace {
+int runCli(const std::string& args, std::string* output) {
+  const std::string cmd = std::string(VOXSCENE_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p);
+  char buf[4096];
+  std::size_t n;
+  output->clear();
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) output->append(buf, n);
+  const int status = pclose(p);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+}  // namespace
+
+TEST_CASE("voxelize -> gt-result -> assets index -> retrieve on the tiny 3D-FRONT fixture", "[retrieve][cli]") {
+  TempDir tmp("cli");
+  const std::string data = VOXSCENE_TEST_DATA;
+  VoxelizeJobOptions vj;
+  vj.front = data + "/front_tiny/house.json";
+  vj.future = data + "/front_tiny/future";
+  vj.out = tmp.path / "rooms";
+  vj.threads = 1;
+  REQUIRE(runVoxelizeJob(vj).rooms_written == 1);
+  std::string out;
+  const std::string cfg = std::string(VOXSCENE_SOURCE_DIR) + "/configs/room_cpu.json";
+  REQUIRE(runCli("gt-result --grid " + vj.out.string() + " --out " + (tmp.path / "res").string(), &out) == 0);
+  const fs::path index = tmp.path / "tiny.vsidx";
+  REQUIRE(runCli("--config " + cfg + " assets index --future " + vj.future.string() + " --out " + index.string(),
+                 &out) == 0);
+  // A missing index: a clear error naming the file, non-zero exit.
+  CHECK(runCli("retrieve --result " + (tmp.path / "res").string() + " --index " + (tmp.path / "nope.vsidx").string(),
+               &out) != 0);
+  CHECK(out.find("nope.vsidx") != std::string::npos);
+  REQUIRE(runCli("--config " + cfg + " retrieve --result " + (tmp.path / "res").string() + " --index " +
+                     index.string(),
+                 &out) == 0);
+  CHECK(out.find("\"gt_top1_rate\":1.0") != std::string::npos);
+
+  // Every placed object has its GT model, and the matrix puts its raw bounds on the GT box.
+  const FutureDatabase db = FutureDatabase::open(vj.future);
+  std::size_t checked = 0;
+  for (const auto& e : fs::directory_iterator(tmp.path / "res")) {
+    const Json j = readJsonFile(e.path() / "objects.json");
+    for (const auto& o : j["objects"]) {
+      if (o["status"] != "placed") continue;
+      CHECK(o["asset"]["model_id"] == o["gt_model_id"]);
+      glm::mat4 m(1.f);
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) m[c][r] = o["matrix"][r][c].get<float>();
+      Box box;
+      box.position = requireVec3(o["box"]["position"], "");
+      box.size = requireVec3(o["box"]["size"], "");
+      box.angle = o["box"]["angle"].get<float>();
+      const Aabb raw = db.modelBounds(o["gt_model_id"].get<std::string>());
+      for (int i = 0; i < 8; ++i) {
+        const glm::vec3 s((i & 1) ? 1.f : -1.f, (i & 2) ? 1.f : -1.f, (i & 4) ? 1.f : -1.f);
+        const glm::vec3 p = glm::vec3(m * glm::vec4(raw.centre() + 0.5f * s * raw.extent(), 1.f));
+        CHECK(glm::length(p - box.toWorld(s * box.size)) < 1e-4f);
+      }
+      ++checked;
+    }
+  }
+  CHECK(checked >= 2);
 }
