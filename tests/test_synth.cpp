@@ -25,8 +25,21 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The test folders live under one root a process, removed at exit.
+const fs::path& tempRoot() {
+  struct Root {
+    fs::path path = fs::temp_directory_path() / ("voxscene_test_synth_" + std::to_string(::getpid()));
+    ~Root() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  };
+  static const Root root;
+  return root.path;
+}
+
 fs::path tempDir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("voxscene_test_synth_" + std::to_string(::getpid())) / name;
+  const fs::path p = tempRoot() / name;
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
@@ -377,4 +390,25 @@ TEST_CASE("synth on the real CAD folder keeps the invariants", "[synth][.slow]")
       checkVoxels(s, std::string(rt) == "shelf" ? "shelf_cpu.json" : "room_cpu.json", std::string(rt) == "shelf");
     }
   }
+}
+
+TEST_CASE("voxscene synth on the command line", "[synth][cli]") {
+  const fs::path out = tempDir("cli");
+  const std::string cmd = std::string(VOXSCENE_BINARY) + " synth --room-type bedroom --count 3 --seed 5 --future " +
+                          tinyCad().string() + " --out " + out.string() + " --ascii 1 --threads 1 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p);
+  std::string text;
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) text.append(buf, n);
+  const int rc = pclose(p);
+  INFO(text);
+  CHECK(rc == 0);
+  CHECK_THAT(text, Catch::Contains("3 scenes") && Catch::Contains("beds_against_wall_share"));
+  CHECK(fs::exists(out / "splits.json"));
+  CHECK(readAnchors(out / "anchors" / "heavy.json").size() == 3);
+  // A room type the tool does not make is refused by the flag check.
+  const std::string bad = std::string(VOXSCENE_BINARY) + " synth --room-type garage --count 1 --future " +
+                          tinyCad().string() + " --out " + out.string() + " >/dev/null 2>&1";
+  CHECK(std::system(bad.c_str()) != 0);
 }
