@@ -40,7 +40,7 @@ Action setupSynth(CLI::App& sub, const CommonOptions& common) {
               << per_split[1] << ", test " << per_split[2] << ") into " << opt->out.string() << " in " << std::fixed
               << std::setprecision(2) << r.seconds << " s (" << r.scenes.size() / std::max(r.seconds, 1e-9)
               << " scenes/s); " << r.models_used << " models, " << r.voxelizations << " voxelisations, "
-              << r.candidates << " candidates, " << r.rejected << " rejected by the voxel check\n";
+              << r.candidates << " candidates, " << r.rejected << " rejected (box test or voxel check)\n";
     for (const auto& [k, v] : r.stats)
       if (k.rfind("class_", 0) != 0) std::cout << "  " << k << " = " << std::setprecision(3) << v << "\n";
   };

@@ -78,6 +78,18 @@ class Placer {
     std::int64_t res;
     splitHeight(pos_y, s, j, res);
     ++plan_.candidates;
+    // The cheap box test first: a box poking out of the floor or through the ceiling
+    // is refused before its voxels are fetched (or computed, for a new model or turn).
+    const Box box = placementBox(m.bounds, k, glm::vec3(i * s, pos_y, kz * s), m.cls);
+    if (box.position.y + box.size.y > plan_.height + 1e-3f) {
+      ++plan_.rejected;
+      return -1;
+    }
+    for (const auto& c : box.corners())
+      if (!pointInPolygon(plan_.floor, {c.x, c.z})) {
+        ++plan_.rejected;
+        return -1;
+      }
     const auto occ = ctx_.cache.get(m.id, k, res);
     const glm::ivec3 shift(i, j, kz);
     if (!world_.fits(*occ, shift, contact_y)) {

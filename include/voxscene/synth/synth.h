@@ -60,7 +60,7 @@ struct SynthSceneInfo {
 struct SynthResult {
   std::vector<SynthSceneInfo> scenes;  // in index order
   int models_used = 0;
-  long long candidates = 0, rejected = 0;  // placements tried / refused by the voxel check
+  long long candidates = 0, rejected = 0;  // placements tried / refused (box test, then voxels)
   int voxelizations = 0;                   // distinct (model, rotation, height residue)
   double seconds = 0;
   // Layout statistics by name (objects_per_scene_mean, beds_against_wall_share, ...),
