@@ -27,8 +27,8 @@ Action setupRender(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--out", a->out, "Output PNG (several rooms: <stem>_<i>.png)")->required();
   sub.add_option("--size", a->size, "Image size in pixels (default 256; persp 512)");
   sub.add_option("--margin", a->margin, "Margin as a fraction of the view extent (default 0.05)");
-  sub.add_option("--room-type", a->input.room_type, "3D-FRONT input: bedroom|livingroom|diningroom|library")
-      ->check(CLI::IsMember({"bedroom", "livingroom", "diningroom", "library"}));
+  sub.add_option("--room-type", a->input.room_type, "3D-FRONT input: bedroom|livingroom|diningroom|library|shelf")
+      ->check(CLI::IsMember({"bedroom", "livingroom", "diningroom", "library", "shelf"}));
   sub.add_option("--future", a->input.future, "3D-FRONT input: the 3D-FUTURE-format model folder");
   sub.add_option("--room", a->input.room, "3D-FRONT input: only the room of this index (default: all)");
   sub.add_option("--palette", a->palette, "Palette JSON (default configs/palette.json)");

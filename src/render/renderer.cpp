@@ -243,24 +243,36 @@ Image renderPersp(const RenderScene& scene, const RenderOptions& opt) {
   const glm::vec3 ext = glm::max(box.extent(), glm::vec3(1e-3f));
   const glm::vec3 centre = box.centre();
   const float r = 0.5f * std::sqrt(ext.x * ext.x + ext.z * ext.z);
-  // Above the front-left corner (-X, +Z), looking at the centre.
-  const glm::vec3 corner_dir = glm::normalize(glm::vec3(-ext.x, 0.f, ext.z));
-  const glm::vec3 eye = centre + corner_dir * (1.5f * r) + glm::vec3(0.f, 1.2f * r + 0.5f * ext.y, 0.f);
+  // Rooms: above the front-left corner (-X, +Z), looking down at the centre. Shelves
+  // (and scenes without a floor): from the front, 30 degrees to the left and a little
+  // above, since a corner view of a thin shelf shows only its side.
+  const bool shelf_like = scene.room_type == "shelf" || !has_floor;
+  glm::vec3 eye;
+  if (shelf_like) {
+    const float rs = 0.5f * std::max(ext.x, ext.y);
+    eye = centre + glm::vec3(-0.5f, 0.f, 0.8660254f) * (3.f * rs) + glm::vec3(0.f, 1.2f * rs, 0.f);
+  } else {
+    const glm::vec3 corner_dir = glm::normalize(glm::vec3(-ext.x, 0.f, ext.z));
+    eye = centre + corner_dir * (1.5f * r) + glm::vec3(0.f, 1.2f * r + 0.5f * ext.y, 0.f);
+  }
   const glm::vec3 target = centre - glm::vec3(0.f, 0.15f * ext.y, 0.f);
   const glm::vec3 fwd = glm::normalize(target - eye);
   const glm::vec3 right = glm::normalize(glm::cross(fwd, glm::vec3(0.f, 1.f, 0.f)));
   const glm::vec3 up = glm::cross(right, fwd);
-  // Field of view: just wide enough for the 8 corners of `box`.
+  // An off-centre window just wide enough for the 8 corners of `box` (so the room
+  // fills the frame whatever the camera's pitch).
   const float aspect = static_cast<float>(opt.width) / static_cast<float>(opt.height);
-  float tan_half = 0.05f;
+  glm::vec2 lo(1e30f), hi(-1e30f);
   for (int i = 0; i < 8; ++i) {
     const glm::vec3 p((i & 1) ? box.hi.x : box.lo.x, (i & 2) ? box.hi.y : box.lo.y, (i & 4) ? box.hi.z : box.lo.z);
     const glm::vec3 q = p - eye;
     const float depth = std::max(glm::dot(q, fwd), 1e-3f);
-    tan_half = std::max(tan_half, std::abs(glm::dot(q, up)) / depth);
-    tan_half = std::max(tan_half, std::abs(glm::dot(q, right)) / depth / aspect);
+    const glm::vec2 uv(glm::dot(q, right) / depth, glm::dot(q, up) / depth);
+    lo = glm::min(lo, uv);
+    hi = glm::max(hi, uv);
   }
-  tan_half *= 1.05f;
+  const glm::vec2 win_c = 0.5f * (lo + hi);
+  const float tan_half = 1.06f * std::max(0.5f * (hi.y - lo.y), 0.5f * (hi.x - lo.x) / aspect) + 1e-4f;
 
   const glm::vec3 light = glm::normalize(glm::vec3(-0.35f, 1.f, 0.55f));
   const float ambient = 0.35f, key = 0.65f;
@@ -303,8 +315,8 @@ Image renderPersp(const RenderScene& scene, const RenderOptions& opt) {
       glm::vec3 sum(0.f);
       for (int sy = 0; sy < kSub; ++sy)
         for (int sx = 0; sx < kSub; ++sx) {
-          const float u = ((col + (sx + 0.5f) / kSub) / opt.width * 2.f - 1.f) * tan_half * aspect;
-          const float v = (1.f - (row + (sy + 0.5f) / kSub) / opt.height * 2.f) * tan_half;
+          const float u = win_c.x + ((col + (sx + 0.5f) / kSub) / opt.width * 2.f - 1.f) * tan_half * aspect;
+          const float v = win_c.y + (1.f - (row + (sy + 0.5f) / kSub) / opt.height * 2.f) * tan_half;
           sum += shade(glm::normalize(fwd + u * right + v * up));
         }
       img.set(col, row, linearToSrgb(sum / float(kSub * kSub)));

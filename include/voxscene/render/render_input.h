@@ -20,7 +20,7 @@ const char* toString(RenderInputKind k);
 
 struct RenderInputOptions {
   std::filesystem::path future;  // 3D-FUTURE folder (3D-FRONT input only)
-  std::string room_type;         // bedroom|livingroom|diningroom|library (3D-FRONT input only)
+  std::string room_type;         // bedroom|livingroom|diningroom|library|shelf (3D-FRONT input only)
   int room = -1;                 // 3D-FRONT: only the room of this index among the selected (-1: all)
   ResultRenderOptions result;
   GridRenderOptions grid;
