@@ -1,6 +1,7 @@
 // synth: invariants of generated scenes, read back through the 3D-FRONT reader and the
 // room voxelizer, on a tiny CAD folder of inline boxes.
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <set>
@@ -371,7 +372,8 @@ TEST_CASE("shelf rooms are selected by type", "[synth][front]") {
 }
 
 // The same invariants on the real Sweet Home 3D models (the CAD folder of the preamble,
-// $VOXSCENE_CAD or /tmp/cad); skipped where it does not exist.
+// $VOXSCENE_CAD or /tmp/cad), 6 scenes a room type or $VOXSCENE_SYNTH_CHECK_COUNT;
+// skipped where the folder does not exist.
 TEST_CASE("synth on the real CAD folder keeps the invariants", "[synth][.slow]") {
   const char* env = std::getenv("VOXSCENE_CAD");
   const fs::path cad = env && *env ? fs::path(env) : fs::path("/tmp/cad");
@@ -381,7 +383,8 @@ TEST_CASE("synth on the real CAD folder keeps the invariants", "[synth][.slow]")
   }
   for (const char* rt : {"bedroom", "livingroom", "diningroom", "shelf"}) {
     const fs::path out = tempDir(std::string("real_") + rt);
-    auto o = options(rt, out, 6);
+    const char* n = std::getenv("VOXSCENE_SYNTH_CHECK_COUNT");  // more scenes on demand
+    auto o = options(rt, out, n && *n ? std::max(1, std::atoi(n)) : 6);
     o.future = cad;
     const SynthResult r = runSynth(o);
     const auto scenes = readAll(out, rt, r);
