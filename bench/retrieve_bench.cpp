@@ -4,9 +4,12 @@
 // by distance-transform lookups, and against the candidates of its class by both paths
 // (EDT lookups; FLANN kd-trees prebuilt per asset, query tree built per object), checking
 // that the two rankings and scores are identical. Prints one JSON object on stdout.
+// Times are thread CPU milliseconds (microseconds where named _us), except index_load_ms.
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <numeric>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -21,11 +24,17 @@
 
 namespace fs = std::filesystem;
 using namespace voxscene;
-using Clock = std::chrono::steady_clock;
-
-static double msSince(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
+// Thread CPU time, not wall time: the benchmark machine is shared, and a preempted
+// thread should not count as slow code. (Index load is wall time.)
+struct Clock {
+  using time_point = double;
+  static double now() {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+  }
+};
+static double msSince(double t) { return Clock::now() - t; }
 
 int main(int argc, char** argv) {
   CLI::App app("Retrieval benchmark: EDT vs FLANN Soft Chamfer, ms per object and per candidate");
@@ -36,9 +45,11 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     const ProjectConfig cfg = config.empty() ? ProjectConfig{} : loadConfig(config);
-    auto t = Clock::now();
+    const auto t_load = std::chrono::steady_clock::now();
     const AssetIndex index = AssetIndex::load(index_path, cfg);
-    const double ms_load = msSince(t);
+    const double ms_load =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_load).count();
+    double t = Clock::now();
     const int k = index.resolution();
     const GaussianTable table(cfg.retrieve.sigma, k);
     // FLANN trees of every asset, built once (as an index would keep them).
@@ -57,7 +68,10 @@ int main(int argc, char** argv) {
     std::size_t objects = 0, class_candidates = 0, mismatches = 0, all_pairs = 0;
     double ms_resample = 0, ms_edt_query = 0, ms_all_edt = 0, ms_class_edt = 0, ms_class_flann = 0,
            ms_query_tree = 0;
-    double sink = 0, lookups = 0, outside = 0;
+    double sink = 0, lookups = 0, outside = 0, ms_all_pruned = 0;
+    std::size_t scored_total = 0, topk_mismatches = 0;
+    std::vector<const UnitShape*> all_shapes;
+    for (const auto& a : index.assets()) all_shapes.push_back(&a.shape);
     for (const auto& d : dirs) {
       const Json j = readJsonFile(d / "objects.json");
       const InstanceGrid grid = readInstanceGridVdb(d / "layout.vdb");
@@ -82,10 +96,25 @@ int main(int argc, char** argv) {
         ms_resample += std::max(0.0, ms_q - ms_e);
         if (q.empty()) continue;
         ++objects;
-        // The whole catalog, EDT lookups.
+        // The whole catalog, EDT lookups: every score, then the pruned exact top-k.
         t = Clock::now();
-        for (const auto& a : index.assets()) sink += softChamfer(q, a.shape, table);
+        std::vector<double> every;
+        every.reserve(index.assets().size());
+        for (const auto& a : index.assets()) every.push_back(softChamfer(q, a.shape, table));
         ms_all_edt += msSince(t);
+        for (double v : every) sink += v;
+        t = Clock::now();
+        std::size_t scored = 0;
+        const auto top = topSoftChamfer(q, all_shapes, cfg.retrieve.top_k, table, &scored);
+        ms_all_pruned += msSince(t);
+        scored_total += scored;
+        {
+          std::vector<int> order(every.size());
+          std::iota(order.begin(), order.end(), 0);
+          std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return every[a] > every[b]; });
+          for (int r = 0; r < cfg.retrieve.top_k && r < static_cast<int>(order.size()); ++r)
+            topk_mismatches += top[r].candidate != order[r] || top[r].score != every[order[r]];
+        }
         for (const auto& a : index.assets()) {
           lookups += q.points.size() + a.shape.points.size();
           for (std::size_t w = 0; w < q.bits.size(); ++w)
@@ -120,7 +149,11 @@ int main(int argc, char** argv) {
         {"query_edt_ms", ms_edt_query / n},
         {"edt_all_catalog_ms_per_object", ms_all_edt / n},
         {"edt_us_per_candidate", 1000.0 * ms_all_edt / std::max<std::size_t>(all_pairs, 1)},
-        {"ms_per_object_whole_catalog", (ms_resample + ms_edt_query + ms_all_edt) / n},
+        {"ms_per_object_whole_catalog_exhaustive", (ms_resample + ms_edt_query + ms_all_edt) / n},
+        {"pruned_top_k_ms_per_object", ms_all_pruned / n},
+        {"pruned_scored_per_object", scored_total / n},
+        {"ms_per_object_whole_catalog", (ms_resample + ms_edt_query + ms_all_pruned) / n},
+        {"top_k_mismatches_vs_exhaustive", topk_mismatches},
         {"class_candidates_per_object", class_candidates / n},
         {"edt_us_per_class_candidate", 1000.0 * ms_class_edt / nc},
         {"flann_us_per_class_candidate", 1000.0 * ms_class_flann / nc},
@@ -130,7 +163,7 @@ int main(int argc, char** argv) {
         {"score_mismatches", mismatches},
         {"sink", sink}};
     std::cout << out.dump() << "\n";
-    return mismatches ? 1 : 0;
+    return mismatches || topk_mismatches ? 1 : 0;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 1;

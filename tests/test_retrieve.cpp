@@ -243,11 +243,41 @@ TEST_CASE("kd-tree and distance-transform paths give identical scores and rankin
   for (std::size_t i = 0; i < shapes.size(); ++i) {
     const auto a = r.rank(shapes[i], "x", {0.5f, 0.5f, 0.5f}, DistanceBackend::kDistanceTransform);
     const auto b = r.rank(shapes[i], "x", {0.5f, 0.5f, 0.5f}, DistanceBackend::kKdTree);
-    REQUIRE(a.size() == b.size());
+    REQUIRE(b.size() == 3);
+    REQUIRE(a.size() >= std::min<std::size_t>(cfg.top_k, b.size()));
     for (std::size_t k = 0; k < a.size(); ++k) {
       CHECK(a[k].asset == b[k].asset);
       CHECK(a[k].score == b[k].score);
     }
+  }
+}
+
+TEST_CASE("the pruned top-k equals scoring every candidate; the upper bound holds", "[retrieve]") {
+  const GaussianTable g(1.0f, kK);
+  std::vector<UnitShape> shapes;
+  for (unsigned s = 0; s < 40; ++s) shapes.push_back(randomShape(kK, 0.002 + 0.01 * (s % 7), 300 + s));
+  shapes.push_back(makeAsset("t", tableMesh(), "x").shape);
+  shapes.push_back(makeAsset("c", chairMesh(), "x").shape);
+  shapes.push_back(shapes[3]);  // an exact tie
+  std::vector<const UnitShape*> cand;
+  for (const auto& s : shapes) cand.push_back(&s);
+  for (std::size_t qi : {std::size_t(3), std::size_t(40), std::size_t(41)}) {
+    const UnitShape& q = shapes[qi];
+    std::vector<ScoredCandidate> all;
+    for (std::size_t i = 0; i < shapes.size(); ++i) {
+      const double sc = softChamfer(q, shapes[i], g);
+      CHECK(softChamferUpperBound(q, shapes[i], g) >= sc - 1e-12);
+      all.push_back({static_cast<int>(i), sc});
+    }
+    std::stable_sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.score > b.score; });
+    std::size_t scored = 0;
+    const auto top = topSoftChamfer(q, cand, 3, g, &scored);
+    REQUIRE(top.size() >= 3);
+    for (std::size_t k = 0; k < 3; ++k) {
+      CHECK(top[k].candidate == all[k].candidate);
+      CHECK(top[k].score == all[k].score);
+    }
+    CHECK(scored < shapes.size());  // something was pruned
   }
 }
 

@@ -104,7 +104,16 @@ std::vector<RankedCandidate> Retriever::rank(const UnitShape& query, const std::
     if (fallback) *fallback = true;
   }
   if (backend == DistanceBackend::kDistanceTransform) {
-    for (auto& c : out) c.score = softChamfer(query, index_.assets()[c.asset].shape, table_);
+    // Exact top_k; candidates that cannot reach it are pruned by their upper bound.
+    std::vector<const UnitShape*> shapes;
+    for (const auto& c : out) shapes.push_back(&index_.assets()[c.asset].shape);
+    const auto top = topSoftChamfer(query, shapes, cfg_.top_k, table_);
+    std::vector<RankedCandidate> ranked;
+    for (const auto& t : top) {
+      ranked.push_back(out[t.candidate]);
+      ranked.back().score = t.score;
+    }
+    return ranked;
   } else {
     const KdTreeShape qt(query);
     for (auto& c : out) c.score = softChamfer(qt, KdTreeShape(index_.assets()[c.asset].shape), table_);

@@ -1,6 +1,14 @@
 #include "voxscene/retrieve/soft_chamfer.h"
 
+// Hardware popcount (every x86-64 CPU since 2008; the default target lacks it and
+// __builtin_popcountll becomes a library call, 5x slower here).
+#if defined(__x86_64__)
+#pragma GCC target("popcnt")
+#endif
+
+#include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include <flann/flann.hpp>
 
@@ -55,6 +63,64 @@ double softChamfer(const UnitShape& q, const UnitShape& c, const GaussianTable& 
   VOX_CHECK_EQ(c.resolution, g.resolution());
   if (q.empty() || c.empty()) return 0.0;
   return 0.5 * (meanKernel(q, c, g) + meanKernel(c, q, g));
+}
+
+namespace {
+// Upper bound of the mean kernel of `from`'s points against `to`: a point inside shell s
+// but not shell s-1 has sq_dist > kShellSq[s-1], so its kernel is at most
+// g(kShellSq[s-1] + 1) (squared distances are integers).
+double meanKernelBound(const UnitShape& from, const UnitShape& to, const GaussianTable& g) {
+  const std::size_t words = from.bits.size();
+  std::size_t count[UnitShape::kShells + 1] = {0};
+  const std::uint64_t* f = from.bits.data();
+  const std::uint64_t* t0 = to.bits.data();
+  for (std::size_t w = 0; w < words; ++w) count[0] += __builtin_popcountll(f[w] & t0[w]);
+  for (int s = 0; s < UnitShape::kShells; ++s) {
+    const std::uint64_t* t = to.shells.data() + s * words;
+    std::size_t c = 0;
+    for (std::size_t w = 0; w < words; ++w) c += __builtin_popcountll(f[w] & t[w]);
+    count[s + 1] = c;
+  }
+  const double n = static_cast<double>(from.points.size());
+  double sum = static_cast<double>(count[0]);
+  std::uint32_t prev = 0;
+  for (int s = 0; s < UnitShape::kShells; ++s) {
+    sum += static_cast<double>(count[s + 1] - count[s]) * g(prev + 1);
+    prev = UnitShape::kShellSq[s];
+  }
+  sum += (n - static_cast<double>(count[UnitShape::kShells])) * g(prev + 1);
+  return sum / n;
+}
+}  // namespace
+
+double softChamferUpperBound(const UnitShape& q, const UnitShape& c, const GaussianTable& g) {
+  if (q.empty() || c.empty()) return 0.0;
+  return 0.5 * (meanKernelBound(q, c, g) + meanKernelBound(c, q, g));
+}
+
+std::vector<ScoredCandidate> topSoftChamfer(const UnitShape& q, const std::vector<const UnitShape*>& candidates,
+                                            int k, const GaussianTable& g, std::size_t* scored) {
+  const std::size_t n = candidates.size();
+  std::vector<std::pair<double, int>> order(n);  // bound, candidate
+  for (std::size_t i = 0; i < n; ++i) order[i] = {softChamferUpperBound(q, *candidates[i], g), static_cast<int>(i)};
+  std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<ScoredCandidate> out;
+  std::vector<double> best;  // the k best exact scores, descending
+  const std::size_t kk = static_cast<std::size_t>(std::max(k, 1));
+  // Slack: the bound and the score are rounded differently.
+  constexpr double kSlack = 1e-12;
+  for (const auto& [bound, i] : order) {
+    if (best.size() >= kk && bound < best[kk - 1] - kSlack) break;
+    const double sc = softChamfer(q, *candidates[i], g);
+    out.push_back({i, sc});
+    best.insert(std::upper_bound(best.begin(), best.end(), sc, std::greater<double>()), sc);
+    if (best.size() > kk) best.pop_back();
+  }
+  std::sort(out.begin(), out.end(), [](const ScoredCandidate& a, const ScoredCandidate& b) {
+    return a.score != b.score ? a.score > b.score : a.candidate < b.candidate;
+  });
+  if (scored) *scored = out.size();
+  return out;
 }
 
 struct KdTreeShape::Impl {

@@ -1,5 +1,11 @@
 #include "voxscene/retrieve/unit_shape.h"
 
+// Hardware popcount (every x86-64 CPU since 2008; the default target lacks it and
+// __builtin_popcountll becomes a library call, 5x slower here).
+#if defined(__x86_64__)
+#pragma GCC target("popcnt")
+#endif
+
 #include <algorithm>
 #include <limits>
 
@@ -79,8 +85,13 @@ std::vector<std::uint32_t> squaredDistanceTransform(const std::vector<std::uint8
 
 namespace {
 void fillBits(UnitShape& s) {
-  s.bits.assign((s.sq_dist.size() + 63) / 64, 0);
+  const std::size_t words = (s.sq_dist.size() + 63) / 64;
+  s.bits.assign(words, 0);
   for (std::uint32_t p : s.points) s.bits[p >> 6] |= std::uint64_t(1) << (p & 63);
+  s.shells.assign(words * UnitShape::kShells, 0);
+  for (std::size_t i = 0; i < s.sq_dist.size(); ++i)
+    for (int k = 0; k < UnitShape::kShells; ++k)
+      if (s.sq_dist[i] <= UnitShape::kShellSq[k]) s.shells[k * words + (i >> 6)] |= std::uint64_t(1) << (i & 63);
 }
 }  // namespace
 

@@ -84,6 +84,8 @@ class Retriever {
 
   // Candidates of `cls` that pass t_a for `box_half`, ranked by S (best first, ties by
   // asset order); when none pass, the least distorted one alone with *fallback = true.
+  // kDistanceTransform returns at least the exact top_k (topSoftChamfer: candidates
+  // whose upper bound cannot reach it are left out); kKdTree scores every candidate.
   std::vector<RankedCandidate> rank(const UnitShape& query, const std::string& cls, const glm::vec3& box_half,
                                     DistanceBackend backend = DistanceBackend::kDistanceTransform,
                                     bool* fallback = nullptr) const;

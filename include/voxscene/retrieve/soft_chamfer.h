@@ -38,6 +38,21 @@ class GaussianTable {
 // Distance-transform path. Both shapes of the table's resolution.
 double softChamfer(const UnitShape& q, const UnitShape& c, const GaussianTable& g);
 
+// An upper bound of softChamfer(q, c, g) from popcounts of the distance shells alone
+// (no per-point lookup): a few microseconds at 32^3.
+double softChamferUpperBound(const UnitShape& q, const UnitShape& c, const GaussianTable& g);
+
+struct ScoredCandidate {
+  int candidate = -1;  // position in the `candidates` argument
+  double score = 0.0;  // exact softChamfer
+};
+// The exact top `k` of softChamfer(q, *candidates[i], g), best first, ties by position:
+// the same as scoring all and sorting (stable), but candidates whose upper bound is
+// below the k-th best exact score are never scored. More than k may be returned (every
+// scored candidate, sorted). `scored` (optional) receives how many were scored.
+std::vector<ScoredCandidate> topSoftChamfer(const UnitShape& q, const std::vector<const UnitShape*>& candidates,
+                                            int k, const GaussianTable& g, std::size_t* scored = nullptr);
+
 // A kd-tree over a shape's occupied cell centres (exact single-tree search).
 class KdTreeShape {
  public:

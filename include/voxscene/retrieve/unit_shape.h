@@ -24,6 +24,11 @@ struct UnitShape {
   // whole words: exact overlaps are counted by popcount, so only the cells outside the
   // other shape need a distance lookup.
   std::vector<std::uint64_t> bits;
+  // Distance shells for upper bounds of the score: shells[s] (bits.size() words each,
+  // concatenated) holds the cells with sq_dist <= kShellSq[s].
+  static constexpr int kShells = 5;
+  static constexpr std::uint16_t kShellSq[kShells] = {1, 2, 4, 8, 16};
+  std::vector<std::uint64_t> shells;
 
   static constexpr std::uint16_t kNoSite = 0xFFFF;
 
