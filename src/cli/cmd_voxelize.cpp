@@ -21,8 +21,8 @@ Action setupVoxelize(CLI::App& sub, const CommonOptions& common) {
   auto opt = std::make_shared<VoxelizeJobOptions>();
   sub.add_option("--front", opt->front, "3D-FRONT house JSON, or a folder of them")->required();
   sub.add_option("--future", opt->future, "3D-FUTURE-format model folder")->required();
-  sub.add_option("--room-type", opt->room_type, "bedroom|livingroom|diningroom|library")
-      ->check(CLI::IsMember({"bedroom", "livingroom", "diningroom", "library"}));
+  sub.add_option("--room-type", opt->room_type, "bedroom|livingroom|diningroom|library|shelf")
+      ->check(CLI::IsMember({"bedroom", "livingroom", "diningroom", "library", "shelf"}));
   sub.add_option("--out", opt->out, "Output folder (one sub-folder per room)")->required();
   sub.add_flag("--overwrite", opt->overwrite, "Redo rooms whose output exists (default: skip them)");
   return [opt, &common] {
