@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <cstdio>
 #include <fstream>
+#include <sys/wait.h>
 
 #include "test_meshes.h"
 #include "voxscene/error.h"
@@ -13,6 +15,7 @@
 #include "voxscene/io/result_folder.h"
 #include "voxscene/render/render_input.h"
 #include "voxscene/render/renderer.h"
+#include "voxscene/voxel/vdb_io.h"
 
 namespace fs = std::filesystem;
 using namespace voxscene;
@@ -286,4 +289,56 @@ TEST_CASE("render a result folder: assets through their matrix, boxes for the re
   ResultRenderOptions no_boxes;
   no_boxes.boxes_for_missing_assets = false;
   CHECK(renderTop(renderSceneFromResult(d, no_boxes), testOptions(40, 0.125f)).count(kGreen) == 0);
+}
+
+namespace {
+
+struct CliRun {
+  int code = -1;
+  std::string output;
+};
+
+CliRun runCli(const std::string& args) {
+  const std::string cmd = std::string(VOXSCENE_BINARY) + " " + args + " 2>&1";
+  CliRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p);
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("voxscene render: the fixture house, a voxel grid, bad input", "[render][cli]") {
+  const fs::path d = freshDir("cli");
+  const std::string data = VOXSCENE_TEST_DATA;
+  const std::string house = data + "/front_tiny/house.json --future " + data + "/front_tiny/future";
+  CliRun r = runCli("render " + house + " --room-type bedroom --view top --size 64 --out " + (d / "top.png").string());
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  CHECK(r.output.find("\"view\":\"top\"") != std::string::npos);
+  const Image img = readImage(d / "top.png");
+  CHECK(img.width == 64);
+  CHECK(img.count(Palette::load().colour("double_bed")) > 50);
+
+  // A grid file is recognised as one (through the library: each CLI run costs seconds).
+  InstanceGrid grid(Lattice{0.1f, glm::vec3(0.f)}, glm::ivec3(0), glm::ivec3(4));
+  grid.class_names = {"nightstand", "structure"};
+  grid.set({1, 1, 1}, 1, 0);
+  writeInstanceGridVdb(d / "grid.vdb", grid);
+  CHECK(detectRenderInput(d / "grid.vdb") == RenderInputKind::kVoxelGrid);
+  CHECK(detectRenderInput(d) == RenderInputKind::kVoxelGrid);
+  const auto scenes = loadRenderScenes(d / "grid.vdb", {});
+  REQUIRE(scenes.size() == 1);
+  CHECK(scenes[0].triangleCount() == 12);
+
+  // Bad input: one line naming the problem, non-zero exit, no output file.
+  r = runCli("render " + house + " --view top --out " + (d / "x.png").string());
+  CHECK(r.code != 0);
+  CHECK(r.output.find("--room-type") != std::string::npos);
+  CHECK_FALSE(fs::exists(d / "x.png"));
 }
