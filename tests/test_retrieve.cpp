@@ -13,6 +13,7 @@
 #include "voxscene/io/future_db.h"
 #include "voxscene/io/obj_io.h"
 #include "voxscene/retrieve/asset_index.h"
+#include "voxscene/retrieve/result_retrieval.h"
 #include "voxscene/retrieve/retriever.h"
 #include "voxscene/retrieve/soft_chamfer.h"
 #include "voxscene/voxel/voxelize_job.h"
@@ -371,6 +372,19 @@ TEST_CASE("voxelize -> gt-result -> assets index -> retrieve on the tiny 3D-FRON
                      index.string(),
                  &out) == 0);
   CHECK(out.find("\"gt_top1_rate\":1.0") != std::string::npos);
+
+  // A result folder without voxels: the error names layout.vdb.
+  const ProjectConfig pc = loadConfig(cfg);
+  const AssetIndex idx = AssetIndex::load(index, pc);
+  for (const auto& e : fs::directory_iterator(tmp.path / "res")) {
+    const fs::path bare = tmp.path / "bare";
+    fs::copy(e.path(), bare, fs::copy_options::recursive);
+    fs::remove(bare / "layout.vdb");
+    CHECK_THROWS_WITH(retrieveResultFolder(bare, idx, pc, RetrieveOptions{}), Catch::Contains("layout.vdb"));
+    // The size baseline needs no voxels.
+    CHECK(retrieveResultFolder(bare, idx, pc, RetrieveOptions{RetrievalMethod::kSize}).retrieved >= 2);
+    break;
+  }
 
   // Every placed object has its GT model, and the matrix puts its raw bounds on the GT box.
   const FutureDatabase db = FutureDatabase::open(vj.future);
