@@ -335,6 +335,14 @@ TEST_CASE("voxscene render: the fixture house, a voxel grid, bad input", "[rende
   const auto scenes = loadRenderScenes(d / "grid.vdb", {});
   REQUIRE(scenes.size() == 1);
   CHECK(scenes[0].triangleCount() == 12);
+  // A folder of inputs expands to them, sorted; an input folder stays itself.
+  fs::create_directories(d / "many/b");
+  fs::create_directories(d / "many/a");
+  fs::create_directories(d / "many/not_an_input");
+  fs::copy_file(d / "grid.vdb", d / "many/b/grid.vdb");
+  fs::copy_file(d / "grid.vdb", d / "many/a/layout.vdb");
+  CHECK(expandRenderInputs(d / "many") == std::vector<fs::path>{d / "many/a", d / "many/b"});
+  CHECK(expandRenderInputs(d / "many/a") == std::vector<fs::path>{d / "many/a"});
 
   // Bad input: one line naming the problem, non-zero exit, no output file.
   r = runCli("render " + house + " --view top --out " + (d / "x.png").string());

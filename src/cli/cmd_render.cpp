@@ -1,6 +1,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <set>
 
 #include <spdlog/spdlog.h>
 
@@ -21,10 +22,10 @@ Action setupRender(CLI::App& sub, const CommonOptions& common) {
     RenderInputOptions input;
   };
   auto a = std::make_shared<Args>();
-  sub.add_option("scene", a->scene, "3D-FRONT house JSON, result folder (or its objects.json), or .vdb grid / voxelize room folder")
+  sub.add_option("scene", a->scene, "3D-FRONT house JSON, result folder (or its objects.json), .vdb grid or voxelize room folder, or a folder of these")
       ->required();
   sub.add_option("--view", a->view, "top | front | persp")->check(CLI::IsMember({"top", "front", "persp"}));
-  sub.add_option("--out", a->out, "Output PNG (several rooms: <stem>_<i>.png)")->required();
+  sub.add_option("--out", a->out, "Output PNG (several scenes: <stem>_<scene_id>.png)")->required();
   sub.add_option("--size", a->size, "Image size in pixels (default 256; persp 512)");
   sub.add_option("--margin", a->margin, "Margin as a fraction of the view extent (default 0.05)");
   sub.add_option("--room-type", a->input.room_type, "3D-FRONT input: bedroom|livingroom|diningroom|library|shelf")
@@ -47,22 +48,33 @@ Action setupRender(CLI::App& sub, const CommonOptions& common) {
     a->input.grid.skip_room_structure = !a->structure;
     a->input.result.boxes_for_missing_assets = !a->no_boxes;
 
-    const std::vector<RenderScene> scenes = loadRenderScenes(a->scene, a->input);
+    const std::vector<std::filesystem::path> inputs = expandRenderInputs(a->scene);
     const std::filesystem::path out(a->out);
-    for (std::size_t i = 0; i < scenes.size(); ++i) {
-      std::filesystem::path dest = out;
-      if (scenes.size() > 1)
-        dest = out.parent_path() / (out.stem().string() + "_" + std::to_string(i) + out.extension().string());
-      const auto t0 = std::chrono::steady_clock::now();
-      const Image img = render(scenes[i], view, ro);
-      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      writePng(dest, img);
-      std::cout << Json{{"out", dest.string()},        {"scene_id", scenes[i].scene_id},
-                        {"view", toString(view)},      {"width", img.width},
-                        {"height", img.height},        {"triangles", scenes[i].triangleCount()},
-                        {"ms", std::round(ms * 100.) / 100.}}
-                       .dump()
-                << "\n";
+    std::set<std::string> written;
+    for (const auto& input : inputs) {
+      const std::vector<RenderScene> scenes = loadRenderScenes(input, a->input);
+      for (std::size_t i = 0; i < scenes.size(); ++i) {
+        // One scene: --out itself; several: <stem>_<scene_id>.png (or _<n> where the id is taken).
+        std::filesystem::path dest = out;
+        if (inputs.size() > 1 || scenes.size() > 1) {
+          std::string id = scenes[i].scene_id.empty() ? std::to_string(written.size()) : scenes[i].scene_id;
+          for (char& c : id)
+            if (c == '/' || c == '\\') c = '_';
+          if (written.count(id)) id += "_" + std::to_string(written.size());
+          dest = out.parent_path() / (out.stem().string() + "_" + id + out.extension().string());
+          written.insert(id);
+        }
+        const auto t0 = std::chrono::steady_clock::now();
+        const Image img = render(scenes[i], view, ro);
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        writePng(dest, img);
+        std::cout << Json{{"out", dest.string()},   {"scene_id", scenes[i].scene_id},
+                          {"view", toString(view)}, {"width", img.width},
+                          {"height", img.height},   {"triangles", scenes[i].triangleCount()},
+                          {"ms", std::round(ms * 100.) / 100.}}
+                         .dump()
+                  << "\n";
+      }
     }
   };
 }

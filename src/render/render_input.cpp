@@ -1,5 +1,6 @@
 #include "voxscene/render/render_input.h"
 
+#include <algorithm>
 #include <map>
 
 #include <spdlog/spdlog.h>
@@ -78,6 +79,20 @@ RenderInputKind detectRenderInput(const fs::path& path) {
   if (path.extension() == ".json")
     return jsonFormat(path) == kResultFormat ? RenderInputKind::kResultFolder : RenderInputKind::kFrontHouse;
   throw IoError(path.string() + ": not a .json, .vdb or folder");
+}
+
+std::vector<fs::path> expandRenderInputs(const fs::path& path) {
+  if (!fs::is_directory(path) || fs::exists(path / "objects.json") || !gridFileIn(path).empty()) return {path};
+  std::vector<fs::path> inputs;
+  for (const auto& e : fs::directory_iterator(path)) {
+    const fs::path& p = e.path();
+    if (e.is_directory() ? (fs::exists(p / "objects.json") || !gridFileIn(p).empty())
+                         : (p.extension() == ".json" || p.extension() == ".vdb"))
+      inputs.push_back(p);
+  }
+  std::sort(inputs.begin(), inputs.end());
+  if (inputs.empty()) return {path};
+  return inputs;
 }
 
 std::vector<RenderScene> loadRenderScenes(const fs::path& path, const RenderInputOptions& opt) {

@@ -30,6 +30,11 @@ struct RenderInputOptions {
 // Throws IoError when it does not exist or is none of them.
 RenderInputKind detectRenderInput(const std::filesystem::path& path);
 
+// A folder that is none of the kinds above but holds such inputs one level down (a
+// folder of result folders, of `voxelize` room folders, of house JSONs): those, sorted
+// by name. Anything else: {path} (detectRenderInput then says what is wrong with it).
+std::vector<std::filesystem::path> expandRenderInputs(const std::filesystem::path& path);
+
 // The scenes to render. Throws ConfigError for a 3D-FRONT house without future or
 // room type, or a room index out of range; IoError / FormatError from the readers.
 std::vector<RenderScene> loadRenderScenes(const std::filesystem::path& path, const RenderInputOptions& opt);
