@@ -133,6 +133,15 @@ TEST_CASE("front view of a shelf board sees the board and hides what is behind i
   CHECK(img.at(24, 16) == Rgb8(0x3B, 0x7D, 0xF2));
   CHECK(img.at(24, 23) == Rgb8(0x3B, 0x7D, 0xF2));
   CHECK(img.at(24, 24) == Rgb8(0x7A, 0x82, 0x85));
+
+  // A wide scene: the window starts at its bottom (margin 0), not centred on it.
+  RenderScene wide;
+  wide.addMesh(testmesh::box({-1.f, 0.f, -0.1f}, {1.f, 0.5f, 0.f}), "largeshelf");
+  const Image wi = renderFront(wide, testOptions(32, 0.f));  // 2 m over 32 px
+  CHECK(wi.count(Rgb8(0x7A, 0x82, 0x85)) == 32 * 8);
+  CHECK(wi.at(0, 31) == Rgb8(0x7A, 0x82, 0x85));
+  CHECK(wi.at(0, 24) == Rgb8(0x7A, 0x82, 0x85));
+  CHECK(wi.at(0, 23) == kBlack);
 }
 
 TEST_CASE("renders are deterministic and independent of the thread count", "[render]") {

@@ -207,7 +207,12 @@ Image renderFront(const RenderScene& scene, const RenderOptions& opt) {
     view.add(f);
   }
   if (view.empty()) view.add(glm::vec3(0.f));
-  const OrthoWindow w = squareWindow(view.lo.x, view.hi.x, view.lo.y, view.hi.y, opt);
+  OrthoWindow w = squareWindow(view.lo.x, view.hi.x, view.lo.y, view.hi.y, opt);
+  // Wide scenes (rooms): the bottom of the window one margin below the lowest point
+  // instead of centring, so the image is not half ground. Tall ones are unchanged.
+  float side = std::max(view.hi.x - view.lo.x, view.hi.y - view.lo.y);
+  if (!(side > 0.f)) side = 1.f;
+  w.v0 = view.lo.y + 0.5f * side;
   const float front = view.hi.z + 1.f;
   Image img(opt.width, opt.height);
   forRows(opt.height, opt.threads, [&](int row) {

@@ -6,8 +6,9 @@
 //    the geometry's where there is no floor), grown by `margin` on every side, same
 //    scale in x and z. Deterministic: the pixels depend only on the scene and options.
 //  - front: orthographic from +Z looking along -Z (image right +X, up +Y) over the
-//    geometry's x–y bounds (square, margin), semantic colours, background elsewhere.
-//    The view of the paper's shelf LLM assessment.
+//    geometry's x–y bounds (square, margin; a wide scene's window starts one margin
+//    below its lowest point), semantic colours, background elsewhere (floor colour
+//    below y = 0 where the scene has a floor). The view of the paper's shelf LLM assessment.
 //  - persp: a shaded perspective preview: camera above a front-left corner looking at
 //    the room centre, Lambert shading (key light with shadows + ambient), mesh diffuse
 //    colours (or class colours when `semantic`), the floor polygon as a grey floor.
