@@ -48,6 +48,7 @@ Action setupRender(CLI::App& sub, const CommonOptions& common) {
     a->input.grid.skip_room_structure = !a->structure;
     a->input.result.boxes_for_missing_assets = !a->no_boxes;
 
+    spdlog::debug("render: view {}, {}", toString(view), toString(ro));
     const std::vector<std::filesystem::path> inputs = expandRenderInputs(a->scene);
     const std::filesystem::path out(a->out);
     std::set<std::string> written;

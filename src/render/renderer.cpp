@@ -169,6 +169,12 @@ RenderOptions defaultRenderOptions() {
   return o;
 }
 
+std::string toString(const RenderOptions& o) {
+  return std::to_string(o.width) + "x" + std::to_string(o.height) + " margin=" + std::to_string(o.margin) +
+         " semantic=" + std::to_string(o.semantic) + " threads=" + std::to_string(o.threads) +
+         " classes=" + std::to_string(o.palette.classes().size());
+}
+
 Image renderTop(const RenderScene& scene, const RenderOptions& opt) {
   checkSize(opt);
   const Bvh bvh(scene);

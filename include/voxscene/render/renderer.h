@@ -37,6 +37,8 @@ struct RenderOptions {
 
 // The defaults with the palette of configs/palette.json.
 RenderOptions defaultRenderOptions();
+// One line, for logs: "256x256 margin=0.05 semantic=0 threads=0 classes=50".
+std::string toString(const RenderOptions& o);
 
 Image renderTop(const RenderScene& scene, const RenderOptions& opt);
 Image renderFront(const RenderScene& scene, const RenderOptions& opt);
