@@ -4,13 +4,13 @@
 # CAD folder -> retrieve with --method chamfer (with/without style clustering) and
 # --method size; then voxscene_bench_retrieve (EDT vs FLANN per candidate, ranking
 # agreement). Prints one JSON line per run on stdout.
-#   bench/retrieve.sh [CAD_DIR (default /tmp/cad)] [WORK_DIR (default /tmp/voxscene_bench_retrieve)]
+#   bench/retrieve.sh [CAD_DIR (default data/cad)] [WORK_DIR (default /tmp/voxscene_bench_retrieve)]
 # Env: BUILD_DIR (default build/), COUNT scenes to synthesise (150), PROFILE anchor
 # profile for the anchors the size baseline sees (jitter), THREADS for index/voxelize.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${BUILD_DIR:-$root/build}"
-cad="${1:-/tmp/cad}"
+cad="${1:-$root/data/cad}"
 work="${2:-/tmp/voxscene_bench_retrieve}"
 count="${COUNT:-150}"
 profile="${PROFILE:-jitter}"

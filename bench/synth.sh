@@ -2,14 +2,14 @@
 # Times `voxscene synth` (layouts, voxel checks, houses, CAD folder, noisy anchors) and
 # prints one JSON line a room type with scenes/s. Builds the CLI if needed.
 #   bench/synth.sh [COUNT=100] [ROOM_TYPES="bedroom livingroom diningroom shelf"]
-# CAD (default /tmp/cad, see assets import-sh3d), THREADS (default 2), BUILD_DIR
+# CAD (default data/cad, made by the README set-up: assets import-sh3d), THREADS (default 2), BUILD_DIR
 # (default build/) and OUT (default a temporary folder, removed) may be set.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${BUILD_DIR:-$root/build}"
 count="${1:-100}"
 types="${2:-bedroom livingroom diningroom shelf}"
-cad="${CAD:-/tmp/cad}"
+cad="${CAD:-$root/data/cad}"
 threads="${THREADS:-2}"
 if [[ ! -f "$build/build.ninja" ]]; then
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
