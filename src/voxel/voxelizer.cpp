@@ -9,6 +9,7 @@
 
 #include <embree3/rtcore.h>
 
+#include "util/embree_device.h"
 #include "voxscene/error.h"
 
 namespace voxscene {
@@ -102,16 +103,6 @@ OccupancyGrid floodExterior(const OccupancyGrid& surf) {
     if (p.z < d.z - 1) push(p.x, p.y, p.z + 1);
   }
   return ext;
-}
-
-RTCDevice embreeDevice() {
-  // One device for the process; Embree devices are thread-safe.
-  static RTCDevice device = [] {
-    RTCDevice d = rtcNewDevice("threads=1");
-    if (!d) throw std::runtime_error("Embree: cannot create a device");
-    return d;
-  }();
-  return device;
 }
 
 // Intersection context that records every hit distance and rejects it, so that one
