@@ -9,6 +9,7 @@
 
 #include "test_meshes.h"
 #include "voxscene/error.h"
+#include "voxscene/io/anchors.h"
 #include "voxscene/io/atomic_file.h"
 #include "voxscene/io/class_table.h"
 #include "voxscene/io/json_io.h"
@@ -358,4 +359,27 @@ TEST_CASE("voxscene render: the fixture house, a voxel grid, bad input", "[rende
   CHECK(r.code != 0);
   CHECK(r.output.find("--room-type") != std::string::npos);
   CHECK_FALSE(fs::exists(d / "x.png"));
+}
+
+TEST_CASE("render an anchors file: one scene each, anchors as boxes", "[render]") {
+  const fs::path d = freshDir("anchors");
+  AnchorScene a;
+  a.scene_id = "Bedroom-7";
+  a.room_type = "bedroom";
+  a.floor = {{-1.f, -1.f}, {1.f, -1.f}, {1.f, 1.f}, {-1.f, 1.f}};
+  a.objects.push_back(Box{{0.5f, 0.5f, 0.f}, {0.5f, 0.5f, 0.5f}, 0.f, "double_bed"});
+  AnchorScene b = a;
+  b.scene_id = "Bedroom-8";
+  b.objects[0].category = "nightstand";
+  writeAnchors(d / "anchors.json", {a, b});
+  REQUIRE(detectRenderInput(d / "anchors.json") == RenderInputKind::kAnchors);
+  const auto scenes = loadRenderScenes(d / "anchors.json", {});
+  REQUIRE(scenes.size() == 2);
+  CHECK(scenes[1].scene_id == "Bedroom-8");
+  CHECK(renderTop(scenes[0], testOptions(40, 0.125f)).count(kRed) == 16 * 16);
+  RenderInputOptions one;
+  one.room = 1;
+  const auto only = loadRenderScenes(d / "anchors.json", one);
+  REQUIRE(only.size() == 1);
+  CHECK(renderTop(only[0], testOptions(40, 0.125f)).count(kGreen) == 16 * 16);
 }

@@ -22,7 +22,7 @@ Action setupRender(CLI::App& sub, const CommonOptions& common) {
     RenderInputOptions input;
   };
   auto a = std::make_shared<Args>();
-  sub.add_option("scene", a->scene, "3D-FRONT house JSON, result folder (or its objects.json), .vdb grid or voxelize room folder, or a folder of these")
+  sub.add_option("scene", a->scene, "3D-FRONT house JSON, result folder (or its objects.json), anchors JSON, .vdb grid or voxelize room folder, or a folder of these")
       ->required();
   sub.add_option("--view", a->view, "top | front | persp")->check(CLI::IsMember({"top", "front", "persp"}));
   sub.add_option("--out", a->out, "Output PNG (several scenes: <stem>_<scene_id>.png)")->required();
@@ -31,7 +31,7 @@ Action setupRender(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--room-type", a->input.room_type, "3D-FRONT input: bedroom|livingroom|diningroom|library|shelf")
       ->check(CLI::IsMember({"bedroom", "livingroom", "diningroom", "library", "shelf"}));
   sub.add_option("--future", a->input.future, "3D-FRONT input: the 3D-FUTURE-format model folder");
-  sub.add_option("--room", a->input.room, "3D-FRONT input: only the room of this index (default: all)");
+  sub.add_option("--room", a->input.room, "3D-FRONT / anchors input: only the room (scene) of this index (default: all)");
   sub.add_option("--palette", a->palette, "Palette JSON (default configs/palette.json)");
   sub.add_flag("--semantic", a->semantic, "persp: class colours instead of the mesh colours");
   sub.add_flag("--structure", a->structure, "Voxel grids: draw the room structure voxels too");

@@ -6,10 +6,12 @@
 #include <spdlog/spdlog.h>
 
 #include "voxscene/error.h"
+#include "voxscene/io/anchors.h"
 #include "voxscene/io/class_table.h"
 #include "voxscene/io/front_reader.h"
 #include "voxscene/io/future_db.h"
 #include "voxscene/io/json_io.h"
+#include "voxscene/io/obj_io.h"
 #include "voxscene/voxel/vdb_io.h"
 
 namespace voxscene {
@@ -27,6 +29,30 @@ fs::path gridFileIn(const fs::path& dir) {
   for (const char* n : {"grid.vdb", "layout.vdb"})
     if (fs::exists(dir / n)) return dir / n;
   return {};
+}
+
+RenderScene anchorScene(const AnchorScene& a, const fs::path& origin) {
+  RenderScene rs;
+  rs.scene_id = a.scene_id;
+  rs.room_type = a.room_type;
+  rs.floor = a.floor;
+  rs.height = a.height;
+  for (std::size_t i = 0; i < a.structure.size(); ++i) {
+    const AnchorStructure& s = a.structure[i];
+    try {
+      if (!s.mesh.empty()) {
+        Mesh m = readObj(s.mesh);
+        m.transform(boxFitMatrix(m.bounds(), s.box));
+        rs.addMesh(m, s.category);
+        continue;
+      }
+    } catch (const Error& e) {
+      spdlog::warn("{}: {} structure[{}]: {} (drawing its box instead)", origin.string(), a.scene_id, i, e.what());
+    }
+    rs.addBox(s.box, s.category);
+  }
+  for (const Box& b : a.objects) rs.addBox(b, b.category);
+  return rs;
 }
 
 RenderScene gridScene(const fs::path& vdb, const GridRenderOptions& opt) {
@@ -62,6 +88,7 @@ const char* toString(RenderInputKind k) {
   switch (k) {
     case RenderInputKind::kFrontHouse: return "3D-FRONT house";
     case RenderInputKind::kResultFolder: return "result folder";
+    case RenderInputKind::kAnchors: return "anchors file";
     case RenderInputKind::kVoxelGrid: return "voxel grid";
   }
   return "?";
@@ -76,8 +103,12 @@ RenderInputKind detectRenderInput(const fs::path& path) {
     throw IoError(path.string() + ": a folder without a result objects.json, grid.vdb or layout.vdb");
   }
   if (path.extension() == ".vdb") return RenderInputKind::kVoxelGrid;
-  if (path.extension() == ".json")
-    return jsonFormat(path) == kResultFormat ? RenderInputKind::kResultFolder : RenderInputKind::kFrontHouse;
+  if (path.extension() == ".json") {
+    const std::string format = jsonFormat(path);
+    if (format == kResultFormat) return RenderInputKind::kResultFolder;
+    if (format == "voxscene-anchors") return RenderInputKind::kAnchors;
+    return RenderInputKind::kFrontHouse;
+  }
   throw IoError(path.string() + ": not a .json, .vdb or folder");
 }
 
@@ -103,6 +134,17 @@ std::vector<RenderScene> loadRenderScenes(const fs::path& path, const RenderInpu
     case RenderInputKind::kResultFolder:
       out.push_back(renderSceneFromResult(path, opt.result));
       break;
+    case RenderInputKind::kAnchors: {
+      AnchorReadOptions ao;
+      ao.check_categories = false;  // an unknown class is drawn grey, not refused
+      const std::vector<AnchorScene> scenes = readAnchors(path, ao);
+      if (opt.room >= static_cast<int>(scenes.size()))
+        throw ConfigError("render: --room " + std::to_string(opt.room) + " out of range: " + path.string() + " has " +
+                          std::to_string(scenes.size()) + " scenes");
+      for (std::size_t i = 0; i < scenes.size(); ++i)
+        if (opt.room < 0 || static_cast<int>(i) == opt.room) out.push_back(anchorScene(scenes[i], path));
+      break;
+    }
     case RenderInputKind::kVoxelGrid:
       out.push_back(gridScene(fs::is_directory(path) ? gridFileIn(path) : path, opt.grid));
       break;

@@ -1,6 +1,8 @@
 // What `voxscene render SCENE` accepts, as RenderScenes:
 //  - a 3D-FRONT house JSON (needs `future` and `room_type`): one scene a room of that type;
 //  - a result folder (FORMATS.md §5) or its objects.json ("format": "voxscene-result");
+//  - an anchors file (FORMATS.md §4, "format": "voxscene-anchors"): one scene each, the
+//    anchors drawn as their boxes, structure meshes fitted to their boxes;
 //  - a voxel grid: a .vdb of voxel/vdb_io.h (grid.vdb of `voxelize`, layout.vdb of a
 //    result), or a `voxelize` room folder (grid.vdb + objects.json "voxscene-room-grid").
 //    Floor polygon and height come from an objects.json beside the grid when there is
@@ -15,13 +17,13 @@
 
 namespace voxscene {
 
-enum class RenderInputKind { kFrontHouse, kResultFolder, kVoxelGrid };
+enum class RenderInputKind { kFrontHouse, kResultFolder, kAnchors, kVoxelGrid };
 const char* toString(RenderInputKind k);
 
 struct RenderInputOptions {
   std::filesystem::path future;  // 3D-FUTURE folder (3D-FRONT input only)
   std::string room_type;         // bedroom|livingroom|diningroom|library|shelf (3D-FRONT input only)
-  int room = -1;                 // 3D-FRONT: only the room of this index among the selected (-1: all)
+  int room = -1;                 // 3D-FRONT / anchors: only the room (scene) of this index (-1: all)
   ResultRenderOptions result;
   GridRenderOptions grid;
 };
