@@ -32,7 +32,9 @@ struct RenderOptions {
   float margin = 0.05f;           // fraction of the larger view extent added on every side
   bool semantic = false;          // persp: class colours instead of the diffuse colours
   int threads = 0;                // <= 0: all hardware threads (the result does not depend on it)
-  Palette palette;                // colours of top/front (and persp when semantic)
+  // Colours of top/front (and persp when semantic). Default-constructed it has no
+  // classes (all drawn in the fallback grey): take defaultRenderOptions() or Palette::load().
+  Palette palette;
 };
 
 // The defaults with the palette of configs/palette.json.
