@@ -33,6 +33,7 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
   struct Args {
     std::string result, index, method = "chamfer", distance = "edt";
     bool no_style_cluster = false;
+    bool no_glb = false;
   };
   auto a = std::make_shared<Args>();
   sub.add_option("--result", a->result, "Result folder, or a folder of them")->required();
@@ -42,6 +43,7 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--distance", a->distance, "edt (distance transforms, default) | flann (kd-tree reference)")
       ->check(CLI::IsMember({"edt", "flann"}));
   sub.add_flag("--no-style-cluster", a->no_style_cluster, "Disable style clustering (ablation)");
+  sub.add_flag("--no-glb", a->no_glb, "Do not write scene.glb");
   return [a, &common] {
     const ProjectConfig cfg = resolveConfig(common);
     const auto t0 = std::chrono::steady_clock::now();
@@ -53,6 +55,7 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
     opt.method = a->method == "size" ? RetrievalMethod::kSize : RetrievalMethod::kChamfer;
     opt.backend = a->distance == "flann" ? DistanceBackend::kKdTree : DistanceBackend::kDistanceTransform;
     opt.style_cluster = !a->no_style_cluster;
+    opt.export_glb = !a->no_glb;
     ResultRetrievalStats total;
     const auto dirs = foldersWith(a->result, "objects.json");
     for (const auto& d : dirs) total += retrieveResultFolder(d, index, cfg, opt);

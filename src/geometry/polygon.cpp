@@ -53,4 +53,39 @@ bool isSimplePolygon(const Polygon2& p) {
   return true;
 }
 
+std::vector<glm::ivec3> triangulatePolygon(const Polygon2& in) {
+  std::vector<glm::ivec3> tris;
+  if (in.size() < 3) return tris;
+  std::vector<int> idx(in.size());
+  for (std::size_t i = 0; i < in.size(); ++i) idx[i] = static_cast<int>(i);
+  if (signedArea(in) < 0) std::reverse(idx.begin(), idx.end());
+  auto convex = [&](int a, int b, int c) { return cross(in[a], in[b], in[c]) > 0; };
+  auto inside = [&](int p, int a, int b, int c) {
+    return cross(in[a], in[b], in[p]) >= 0 && cross(in[b], in[c], in[p]) >= 0 && cross(in[c], in[a], in[p]) >= 0;
+  };
+  // Clip one ear at a time; a polygon without a clean ear (degenerate input) ends
+  // with a fan of what is left rather than looping.
+  while (idx.size() > 3) {
+    const std::size_t n = idx.size();
+    bool clipped = false;
+    for (std::size_t i = 0; i < n && !clipped; ++i) {
+      const int a = idx[(i + n - 1) % n], b = idx[i], c = idx[(i + 1) % n];
+      if (!convex(a, b, c)) continue;
+      bool empty = true;
+      for (int p : idx)
+        if (p != a && p != b && p != c && inside(p, a, b, c)) {
+          empty = false;
+          break;
+        }
+      if (!empty) continue;
+      tris.emplace_back(a, b, c);
+      idx.erase(idx.begin() + static_cast<std::ptrdiff_t>(i));
+      clipped = true;
+    }
+    if (!clipped) break;
+  }
+  for (std::size_t i = 1; i + 1 < idx.size(); ++i) tris.emplace_back(idx[0], idx[i], idx[i + 1]);
+  return tris;
+}
+
 }  // namespace voxscene

@@ -8,6 +8,7 @@
 #include "voxscene/io/atomic_file.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/result_folder.h"
+#include "voxscene/io/scene_export.h"
 #include "voxscene/voxel/vdb_io.h"
 
 namespace voxscene {
@@ -132,6 +133,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
   }
   resultSceneFromJson(j, w);
   writeJsonFileAtomic(objects_path, j);
+  if (opt.export_glb) exportSceneGlb(dir);
   return st;
 }
 

@@ -17,5 +17,8 @@ Polygon2 normalisePolygon(const Polygon2& poly);
 bool pointInPolygon(const Polygon2& poly, const glm::vec2& p);
 // True when no two non-adjacent edges intersect.
 bool isSimplePolygon(const Polygon2& poly);
+// Ear-clipping triangulation of a simple polygon (either orientation): [N-2] index
+// triples into `poly`, counter-clockwise in the x–z plane. Empty for fewer than 3 points.
+std::vector<glm::ivec3> triangulatePolygon(const Polygon2& poly);
 
 }  // namespace voxscene

@@ -70,6 +70,7 @@ struct RetrieveOptions {
   RetrievalMethod method = RetrievalMethod::kChamfer;
   DistanceBackend backend = DistanceBackend::kDistanceTransform;
   bool style_cluster = true;  // only with kChamfer
+  bool export_glb = true;     // result folders: write scene.glb after retrieval
 };
 
 class Retriever {
