@@ -10,27 +10,18 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "util/embree_device.h"
 #include "voxscene/error.h"
 
 namespace voxscene {
 namespace {
 
-RTCDevice renderDevice() {
-  // One device for the process (thread-safe); the renderer parallelises over rows itself.
-  static RTCDevice device = [] {
-    RTCDevice d = rtcNewDevice("threads=1");
-    if (!d) throw std::runtime_error("Embree: cannot create a device");
-    return d;
-  }();
-  return device;
-}
-
 // The scene's triangles in an Embree BVH; released with the object.
 class Bvh {
  public:
-  explicit Bvh(const RenderScene& s) : scene_(rtcNewScene(renderDevice())) {
+  explicit Bvh(const RenderScene& s) : scene_(rtcNewScene(embreeDevice())) {
     if (!s.triangles.empty()) {
-      RTCGeometry g = rtcNewGeometry(renderDevice(), RTC_GEOMETRY_TYPE_TRIANGLE);
+      RTCGeometry g = rtcNewGeometry(embreeDevice(), RTC_GEOMETRY_TYPE_TRIANGLE);
       auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                             3 * sizeof(float), s.vertices.size()));
       for (std::size_t i = 0; i < s.vertices.size(); ++i)
