@@ -1,7 +1,11 @@
 #include <catch2/catch.hpp>
 
 #include "test_meshes.h"
+#include <filesystem>
+#include <fstream>
+
 #include "voxscene/error.h"
+#include "voxscene/io/obj_io.h"
 #include "voxscene/voxel/voxelizer.h"
 
 using namespace voxscene;
@@ -106,4 +110,14 @@ TEST_CASE("bad meshes: empty gives an empty grid, NaN is a clear error", "[voxel
   Mesh bad = testmesh::box({0.f, 0.f, 0.f}, {1.f, 1.f, 1.f});
   bad.vertices[0].x = std::numeric_limits<float>::quiet_NaN();
   CHECK_THROWS_AS(voxelizeMesh(bad, kUnit), FormatError);
+}
+
+TEST_CASE("OBJ with a NaN vertex is a FormatError naming the line", "[voxel][io]") {
+  const auto path = std::filesystem::temp_directory_path() / "voxscene_test_nan.obj";
+  {
+    std::ofstream f(path);
+    f << "v 0 0 0\nv 1 0 0\nv 0 nan 1\nf 1 2 3\n";
+  }
+  CHECK_THROWS_WITH(readObj(path), Catch::Contains("line 3") && Catch::Contains("NaN"));
+  std::filesystem::remove(path);
 }

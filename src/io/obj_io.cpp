@@ -1,6 +1,8 @@
 #include "voxscene/io/obj_io.h"
 
 #include <fstream>
+#include <algorithm>
+#include <cctype>
 #include <sstream>
 
 #include <spdlog/spdlog.h>
@@ -12,8 +14,31 @@
 namespace voxscene {
 namespace fs = std::filesystem;
 
+namespace {
+// tinyobjloader reads a "nan" coordinate as 0, silently: find such vertex lines first.
+void rejectNanVertices(const fs::path& path) {
+  const std::string text = readFileBytes(path);
+  std::size_t line = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      continue;
+    }
+    if ((i == 0 || text[i - 1] == '\n') && text[i] == 'v' && i + 1 < text.size() && (text[i + 1] == ' ' || text[i + 1] == '\t')) {
+      const std::size_t end = std::min(text.find('\n', i), text.size());
+      std::string l = text.substr(i, end - i);
+      for (auto& c : l) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      if (l.find("nan") != std::string::npos)
+        throw FormatError(path.string() + ": line " + std::to_string(line) + ": vertex coordinate is NaN");
+      i = end - 1;
+    }
+  }
+}
+}  // namespace
+
 Mesh readObj(const fs::path& path, ObjReadReport* report) {
   if (!fs::is_regular_file(path)) throw IoError("mesh not found: " + path.string());
+  rejectNanVertices(path);
   tinyobj::ObjReaderConfig cfg;
   cfg.triangulate = true;
   cfg.vertex_color = false;
