@@ -197,40 +197,6 @@ const char* rawTypeOf(const std::string& room_type) {
   return "Shelf";
 }
 
-// Ear clipping of a simple counter-clockwise polygon (floor plans have a few vertices).
-std::vector<glm::ivec3> triangulate(const Polygon2& poly) {
-  std::vector<int> idx(poly.size());
-  std::iota(idx.begin(), idx.end(), 0);
-  std::vector<glm::ivec3> tris;
-  auto cross = [](glm::vec2 a, glm::vec2 b, glm::vec2 c) {
-    return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-  };
-  while (idx.size() > 3) {
-    bool clipped = false;
-    for (std::size_t i = 0; i < idx.size(); ++i) {
-      const int a = idx[(i + idx.size() - 1) % idx.size()], b = idx[i], c = idx[(i + 1) % idx.size()];
-      if (cross(poly[a], poly[b], poly[c]) <= 0) continue;  // reflex or flat
-      bool empty = true;
-      for (int v : idx) {
-        if (v == a || v == b || v == c) continue;
-        if (cross(poly[a], poly[b], poly[v]) >= 0 && cross(poly[b], poly[c], poly[v]) >= 0 &&
-            cross(poly[c], poly[a], poly[v]) >= 0) {
-          empty = false;
-          break;
-        }
-      }
-      if (!empty) continue;
-      tris.emplace_back(a, b, c);
-      idx.erase(idx.begin() + static_cast<std::ptrdiff_t>(i));
-      clipped = true;
-      break;
-    }
-    VOX_CHECK(clipped);
-  }
-  tris.emplace_back(idx[0], idx[1], idx[2]);
-  return tris;
-}
-
 Json archMesh(const std::string& uid, const std::string& type, const std::vector<glm::vec3>& xyz,
               const std::vector<glm::ivec3>& faces) {
   Json jx = Json::array(), jf = Json::array();
@@ -260,7 +226,7 @@ Json houseJson(const Plan& plan) {
     floor_xyz.emplace_back(p.x + off.x, 0.f, p.y + off.z);
     ceil_xyz.emplace_back(p.x + off.x, plan.height, p.y + off.z);
   }
-  const auto tris = triangulate(plan.floor);
+  const auto tris = triangulatePolygon(plan.floor);
   std::vector<glm::ivec3> ceil_tris;
   for (const auto& t : tris) ceil_tris.emplace_back(t.x, t.z, t.y);  // facing down
   meshes.push_back(archMesh("mesh-floor", "Floor", floor_xyz, tris));
