@@ -34,6 +34,7 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
     std::string result, index, method = "chamfer", distance = "edt";
     bool no_style_cluster = false;
     bool no_glb = false;
+    bool collision_aware = false;
   };
   auto a = std::make_shared<Args>();
   sub.add_option("--result", a->result, "Result folder, or a folder of them")->required();
@@ -44,6 +45,8 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
       ->check(CLI::IsMember({"edt", "flann"}));
   sub.add_flag("--no-style-cluster", a->no_style_cluster, "Disable style clustering (ablation)");
   sub.add_flag("--no-glb", a->no_glb, "Do not write scene.glb");
+  sub.add_flag("--collision-aware", a->collision_aware,
+               "Among the top-k, take the model that collides least with what is already placed");
   return [a, &common] {
     const ProjectConfig cfg = resolveConfig(common);
     const auto t0 = std::chrono::steady_clock::now();
@@ -56,6 +59,7 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
     opt.backend = a->distance == "flann" ? DistanceBackend::kKdTree : DistanceBackend::kDistanceTransform;
     opt.style_cluster = !a->no_style_cluster;
     opt.export_glb = !a->no_glb;
+    opt.collision_aware = a->collision_aware;
     ResultRetrievalStats total;
     const auto dirs = foldersWith(a->result, "objects.json");
     for (const auto& d : dirs) total += retrieveResultFolder(d, index, cfg, opt);

@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "voxscene/error.h"
+#include "voxscene/retrieve/collision_aware.h"
 
 namespace voxscene {
 
@@ -206,6 +207,12 @@ std::vector<Placement> Retriever::retrieve(const std::vector<RetrievalObject>& o
       out[i].cluster = rep;
       out[i].asset = out[rep].top[0].asset;
     }
+  }
+
+  if (opt.collision_aware) {
+    const CollisionAwareStats st = chooseCollisionAware(index_, objects, out, opt.collision_pitch);
+    spdlog::debug("retrieve: collision-aware changed {} models, shared solid voxels {} -> {}", st.changed,
+                  st.shared_before, st.shared_after);
   }
 
   for (std::size_t i = 0; i < objects.size(); ++i) {

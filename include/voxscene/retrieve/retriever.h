@@ -71,6 +71,10 @@ struct RetrieveOptions {
   DistanceBackend backend = DistanceBackend::kDistanceTransform;
   bool style_cluster = true;  // only with kChamfer
   bool export_glb = true;     // result folders: write scene.glb after retrieval
+  // Among the top-k, the model whose placed mesh collides least with what is already
+  // placed (retrieve/collision_aware.h); solids at `collision_pitch` metres.
+  bool collision_aware = false;
+  float collision_pitch = 0.04f;
 };
 
 class Retriever {
