@@ -37,11 +37,16 @@ struct VoxelConfig {
 struct BlockConfig {
   int size = 32;                        // K: the block is K^3 voxels
   glm::ivec3 shift_extent{2, 0, 2};     // E, voxels per axis
+  // T: the target SDF of a block is truncated to ±T voxels. 4 = the VQ-VAE's
+  // downsampling factor, so every latent cell next to the surface sees unsaturated
+  // values; the rest of the block carries no geometry signal.
+  int sdf_truncation = 4;
 
   template <class V>
   void visit(V& v) {
     v("size", size);
     v("shift_extent", shift_extent);
+    v("sdf_truncation", sdf_truncation);
   }
   void validate(const std::string& where) const;
 };

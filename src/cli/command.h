@@ -47,5 +47,6 @@ Action setupSynth(CLI::App& sub, const CommonOptions& common);
 Action setupRender(CLI::App& sub, const CommonOptions& common);
 Action setupRetrieve(CLI::App& sub, const CommonOptions& common);
 Action setupGtResult(CLI::App& sub, const CommonOptions& common);
+Action setupBlocks(CLI::App& sub, const CommonOptions& common);
 
 }  // namespace voxscene::cli

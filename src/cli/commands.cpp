@@ -13,6 +13,7 @@ const std::vector<Command>& commandTable() {
       {"render", "Render a scene, result folder or voxel grid to PNG (top, front, persp)", setupRender},
       {"retrieve", "Retrieve CAD models for the objects of result folders (Soft Chamfer)", setupRetrieve},
       {"gt-result", "Turn voxelized ground-truth rooms into result folders (to measure retrieval)", setupGtResult},
+      {"blocks", "Extract the canonical local blocks of voxelized rooms into a sharded cache", setupBlocks},
   };
   return table;
 }

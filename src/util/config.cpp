@@ -110,6 +110,8 @@ void BlockConfig::validate(const std::string& w) const {
   for (int a = 0; a < 3; ++a)
     require(shift_extent[a] >= 0 && 2 * shift_extent[a] < size, w + ".shift_extent",
             "each component must be in [0, size/2)");
+  // The block cache stores signed squared distances as int8: T^2 <= 127.
+  require(sdf_truncation >= 1 && sdf_truncation <= 11, w + ".sdf_truncation", "must be in [1, 11] voxels");
 }
 
 void RetrieveConfig::validate(const std::string& w) const {
