@@ -1,8 +1,11 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+
+#include <sys/wait.h>
 
 #include "voxscene/blocks/block_shard.h"
 #include "voxscene/blocks/blocks_job.h"
@@ -69,6 +72,42 @@ void writeRoom(const fs::path& dir, const std::string& id, const InstanceGrid& g
                       {{"scene_id", id}, {"class_names", g.class_names}, {"objects", objs}});
 }
 
+// g rotated by quarter turns q about +Y around the lattice point (cx, cz): voxel
+// centre offset (u, w) -> yawMatrix: (cos u + sin w, -sin u + cos w).
+InstanceGrid rotated(const InstanceGrid& g, int q, int cx, int cz) {
+  InstanceGrid out = emptyGrid();
+  const int c[4] = {1, 0, -1, 0}, s[4] = {0, 1, 0, -1};
+  const int co = c[((q % 4) + 4) % 4], si = s[((q % 4) + 4) % 4];
+  for (int z = 0; z < 40; ++z)
+    for (int y = 0; y < 40; ++y)
+      for (int x = 0; x < 40; ++x) {
+        const std::int32_t id = g.id({x, y, z});
+        if (id == 0) continue;
+        const double u = x + 0.5 - cx, w = z + 0.5 - cz;
+        const double u2 = co * u + si * w, w2 = -si * u + co * w;
+        out.set({static_cast<int>(std::floor(u2 + cx)), y, static_cast<int>(std::floor(w2 + cz))}, id,
+                g.cls({x, y, z}));
+      }
+  return out;
+}
+
+struct Cmd {
+  int code;
+  std::string output;
+};
+Cmd runCli(const std::string& args) {
+  const std::string cmd = std::string(VOXSCENE_BINARY) + " " + args + " 2>&1";
+  Cmd r{-1, {}};
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+  const int st = pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
 }  // namespace
 
 TEST_CASE("a yaw-0 box lands centred in the block with exact counts", "[blocks]") {
@@ -115,6 +154,35 @@ TEST_CASE("a box turned by 90 degrees gives the unrotated block exactly", "[bloc
   CHECK(r.cls == a.cls);
   CHECK(r.instance == a.instance);
   CHECK(r.sdf_sq == a.sdf_sq);
+}
+
+TEST_CASE("every quarter turn gives the canonical block exactly; a shift moves the block", "[blocks]") {
+  InstanceGrid g0 = emptyGrid();
+  fill(g0, {10, 10, 10}, {16, 14, 18}, 1, 0);
+  fill(g0, {18, 10, 12}, {20, 12, 14}, 2, 1);
+  fill(g0, {10, 9, 10}, {16, 10, 18}, -1, 2);
+  const Box b0 = boxOf({10, 10, 10}, {16, 14, 18});
+  LocalBlockOptions opt;
+  opt.size = 16;
+  const LocalBlock a = extractLocalBlock(g0, b0, 0, opt);
+  for (int q : {1, 2, 3, -1, -2}) {
+    const InstanceGrid g = rotated(g0, q, 13, 14);
+    REQUIRE(g.count(1) == 192);
+    Box b = b0;
+    b.angle = wrapAngle(static_cast<float>(q * M_PI / 2));
+    const LocalBlock r = extractLocalBlock(g, b, 0, opt);
+    INFO("quarter turns " << q);
+    CHECK(r.state == a.state);
+    CHECK(r.cls == a.cls);
+    CHECK(r.instance == a.instance);
+    CHECK(r.sdf_sq == a.sdf_sq);
+  }
+  // δ_l = (1, 0, -2): block voxel (a, b, c) of the shifted block is (a+1, b, c-2) of the canonical one.
+  opt.shift = {1, 0, -2};
+  const LocalBlock s = extractLocalBlock(g0, b0, 0, opt);
+  for (int c = 2; c < 16; ++c)
+    for (int y = 0; y < 16; ++y)
+      for (int x = 0; x < 15; ++x) REQUIRE(s.instance[s.offset(x, y, c)] == a.instance[a.offset(x + 1, y, c - 2)]);
 }
 
 TEST_CASE("context objects and structure are state 1 with their class; outside the grid is structure", "[blocks]") {
@@ -292,5 +360,23 @@ TEST_CASE("blocks: bad input gives errors naming the file", "[blocks][io]") {
   CHECK_FALSE(fs::exists(root / "out" / "shard-00000.vxb"));
   CHECK_THROWS_WITH(BlockDataset::open(root / "out"), Catch::Contains("index.json"));
   CHECK_THROWS_WITH(BlockDataset::open(root / "nowhere"), Catch::Contains("index.json"));
+  fs::remove_all(root);
+}
+
+TEST_CASE("voxscene blocks: CLI smoke, then a clear error for a bad --rooms", "[blocks][cli]") {
+  const fs::path root = freshDir("cli");
+  InstanceGrid g = emptyGrid();
+  fill(g, {0, 0, 0}, {40, 1, 40}, -1, 2);
+  fill(g, {10, 1, 10}, {16, 5, 18}, 1, 0);
+  writeRoom(root / "rooms" / "a", "a", g, {boxOf({10, 1, 10}, {16, 5, 18})});
+  std::ofstream(root / "k16.json") << R"({"voxel": {"voxel_size": 0.1}, "block": {"size": 16}})";
+  const Cmd r = runCli("blocks --rooms " + (root / "rooms").string() + " --config " + (root / "k16.json").string() +
+                       " --out " + (root / "out").string());
+  CHECK(r.code == 0);
+  CHECK_THAT(r.output, Catch::Contains("\"blocks\":1") && Catch::Contains("bytes_per_block"));
+  CHECK(BlockDataset::open(root / "out").size() == 1);
+  const Cmd bad = runCli("blocks --rooms " + (root / "nowhere").string() + " --out " + (root / "out2").string());
+  CHECK(bad.code != 0);
+  CHECK_THAT(bad.output, Catch::Contains("nowhere"));
   fs::remove_all(root);
 }
