@@ -13,3 +13,8 @@ add_dependencies(voxscene_tests voxscene)
 
 # One ctest entry runs the whole (non-slow) suite; tags filter inside Catch2.
 add_test(NAME voxscene_tests COMMAND voxscene_tests --order lex)
+
+# Each build folder gets its own scratch space, so suites of different builds running at
+# once never share temporary paths.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
+set_tests_properties(voxscene_tests PROPERTIES ENVIRONMENT "TMPDIR=${CMAKE_BINARY_DIR}/test-tmp")
