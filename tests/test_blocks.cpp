@@ -335,6 +335,14 @@ TEST_CASE("runBlocksJob writes shards and an index the dataset reads back; resum
   const BlocksJobResult changed = runBlocksJob(opt);
   CHECK(changed.shards_written == 2);
   CHECK(BlockDataset::open(out).config().sdf_truncation == 3);
+  CHECK(changed.blocks_clipped == 0);
+  // Fewer rooms: the plan has one shard; the second is removed.
+  fs::remove_all(rooms / "room2");
+  const BlocksJobResult fewer = runBlocksJob(opt);
+  CHECK(fewer.shards == 1);
+  CHECK(fewer.shards_kept == 1);
+  CHECK(BlockDataset::open(out).size() == 4);
+  CHECK_FALSE(fs::exists(out / "shard-00001.vxb"));
   fs::remove_all(root);
 }
 

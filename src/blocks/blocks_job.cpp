@@ -79,6 +79,19 @@ RoomBlockSource readSidecar(const fs::path& folder, std::vector<std::string>* cl
   return r;
 }
 
+// True when a target voxel lies on the block's outer layer: the object is larger than
+// the block (or off-centre) and the block cuts it.
+bool targetClipped(const LocalBlock& b) {
+  const int k = b.size;
+  for (int c = 0; c < k; ++c)
+    for (int y = 0; y < k; ++y)
+      for (int a = 0; a < k; ++a) {
+        const bool edge = a == 0 || y == 0 || c == 0 || a == k - 1 || y == k - 1 || c == k - 1;
+        if (edge && b.state[b.offset(a, y, c)] == kBlockTarget) return true;
+      }
+  return false;
+}
+
 std::string shardJsonName(int shard) {
   std::string s = shardFileName(shard);
   return s.substr(0, s.size() - 4) + ".json";
@@ -186,7 +199,7 @@ BlocksJobResult runBlocksJob(const BlocksJobOptions& opt) {
     } else {
       BlockShardWriter writer(shard_file, shard);
       Json blocks = Json::array();
-      std::uint64_t vf = 0, vc = 0, vt = 0;
+      std::uint64_t vf = 0, vc = 0, vt = 0, clipped = 0;
       for (const auto& pr : sp.rooms) {
         RoomBlockSource src;
         try {
@@ -206,6 +219,7 @@ BlocksJobResult runBlocksJob(const BlocksJobOptions& opt) {
           vf += b.count(kBlockFree);
           vc += b.count(kBlockContext);
           vt += b.count(kBlockTarget);
+          clipped += targetClipped(b);
           BlockRecord meta;
           meta.scene_id = pr.scene_id;
           meta.object = o.index;
@@ -221,7 +235,7 @@ BlocksJobResult runBlocksJob(const BlocksJobOptions& opt) {
       writer.commit();
       sj = {{"file", shardFileName(shard)}, {"config", bcfg_json}, {"rooms", rooms},
             {"blocks", blocks},              {"bytes", writer.bytes()},
-            {"voxels", {{"free", vf}, {"context", vc}, {"target", vt}}}};
+            {"voxels", {{"free", vf}, {"context", vc}, {"target", vt}}}, {"clipped", clipped}};
       writeJsonFileAtomic(shard_json, sj);
       ++res.shards_written;
       res.bytes_written += writer.bytes();
@@ -232,6 +246,7 @@ BlocksJobResult runBlocksJob(const BlocksJobOptions& opt) {
     res.voxels_free += sj["voxels"]["free"].get<std::uint64_t>();
     res.voxels_context += sj["voxels"]["context"].get<std::uint64_t>();
     res.voxels_target += sj["voxels"]["target"].get<std::uint64_t>();
+    res.blocks_clipped += sj.value("clipped", std::uint64_t{0});
     all_shards.push_back({{"file", shardFileName(shard)},
                           {"blocks", blocks.size()},
                           {"bytes", sj["bytes"]},
@@ -239,6 +254,14 @@ BlocksJobResult runBlocksJob(const BlocksJobOptions& opt) {
     for (const auto& b : blocks) all_blocks.push_back(b);
   }
   progress.done();
+  // Shards beyond the plan (an earlier run over more rooms) are not part of this set.
+  for (int shard = static_cast<int>(plan.size());; ++shard) {
+    const fs::path f = opt.out / shardFileName(shard), j = opt.out / shardJsonName(shard);
+    if (!fs::exists(f) && !fs::exists(j)) break;
+    spdlog::info("{}: beyond this run's {} shards, removed", f.string(), plan.size());
+    fs::remove(f);
+    fs::remove(j);
+  }
   writeJsonFileAtomic(opt.out / "index.json", Json{{"format", "voxscene-blocks"},
                                                    {"version", 1},
                                                    {"config", bcfg_json},

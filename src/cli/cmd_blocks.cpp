@@ -27,6 +27,7 @@ Action setupBlocks(CLI::App& sub, const CommonOptions& common) {
                                 {"blocks", r.blocks},
                                 {"blocks_written", r.blocks_written},
                                 {"objects_empty_skipped", r.objects_empty},
+                                {"blocks_clipped", r.blocks_clipped},
                                 {"shards", r.shards},
                                 {"shards_written", r.shards_written},
                                 {"shards_kept", r.shards_kept},

@@ -6,7 +6,10 @@
 // closing once it holds >= blocks_per_shard blocks, so the plan depends only on the
 // rooms and their objects.json. Resume: a shard whose shard-NNNNN.json lists the same
 // rooms and block config is kept and its rooms are not read again; index.json is
-// rebuilt from all shards at the end (atomically).
+// rebuilt from all shards at the end (atomically). A room that cannot be read (missing
+// grid.vdb, bad objects.json) stops the run with an error naming the file; the shards
+// finished before it are kept for the next run. Objects with no voxel in G_o
+// (objects.json "voxels": 0, e.g. a missing mesh) get no block.
 #pragma once
 
 #include <cstdint>
@@ -55,6 +58,7 @@ struct BlocksJobResult {
   std::size_t blocks = 0, blocks_written = 0, objects_empty = 0;
   std::size_t shards = 0, shards_written = 0, shards_kept = 0;
   std::uint64_t bytes = 0, bytes_written = 0;                 // shard bytes
+  std::size_t blocks_clipped = 0;  // target reaches the block's outer layer (object larger than K s)
   std::uint64_t voxels_free = 0, voxels_context = 0, voxels_target = 0;  // over all blocks
   double seconds = 0;
 };
