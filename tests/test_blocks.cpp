@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -386,5 +387,35 @@ TEST_CASE("voxscene blocks: CLI smoke, then a clear error for a bad --rooms", "[
   const Cmd bad = runCli("blocks --rooms " + (root / "nowhere").string() + " --out " + (root / "out2").string());
   CHECK(bad.code != 0);
   CHECK_THAT(bad.output, Catch::Contains("nowhere"));
+  fs::remove_all(root);
+}
+
+TEST_CASE("blocks: timing of extraction, SDF, encode, decode at K = 32 (prints)", "[blocks][.slow]") {
+  const fs::path root = freshDir("bench");
+  InstanceGrid g = emptyGrid();
+  fill(g, {0, 0, 0}, {40, 1, 40}, -1, 2);
+  fill(g, {8, 1, 8}, {30, 9, 32}, 1, 0);
+  fill(g, {31, 1, 10}, {36, 6, 15}, 2, 1);
+  const Box box = boxOf({8, 1, 8}, {30, 9, 32});
+  LocalBlockOptions opt;
+  opt.size = 32;
+  const int n = 200;
+  using clk = std::chrono::steady_clock;
+  auto t = clk::now();
+  LocalBlock b;
+  for (int i = 0; i < n; ++i) b = extractLocalBlock(g, box, 0, opt);
+  const double extract = std::chrono::duration<double, std::micro>(clk::now() - t).count() / n;
+  t = clk::now();
+  for (int i = 0; i < n; ++i) b.sdf_sq = targetSignedSquaredDistance(b.state, 32, 4);
+  const double sdf = std::chrono::duration<double, std::micro>(clk::now() - t).count() / n;
+  t = clk::now();
+  std::string rec;
+  for (int i = 0; i < n; ++i) rec = encodeBlock(b);
+  const double enc = std::chrono::duration<double, std::micro>(clk::now() - t).count() / n;
+  t = clk::now();
+  for (int i = 0; i < n; ++i) b = decodeBlock(rec.data(), rec.size(), "bench");
+  const double dec = std::chrono::duration<double, std::micro>(clk::now() - t).count() / n;
+  WARN("K=32 per block: extract " << extract << " us (of which SDF " << sdf << " us), encode " << enc
+                                  << " us, decode " << dec << " us, record " << rec.size() << " bytes");
   fs::remove_all(root);
 }
