@@ -26,15 +26,8 @@ std::size_t voxelCount(const OccupancyGrid& a) {
 }
 
 std::size_t intersectionCount(const OccupancyGrid& a, const OccupancyGrid& b) {
-  const glm::ivec3 lo = glm::max(a.lo, b.lo);
-  const glm::ivec3 hi = glm::min(a.lo + a.dims, b.lo + b.dims);
   std::size_t n = 0;
-  for (int z = lo.z; z < hi.z; ++z)
-    for (int y = lo.y; y < hi.y; ++y)
-      for (int x = lo.x; x < hi.x; ++x) {
-        const glm::ivec3 p(x, y, z);
-        n += (a.at(p) && b.at(p)) ? 1 : 0;
-      }
+  forEachShared(a, b, [&](const glm::ivec3& p) { n += (a.at(p) && b.at(p)) ? 1 : 0; });
   return n;
 }
 

@@ -14,21 +14,16 @@ void InstanceGrid::set(const glm::ivec3& ijk, std::int32_t id, std::int16_t cls)
 }
 
 std::size_t InstanceGrid::writeExclusive(const OccupancyGrid& occ, std::int32_t id, std::int16_t cls) {
-  // Intersect the two index boxes, then claim free voxels only.
-  const glm::ivec3 lo = glm::max(occ.lo, ids_.lo);
-  const glm::ivec3 hi = glm::min(occ.lo + occ.dims, ids_.lo + ids_.dims);
+  // Claim free voxels only, where both grids are.
   std::size_t claimed = 0;
-  for (int z = lo.z; z < hi.z; ++z)
-    for (int y = lo.y; y < hi.y; ++y)
-      for (int x = lo.x; x < hi.x; ++x) {
-        const glm::ivec3 p(x, y, z);
-        if (!occ.at(p)) continue;
-        std::int32_t& cell = ids_.at(p);
-        if (cell != kFree) continue;
-        cell = id;
-        classes_.at(p) = cls;
-        ++claimed;
-      }
+  forEachShared(occ, ids_, [&](const glm::ivec3& p) {
+    if (!occ.at(p)) return;
+    std::int32_t& cell = ids_.at(p);
+    if (cell != kFree) return;
+    cell = id;
+    classes_.at(p) = cls;
+    ++claimed;
+  });
   return claimed;
 }
 

@@ -58,4 +58,14 @@ struct DenseGrid {
 
 using OccupancyGrid = DenseGrid<std::uint8_t>;  // 0 empty, 1 occupied
 
+// Calls f(ijk) for every lattice index that both grids cover (z outermost).
+template <class A, class B, class F>
+void forEachShared(const DenseGrid<A>& a, const DenseGrid<B>& b, F&& f) {
+  const glm::ivec3 lo = glm::max(a.lo, b.lo);
+  const glm::ivec3 hi = glm::min(a.lo + a.dims, b.lo + b.dims);
+  for (int z = lo.z; z < hi.z; ++z)
+    for (int y = lo.y; y < hi.y; ++y)
+      for (int x = lo.x; x < hi.x; ++x) f(glm::ivec3(x, y, z));
+}
+
 }  // namespace voxscene
