@@ -81,11 +81,50 @@ struct RetrieveConfig {
   void validate(const std::string& where) const;
 };
 
+// The VQ-VAE of the local blocks (Method, "Latent Space Compression"; equation (1)).
+// Small CPU defaults; the paper states neither codebook size nor widths.
+struct VqvaeConfig {
+  int codebook_size = 256;       // M, codes
+  int code_dim = 8;              // D, channels of a latent cell
+  int base_channels = 32;        // C: encoder C at K, 2C at K/2 and K/4; decoder mirrors
+  float commitment = 0.25f;      // beta of the commitment loss
+  float ema_decay = 0.99f;       // EMA codebook updates (no codebook gradient)
+  // A code whose EMA assignment count falls below this (assignments per step) is
+  // restarted at a random encoder output of the batch, so codes never stay dead.
+  float dead_code_threshold = 0.03f;
+  float sdf_weight = 1.0f;       // weight of the auxiliary SDF L1 term (1 in equation (1))
+  bool sdf_head = true;          // false: the paper's "w/o SDF head" ablation
+  float learning_rate = 2e-4f;   // Adam (paper)
+  int batch_size = 8;
+  int steps = 2000;              // train-vqvae default, overridden by --steps
+  int checkpoint_every = 200;    // steps between checkpoints
+  int log_every = 10;            // steps between log.jsonl lines
+
+  template <class V>
+  void visit(V& v) {
+    v("codebook_size", codebook_size);
+    v("code_dim", code_dim);
+    v("base_channels", base_channels);
+    v("commitment", commitment);
+    v("ema_decay", ema_decay);
+    v("dead_code_threshold", dead_code_threshold);
+    v("sdf_weight", sdf_weight);
+    v("sdf_head", sdf_head);
+    v("learning_rate", learning_rate);
+    v("batch_size", batch_size);
+    v("steps", steps);
+    v("checkpoint_every", checkpoint_every);
+    v("log_every", log_every);
+  }
+  void validate(const std::string& where) const;
+};
+
 struct ProjectConfig {
   std::string name = "room_cpu";
   VoxelConfig voxel;
   BlockConfig block;
   RetrieveConfig retrieve;
+  VqvaeConfig vqvae;
 
   template <class V>
   void visit(V& v) {
@@ -93,6 +132,7 @@ struct ProjectConfig {
     v.section("voxel", voxel);
     v.section("block", block);
     v.section("retrieve", retrieve);
+    v.section("vqvae", vqvae);
   }
   void validate(const std::string& where) const;
 };

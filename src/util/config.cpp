@@ -124,10 +124,26 @@ void RetrieveConfig::validate(const std::string& w) const {
   require(top_k >= 1, w + ".top_k", "must be at least 1");
 }
 
+void VqvaeConfig::validate(const std::string& w) const {
+  require(codebook_size >= 2 && codebook_size <= 65536, w + ".codebook_size", "must be in [2, 65536]");
+  require(code_dim >= 1 && code_dim <= 1024, w + ".code_dim", "must be in [1, 1024]");
+  require(base_channels >= 2 && base_channels <= 1024, w + ".base_channels", "must be in [2, 1024]");
+  require(commitment >= 0.f, w + ".commitment", "must be non-negative");
+  require(ema_decay > 0.f && ema_decay < 1.f, w + ".ema_decay", "must be in (0, 1)");
+  require(dead_code_threshold >= 0.f, w + ".dead_code_threshold", "must be non-negative");
+  require(sdf_weight >= 0.f, w + ".sdf_weight", "must be non-negative");
+  require(learning_rate > 0.f && learning_rate < 1.f, w + ".learning_rate", "must be in (0, 1)");
+  require(batch_size >= 1, w + ".batch_size", "must be at least 1");
+  require(steps >= 0, w + ".steps", "must be non-negative");
+  require(checkpoint_every >= 1, w + ".checkpoint_every", "must be at least 1");
+  require(log_every >= 1, w + ".log_every", "must be at least 1");
+}
+
 void ProjectConfig::validate(const std::string& w) const {
   voxel.validate(w + ".voxel");
   block.validate(w + ".block");
   retrieve.validate(w + ".retrieve");
+  vqvae.validate(w + ".vqvae");
 }
 
 ProjectConfig configFromJson(const Json& j, const std::string& origin) {

@@ -1,0 +1,108 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+
+#include "voxscene/blocks/local_block.h"
+#include "voxscene/model/vqvae.h"
+#include "voxscene/util/runtime.h"
+
+using namespace voxscene;
+
+namespace {
+
+// K = 8: a target cube [lo, lo + 3]^3 and one context wall (floor or x = 0 side).
+LocalBlock syntheticBlock(int lo, bool floor) {
+  const int K = 8;
+  LocalBlock b;
+  b.size = K;
+  b.target_instance = 1;
+  b.state.assign(K * K * K, kBlockFree);
+  for (int c = 0; c < K; ++c)
+    for (int bb = 0; bb < K; ++bb)
+      for (int a = 0; a < K; ++a) {
+        const std::size_t i = b.offset(a, bb, c);
+        if (a >= lo && a < lo + 4 && bb >= lo && bb < lo + 4 && c >= lo && c < lo + 4)
+          b.state[i] = kBlockTarget;
+        else if ((floor && bb == 0) || (!floor && a == 0))
+          b.state[i] = kBlockContext;
+      }
+  b.cls.assign(b.state.size(), -1);
+  b.instance.assign(b.state.size(), 0);
+  b.sdf_sq = targetSignedSquaredDistance(b.state, K, 4);
+  return b;
+}
+
+VqvaeConfig tinyConfig() {
+  VqvaeConfig c;
+  c.base_channels = 8;
+  c.codebook_size = 16;
+  c.code_dim = 4;
+  c.learning_rate = 3e-3f;
+  c.dead_code_threshold = 0.01f;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("VQ-VAE: shapes, training lowers the loss, codebook alive, checkpoint round trip", "[model]") {
+  applyRuntimeSettings();
+  const VqvaeBatch batch = makeVqvaeBatch({syntheticBlock(2, true), syntheticBlock(3, false)});
+  REQUIRE(batch.batch == 2);
+  REQUIRE(batch.size == 8);
+  REQUIRE(batch.state.size() == 2 * 512);
+  REQUIRE(batch.sdf.size() == 2 * 512);
+
+  VqvaeModel model(tinyConfig(), 8, 4, "cpu", 7);
+  REQUIRE(model.latentSize() == 2);
+  REQUIRE(model.parameterCount() > 0);
+
+  // Shapes: z_e is B x D x 2^3; the heads give one value per voxel; codes per latent cell.
+  REQUIRE(model.encode(batch).size() == 2u * 4u * 8u);
+  {
+    const VqvaeReconstruction r = model.reconstruct(batch);
+    REQUIRE(r.state.size() == batch.state.size());
+    REQUIRE(r.sdf.size() == batch.sdf.size());
+    REQUIRE(r.codes.size() == 2u * 8u);
+    for (auto s : r.state) REQUIRE(s <= 2);
+    for (auto c : r.codes) REQUIRE((c >= 0 && c < 16));
+  }
+
+  const VqvaeStats first = model.trainStep(batch);
+  REQUIRE(std::isfinite(first.loss));
+  VqvaeStats last = first;
+  for (int i = 1; i < 30; ++i) last = model.trainStep(batch);
+  REQUIRE(model.step() == 30);
+  INFO("loss " << first.loss << " -> " << last.loss);
+  CHECK(last.loss < 0.5 * first.loss);
+  CHECK(last.accuracy > first.accuracy);
+  const double ppl = model.codebookPerplexity();
+  INFO("perplexity " << ppl);
+  CHECK(std::isfinite(ppl));
+  CHECK(ppl > 1.0);
+
+  // Save -> load into a differently seeded model: identical outputs.
+  const auto dir = std::filesystem::temp_directory_path() / "voxscene_test_vqvae";
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "ckpt.pt";
+  model.save(file, R"({"k":1})");
+  REQUIRE(VqvaeModel::readCheckpointExtra(file) == R"({"k":1})");
+  VqvaeModel other(tinyConfig(), 8, 4, "cpu", 99);
+  REQUIRE(other.load(file) == R"({"k":1})");
+  REQUIRE(other.step() == 30);
+  const VqvaeReconstruction a = model.reconstruct(batch), b = other.reconstruct(batch);
+  CHECK(a.state == b.state);
+  CHECK(a.sdf == b.sdf);
+  CHECK(a.codes == b.codes);
+  CHECK(model.encode(batch) == other.encode(batch));
+  CHECK(model.codebookPerplexity() == other.codebookPerplexity());
+  // Training continues identically from the restored optimiser state.
+  CHECK(model.trainStep(batch).loss == other.trainStep(batch).loss);
+
+  // A model of another shape refuses the checkpoint.
+  VqvaeConfig wide = tinyConfig();
+  wide.base_channels = 16;
+  VqvaeModel wrong(wide, 8, 4, "cpu", 1);
+  CHECK_THROWS(wrong.load(file));
+  std::filesystem::remove_all(dir);
+}
