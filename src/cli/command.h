@@ -48,5 +48,7 @@ Action setupRender(CLI::App& sub, const CommonOptions& common);
 Action setupRetrieve(CLI::App& sub, const CommonOptions& common);
 Action setupGtResult(CLI::App& sub, const CommonOptions& common);
 Action setupBlocks(CLI::App& sub, const CommonOptions& common);
+Action setupTrainVqvae(CLI::App& sub, const CommonOptions& common);
+Action setupEvalVqvae(CLI::App& sub, const CommonOptions& common);
 
 }  // namespace voxscene::cli

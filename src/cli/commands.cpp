@@ -14,6 +14,8 @@ const std::vector<Command>& commandTable() {
       {"retrieve", "Retrieve CAD models for the objects of result folders (Soft Chamfer)", setupRetrieve},
       {"gt-result", "Turn voxelized ground-truth rooms into result folders (to measure retrieval)", setupGtResult},
       {"blocks", "Extract the canonical local blocks of voxelized rooms into a sharded cache", setupBlocks},
+      {"train-vqvae", "Train the VQ-VAE of the local blocks (checkpoints, --resume, Ctrl-C saves)", setupTrainVqvae},
+      {"eval-vqvae", "Evaluate a VQ-VAE run on the validation blocks (target IoU, context accuracy)", setupEvalVqvae},
   };
   return table;
 }

@@ -1,0 +1,36 @@
+#include <iostream>
+
+#include "cli/command.h"
+#include "voxscene/model/vqvae_trainer.h"
+
+namespace voxscene::cli {
+
+Action setupEvalVqvae(CLI::App& sub, const CommonOptions& common) {
+  struct Opt {
+    std::filesystem::path model, data;
+    std::string split = "val";
+    int batch = 16;
+    std::size_t max_blocks = 0;
+  };
+  auto opt = std::make_shared<Opt>();
+  sub.add_option("--model", opt->model, "Run folder of `voxscene train-vqvae` (checkpoint.pt)")->required();
+  sub.add_option("--data", opt->data, "Block folder (output of `voxscene blocks`)")->required();
+  sub.add_option("--split", opt->split, "Split to evaluate (train | val | test)");
+  sub.add_option("--batch", opt->batch, "Blocks per forward pass");
+  sub.add_option("--max-blocks", opt->max_blocks, "Evaluate at most this many blocks (0: all)");
+  return [opt, &common] {
+    const VqvaeEvalResult r = evalVqvae(opt->model, opt->data, opt->split, common.device, opt->batch, opt->max_blocks);
+    std::cout << nlohmann::json{{"split", opt->split},
+                                {"blocks", r.blocks},
+                                {"target_iou", r.target_iou},
+                                {"context_accuracy", r.context_accuracy},
+                                {"state_accuracy", r.state_accuracy},
+                                {"sdf_l1", r.sdf_l1},
+                                {"perplexity", r.perplexity},
+                                {"seconds", r.seconds}}
+                     .dump()
+              << "\n";
+  };
+}
+
+}  // namespace voxscene::cli

@@ -1,0 +1,60 @@
+#include <atomic>
+#include <csignal>
+#include <iostream>
+
+#include <spdlog/spdlog.h>
+
+#include "cli/command.h"
+#include "voxscene/model/vqvae_trainer.h"
+
+namespace voxscene::cli {
+
+namespace {
+std::atomic<bool> g_stop{false};
+extern "C" void onSigint(int) { g_stop.store(true); }
+}  // namespace
+
+Action setupTrainVqvae(CLI::App& sub, const CommonOptions& common) {
+  auto opt = std::make_shared<VqvaeTrainOptions>();
+  auto no_sdf = std::make_shared<bool>(false);
+  sub.add_option("--data", opt->data, "Block folder (output of `voxscene blocks`)")->required();
+  sub.add_option("--out", opt->out, "Run folder (checkpoint.pt, config.json, log.jsonl)")->required();
+  sub.add_option("--steps", opt->steps, "Total optimiser steps to reach (default: vqvae.steps)");
+  sub.add_option("--batch", opt->batch, "Blocks per step (default: vqvae.batch_size)");
+  sub.add_flag("--resume", opt->resume, "Continue from RUN/checkpoint.pt");
+  sub.add_flag("--no-sdf-head", *no_sdf, "Train without the auxiliary SDF head (ablation)");
+  return [opt, no_sdf, &common] {
+    opt->config = resolveConfig(common);
+    if (*no_sdf) opt->config.vqvae.sdf_head = false;
+    opt->device = common.device;
+    opt->seed = common.seed;
+    opt->stop = &g_stop;
+    auto previous = std::signal(SIGINT, onSigint);
+    VqvaeTrainResult r;
+    try {
+      r = trainVqvae(*opt);
+    } catch (...) {
+      std::signal(SIGINT, previous);
+      throw;
+    }
+    std::signal(SIGINT, previous);
+    std::cout << nlohmann::json{{"out", opt->out.string()},
+                                {"first_step", r.first_step},
+                                {"last_step", r.last_step},
+                                {"interrupted", r.interrupted},
+                                {"train_blocks", r.train_blocks},
+                                {"parameters", r.parameters},
+                                {"seconds", r.seconds},
+                                {"steps_per_s", r.steps_per_s},
+                                {"samples_per_s", r.samples_per_s},
+                                {"loss", r.last.loss},
+                                {"accuracy", r.last.accuracy},
+                                {"sdf_l1", r.last.sdf_l1},
+                                {"perplexity", r.last.perplexity},
+                                {"codebook_perplexity", r.codebook_perplexity}}
+                     .dump()
+              << "\n";
+  };
+}
+
+}  // namespace voxscene::cli
