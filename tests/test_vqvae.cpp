@@ -3,8 +3,12 @@
 #include <cmath>
 #include <filesystem>
 
+#include "voxscene/blocks/block_shard.h"
 #include "voxscene/blocks/local_block.h"
+#include "voxscene/error.h"
+#include "voxscene/io/json_io.h"
 #include "voxscene/model/vqvae.h"
+#include "voxscene/model/vqvae_trainer.h"
 #include "voxscene/util/runtime.h"
 
 using namespace voxscene;
@@ -105,4 +109,82 @@ TEST_CASE("VQ-VAE: shapes, training lowers the loss, codebook alive, checkpoint 
   VqvaeModel wrong(wide, 8, 4, "cpu", 1);
   CHECK_THROWS(wrong.load(file));
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("trainVqvae: checkpoints, resume continues, another model config is refused; evalVqvae", "[model][io]") {
+  applyRuntimeSettings();
+  namespace fs = std::filesystem;
+  const fs::path root = fs::temp_directory_path() / "voxscene_test_vqvae_train";
+  fs::remove_all(root);
+  const fs::path data = root / "blocks", run = root / "run";
+  fs::create_directories(data);
+  // A 6-block cache of K = 8 by hand: 4 train, 2 val.
+  BlockShardWriter w(data / shardFileName(0), 0);
+  Json blocks = Json::array();
+  for (int i = 0; i < 6; ++i) {
+    BlockRecord meta;
+    meta.scene_id = "s" + std::to_string(i);
+    meta.split = i < 4 ? "train" : "val";
+    blocks.push_back(blockRecordToJson(w.add(syntheticBlock(2 + i % 2, i % 3 == 0), meta)));
+  }
+  w.commit();
+  BlockSetConfig bc;
+  bc.size = 8;
+  bc.voxel_size = 0.075f;
+  bc.sdf_truncation = 4;
+  writeJsonFileAtomic(data / "index.json",
+                      Json{{"format", "voxscene-blocks"},
+                           {"version", 1},
+                           {"config", blockSetConfigToJson(bc)},
+                           {"shards", Json::array({Json{{"file", shardFileName(0)}, {"blocks", 6}, {"bytes", w.bytes()},
+                                                        {"rooms", Json::array()}}})},
+                           {"blocks", blocks}});
+
+  VqvaeTrainOptions opt;
+  opt.config.vqvae = tinyConfig();
+  opt.config.vqvae.checkpoint_every = 2;
+  opt.config.vqvae.log_every = 1;
+  opt.data = data;
+  opt.out = run;
+  opt.steps = 3;
+  opt.batch = 2;
+  opt.seed = 5;
+  const VqvaeTrainResult a = trainVqvae(opt);
+  CHECK(a.first_step == 0);
+  CHECK(a.last_step == 3);
+  CHECK(a.train_blocks == 4);
+  CHECK(fs::exists(run / "checkpoint.pt"));
+  CHECK(fs::exists(run / "config.json"));
+  CHECK(fs::exists(run / "log.jsonl"));
+
+  opt.resume = true;
+  opt.steps = 5;
+  const VqvaeTrainResult b = trainVqvae(opt);
+  CHECK(b.first_step == 3);
+  CHECK(b.last_step == 5);
+
+  // A stop request saves at once.
+  std::atomic<bool> stop{true};
+  opt.stop = &stop;
+  opt.steps = 100;
+  const VqvaeTrainResult c = trainVqvae(opt);
+  CHECK(c.interrupted);
+  CHECK(c.last_step == 5);
+  opt.stop = nullptr;
+
+  VqvaeTrainOptions other = opt;
+  other.config.vqvae.code_dim = 8;
+  CHECK_THROWS_WITH(trainVqvae(other), Catch::Contains("vqvae.code_dim"));
+  other = opt;
+  other.config.vqvae.sdf_head = false;
+  CHECK_THROWS_AS(trainVqvae(other), ConfigError);
+
+  const VqvaeEvalResult e = evalVqvae(run, data, "val");
+  CHECK(e.blocks == 2);
+  CHECK((e.target_iou >= 0 && e.target_iou <= 1));
+  CHECK((e.context_accuracy >= 0 && e.context_accuracy <= 1));
+  CHECK(std::isfinite(e.sdf_l1));
+  CHECK(e.perplexity >= 1.0);
+  CHECK_THROWS_AS(evalVqvae(run, data, "nosuch"), ConfigError);
+  fs::remove_all(root);
 }
