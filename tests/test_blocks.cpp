@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include <sys/wait.h>
 
+#include "test_cli_run.h"
 #include "voxscene/blocks/block_shard.h"
 #include "voxscene/blocks/blocks_job.h"
 #include "voxscene/blocks/local_block.h"
@@ -92,22 +92,6 @@ InstanceGrid rotated(const InstanceGrid& g, int q, int cx, int cz) {
   return out;
 }
 
-struct Cmd {
-  int code;
-  std::string output;
-};
-Cmd runCli(const std::string& args) {
-  const std::string cmd = std::string(VOXSCENE_BINARY) + " " + args + " 2>&1";
-  Cmd r{-1, {}};
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
 
 }  // namespace
 
@@ -379,12 +363,12 @@ TEST_CASE("voxscene blocks: CLI smoke, then a clear error for a bad --rooms", "[
   fill(g, {10, 1, 10}, {16, 5, 18}, 1, 0);
   writeRoom(root / "rooms" / "a", "a", g, {boxOf({10, 1, 10}, {16, 5, 18})});
   std::ofstream(root / "k16.json") << R"({"voxel": {"voxel_size": 0.1}, "block": {"size": 16}})";
-  const Cmd r = runCli("blocks --rooms " + (root / "rooms").string() + " --config " + (root / "k16.json").string() +
+  const CliResult r = runVoxscene("blocks --rooms " + (root / "rooms").string() + " --config " + (root / "k16.json").string() +
                        " --out " + (root / "out").string());
   CHECK(r.code == 0);
   CHECK_THAT(r.output, Catch::Contains("\"blocks\":1") && Catch::Contains("bytes_per_block"));
   CHECK(BlockDataset::open(root / "out").size() == 1);
-  const Cmd bad = runCli("blocks --rooms " + (root / "nowhere").string() + " --out " + (root / "out2").string());
+  const CliResult bad = runVoxscene("blocks --rooms " + (root / "nowhere").string() + " --out " + (root / "out2").string());
   CHECK(bad.code != 0);
   CHECK_THAT(bad.output, Catch::Contains("nowhere"));
   fs::remove_all(root);

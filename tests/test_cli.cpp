@@ -1,12 +1,11 @@
 // Smoke tests of the real binary on the tiny fixtures: exit codes, outputs, messages.
 #include <catch2/catch.hpp>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sys/wait.h>
 
+#include "test_cli_run.h"
 #include "voxscene/config.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/voxel/vdb_io.h"
@@ -16,23 +15,6 @@ using namespace voxscene;
 
 namespace {
 
-struct RunResult {
-  int code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-RunResult run(const std::string& args) {
-  const std::string cmd = std::string(VOXSCENE_BINARY) + " " + args + " 2>&1";
-  RunResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p);
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
 
 fs::path freshDir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("voxscene_cli_" + name);
@@ -47,7 +29,7 @@ const std::string kConfigs = std::string(VOXSCENE_SOURCE_DIR) + "/configs";
 }  // namespace
 
 TEST_CASE("doctor prints the runtime settings", "[cli]") {
-  const RunResult r = run("doctor --threads 2");
+  const CliResult r = runVoxscene("doctor --threads 2");
   CHECK(r.code == 0);
   CHECK_THAT(r.output, Catch::Contains("threads 2"));
   CHECK_THAT(r.output, Catch::Contains("BLAS"));
@@ -59,7 +41,7 @@ TEST_CASE("voxelize writes one folder per room and resumes", "[cli]") {
   const std::string args = "voxelize --front " + kData + "/front_tiny/house.json --future " + kData +
                            "/front_tiny/future --room-type bedroom --config " + kConfigs +
                            "/room_cpu.json --out " + out.string();
-  RunResult r = run(args);
+  CliResult r = runVoxscene(args);
   INFO(r.output);
   REQUIRE(r.code == 0);
   const fs::path room = out / "house-tiny_MasterBedroom-101";
@@ -73,7 +55,7 @@ TEST_CASE("voxelize writes one folder per room and resumes", "[cli]") {
   CHECK(g.count(1) == side["objects"][0]["voxels"].get<std::size_t>());
   CHECK(g.count(InstanceGrid::kStructure) == side["structure_voxels"].get<std::size_t>());
 
-  r = run(args);
+  r = runVoxscene(args);
   CHECK(r.code == 0);
   CHECK_THAT(r.output, Catch::Contains("1 already there"));
   fs::remove_all(out);
@@ -83,7 +65,7 @@ TEST_CASE("voxelize reports malformed input by file and line, and writes nothing
   const fs::path out = freshDir("bad");
   const fs::path house = out / "broken.json";
   std::ofstream(house) << "{\n  \"uid\": \"x\",\n  \"furniture\": [ {\"uid\": 1,, }\n}\n";
-  const RunResult r = run("voxelize --front " + house.string() + " --future " + kData +
+  const CliResult r = runVoxscene("voxelize --front " + house.string() + " --future " + kData +
                           "/front_tiny/future --room-type bedroom --out " + (out / "rooms").string());
   CHECK(r.code == 1);
   CHECK_THAT(r.output, Catch::Contains("broken.json") && Catch::Contains("line 3"));
@@ -94,14 +76,14 @@ TEST_CASE("voxelize reports malformed input by file and line, and writes nothing
 TEST_CASE("configs: unknown keys and bad values are rejected with file and key", "[cli]") {
   const fs::path dir = freshDir("cfg");
   std::ofstream(dir / "typo.json") << R"({"voxel": {"voxel_sise": 0.05}})";
-  RunResult r = run("voxelize-mesh " + kData + "/front_tiny/future/bed-0001/raw_model.obj --config " +
+  CliResult r = runVoxscene("voxelize-mesh " + kData + "/front_tiny/future/bed-0001/raw_model.obj --config " +
                     (dir / "typo.json").string() + " --out " + (dir / "x.vdb").string());
   CHECK(r.code == 1);
   CHECK_THAT(r.output, Catch::Contains("typo.json.voxel") && Catch::Contains("unknown key 'voxel_sise'"));
   std::ofstream(dir / "neg.json") << R"({"block": {"size": 30}})";
-  r = run("doctor --config " + (dir / "neg.json").string());
+  r = runVoxscene("doctor --config " + (dir / "neg.json").string());
   CHECK(r.code == 0);  // doctor does not read the config
-  r = run("voxelize-mesh " + kData + "/front_tiny/future/bed-0001/raw_model.obj --config " +
+  r = runVoxscene("voxelize-mesh " + kData + "/front_tiny/future/bed-0001/raw_model.obj --config " +
           (dir / "neg.json").string() + " --out " + (dir / "x.vdb").string());
   CHECK(r.code == 1);
   CHECK_THAT(r.output, Catch::Contains("block.size"));
@@ -122,7 +104,7 @@ TEST_CASE("every shipped config loads", "[cli]") {
 TEST_CASE("voxelize-mesh writes an occupancy VDB and prints its counts", "[cli]") {
   const fs::path dir = freshDir("mesh");
   const fs::path vdb = dir / "bed.vdb";
-  const RunResult r = run("voxelize-mesh " + kData + "/front_tiny/future/bed-0001/raw_model.obj --resolution 32 --out " +
+  const CliResult r = runVoxscene("voxelize-mesh " + kData + "/front_tiny/future/bed-0001/raw_model.obj --resolution 32 --out " +
                           vdb.string());
   INFO(r.output);
   REQUIRE(r.code == 0);
@@ -133,7 +115,7 @@ TEST_CASE("voxelize-mesh writes an occupancy VDB and prints its counts", "[cli]"
   for (auto c : occ.data) n += c;
   CHECK(n == j["solid_voxels"].get<std::size_t>());
   CHECK(n > 0);
-  const RunResult missing = run("voxelize-mesh " + (dir / "nope.obj").string() + " --voxel-size 0.1 --out " +
+  const CliResult missing = runVoxscene("voxelize-mesh " + (dir / "nope.obj").string() + " --voxel-size 0.1 --out " +
                                 (dir / "n.vdb").string());
   CHECK(missing.code == 1);
   CHECK_THAT(missing.output, Catch::Contains("nope.obj"));

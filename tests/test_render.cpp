@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <cstdio>
 #include <fstream>
-#include <sys/wait.h>
 
+#include "test_cli_run.h"
 #include "test_meshes.h"
 #include "voxscene/error.h"
 #include "voxscene/io/anchors.h"
@@ -303,23 +303,6 @@ TEST_CASE("render a result folder: assets through their matrix, boxes for the re
 
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string output;
-};
-
-CliRun runCli(const std::string& args) {
-  const std::string cmd = std::string(VOXSCENE_BINARY) + " " + args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p);
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
 
 }  // namespace
 
@@ -327,7 +310,7 @@ TEST_CASE("voxscene render: the fixture house, a voxel grid, bad input", "[rende
   const fs::path d = freshDir("cli");
   const std::string data = VOXSCENE_TEST_DATA;
   const std::string house = data + "/front_tiny/house.json --future " + data + "/front_tiny/future";
-  CliRun r = runCli("render " + house + " --room-type bedroom --view top --size 64 --out " + (d / "top.png").string());
+  CliResult r = runVoxscene("render " + house + " --room-type bedroom --view top --size 64 --out " + (d / "top.png").string());
   INFO(r.output);
   REQUIRE(r.code == 0);
   CHECK(r.output.find("\"view\":\"top\"") != std::string::npos);
@@ -355,7 +338,7 @@ TEST_CASE("voxscene render: the fixture house, a voxel grid, bad input", "[rende
   CHECK(expandRenderInputs(d / "many/a") == std::vector<fs::path>{d / "many/a"});
 
   // Bad input: one line naming the problem, non-zero exit, no output file.
-  r = runCli("render " + house + " --view top --out " + (d / "x.png").string());
+  r = runVoxscene("render " + house + " --view top --out " + (d / "x.png").string());
   CHECK(r.code != 0);
   CHECK(r.output.find("--room-type") != std::string::npos);
   CHECK_FALSE(fs::exists(d / "x.png"));

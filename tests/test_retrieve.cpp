@@ -5,9 +5,9 @@
 #include <fstream>
 #include <random>
 
-#include <sys/wait.h>
 #include <unistd.h>
 
+#include "test_cli_run.h"
 #include "test_meshes.h"
 #include "voxscene/error.h"
 #include "voxscene/io/future_db.h"
@@ -337,15 +337,9 @@ TEST_CASE("the asset index round-trips; a stale or missing index is a clear erro
 
 namespace {
 int runCli(const std::string& args, std::string* output) {
-  const std::string cmd = std::string(VOXSCENE_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p);
-  char buf[4096];
-  std::size_t n;
-  output->clear();
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) output->append(buf, n);
-  const int status = pclose(p);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  CliResult r = runVoxscene(args);
+  *output = std::move(r.output);
+  return r.code;
 }
 }  // namespace
 

@@ -10,6 +10,7 @@
 #include <catch2/catch.hpp>
 #include <unistd.h>
 
+#include "test_cli_run.h"
 #include "test_meshes.h"
 #include "voxscene/config.h"
 #include "voxscene/io/anchors.h"
@@ -397,14 +398,10 @@ TEST_CASE("synth on the real CAD folder keeps the invariants", "[synth][.slow]")
 
 TEST_CASE("voxscene synth on the command line", "[synth][cli]") {
   const fs::path out = tempDir("cli");
-  const std::string cmd = std::string(VOXSCENE_BINARY) + " synth --room-type bedroom --count 3 --seed 5 --future " +
-                          tinyCad().string() + " --out " + out.string() + " --ascii 1 --threads 1 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p);
-  std::string text;
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) text.append(buf, n);
-  const int rc = pclose(p);
+  const CliResult run = runVoxscene("synth --room-type bedroom --count 3 --seed 5 --future " + tinyCad().string() +
+                                    " --out " + out.string() + " --ascii 1 --threads 1");
+  const std::string& text = run.output;
+  const int rc = run.code;
   INFO(text);
   CHECK(rc == 0);
   CHECK_THAT(text, Catch::Contains("3 scenes") && Catch::Contains("beds_against_wall_share"));
