@@ -119,12 +119,62 @@ struct VqvaeConfig {
   void validate(const std::string& where) const;
 };
 
+// The anchor-conditioned latent diffusion model (Method, "Anchor Conditions",
+// "Denoising process", "Training Policy"). Small CPU defaults; configs/paper_*.json
+// hold the paper's optimiser settings.
+struct LdmConfig {
+  int base_channels = 32;        // U-Net width at the latent resolution; x2 at each coarser level
+  int levels = 3;                // resolutions (K/4, K/8, K/16 for 3 levels)
+  int res_blocks = 1;            // residual blocks per level (encoder side; decoder has one more)
+  bool attention = true;         // self-attention at the coarsest level
+  int cond_channels = 32;        // output width of the condition down-sampling network
+  int timesteps = 1000;          // T of the forward process
+  std::string schedule = "cosine";  // cosine | linear (beta 1e-4 .. 0.02)
+  float learning_rate = 2e-4f;   // AdamW; the paper uses 1e-5 over 450 GPU epochs
+  float weight_decay = 0.01f;
+  float ema_decay = 0.999f;      // EMA of the weights used for sampling (0: off)
+  float mask_prob = 0.5f;        // stochastic context masking: P(context object is pending)
+  bool anchor_shift = true;      // δ and δ_l of the Training Policy (off: the ablation)
+  bool pending = true;           // c_p from the pending anchors (off: the ablation)
+  std::string sampler = "ddim";  // ddim | ddpm
+  int sample_steps = 50;         // DDIM steps (DDPM always runs all T)
+  int batch_size = 16;
+  int steps = 20000;             // train-ldm default, overridden by --steps
+  int checkpoint_every = 200;
+  int log_every = 10;
+
+  template <class V>
+  void visit(V& v) {
+    v("base_channels", base_channels);
+    v("levels", levels);
+    v("res_blocks", res_blocks);
+    v("attention", attention);
+    v("cond_channels", cond_channels);
+    v("timesteps", timesteps);
+    v("schedule", schedule);
+    v("learning_rate", learning_rate);
+    v("weight_decay", weight_decay);
+    v("ema_decay", ema_decay);
+    v("mask_prob", mask_prob);
+    v("anchor_shift", anchor_shift);
+    v("pending", pending);
+    v("sampler", sampler);
+    v("sample_steps", sample_steps);
+    v("batch_size", batch_size);
+    v("steps", steps);
+    v("checkpoint_every", checkpoint_every);
+    v("log_every", log_every);
+  }
+  void validate(const std::string& where) const;
+};
+
 struct ProjectConfig {
   std::string name = "room_cpu";
   VoxelConfig voxel;
   BlockConfig block;
   RetrieveConfig retrieve;
   VqvaeConfig vqvae;
+  LdmConfig ldm;
 
   template <class V>
   void visit(V& v) {
@@ -133,6 +183,7 @@ struct ProjectConfig {
     v.section("block", block);
     v.section("retrieve", retrieve);
     v.section("vqvae", vqvae);
+    v.section("ldm", ldm);
   }
   void validate(const std::string& where) const;
 };

@@ -280,6 +280,8 @@ struct BlockDataset::Impl {
   fs::path dir;
   BlockSetConfig config;
   std::vector<BlockRecord> records;
+  std::vector<std::string> class_names;
+  fs::path rooms;
   std::vector<fs::path> shard_paths;
   std::vector<int> fds;
   ~Impl() {
@@ -297,6 +299,15 @@ BlockDataset BlockDataset::open(const fs::path& dir) {
   if (!j.is_object() || j.value("format", "") != "voxscene-blocks")
     throw FormatError(where + ": not a voxscene-blocks index (\"format\")");
   impl->config = blockSetConfigFromJson(requireKey(j, "config", where), where + ".config");
+  if (j.contains("class_names")) {
+    const Json& cn = j["class_names"];
+    if (!cn.is_array()) throw FormatError(where + ".class_names: expected an array of strings");
+    for (const auto& c : cn) {
+      if (!c.is_string()) throw FormatError(where + ".class_names: expected an array of strings");
+      impl->class_names.push_back(c.get<std::string>());
+    }
+  }
+  if (j.contains("rooms") && j["rooms"].is_string()) impl->rooms = j["rooms"].get<std::string>();
   const Json& shards = requireKey(j, "shards", where);
   if (!shards.is_array()) throw FormatError(where + ".shards: expected an array");
   for (std::size_t s = 0; s < shards.size(); ++s) {
@@ -326,6 +337,8 @@ std::size_t BlockDataset::size() const { return impl_->records.size(); }
 const BlockSetConfig& BlockDataset::config() const { return impl_->config; }
 const BlockRecord& BlockDataset::record(std::size_t i) const { return impl_->records.at(i); }
 const std::vector<BlockRecord>& BlockDataset::records() const { return impl_->records; }
+const std::vector<std::string>& BlockDataset::classNames() const { return impl_->class_names; }
+const fs::path& BlockDataset::roomsDir() const { return impl_->rooms; }
 
 std::vector<std::size_t> BlockDataset::indicesOfSplit(const std::string& split) const {
   std::vector<std::size_t> out;

@@ -159,6 +159,14 @@ BlocksJobResult runBlocksJob(const BlocksJobOptions& opt) {
     plan.back().rooms.push_back(std::move(pr));
   }
   res.shards = plan.size();
+  // One vocabulary per cache: the LDM's class channels index it.
+  const std::vector<std::string> class_names = plan.front().rooms.front().class_names;
+  for (const auto& sp : plan)
+    for (const auto& r : sp.rooms)
+      if (r.class_names != class_names)
+        throw FormatError((r.folder / "objects.json").string() + ".class_names: differs from " +
+                          (plan.front().rooms.front().folder / "objects.json").string() +
+                          " (one block cache holds one room type)");
 
   BlockSetConfig bcfg;
   bcfg.size = opt.config.block.size;
@@ -265,7 +273,8 @@ BlocksJobResult runBlocksJob(const BlocksJobOptions& opt) {
   writeJsonFileAtomic(opt.out / "index.json", Json{{"format", "voxscene-blocks"},
                                                    {"version", 1},
                                                    {"config", bcfg_json},
-                                                   {"rooms", opt.rooms.string()},
+                                                   {"rooms", fs::absolute(opt.rooms).lexically_normal().string()},
+                                                   {"class_names", class_names},
                                                    {"split_file", opt.split_file.string()},
                                                    {"shards", all_shards},
                                                    {"blocks", all_blocks}});

@@ -1,18 +1,12 @@
-#include <atomic>
-#include <csignal>
 #include <iostream>
 
 #include <spdlog/spdlog.h>
 
 #include "cli/command.h"
+#include "cli/sigint.h"
 #include "voxscene/model/vqvae_trainer.h"
 
 namespace voxscene::cli {
-
-namespace {
-std::atomic<bool> g_stop{false};
-extern "C" void onSigint(int) { g_stop.store(true); }
-}  // namespace
 
 Action setupTrainVqvae(CLI::App& sub, const CommonOptions& common) {
   auto opt = std::make_shared<VqvaeTrainOptions>();
@@ -28,16 +22,9 @@ Action setupTrainVqvae(CLI::App& sub, const CommonOptions& common) {
     if (*no_sdf) opt->config.vqvae.sdf_head = false;
     opt->device = common.device;
     opt->seed = common.seed;
-    opt->stop = &g_stop;
-    auto previous = std::signal(SIGINT, onSigint);
-    VqvaeTrainResult r;
-    try {
-      r = trainVqvae(*opt);
-    } catch (...) {
-      std::signal(SIGINT, previous);
-      throw;
-    }
-    std::signal(SIGINT, previous);
+    SigintGuard sigint;
+    opt->stop = sigint.flag();
+    const VqvaeTrainResult r = trainVqvae(*opt);
     std::cout << nlohmann::json{{"out", opt->out.string()},
                                 {"first_step", r.first_step},
                                 {"last_step", r.last_step},

@@ -50,5 +50,7 @@ Action setupGtResult(CLI::App& sub, const CommonOptions& common);
 Action setupBlocks(CLI::App& sub, const CommonOptions& common);
 Action setupTrainVqvae(CLI::App& sub, const CommonOptions& common);
 Action setupEvalVqvae(CLI::App& sub, const CommonOptions& common);
+Action setupTrainLdm(CLI::App& sub, const CommonOptions& common);
+Action setupEvalLdm(CLI::App& sub, const CommonOptions& common);
 
 }  // namespace voxscene::cli

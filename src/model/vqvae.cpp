@@ -2,6 +2,7 @@
 #include "voxscene/model/vqvae.h"
 
 #include <cmath>
+#include <cstring>
 
 #include <torch/torch.h>
 
@@ -287,6 +288,46 @@ std::vector<float> VqvaeModel::encode(const VqvaeBatch& batch) const {
   auto x = torch::cat({torch::one_hot(st, 3).permute({0, 4, 1, 2, 3}).to(torch::kFloat32), sdf}, 1);
   auto z = impl_->net->enc->forward(x).to(torch::kCPU).contiguous();
   return std::vector<float>(z.data_ptr<float>(), z.data_ptr<float>() + z.numel());
+}
+
+std::vector<float> VqvaeModel::encodeQuantised(const VqvaeBatch& batch) const {
+  torch::NoGradGuard ng;
+  const Impl& m = *impl_;
+  m.net->eval();
+  auto [st, sdf] = m.inputs(batch);
+  auto x = torch::cat({torch::one_hot(st, 3).permute({0, 4, 1, 2, 3}).to(torch::kFloat32), sdf}, 1);
+  auto z_e = m.net->enc->forward(x);
+  const int D = m.cfg.code_dim, k = m.K / 4;
+  auto idx = m.quantise(z_e.permute({0, 2, 3, 4, 1}).reshape({-1, D}));
+  auto zq = m.net->embed.index_select(0, idx).reshape({batch.batch, k, k, k, D}).permute({0, 4, 1, 2, 3});
+  auto z = zq.to(torch::kCPU).contiguous();
+  return std::vector<float>(z.data_ptr<float>(), z.data_ptr<float>() + z.numel());
+}
+
+VqvaeReconstruction VqvaeModel::decodeLatents(const std::vector<float>& latents, int batch) const {
+  torch::NoGradGuard ng;
+  const Impl& m = *impl_;
+  m.net->eval();
+  const int D = m.cfg.code_dim, k = m.K / 4;
+  if (static_cast<std::int64_t>(latents.size()) != static_cast<std::int64_t>(batch) * D * k * k * k)
+    throw FormatError("decodeLatents: expected " + std::to_string(batch) + " x " + std::to_string(D) + " x " +
+                      std::to_string(k) + "^3 values, got " + std::to_string(latents.size()));
+  auto z = torch::from_blob(const_cast<float*>(latents.data()), {batch, D, k, k, k}, torch::kFloat32).to(m.device);
+  auto idx = m.quantise(z.permute({0, 2, 3, 4, 1}).reshape({-1, D}));
+  auto zq = m.net->embed.index_select(0, idx).reshape({batch, k, k, k, D}).permute({0, 4, 1, 2, 3});
+  auto h = m.net->dec->forward(zq);
+  VqvaeReconstruction r;
+  auto st = m.net->state_head->forward(h).argmax(1).to(torch::kUInt8).to(torch::kCPU).contiguous();
+  r.state.assign(st.data_ptr<std::uint8_t>(), st.data_ptr<std::uint8_t>() + st.numel());
+  if (m.cfg.sdf_head) {
+    auto s = (m.net->sdf_head->forward(h) * static_cast<float>(m.T)).to(torch::kCPU).contiguous();
+    r.sdf.assign(s.data_ptr<float>(), s.data_ptr<float>() + s.numel());
+  } else {
+    r.sdf.assign(r.state.size(), 0.f);
+  }
+  auto ic = idx.to(torch::kCPU).contiguous();
+  r.codes.assign(ic.data_ptr<std::int64_t>(), ic.data_ptr<std::int64_t>() + ic.numel());
+  return r;
 }
 
 double VqvaeModel::codebookPerplexity() const {

@@ -139,11 +139,32 @@ void VqvaeConfig::validate(const std::string& w) const {
   require(log_every >= 1, w + ".log_every", "must be at least 1");
 }
 
+void LdmConfig::validate(const std::string& w) const {
+  require(base_channels >= 8 && base_channels <= 1024 && base_channels % 8 == 0, w + ".base_channels",
+          "must be a multiple of 8 in [8, 1024]");
+  require(levels >= 1 && levels <= 4, w + ".levels", "must be in [1, 4]");
+  require(res_blocks >= 1 && res_blocks <= 8, w + ".res_blocks", "must be in [1, 8]");
+  require(cond_channels >= 1 && cond_channels <= 1024, w + ".cond_channels", "must be in [1, 1024]");
+  require(timesteps >= 2 && timesteps <= 10000, w + ".timesteps", "must be in [2, 10000]");
+  require(schedule == "cosine" || schedule == "linear", w + ".schedule", "must be cosine or linear");
+  require(learning_rate > 0.f && learning_rate < 1.f, w + ".learning_rate", "must be in (0, 1)");
+  require(weight_decay >= 0.f, w + ".weight_decay", "must be non-negative");
+  require(ema_decay >= 0.f && ema_decay < 1.f, w + ".ema_decay", "must be in [0, 1)");
+  require(mask_prob >= 0.f && mask_prob <= 1.f, w + ".mask_prob", "must be in [0, 1]");
+  require(sampler == "ddim" || sampler == "ddpm", w + ".sampler", "must be ddim or ddpm");
+  require(sample_steps >= 1 && sample_steps <= timesteps, w + ".sample_steps", "must be in [1, timesteps]");
+  require(batch_size >= 1, w + ".batch_size", "must be at least 1");
+  require(steps >= 0, w + ".steps", "must be non-negative");
+  require(checkpoint_every >= 1, w + ".checkpoint_every", "must be at least 1");
+  require(log_every >= 1, w + ".log_every", "must be at least 1");
+}
+
 void ProjectConfig::validate(const std::string& w) const {
   voxel.validate(w + ".voxel");
   block.validate(w + ".block");
   retrieve.validate(w + ".retrieve");
   vqvae.validate(w + ".vqvae");
+  ldm.validate(w + ".ldm");
 }
 
 ProjectConfig configFromJson(const Json& j, const std::string& origin) {

@@ -3,6 +3,7 @@
 // Folder layout:
 //   index.json           {"format": "voxscene-blocks", "version": 1,
 //                         "config": {"size": K, "voxel_size": s, "sdf_truncation": T},
+//                         "class_names": [...], "rooms": DIR,
 //                         "shards": [{"file", "blocks", "bytes", "rooms": [scene_id...]}],
 //                         "blocks": [{"shard", "offset", "bytes", "scene_id", "object",
 //                                     "instance", "category", "class", "box": {"position",
@@ -96,6 +97,10 @@ class BlockDataset {
   // Indices of the blocks of one split, ascending.
   std::vector<std::size_t> indicesOfSplit(const std::string& split) const;
   LocalBlock read(std::size_t i) const;
+  // The rooms' class vocabulary (index.json "class_names"; empty in caches written
+  // before it was recorded) and the room folder the cache was made from ("rooms").
+  const std::vector<std::string>& classNames() const;
+  const std::filesystem::path& roomsDir() const;
 
  private:
   struct Impl;

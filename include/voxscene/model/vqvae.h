@@ -77,6 +77,11 @@ class VqvaeModel {
   VqvaeReconstruction reconstruct(const VqvaeBatch& batch) const;
   // z_e before quantisation: B x D x (K/4)^3, channel-major per block, x fastest.
   std::vector<float> encode(const VqvaeBatch& batch) const;
+  // z_q, the quantised latent (the LDM's z_0): same layout as encode().
+  std::vector<float> encodeQuantised(const VqvaeBatch& batch) const;
+  // Decodes `batch` latents of B x D x (K/4)^3 values (e.g. sampled by the LDM): each
+  // cell is quantised to its nearest code first, then decoded; `codes` are those codes.
+  VqvaeReconstruction decodeLatents(const std::vector<float>& latents, int batch) const;
   // Perplexity of the codebook's EMA usage (exp of the entropy of the EMA counts).
   double codebookPerplexity() const;
 

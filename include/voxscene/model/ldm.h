@@ -1,0 +1,93 @@
+// The anchor-conditioned latent diffusion model (Method, "Anchor Conditions" and
+// "Denoising process").
+//
+// Latent: the VQ-VAE's quantised latent z_q of a K^3 block, D x (K/4)^3, divided by
+// a latent scale (its standard deviation over the first training batch, stored in
+// the checkpoint) so the diffusion runs at unit variance.
+// Conditions (model/ldm_conditions.h): c_gen, c_p and the spatial c_t (2 N_c + 3
+// channels at K^3) go through a 3D convolutional down-sampling network (two stride-2
+// convolutions) to (K/4)^3 and are concatenated with the noisy latent and the
+// category one-hot y_i broadcast over the latent grid.
+// Network: a 3D U-Net over `levels` resolutions with residual blocks (GroupNorm,
+// SiLU, 3^3 convolutions, the timestep embedding added in between), self-attention
+// at the coarsest level, skip connections; it predicts the velocity
+//     u_t = sqrt(ᾱ_t) ε - sqrt(1 - ᾱ_t) z_0.
+// Training: DDPM forward process (T steps, cosine or linear β), MSE to u_t, AdamW,
+// an EMA copy of the weights (used for sampling). Samplers: DDIM (η = 0, any number
+// of steps) and ancestral DDPM over all T steps; the noise comes from a generator
+// seeded per call, so a seed fixes the sample on any thread count.
+//
+// torch stays behind this interface (one translation unit: src/model/ldm.cpp).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "voxscene/config.h"
+#include "voxscene/model/ldm_conditions.h"
+
+namespace voxscene {
+
+struct LdmShape {
+  int block_size = 32;       // K
+  int latent_channels = 8;   // D (the VQ-VAE's code_dim)
+  int num_classes = 1;       // N_c
+  int latentSize() const { return block_size / 4; }
+  std::size_t latentValues() const {
+    const std::size_t k = static_cast<std::size_t>(latentSize());
+    return static_cast<std::size_t>(latent_channels) * k * k * k;
+  }
+};
+
+struct LdmStats {
+  double loss = 0;   // MSE to the velocity target, per latent value
+};
+
+class LdmModel {
+ public:
+  // Throws ConfigError for a bad config, K not a multiple of 4 or an unavailable device.
+  LdmModel(const LdmConfig& cfg, const LdmShape& shape, const std::string& device = "cpu", std::uint64_t seed = 0);
+  ~LdmModel();
+  LdmModel(LdmModel&&) noexcept;
+  LdmModel& operator=(LdmModel&&) noexcept;
+
+  const LdmConfig& config() const;
+  const LdmShape& shape() const;
+  std::int64_t parameterCount() const;
+  std::int64_t step() const;
+  // Multiply-adds x 2 of one U-Net evaluation for one block (the condition network,
+  // run once per sample, is counted separately).
+  double unetFlops() const;
+  double conditionFlops() const;
+
+  // The latent scale (set once, before the first step; 0 = not set yet).
+  float latentScale() const;
+  void setLatentScale(float scale);
+
+  // One AdamW step on B samples: `z0` holds B x latentValues() (unscaled VQ latents,
+  // block-major); conditions.size() = B. Updates the EMA weights.
+  LdmStats trainStep(const std::vector<BlockConditions>& conditions, const std::vector<float>& z0);
+  // The same loss without an update, at timesteps and noise drawn from `seed`.
+  LdmStats evaluate(const std::vector<BlockConditions>& conditions, const std::vector<float>& z0,
+                    std::uint64_t seed) const;
+  // Samples one latent per condition (B x latentValues(), unscaled), with the EMA
+  // weights. sampler "ddim" | "ddpm"; steps (DDIM only) <= T. The noise of sample b
+  // comes from its own generator seeded with seeds[b]: deterministic per seed.
+  std::vector<float> sample(const std::vector<BlockConditions>& conditions, const std::vector<std::uint64_t>& seeds,
+                            const std::string& sampler, int steps) const;
+
+  // Checkpoint: weights, EMA weights, AdamW state, step, latent scale and extra_json,
+  // written atomically.
+  void save(const std::filesystem::path& file, const std::string& extra_json = "{}") const;
+  std::string load(const std::filesystem::path& file);
+  static std::string readCheckpointExtra(const std::filesystem::path& file);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace voxscene

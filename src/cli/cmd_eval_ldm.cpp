@@ -1,0 +1,41 @@
+#include <iostream>
+
+#include "cli/command.h"
+#include "voxscene/model/ldm_trainer.h"
+
+namespace voxscene::cli {
+
+Action setupEvalLdm(CLI::App& sub, const CommonOptions& common) {
+  auto opt = std::make_shared<LdmEvalOptions>();
+  sub.add_option("--model", opt->run, "Run folder of `voxscene train-ldm` (checkpoint.pt)")->required();
+  sub.add_option("--data", opt->data, "Block folder (output of `voxscene blocks`)")->required();
+  sub.add_option("--rooms", opt->rooms, "Room folders the blocks came from (default: the one index.json names)");
+  sub.add_option("--vqvae", opt->vqvae, "VQ-VAE run folder (default: the one the LDM was trained with)");
+  sub.add_option("--profile", opt->profile, "Anchor noise: exact, or a profile of --noise-profiles (jitter, heavy)");
+  sub.add_option("--noise-profiles", opt->noise_profiles, "Noise profile file");
+  sub.add_option("--split", opt->split, "Split to evaluate (train | val | test)");
+  sub.add_option("--max-blocks", opt->max_blocks, "Evaluate at most this many objects (0: all)");
+  sub.add_option("--sampler", opt->sampler, "ddim | ddpm (default: ldm.sampler of the run)");
+  sub.add_option("--steps", opt->steps, "DDIM steps (default: ldm.sample_steps of the run)");
+  sub.add_option("--batch", opt->batch, "Objects sampled together");
+  return [opt, &common] {
+    opt->device = common.device;
+    opt->seed = common.seed;
+    const LdmEvalResult r = evalLdm(*opt);
+    std::cout << nlohmann::json{{"split", opt->split},
+                                {"profile", r.profile},
+                                {"objects", r.objects},
+                                {"gt_iou", r.gt_iou},
+                                {"gt_iou_pooled", r.gt_iou_pooled},
+                                {"empty_rate", r.empty_rate},
+                                {"context_overlap", r.context_overlap},
+                                {"sampler", r.sampler},
+                                {"steps", r.steps},
+                                {"seconds", r.seconds},
+                                {"seconds_per_object", r.seconds_per_object}}
+                     .dump()
+              << "\n";
+  };
+}
+
+}  // namespace voxscene::cli

@@ -1,0 +1,41 @@
+#include <iostream>
+
+#include "cli/command.h"
+#include "cli/sigint.h"
+#include "voxscene/model/ldm_trainer.h"
+
+namespace voxscene::cli {
+
+Action setupTrainLdm(CLI::App& sub, const CommonOptions& common) {
+  auto opt = std::make_shared<LdmTrainOptions>();
+  auto no_shift = std::make_shared<bool>(false);
+  auto no_pending = std::make_shared<bool>(false);
+  sub.add_option("--data", opt->data, "Block folder (output of `voxscene blocks`)")->required();
+  sub.add_option("--vqvae", opt->vqvae, "Run folder of `voxscene train-vqvae` (its latents are z_0)")->required();
+  sub.add_option("--out", opt->out, "Run folder (checkpoint.pt, config.json, log.jsonl)")->required();
+  sub.add_option("--steps", opt->steps, "Total optimiser steps to reach (default: ldm.steps)");
+  sub.add_option("--batch", opt->batch, "Blocks per step (default: ldm.batch_size)");
+  sub.add_flag("--resume", opt->resume, "Continue from RUN/checkpoint.pt");
+  sub.add_flag("--no-anchor-shift", *no_shift, "Train without the anchor shift δ and block shift δ_l (ablation)");
+  sub.add_flag("--no-pending", *no_pending, "Train without the pending-anchor condition c_p (ablation)");
+  return [opt, no_shift, no_pending, &common] {
+    opt->config = resolveConfig(common);
+    if (*no_shift) opt->config.ldm.anchor_shift = false;
+    if (*no_pending) opt->config.ldm.pending = false;
+    opt->device = common.device;
+    opt->seed = common.seed;
+    SigintGuard sigint;
+    opt->stop = sigint.flag();
+    const LdmTrainResult r = trainLdm(*opt);
+    std::cout << nlohmann::json{{"out", opt->out.string()},     {"first_step", r.first_step},
+                                {"last_step", r.last_step},     {"interrupted", r.interrupted},
+                                {"train_blocks", r.train_blocks}, {"parameters", r.parameters},
+                                {"seconds", r.seconds},         {"steps_per_s", r.steps_per_s},
+                                {"samples_per_s", r.samples_per_s}, {"loss", r.loss},
+                                {"val_loss", r.val_loss},       {"latent_scale", r.latent_scale}}
+                     .dump()
+              << "\n";
+  };
+}
+
+}  // namespace voxscene::cli
