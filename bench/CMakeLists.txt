@@ -21,3 +21,9 @@ endif()
 add_executable(voxscene_bench_retrieve retrieve_bench.cpp)
 target_compile_options(voxscene_bench_retrieve PRIVATE -Wall -Wextra -Wno-unused-parameter)
 target_link_libraries(voxscene_bench_retrieve PRIVATE voxscene_core CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)
+
+# Models: VQ-VAE and LDM throughput against the measured Conv3d peak (bench/models.sh).
+add_executable(voxscene_bench_models model_bench.cpp)
+target_compile_options(voxscene_bench_models PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(voxscene_bench_models PRIVATE voxscene_core ${TORCH_LIBRARIES} CLI11::CLI11
+                      nlohmann_json::nlohmann_json spdlog::spdlog)

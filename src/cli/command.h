@@ -52,5 +52,6 @@ Action setupTrainVqvae(CLI::App& sub, const CommonOptions& common);
 Action setupEvalVqvae(CLI::App& sub, const CommonOptions& common);
 Action setupTrainLdm(CLI::App& sub, const CommonOptions& common);
 Action setupEvalLdm(CLI::App& sub, const CommonOptions& common);
+Action setupGenerate(CLI::App& sub, const CommonOptions& common);
 
 }  // namespace voxscene::cli

@@ -17,6 +17,7 @@ const std::vector<Command>& commandTable() {
       {"train-vqvae", "Train the VQ-VAE of the local blocks (checkpoints, --resume, Ctrl-C saves)", setupTrainVqvae},
       {"eval-vqvae", "Evaluate a VQ-VAE run on the validation blocks (target IoU, context accuracy)", setupEvalVqvae},
       {"train-ldm", "Train the anchor-conditioned LDM over blocks and a VQ-VAE (checkpoints, --resume)", setupTrainLdm},
+      {"generate", "Generate scenes from anchors: sequential anchor-conditioned sampling, exclusive write-back", setupGenerate},
       {"eval-ldm", "Evaluate an LDM run at exact or noisy anchors (GT IoU, empty rate, context overlap)", setupEvalLdm},
   };
   return table;

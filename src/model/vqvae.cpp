@@ -237,6 +237,22 @@ int VqvaeModel::blockSize() const { return impl_->K; }
 int VqvaeModel::latentSize() const { return impl_->K / 4; }
 std::int64_t VqvaeModel::step() const { return impl_->step; }
 
+double VqvaeModel::encoderFlops() const {
+  const double C = impl_->cfg.base_channels, C2 = 2 * C, D = impl_->cfg.code_dim, K = impl_->K;
+  auto v = [](double r) { return r * r * r; };
+  return 2 * (27 * 4 * C * v(K) + 27 * C * C2 * v(K / 2) + 27 * C2 * C2 * v(K / 4) * 2 + C2 * D * v(K / 4));
+}
+
+double VqvaeModel::decoderFlops() const {
+  const double C = impl_->cfg.base_channels, C2 = 2 * C, Ch = std::max(1, impl_->cfg.base_channels / 2);
+  const double D = impl_->cfg.code_dim, K = impl_->K;
+  auto v = [](double r) { return r * r * r; };
+  // Transposed 4^3 stride-2 convolutions: every input voxel meets 64 kernel taps.
+  const double heads = 27 * Ch * (3 + (impl_->cfg.sdf_head ? 1 : 0)) * v(K);
+  return 2 * (27 * D * C2 * v(K / 4) + 27 * C2 * C2 * v(K / 4) + 64 * C2 * C * v(K / 4) + 64 * C * Ch * v(K / 2) +
+              heads);
+}
+
 std::int64_t VqvaeModel::parameterCount() const {
   std::int64_t n = 0;
   for (const auto& p : impl_->net->parameters()) n += p.numel();

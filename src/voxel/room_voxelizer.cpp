@@ -31,7 +31,7 @@ std::int16_t classIndex(const std::vector<std::string>& names, const std::string
 }  // namespace
 
 RoomGrid voxelizeRoom(const RoomScene& scene, const VoxelConfig& cfg, const std::vector<std::string>& vocabulary,
-                      int threads) {
+                      int threads, const Aabb* extra_bounds) {
   const float s = cfg.voxel_size;
   const float height = scene.height > 0.f ? scene.height : cfg.default_room_height;
 
@@ -49,6 +49,10 @@ RoomGrid voxelizeRoom(const RoomScene& scene, const VoxelConfig& cfg, const std:
   for (std::size_t i = 0; i < scene.structure.size(); ++i) {
     structure_meshes[i] = scene.structure[i].worldMesh();
     bounds.add(structure_meshes[i].bounds());
+  }
+  if (extra_bounds && !extra_bounds->empty()) {
+    bounds.add(extra_bounds->lo);
+    bounds.add(extra_bounds->hi);
   }
   if (bounds.empty()) throw FormatError(scene.scene_id + ": no floor and no geometry to voxelise");
 

@@ -69,6 +69,9 @@ class VqvaeModel {
   int latentSize() const;            // K / 4
   std::int64_t parameterCount() const;
   std::int64_t step() const;         // optimiser steps taken
+  // 2 x multiply-adds of the convolutions for one block (benchmarks: GFLOP/s).
+  double encoderFlops() const;
+  double decoderFlops() const;       // decoder and heads
 
   // One Adam step on the batch, then the EMA codebook update and dead-code restarts.
   VqvaeStats trainStep(const VqvaeBatch& batch);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "voxscene/config.h"
+#include "voxscene/geometry/aabb.h"
 #include "voxscene/scene/room_scene.h"
 #include "voxscene/voxel/instance_grid.h"
 #include "voxscene/voxel/voxelizer.h"
@@ -35,9 +36,12 @@ inline const char* kStructureClass = "structure";
 
 // `class_names`: the room type's vocabulary; an object or structure category not in it
 // is a FormatError naming the scene and object. Objects without a mesh are skipped with
-// a warning (voxels = 0). `threads` <= 0: all hardware threads.
+// a warning (voxels = 0). `threads` <= 0: all hardware threads. `extra_bounds` (room
+// frame) also enlarges the grid: `generate` passes the anchors' boxes so that objects
+// poking out of a shelf's body still have voxels to fill (rooms: that space is
+// structure anyway, beyond the walls).
 RoomGrid voxelizeRoom(const RoomScene& scene, const VoxelConfig& cfg, const std::vector<std::string>& class_names,
-                      int threads = 0);
+                      int threads = 0, const Aabb* extra_bounds = nullptr);
 
 // The options of the per-object voxeliser from the config.
 VoxelizeOptions voxelizeOptions(const VoxelConfig& cfg);

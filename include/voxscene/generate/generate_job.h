@@ -1,0 +1,40 @@
+// `voxscene generate` over an anchors file: many scenes, resume, shards, one result
+// folder per scene (FORMATS.md §5), optionally retrieval in the same run.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "voxscene/generate/generator.h"
+#include "voxscene/io/anchors.h"
+
+namespace voxscene {
+
+// Scene positions [0, n) of shard `index` of `count`: every count-th scene starting at
+// index, so the shards of one file partition it and each gets a mix of the file.
+std::vector<std::size_t> shardScenes(std::size_t n, int index, int count);
+// "i/n" with 0 <= i < n; ConfigError naming --shard otherwise.
+std::pair<int, int> parseShard(const std::string& s);
+
+struct GenerateJobOptions {
+  std::filesystem::path out;        // one folder per scene_id
+  std::filesystem::path model;      // LDM run
+  std::filesystem::path vqvae;      // default: the run's
+  std::filesystem::path retrieve_index;  // non-empty: retrieve after generating
+  GenerateOptions generate;
+  int shard_index = 0, shard_count = 1;
+  bool overwrite = false;           // else scenes with a finished folder are skipped
+  std::string device = "cpu";
+};
+
+struct GenerateJobResult {
+  std::size_t scenes = 0, generated = 0, skipped = 0;
+  std::size_t objects = 0, placed = 0, empty = 0, rejected = 0, resampled = 0;
+  double seconds = 0, seconds_per_object = 0, seconds_per_scene = 0;
+};
+
+GenerateJobResult runGenerateJob(const std::vector<AnchorScene>& scenes, const GenerateJobOptions& opt);
+
+}  // namespace voxscene

@@ -1,0 +1,91 @@
+// Adapters from the anchor shapes upstream layout generators write (FORMATS.md §4,
+// `voxscene generate --anchor-format`) to AnchorScenes in the room frame of FORMATS.md §1
+// (metres, +Y up, box position = centre, size = half extents, angle = yaw in radians).
+//
+// Accepted shapes, by format:
+//  - kAtiss (ATISS / DiffuScene): per scene the arrays
+//      class_labels [N,C] one-hot (class = argmax; columns in the order of the room type's
+//                   vocabulary, configs/classes/<room>.json; columns past the vocabulary
+//                   such as DiffuScene's "start"/"end" are ignored, and a slot whose argmax
+//                   falls there is dropped with a warning), or [N] integer class indices,
+//      translations [N,3] metres, room frame (ATISS: floor_plan_centroid already removed),
+//      sizes        [N,3] half extents, metres,
+//      angles       [N,1] or [N] yaw, radians, or [N,2] (cos, sin),
+//    from a `.npz` (zip of `.npy`; descr <f4 <f8 <f2 <i1..<i8 <u1..<u8 |b1, and <U for
+//    strings; C order only) or a JSON file with the same keys.
+//  - kPhyScene: as kAtiss, plus `objectness` [N] or [N,1]: a slot is an object where
+//    objectness < 0; the other slots are skipped unread.
+//  - kM3dLayout: as kAtiss with `class_names` [N] strings in place of class_labels.
+//  - kLayoutGpt: `object_list`: [[category, {length, width, height, left, top, depth,
+//    orientation}], ...]: full extents along X (length), Z (width), Y (height) in
+//    pixels; left/top the centre in x/z from the floor's min corner; depth the centre
+//    height; orientation degrees. Numbers may be strings with a unit ("92px", "90 degrees").
+//    Metres = px / px_per_metre.
+//
+// A JSON file holds one scene object, a list of them, or {"scenes": [...]} (keys of the
+// outer object other than "scenes" are inherited by every scene that lacks them). Arrays
+// of rank 3 ([B,N,...], a batch) in one scene object or .npz are split into B scenes.
+//
+// Optional per-scene keys (JSON keys or .npz entries):
+//   scene_id (string; else "<file stem>_<k>", k counting the scenes of the file; a batch
+//   appends "_<b>"), room_type (one of bedroom | livingroom | diningroom | library | shelf)
+//   or scene_type (a dataset type such as "MasterBedroom", matched with roomTypeMatches),
+//   height (metres), the floor: `floor` [V,2] (x, z) pairs, or `floor_plan_vertices`
+//   [V,3] (x,y,z) or [V,2], with `floor_plan_faces` [F,3] (the ATISS floor mesh, whose
+//   largest boundary loop is the floor) or without (an ordered polygon). LayoutGPT also:
+//   px_per_metre, and room_size [length, width] in pixels.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "voxscene/geometry/polygon.h"
+#include "voxscene/io/anchors.h"
+
+namespace voxscene {
+
+enum class AnchorFormat { kNative, kAtiss, kPhyScene, kLayoutGpt, kM3dLayout };
+
+// "native" | "atiss" | "diffuscene" (= atiss) | "physcene" | "layoutgpt" | "m3dlayout"
+// (case-insensitive). Throws ConfigError naming the value and listing the names otherwise.
+AnchorFormat parseAnchorFormat(const std::string& name);
+// The canonical name ("native", "atiss", "physcene", "layoutgpt", "m3dlayout").
+std::string anchorFormatName(AnchorFormat fmt);
+
+// The room as the user gives it, for what a file leaves out.
+struct UpstreamOptions {
+  // Room type of every scene; wins over the file's room_type / scene_type. Required when
+  // the file names none (else ConfigError).
+  std::string room_type;
+  // LayoutGPT: pixels per metre (metres = px / px_per_metre). 0: the file's px_per_metre,
+  // else inferred from the file's room_size (px) and the x extent of the floor (the file's,
+  // else `floor`) in metres; with none of these, ConfigError.
+  float px_per_metre = 0.f;
+  // Floor of scenes whose file gives none ([x, z], room frame; the caller builds it, by
+  // default a rectangle from --room-size centred at the origin). May be empty.
+  // LayoutGPT: a scene without a floor key but with room_size [L, W] px gets the rectangle
+  // [-L/2, L/2] x [-W/2, W/2] / px_per_metre (the file's room wins); positions are
+  // measured from the floor's min corner, so a LayoutGPT scene needs one or the other.
+  Polygon2 floor;
+  float height = 2.8f;  // metres, for scenes whose file gives none
+};
+
+// Reads `file` in format `fmt` (kNative: readAnchors). Categories come out as classes of
+// the room type's vocabulary; angles wrapped to [-pi, pi); floors normalised (CCW); each
+// scene checked with validateAnchorScene. A scene without objects is valid.
+// LayoutGPT categories that are no class (after lower-casing, spaces/hyphens -> '_', and
+// the class table's 3D-FUTURE aliases) snap to the nearest class (token overlap plus
+// normalised edit distance against class names and aliases, in [0, 2]) with a spdlog
+// warning naming the scene, the object and both names; a name scoring under 0.5 (no word
+// in common and under half the letters alike, e.g. "spaceship") is an unknown category.
+// Other formats throw on any unknown category.
+// Throws IoError when the file is unreadable; FormatError naming the file, the scene and
+// the object / field for malformed content (bad JSON or zip, bad .npy header, unsupported
+// dtype or fortran order, missing keys, arrays of mismatched lengths, NaN/inf, sizes
+// <= 0, unknown category); ConfigError for a missing room type or LayoutGPT scale, or a
+// room type without a class table.
+std::vector<AnchorScene> readUpstreamAnchors(const std::filesystem::path& file, AnchorFormat fmt,
+                                             const UpstreamOptions& opt = {});
+
+}  // namespace voxscene

@@ -1,0 +1,75 @@
+// `voxscene generate`: anchors (native or an upstream planner's format) -> one result
+// folder per scene (FORMATS.md §5), sequential anchor-conditioned sampling.
+#include <iostream>
+
+#include <spdlog/spdlog.h>
+
+#include "cli/command.h"
+#include "voxscene/generate/generate_job.h"
+#include "voxscene/io/anchors.h"
+#include "voxscene/io/upstream_anchors.h"
+
+namespace voxscene::cli {
+
+Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
+  struct Opt {
+    std::filesystem::path anchors;
+    std::string format = "native", order = "largest", shard = "0/1";
+    std::vector<float> room_size;
+    UpstreamOptions upstream;
+    GenerateJobOptions job;
+  };
+  auto o = std::make_shared<Opt>();
+  sub.add_option("--anchors", o->anchors, "Anchors file (FORMATS.md §4; other formats with --anchor-format)")
+      ->required();
+  sub.add_option("--model", o->job.model, "Run folder of `voxscene train-ldm`")->required();
+  sub.add_option("--out", o->job.out, "Output folder: one result folder per scene")->required();
+  sub.add_option("--anchor-format", o->format,
+                 "native | atiss (= diffuscene: boxes.npz or JSON) | physcene | layoutgpt | m3dlayout");
+  sub.add_option("--room-type", o->upstream.room_type, "Room type of upstream files that name none");
+  sub.add_option("--room-size", o->room_size, "W D: a W x D m rectangular floor centred at the origin, "
+                                               "for upstream scenes without a floor")
+      ->expected(2);
+  sub.add_option("--height", o->upstream.height, "Room height (m) for upstream scenes without one");
+  sub.add_option("--px-per-metre", o->upstream.px_per_metre, "LayoutGPT: pixels per metre");
+  sub.add_option("--vqvae", o->job.vqvae, "VQ-VAE run (default: the one the LDM was trained with)");
+  sub.add_option("--order", o->order,
+                 "Anchor order: largest (default: big objects first, small ones fill around them), given, random");
+  sub.add_option("--attempts", o->job.generate.attempts, "Draws per object before it is marked empty/rejected");
+  sub.add_option("--min-inside", o->job.generate.min_inside,
+                 "Share of an object's voxels that must lie in its anchor box grown by 2E");
+  sub.add_option("--sampler", o->job.generate.sampler, "ddim | ddpm (default: the run's ldm.sampler)");
+  sub.add_option("--steps", o->job.generate.steps, "DDIM steps (default: the run's ldm.sample_steps)");
+  sub.add_option("--shard", o->shard, "i/n: generate only every n-th scene starting at i (cluster array jobs)");
+  sub.add_option("--retrieve", o->job.retrieve_index, "Asset index (`voxscene assets index`): retrieve too");
+  sub.add_flag("--overwrite", o->job.overwrite, "Redo scenes that already have a result folder");
+  return [o, &common] {
+    if (o->room_size.size() == 2) {
+      const float w = o->room_size[0] / 2, d = o->room_size[1] / 2;
+      if (!(w > 0 && d > 0)) throw ConfigError("--room-size: both extents must be positive");
+      o->upstream.floor = {{-w, -d}, {w, -d}, {w, d}, {-w, d}};
+    }
+    const std::vector<AnchorScene> scenes = readUpstreamAnchors(o->anchors, parseAnchorFormat(o->format), o->upstream);
+    std::tie(o->job.shard_index, o->job.shard_count) = parseShard(o->shard);
+    o->job.generate.order = parseAnchorOrder(o->order);
+    o->job.generate.seed = common.seed;
+    o->job.device = common.device;
+    const GenerateJobResult r = runGenerateJob(scenes, o->job);
+    std::cout << nlohmann::json{{"out", o->job.out.string()},
+                                {"scenes", r.scenes},
+                                {"generated", r.generated},
+                                {"skipped", r.skipped},
+                                {"objects", r.objects},
+                                {"placed", r.placed},
+                                {"empty", r.empty},
+                                {"rejected", r.rejected},
+                                {"resampled", r.resampled},
+                                {"seconds", r.seconds},
+                                {"seconds_per_object", r.seconds_per_object},
+                                {"seconds_per_scene", r.seconds_per_scene}}
+                     .dump()
+              << "\n";
+  };
+}
+
+}  // namespace voxscene::cli

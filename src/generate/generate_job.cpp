@@ -1,0 +1,86 @@
+#include "voxscene/generate/generate_job.h"
+
+#include <chrono>
+#include <set>
+
+#include <spdlog/spdlog.h>
+
+#include "voxscene/error.h"
+#include "voxscene/retrieve/asset_index.h"
+#include "voxscene/retrieve/result_retrieval.h"
+#include "voxscene/util/progress.h"
+
+namespace voxscene {
+
+namespace fs = std::filesystem;
+
+std::vector<std::size_t> shardScenes(std::size_t n, int index, int count) {
+  if (count < 1 || index < 0 || index >= count)
+    throw ConfigError("--shard " + std::to_string(index) + "/" + std::to_string(count) + ": needs 0 <= i < n");
+  std::vector<std::size_t> out;
+  for (std::size_t i = static_cast<std::size_t>(index); i < n; i += static_cast<std::size_t>(count)) out.push_back(i);
+  return out;
+}
+
+std::pair<int, int> parseShard(const std::string& s) {
+  const auto slash = s.find('/');
+  try {
+    if (slash != std::string::npos) {
+      std::size_t a = 0, b = 0;
+      const int i = std::stoi(s.substr(0, slash), &a), n = std::stoi(s.substr(slash + 1), &b);
+      if (a == slash && b == s.size() - slash - 1 && n >= 1 && i >= 0 && i < n) return {i, n};
+    }
+  } catch (const std::exception&) {
+  }
+  throw ConfigError("--shard '" + s + "': expected i/n with 0 <= i < n (e.g. 0/4)");
+}
+
+GenerateJobResult runGenerateJob(const std::vector<AnchorScene>& scenes, const GenerateJobOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::set<std::string> ids;
+  for (const auto& s : scenes)
+    if (!ids.insert(s.scene_id).second)
+      throw FormatError("anchors: scene_id '" + s.scene_id + "' appears twice (result folders are named by it)");
+  const std::vector<std::size_t> mine = shardScenes(scenes.size(), opt.shard_index, opt.shard_count);
+  GenerateJobResult res;
+  res.scenes = mine.size();
+  std::vector<std::size_t> todo;
+  for (std::size_t i : mine) {
+    if (!opt.overwrite && fs::exists(opt.out / scenes[i].scene_id / "objects.json")) {
+      ++res.skipped;
+      continue;
+    }
+    todo.push_back(i);
+  }
+  if (res.skipped) spdlog::info("generate: {} scenes already done in {} (--overwrite redoes them)", res.skipped,
+                                opt.out.string());
+  if (todo.empty()) return res;
+  const LdmRun run = LdmRun::load(opt.model, opt.vqvae, opt.device);
+  std::unique_ptr<AssetIndex> index;
+  if (!opt.retrieve_index.empty()) index = std::make_unique<AssetIndex>(AssetIndex::load(opt.retrieve_index, run.config));
+  fs::create_directories(opt.out);
+  double object_seconds = 0;
+  Progress progress("generate scenes", todo.size(), 5.0);
+  for (std::size_t i : todo) {
+    const AnchorScene& scene = scenes[i];
+    const GeneratedScene g = generateScene(scene, run, opt.generate);
+    const fs::path dir = opt.out / scene.scene_id;
+    writeGeneratedScene(g, dir);
+    if (index) retrieveResultFolder(dir, *index, run.config, RetrieveOptions{});
+    ++res.generated;
+    res.objects += scene.objects.size();
+    res.placed += g.placed;
+    res.empty += g.empty;
+    res.rejected += g.rejected;
+    res.resampled += g.resampled;
+    object_seconds += g.seconds;
+    progress.step();
+  }
+  progress.done();
+  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.seconds_per_object = res.objects ? object_seconds / res.objects : 0;
+  res.seconds_per_scene = res.generated ? object_seconds / res.generated : 0;
+  return res;
+}
+
+}  // namespace voxscene

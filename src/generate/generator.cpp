@@ -1,0 +1,284 @@
+#include "voxscene/generate/generator.h"
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <numeric>
+#include <random>
+
+#include <unistd.h>
+
+#include <spdlog/spdlog.h>
+
+#include "voxscene/error.h"
+#include "voxscene/io/class_table.h"
+#include "voxscene/io/obj_io.h"
+#include "voxscene/render/image.h"
+#include "voxscene/render/render_scene.h"
+#include "voxscene/render/renderer.h"
+#include "voxscene/scene/room_scene.h"
+#include "voxscene/voxel/room_voxelizer.h"
+#include "voxscene/voxel/vdb_io.h"
+
+namespace voxscene {
+
+namespace fs = std::filesystem;
+
+AnchorOrder parseAnchorOrder(const std::string& s) {
+  if (s == "given") return AnchorOrder::kGiven;
+  if (s == "largest") return AnchorOrder::kLargestFirst;
+  if (s == "random") return AnchorOrder::kRandom;
+  throw ConfigError("--order: '" + s + "' is not one of given, largest, random");
+}
+
+const char* toString(AnchorOrder o) {
+  switch (o) {
+    case AnchorOrder::kGiven: return "given";
+    case AnchorOrder::kLargestFirst: return "largest";
+    case AnchorOrder::kRandom: return "random";
+  }
+  return "?";
+}
+
+namespace {
+
+std::uint64_t splitmix(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+// The structure of an anchor scene as a RoomScene without objects.
+RoomScene structureScene(const AnchorScene& a) {
+  RoomScene rs;
+  rs.scene_id = a.scene_id;
+  rs.room_type = a.room_type;
+  rs.floor = a.floor.empty() ? a.floor : normalisePolygon(a.floor);
+  rs.height = a.height;
+  for (std::size_t i = 0; i < a.structure.size(); ++i) {
+    const AnchorStructure& s = a.structure[i];
+    if (s.mesh.empty())
+      throw FormatError(a.scene_id + ": structure[" + std::to_string(i) + "] (" + s.category +
+                        ") has no mesh to voxelise");
+    SceneObject o;
+    o.category = s.category;
+    o.mesh_path = s.mesh;
+    auto mesh = std::make_shared<Mesh>(readObj(s.mesh));
+    o.transform = boxFitMatrix(mesh->bounds(), s.box);
+    o.mesh = mesh;
+    o.box = s.box;
+    rs.structure.push_back(std::move(o));
+  }
+  return rs;
+}
+
+std::vector<std::size_t> generationOrder(const AnchorScene& a, AnchorOrder order, std::uint64_t seed) {
+  std::vector<std::size_t> o(a.objects.size());
+  std::iota(o.begin(), o.end(), 0);
+  if (order == AnchorOrder::kLargestFirst) {
+    std::stable_sort(o.begin(), o.end(),
+                     [&](std::size_t x, std::size_t y) { return a.objects[x].volume() > a.objects[y].volume(); });
+  } else if (order == AnchorOrder::kRandom) {
+    std::mt19937_64 rng(seed);
+    std::shuffle(o.begin(), o.end(), rng);
+  }
+  return o;
+}
+
+struct WriteBack {
+  std::vector<glm::ivec3> voxels;  // free G_o voxels the sample claims
+  std::size_t inside = 0;          // ... of them inside the grown anchor box
+};
+
+// The G_o voxels whose nearest block voxel is τ = 2 and which are still free.
+WriteBack collectWriteBack(const InstanceGrid& g, const Box& anchor, const std::vector<std::uint8_t>& state, int K,
+                           const glm::vec3& grow) {
+  WriteBack wb;
+  const Lattice& L = g.lattice();
+  const float s = L.voxel_size;
+  Aabb foot;
+  const float h = 0.5f * K * s;
+  for (int c = 0; c < 8; ++c)
+    foot.add(anchor.toWorld(glm::vec3((c & 1) ? h : -h, (c & 2) ? h : -h, (c & 4) ? h : -h)));
+  const glm::ivec3 lo = glm::max(L.indexOf(foot.lo), g.lo());
+  const glm::ivec3 hi = glm::min(L.indexOf(foot.hi), g.lo() + g.dims() - 1);
+  for (int z = lo.z; z <= hi.z; ++z)
+    for (int y = lo.y; y <= hi.y; ++y)
+      for (int x = lo.x; x <= hi.x; ++x) {
+        const glm::ivec3 ijk(x, y, z);
+        if (g.id(ijk) != InstanceGrid::kFree) continue;
+        const glm::vec3 local = anchor.toLocal(L.centre(ijk));
+        const glm::ivec3 a = glm::ivec3(glm::floor(local / s + 0.5f * K));
+        if (a.x < 0 || a.y < 0 || a.z < 0 || a.x >= K || a.y >= K || a.z >= K) continue;
+        if (state[(static_cast<std::size_t>(a.z) * K + a.y) * K + a.x] != kBlockTarget) continue;
+        wb.voxels.push_back(ijk);
+        const glm::vec3 lim = anchor.size + grow;
+        if (std::abs(local.x) <= lim.x && std::abs(local.y) <= lim.y && std::abs(local.z) <= lim.z) ++wb.inside;
+      }
+  return wb;
+}
+
+// The box of the written voxels in the anchor's yaw.
+Box voxelBox(const std::vector<glm::ivec3>& voxels, const Lattice& L, const Box& anchor) {
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const auto& v : voxels) {
+    const glm::vec3 p = anchor.toLocal(L.centre(v));
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  const float half = 0.5f * L.voxel_size;
+  Box b;
+  b.angle = anchor.angle;
+  b.size = (hi - lo) * 0.5f + half;
+  b.position = anchor.toWorld((lo + hi) * 0.5f);
+  b.category = anchor.category;
+  return b;
+}
+
+}  // namespace
+
+GeneratedScene generateScene(const AnchorScene& scene, const LdmRun& run, const GenerateOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  LdmClasses classes;
+  classes.names = run.class_names;
+  // The scene's vocabulary must be the model's (the class channels index it).
+  const ClassTable table = ClassTable::load(scene.room_type);
+  std::vector<std::string> vocab = table.classes();
+  {
+    std::vector<std::string> with_structure = vocab;
+    with_structure.push_back(kStructureClass);
+    if (with_structure != run.class_names)
+      throw ConfigError(scene.scene_id + ": room type '" + scene.room_type + "' has " + std::to_string(vocab.size()) +
+                        " classes, the model was trained on another vocabulary (" +
+                        std::to_string(classes.objectClasses()) + " classes): a model of another room type?");
+  }
+  for (std::size_t i = 0; i < scene.objects.size(); ++i)
+    if (classes.classOf(scene.objects[i].category) < 0)
+      throw FormatError(scene.scene_id + ": objects[" + std::to_string(i) + "]: category '" +
+                        scene.objects[i].category + "' is not a class of the model");
+
+  ProjectConfig cfg = run.config;
+  const float s = run.voxel_size;
+  cfg.voxel.voxel_size = s;
+  const glm::ivec3 E = cfg.block.shift_extent;
+  const int K = run.block_size;
+  const RoomScene rs = structureScene(scene);
+  Aabb extra;
+  if (scene.floor.empty())
+    for (const Box& b : scene.objects)
+      for (const auto& c : b.corners()) extra.add(c);
+  RoomGrid rg = voxelizeRoom(rs, cfg.voxel, vocab, 1, &extra);
+
+  GeneratedScene out;
+  out.grid = std::move(rg.grid);
+  InstanceGrid& g = out.grid;
+  // Anchors whose centre is outside the floor: generated anyway (with a warning).
+  if (!rs.floor.empty())
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+      const Box& b = scene.objects[i];
+      if (!pointInPolygon(rs.floor, glm::vec2(b.position.x, b.position.z)))
+        spdlog::warn("{}: objects[{}] ({}): anchor centre outside the floor", scene.scene_id, i, b.category);
+    }
+  ResultScene& r = out.result;
+  r.scene_id = scene.scene_id;
+  r.room_type = scene.room_type;
+  r.voxel_size = s;
+  r.floor = scene.floor;
+  r.height = scene.height;
+  for (const auto& st : scene.structure) r.structure.push_back(ResultStructure{st.box, st.mesh});
+  r.objects.resize(scene.objects.size());
+
+  const std::string sampler = opt.sampler.empty() ? cfg.ldm.sampler : opt.sampler;
+  const int steps = opt.steps > 0 ? opt.steps : cfg.ldm.sample_steps;
+  const std::uint64_t scene_seed = splitmix(opt.seed ^ std::hash<std::string>{}(scene.scene_id));
+  const std::vector<std::size_t> order = generationOrder(scene, opt.order, scene_seed);
+  LocalBlockOptions lo;
+  lo.size = K;
+  lo.sdf_truncation = cfg.block.sdf_truncation;
+  const glm::vec3 grow = glm::vec3(E) * s;
+  for (std::size_t n = 0; n < order.size(); ++n) {
+    const std::size_t k = order[n];
+    const Box& anchor = scene.objects[k];
+    ResultObject& ro = r.objects[k];
+    ro.index = static_cast<int>(k);
+    ro.category = anchor.category;
+    ro.anchor = anchor;
+    std::vector<ClassBox> pending;
+    for (std::size_t m = n + 1; m < order.size(); ++m) {
+      const Box& p = scene.objects[order[m]];
+      pending.push_back(ClassBox{p, classes.classOf(p.category)});
+    }
+    const ClassBox target{anchor, classes.classOf(anchor.category)};
+    const LocalBlock block = extractLocalBlock(g, anchor, static_cast<int>(k), lo);
+    std::string reason;
+    bool placed = false, was_empty = true;
+    for (int attempt = 0; attempt < std::max(1, opt.attempts) && !placed; ++attempt) {
+      const std::uint64_t seed = splitmix(scene_seed + 1000003ull * (k + 1) + static_cast<std::uint64_t>(attempt));
+      const ObjectRequest rq = run.request(block, target, pending, [](std::int32_t) { return true; }, seed);
+      const ObjectSample sm = run.sampleObjects({rq}, sampler, steps).front();
+      const WriteBack wb = collectWriteBack(g, anchor, sm.state, K, grow);
+      if (attempt > 0) ++out.resampled;
+      if (wb.voxels.empty()) {
+        reason = "no free voxel generated (" + std::to_string(sm.target_voxels) + " target voxels sampled, " +
+                 std::to_string(attempt + 1) + " draws)";
+        continue;
+      }
+      was_empty = false;
+      const double share = static_cast<double>(wb.inside) / wb.voxels.size();
+      if (share < opt.min_inside) {
+        reason = "far from its anchor: " + std::to_string(static_cast<int>(100 * share)) +
+                 "% of its voxels inside the anchor box grown by 2E (needs " +
+                 std::to_string(static_cast<int>(100 * opt.min_inside)) + "%), " + std::to_string(attempt + 1) +
+                 " draws";
+        continue;
+      }
+      const auto cls = static_cast<std::int16_t>(target.cls);
+      for (const auto& v : wb.voxels) g.set(v, static_cast<std::int32_t>(k + 1), cls);
+      ro.status = ResultStatus::kPlaced;
+      ro.voxels = wb.voxels.size();
+      ro.box = voxelBox(wb.voxels, g.lattice(), anchor);
+      placed = true;
+    }
+    if (placed) {
+      ++out.placed;
+    } else {
+      ro.status = was_empty ? ResultStatus::kEmpty : ResultStatus::kRejected;
+      ro.reason = reason;
+      ro.voxels = 0;
+      (was_empty ? out.empty : out.rejected) += 1;
+      spdlog::warn("{}: object {} ({}) {}: {}", scene.scene_id, k, anchor.category, toString(ro.status), reason);
+    }
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+void writeGeneratedScene(const GeneratedScene& gs, const fs::path& dir) {
+  const fs::path parent = dir.parent_path().empty() ? fs::path(".") : dir.parent_path();
+  fs::create_directories(parent);
+  const fs::path tmp = parent / ("." + dir.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  try {
+    writeResultObjects(tmp / "objects.json", gs.result);
+    writeInstanceGridVdb(tmp / "layout.vdb", gs.grid,
+                         {{"scene_id", gs.result.scene_id}, {"room_type", gs.result.room_type}});
+    RenderOptions ro = defaultRenderOptions();
+    writePng(tmp / "topdown.png", renderTop(renderSceneFromGrid(gs.grid), ro));
+    if (fs::exists(dir)) {
+      const fs::path old = parent / ("." + dir.filename().string() + ".old-" + std::to_string(::getpid()));
+      fs::rename(dir, old);
+      fs::rename(tmp, dir);
+      fs::remove_all(old);
+    } else {
+      fs::rename(tmp, dir);
+    }
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+}
+
+}  // namespace voxscene

@@ -1,0 +1,423 @@
+// Upstream anchor adapters (FORMATS.md §4, `generate --anchor-format`): tiny inline samples
+// of each format, written at run time (the .npz with libzip and hand-made .npy bytes).
+#include <unistd.h>
+#include <zip.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "voxscene/error.h"
+#include "voxscene/io/class_table.h"
+#include "voxscene/io/json_io.h"
+#include "voxscene/io/upstream_anchors.h"
+
+using namespace voxscene;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct ScratchDir {
+  fs::path path;
+  explicit ScratchDir(const std::string& name)
+      : path(fs::temp_directory_path() / ("voxscene_test_upstream_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+// The bytes of a .npy file: magic, version, the header dict padded to 64 bytes, data.
+std::string npyBytes(const std::string& descr, const std::vector<std::size_t>& shape, const void* data,
+                     std::size_t nbytes, int major = 1, bool fortran = false) {
+  std::string sh = "(";
+  for (std::size_t i = 0; i < shape.size(); ++i) sh += (i ? ", " : "") + std::to_string(shape[i]);
+  sh += shape.size() == 1 ? ",)" : ")";
+  std::string header =
+      "{'descr': '" + descr + "', 'fortran_order': " + (fortran ? "True" : "False") + ", 'shape': " + sh + ", }";
+  const std::size_t prefix = major == 1 ? 10 : 12;
+  while ((prefix + header.size() + 1) % 64 != 0) header += ' ';
+  header += '\n';
+  std::string out = "\x93NUMPY";
+  out += static_cast<char>(major);
+  out += '\0';
+  const std::uint32_t len = static_cast<std::uint32_t>(header.size());
+  out += static_cast<char>(len & 0xff);
+  out += static_cast<char>((len >> 8) & 0xff);
+  if (major != 1) {
+    out += static_cast<char>((len >> 16) & 0xff);
+    out += static_cast<char>((len >> 24) & 0xff);
+  }
+  out += header;
+  out.append(static_cast<const char*>(data), nbytes);
+  return out;
+}
+
+template <typename T>
+std::string npy(const std::string& descr, const std::vector<std::size_t>& shape, const std::vector<T>& v, int major = 1,
+                bool fortran = false) {
+  return npyBytes(descr, shape, v.data(), v.size() * sizeof(T), major, fortran);
+}
+
+// A 0-d '<U<n>' string array.
+std::string npyString(const std::string& s) {
+  std::vector<std::uint32_t> cps(s.begin(), s.end());
+  return npyBytes("<U" + std::to_string(s.size()), {}, cps.data(), cps.size() * 4);
+}
+
+void writeZip(const fs::path& path, const std::vector<std::pair<std::string, std::string>>& entries) {
+  int err = 0;
+  zip_t* z = zip_open(path.string().c_str(), ZIP_CREATE | ZIP_TRUNCATE, &err);
+  REQUIRE(z != nullptr);
+  for (const auto& [name, bytes] : entries) {
+    // libzip keeps the pointer until zip_close: copy into a buffer it frees.
+    void* copy = std::malloc(bytes.size() + 1);
+    std::memcpy(copy, bytes.data(), bytes.size());
+    zip_source_t* src = zip_source_buffer(z, copy, bytes.size(), 1);
+    REQUIRE(zip_file_add(z, name.c_str(), src, ZIP_FL_OVERWRITE) >= 0);
+  }
+  REQUIRE(zip_close(z) == 0);
+}
+
+void writeText(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
+
+int bedroomIndex(const std::string& cls) { return ClassTable::load("bedroom").indexOf(cls); }
+
+Json oneHot(int k, int columns) {
+  Json row = Json::array();
+  for (int c = 0; c < columns; ++c) row.push_back(c == k ? 1 : 0);
+  return row;
+}
+
+Polygon2 square(float h) { return {{-h, -h}, {h, -h}, {h, h}, {-h, h}}; }
+
+// An ATISS / DiffuScene boxes.npz: 3 slots over the 21 bedroom classes + start/end; the
+// last slot's argmax is the "end" column. The floor is a square of two triangles.
+std::vector<std::pair<std::string, std::string>> atissEntries() {
+  const std::size_t c = 23;
+  std::vector<std::uint8_t> labels(3 * c, 0);
+  labels[0 * c + bedroomIndex("double_bed")] = 1;
+  labels[1 * c + bedroomIndex("nightstand")] = 1;
+  labels[2 * c + 22] = 1;
+  const std::vector<double> translations = {0.5, 0.3, -0.25, 1.5, 0.25, 1.2, 0, 0, 0};
+  const std::vector<float> sizes = {0.8f, 0.3f, 1.0f, 0.2f, 0.25f, 0.2f, 0.1f, 0.1f, 0.1f};
+  const std::vector<float> angles = {4.0f, 0.0f, 0.0f};
+  const std::vector<float> verts = {-2, 0, -2, 2, 0, -2, 2, 0, 2, -2, 0, -2, 2, 0, 2, -2, 0, 2};
+  const std::vector<std::int64_t> faces = {0, 1, 2, 3, 4, 5};
+  return {{"class_labels.npy", npy("|b1", {3, c}, labels)},
+          {"translations.npy", npy("<f8", {3, 3}, translations)},
+          {"sizes.npy", npy("<f4", {3, 3}, sizes, 2)},
+          {"angles.npy", npy("<f4", {3, 1}, angles)},
+          {"floor_plan_vertices.npy", npy("<f4", {6, 3}, verts)},
+          {"floor_plan_faces.npy", npy("<i8", {2, 3}, faces)},
+          {"scene_id.npy", npyString("Bedroom-803")},
+          {"scene_type.npy", npyString("MasterBedroom")},
+          {"uids.npy", npy("<i4", {1}, std::vector<std::int32_t>{7})}};
+}
+
+void replaceEntry(std::vector<std::pair<std::string, std::string>>& entries, const std::string& name,
+                  const std::string& bytes) {
+  for (auto& e : entries)
+    if (e.first == name) e.second = bytes;
+}
+
+}  // namespace
+
+TEST_CASE("upstream anchors: format names", "[anchors]") {
+  CHECK(parseAnchorFormat("native") == AnchorFormat::kNative);
+  CHECK(parseAnchorFormat("atiss") == AnchorFormat::kAtiss);
+  CHECK(parseAnchorFormat("DiffuScene") == AnchorFormat::kAtiss);
+  CHECK(parseAnchorFormat("physcene") == AnchorFormat::kPhyScene);
+  CHECK(parseAnchorFormat("layoutgpt") == AnchorFormat::kLayoutGpt);
+  CHECK(parseAnchorFormat("m3dlayout") == AnchorFormat::kM3dLayout);
+  CHECK(anchorFormatName(AnchorFormat::kM3dLayout) == "m3dlayout");
+  CHECK_THROWS_AS(parseAnchorFormat("bogus"), ConfigError);
+  CHECK_THROWS_WITH(parseAnchorFormat("bogus"), Catch::Contains("unknown format 'bogus'") &&
+                                                    Catch::Contains("physcene") && Catch::Contains("layoutgpt"));
+}
+
+TEST_CASE("upstream anchors: ATISS / DiffuScene boxes.npz", "[anchors]") {
+  ScratchDir dir("atiss_npz");
+  writeZip(dir.path / "boxes.npz", atissEntries());
+  const auto scenes = readUpstreamAnchors(dir.path / "boxes.npz", AnchorFormat::kAtiss);
+  REQUIRE(scenes.size() == 1);
+  const AnchorScene& s = scenes[0];
+  CHECK(s.scene_id == "Bedroom-803");
+  CHECK(s.room_type == "bedroom");  // from scene_type "MasterBedroom"
+  CHECK(s.height == Approx(2.8f));
+  REQUIRE(s.floor.size() == 4);  // the outline of the two floor triangles
+  CHECK(signedArea(s.floor) == Approx(16.0));
+  REQUIRE(s.objects.size() == 2);  // the "end" slot is dropped
+  CHECK(s.objects[0].category == "double_bed");
+  CHECK(s.objects[0].position.x == Approx(0.5f));
+  CHECK(s.objects[0].position.z == Approx(-0.25f));
+  CHECK(s.objects[0].size.z == Approx(1.0f));
+  CHECK(s.objects[0].angle == Approx(4.0 - 2 * M_PI));  // wrapped to [-pi, pi)
+  CHECK(s.objects[1].category == "nightstand");
+  CHECK(s.objects[1].position.y == Approx(0.25f));
+  CHECK(s.objects[1].size.y == Approx(0.25f));
+
+  // The option's room type wins over the file's: 23 columns, 24 living-room classes.
+  UpstreamOptions opt;
+  opt.room_type = "livingroom";
+  CHECK_THROWS_AS(readUpstreamAnchors(dir.path / "boxes.npz", AnchorFormat::kAtiss, opt), FormatError);
+}
+
+TEST_CASE("upstream anchors: ATISS arrays in JSON, many scenes, an empty one", "[anchors]") {
+  ScratchDir dir("atiss_json");
+  const Json j = {{"room_type", "bedroom"},
+                  {"scenes", Json::array({Json{{"class_labels", Json::array({oneHot(bedroomIndex("wardrobe"), 21)})},
+                                               {"translations", Json::array({Json::array({1, 1, -1.7})})},
+                                               {"sizes", Json::array({Json::array({0.9, 1, 0.3})})},
+                                               {"angles", Json::array({1.5708})}},
+                                          Json{{"class_labels", Json::array()},
+                                               {"translations", Json::array()},
+                                               {"sizes", Json::array()},
+                                               {"angles", Json::array()}}})}};
+  writeText(dir.path / "gen.json", j.dump());
+  UpstreamOptions opt;
+  opt.floor = square(2.f);
+  opt.height = 3.f;
+  const auto scenes = readUpstreamAnchors(dir.path / "gen.json", AnchorFormat::kAtiss, opt);
+  REQUIRE(scenes.size() == 2);
+  CHECK(scenes[0].scene_id == "gen_0");
+  CHECK(scenes[1].scene_id == "gen_1");
+  CHECK(scenes[0].height == Approx(3.f));
+  CHECK(scenes[0].floor.size() == 4);
+  REQUIRE(scenes[0].objects.size() == 1);
+  CHECK(scenes[0].objects[0].category == "wardrobe");
+  CHECK(scenes[0].objects[0].angle == Approx(1.5708f));
+  CHECK(scenes[1].objects.empty());
+}
+
+TEST_CASE("upstream anchors: PhyScene batch JSON, objectness < 0 marks a slot", "[anchors]") {
+  ScratchDir dir("physcene");
+  const int c = 21;
+  const Json scene = {
+      {"scene_id", "phy"},
+      {"class_labels",
+       Json::array({oneHot(bedroomIndex("double_bed"), c), oneHot(0, c), oneHot(bedroomIndex("desk"), c)})},
+      {"translations", Json::array({Json::array({0, 0.4, 0}), Json::array({9, 9, 9}), Json::array({1, 0.4, 1})})},
+      {"sizes", Json::array({Json::array({1, 0.4, 1.1}), Json::array({0, 0, 0}), Json::array({0.6, 0.4, 0.3})})},
+      {"angles", Json::array({Json::array({0}), Json::array({0}), Json::array({-1})})},
+      {"objectness", Json::array({Json::array({-0.9}), Json::array({0.8}), Json::array({-0.1})})}};
+  // A batch: class_labels [B=2, N=1, C], translations [2, 1, 3], ...
+  const Json batch = {
+      {"scene_id", "b"},
+      {"class_labels",
+       Json::array({Json::array({oneHot(bedroomIndex("chair"), c)}), Json::array({oneHot(bedroomIndex("stool"), c)})})},
+      {"translations", Json::array({Json::array({Json::array({0, 0.4, 0})}), Json::array({Json::array({1, 0.2, 0})})})},
+      {"sizes",
+       Json::array({Json::array({Json::array({0.3, 0.4, 0.3})}), Json::array({Json::array({0.2, 0.2, 0.2})})})},
+      {"angles", Json::array({Json::array({Json::array({0})}), Json::array({Json::array({0})})})},
+      {"objectness", Json::array({Json::array({-1}), Json::array({1})})}};
+  writeText(dir.path / "physcene.json", Json::array({scene, batch}).dump());
+  UpstreamOptions opt;
+  opt.room_type = "bedroom";
+  const auto scenes = readUpstreamAnchors(dir.path / "physcene.json", AnchorFormat::kPhyScene, opt);
+  REQUIRE(scenes.size() == 3);
+  REQUIRE(scenes[0].objects.size() == 2);  // the empty slot (sizes 0) is never read
+  CHECK(scenes[0].objects[0].category == "double_bed");
+  CHECK(scenes[0].objects[1].category == "desk");
+  CHECK(scenes[0].objects[1].angle == Approx(-1.f));
+  CHECK(scenes[1].scene_id == "b_0");
+  REQUIRE(scenes[1].objects.size() == 1);
+  CHECK(scenes[1].objects[0].category == "chair");
+  CHECK(scenes[2].scene_id == "b_1");
+  CHECK(scenes[2].objects.empty());
+}
+
+TEST_CASE("upstream anchors: LayoutGPT object lists in pixels", "[anchors]") {
+  ScratchDir dir("layoutgpt");
+  const Json scenes = Json::array(
+      {Json{{"query_id", "q1"},
+            {"px_per_metre", 50},
+            {"room_size", Json::array({200, 150})},  // 4 m x 3 m: floor [-2, 2] x [-1.5, 1.5]
+            {"object_list", Json::array({Json::array({"double bed", Json{{"length", 100},
+                                                                         {"width", 80},
+                                                                         {"height", 50},
+                                                                         {"left", 100},
+                                                                         {"top", 75},
+                                                                         {"depth", 25},
+                                                                         {"orientation", 90}}}),
+                                         Json::array({"King-size Bed", Json{{"length", 100},
+                                                                            {"width", 100},
+                                                                            {"height", 50},
+                                                                            {"left", 50},
+                                                                            {"top", 50},
+                                                                            {"depth", 25},
+                                                                            {"orientation", 0}}})})}},
+       // No scale in the file: the room size against the user's 4 m floor (100 px/m).
+       Json{{"room_size", Json::array({400, 400})},
+            {"object_list", Json::array({Json::array({"Nightstands", Json{{"length", "40px"},
+                                                                          {"width", "40px"},
+                                                                          {"height", "50px"},
+                                                                          {"left", "20px"},
+                                                                          {"top", 380},
+                                                                          {"depth", 25},
+                                                                          {"orientation", "-90 degrees"}}})})}}});
+  writeText(dir.path / "layout.json", scenes.dump());
+  UpstreamOptions opt;
+  opt.room_type = "bedroom";
+  opt.floor = square(2.f);
+  const auto out = readUpstreamAnchors(dir.path / "layout.json", AnchorFormat::kLayoutGpt, opt);
+  REQUIRE(out.size() == 2);
+  CHECK(out[0].scene_id == "q1");
+  REQUIRE(out[0].objects.size() == 2);
+  const Box& bed = out[0].objects[0];
+  CHECK(bed.category == "double_bed");
+  CHECK(bed.size.x == Approx(1.0f));
+  CHECK(bed.size.y == Approx(0.5f));
+  CHECK(bed.size.z == Approx(0.8f));
+  // The file's room (room_size at 50 px/m) wins over the user's floor: min corner (-2, -1.5).
+  CHECK(signedArea(out[0].floor) == Approx(12.0));
+  CHECK(bed.position.x == Approx(0.0f).margin(1e-6));
+  CHECK(bed.position.y == Approx(0.5f));
+  CHECK(bed.position.z == Approx(0.0f).margin(1e-6));
+  CHECK(bed.angle == Approx(M_PI / 2));
+  CHECK(out[0].objects[1].category == "double_bed");  // a 3D-FUTURE alias
+  REQUIRE(out[1].objects.size() == 1);
+  const Box& ns = out[1].objects[0];
+  CHECK(ns.category == "nightstand");  // snapped, with a warning
+  CHECK(ns.size.x == Approx(0.2f));
+  CHECK(ns.position.x == Approx(-1.8f));
+  CHECK(ns.position.z == Approx(1.8f));
+  CHECK(ns.angle == Approx(-M_PI / 2));
+  CHECK(signedArea(out[1].floor) == Approx(16.0));
+
+  // Without the user's floor, the same; the option's scale wins over the file's.
+  UpstreamOptions bare;
+  bare.room_type = "bedroom";
+  writeText(dir.path / "one.json", scenes[0].dump());
+  const auto one = readUpstreamAnchors(dir.path / "one.json", AnchorFormat::kLayoutGpt, bare);
+  REQUIRE(one.size() == 1);
+  CHECK(signedArea(one[0].floor) == Approx(12.0));
+  CHECK(one[0].objects[1].position.x == Approx(-1.0f));
+  bare.px_per_metre = 100;
+  const auto scaled = readUpstreamAnchors(dir.path / "one.json", AnchorFormat::kLayoutGpt, bare);
+  CHECK(signedArea(scaled[0].floor) == Approx(3.0));
+  CHECK(scaled[0].objects[0].size.x == Approx(0.5f));
+  bare.px_per_metre = 0;
+  // No scale and no floor to infer one from.
+  writeText(dir.path / "two.json", scenes[1].dump());
+  CHECK_THROWS_AS(readUpstreamAnchors(dir.path / "two.json", AnchorFormat::kLayoutGpt, bare), ConfigError);
+  // A name like no class is an error, not a snap.
+  Json far = scenes[0];
+  far["object_list"][1][0] = "spaceship";
+  writeText(dir.path / "far.json", far.dump());
+  CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / "far.json", AnchorFormat::kLayoutGpt, bare),
+                    Catch::Contains("object_list[1]") && Catch::Contains("unknown category 'spaceship'"));
+  // A bad extent names the object and the field.
+  Json bad = scenes[0];
+  bad["object_list"][1][1]["width"] = 0;
+  writeText(dir.path / "bad.json", bad.dump());
+  CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / "bad.json", AnchorFormat::kLayoutGpt, bare),
+                    Catch::Contains("scene 'q1'") && Catch::Contains("object_list[1]") && Catch::Contains("width"));
+}
+
+TEST_CASE("upstream anchors: M3DLayout class names", "[anchors]") {
+  ScratchDir dir("m3d");
+  Json s = {
+      {"scene_id", "m3d-1"},
+      {"room_type", "bedroom"},
+      {"floor", Json::array({Json::array({-2, -2}), Json::array({2, -2}), Json::array({2, 2}), Json::array({-2, 2})})},
+      {"class_names", Json::array({"single_bed", "TV Stand"})},
+      {"translations", Json::array({Json::array({0, 0.3, 0}), Json::array({1, 0.3, 1})})},
+      {"sizes", Json::array({Json::array({0.5, 0.3, 1}), Json::array({0.6, 0.3, 0.2})})},
+      {"angles", Json::array({0.5, -0.5})}};
+  writeText(dir.path / "m3d.json", s.dump());
+  const auto scenes = readUpstreamAnchors(dir.path / "m3d.json", AnchorFormat::kM3dLayout);
+  REQUIRE(scenes.size() == 1);
+  REQUIRE(scenes[0].objects.size() == 2);
+  CHECK(scenes[0].objects[0].category == "single_bed");
+  CHECK(scenes[0].objects[1].category == "tv_stand");
+  CHECK(scenes[0].objects[1].angle == Approx(-0.5f));
+  CHECK(signedArea(scenes[0].floor) == Approx(16.0));
+
+  s["class_names"][1] = "spaceship";
+  writeText(dir.path / "m3d.json", s.dump());
+  CHECK_THROWS_WITH(
+      readUpstreamAnchors(dir.path / "m3d.json", AnchorFormat::kM3dLayout),
+      Catch::Contains("m3d-1") && Catch::Contains("class_names[1]") && Catch::Contains("unknown category 'spaceship'"));
+}
+
+TEST_CASE("upstream anchors: errors name the file, scene and field", "[anchors]") {
+  ScratchDir dir("errors");
+  UpstreamOptions opt;
+  opt.room_type = "bedroom";
+
+  // Arrays of mismatched lengths.
+  const Json mismatched = {{"scene_id", "mm"},
+                           {"class_labels", Json::array({oneHot(0, 21), oneHot(1, 21)})},
+                           {"translations", Json::array({Json::array({0, 0, 0}), Json::array({1, 0, 0})})},
+                           {"sizes", Json::array({Json::array({0.5, 0.5, 0.5})})},
+                           {"angles", Json::array({0, 0})}};
+  writeText(dir.path / "mm.json", mismatched.dump());
+  CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / "mm.json", AnchorFormat::kAtiss, opt),
+                    Catch::Contains("mm.json") && Catch::Contains("scene 'mm'") &&
+                        Catch::Contains("sizes has 1 rows") && Catch::Contains("translations has 2"));
+
+  // A zero size.
+  Json zero = mismatched;
+  zero["sizes"] = Json::array({Json::array({0.5, 0.5, 0.5}), Json::array({0.5, 0.5, 0})});
+  writeText(dir.path / "zero.json", zero.dump());
+  CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / "zero.json", AnchorFormat::kAtiss, opt),
+                    Catch::Contains("sizes[1][2] must be a positive half extent"));
+
+  // No room type anywhere.
+  CHECK_THROWS_AS(readUpstreamAnchors(dir.path / "zero.json", AnchorFormat::kAtiss), ConfigError);
+
+  // NaN in a .npz.
+  auto entries = atissEntries();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  replaceEntry(entries, "translations.npy", npy("<f8", {3, 3}, std::vector<double>{0, nan, 0, 1, 0, 1, 0, 0, 0}));
+  writeZip(dir.path / "nan.npz", entries);
+  CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / "nan.npz", AnchorFormat::kAtiss),
+                    Catch::Contains("Bedroom-803") && Catch::Contains("translations[0][1] is not finite"));
+
+  // Bad .npy headers: no magic, fortran order, big-endian, a header that is no dict.
+  entries = atissEntries();
+  replaceEntry(entries, "sizes.npy", "not an npy file at all");
+  writeZip(dir.path / "magic.npz", entries);
+  CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / "magic.npz", AnchorFormat::kAtiss),
+                    Catch::Contains("sizes.npy") && Catch::Contains("bad .npy header"));
+  const std::vector<float> nine(9, 0.5f);
+  entries = atissEntries();
+  replaceEntry(entries, "sizes.npy", npy("<f4", {3, 3}, nine, 1, true));
+  writeZip(dir.path / "fortran.npz", entries);
+  CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / "fortran.npz", AnchorFormat::kAtiss),
+                    Catch::Contains("sizes.npy") && Catch::Contains("fortran_order"));
+  entries = atissEntries();
+  replaceEntry(entries, "sizes.npy", npy(">f4", {3, 3}, nine));
+  writeZip(dir.path / "endian.npz", entries);
+  CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / "endian.npz", AnchorFormat::kAtiss),
+                    Catch::Contains("sizes.npy") && Catch::Contains("unsupported dtype '>f4'"));
+  std::string broken = npy("<f4", {3, 3}, nine);
+  broken[10] = '[';  // the header dict's '{'
+  entries = atissEntries();
+  replaceEntry(entries, "sizes.npy", broken);
+  writeZip(dir.path / "dict.npz", entries);
+  CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / "dict.npz", AnchorFormat::kAtiss),
+                    Catch::Contains("sizes.npy") && Catch::Contains("bad .npy header"));
+  // Data shorter than the shape.
+  entries = atissEntries();
+  replaceEntry(entries, "sizes.npy", npy("<f4", {4, 3}, nine));
+  writeZip(dir.path / "short.npz", entries);
+  CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / "short.npz", AnchorFormat::kAtiss),
+                    Catch::Contains("sizes.npy") && Catch::Contains("shorter"));
+
+  // Not a zip; not JSON; no file.
+  writeText(dir.path / "junk.npz", "this is no zip");
+  CHECK_THROWS_AS(readUpstreamAnchors(dir.path / "junk.npz", AnchorFormat::kAtiss), FormatError);
+  writeText(dir.path / "junk.json", "{\"translations\": [");
+  CHECK_THROWS_AS(readUpstreamAnchors(dir.path / "junk.json", AnchorFormat::kAtiss, opt), FormatError);
+  CHECK_THROWS_AS(readUpstreamAnchors(dir.path / "missing.json", AnchorFormat::kAtiss, opt), IoError);
+}
