@@ -38,8 +38,8 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--attempts", o->job.generate.attempts, "Draws per object before it is marked empty/rejected");
   sub.add_option("--min-inside", o->job.generate.min_inside,
                  "Share of an object's voxels that must lie in its anchor box grown by 2E");
-  sub.add_option("--sampler", o->job.generate.sampler, "ddim | ddpm (default: the run's ldm.sampler)");
-  sub.add_option("--steps", o->job.generate.steps, "DDIM steps (default: the run's ldm.sample_steps)");
+  sub.add_option("--sampler", o->job.sampler, "ddim | ddpm (default: the run's ldm.sampler)");
+  sub.add_option("--steps", o->job.steps, "DDIM steps (default: the run's ldm.sample_steps)");
   sub.add_option("--shard", o->shard, "i/n: generate only every n-th scene starting at i (cluster array jobs)");
   sub.add_option("--retrieve", o->job.retrieve_index, "Asset index (`voxscene assets index`): retrieve too");
   sub.add_flag("--overwrite", o->job.overwrite, "Redo scenes that already have a result folder");

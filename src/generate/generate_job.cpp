@@ -56,6 +56,7 @@ GenerateJobResult runGenerateJob(const std::vector<AnchorScene>& scenes, const G
                                 opt.out.string());
   if (todo.empty()) return res;
   const LdmRun run = LdmRun::load(opt.model, opt.vqvae, opt.device);
+  const LdmGenerator model(run, opt.sampler, opt.steps);
   std::unique_ptr<AssetIndex> index;
   if (!opt.retrieve_index.empty()) index = std::make_unique<AssetIndex>(AssetIndex::load(opt.retrieve_index, run.config));
   fs::create_directories(opt.out);
@@ -63,7 +64,7 @@ GenerateJobResult runGenerateJob(const std::vector<AnchorScene>& scenes, const G
   Progress progress("generate scenes", todo.size(), 5.0);
   for (std::size_t i : todo) {
     const AnchorScene& scene = scenes[i];
-    const GeneratedScene g = generateScene(scene, run, opt.generate);
+    const GeneratedScene g = generateScene(scene, model, opt.generate);
     const fs::path dir = opt.out / scene.scene_id;
     writeGeneratedScene(g, dir);
     if (index) retrieveResultFolder(dir, *index, run.config, RetrieveOptions{});

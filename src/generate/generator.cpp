@@ -138,17 +138,29 @@ Box voxelBox(const std::vector<glm::ivec3>& voxels, const Lattice& L, const Box&
 
 }  // namespace
 
-GeneratedScene generateScene(const AnchorScene& scene, const LdmRun& run, const GenerateOptions& opt) {
+LdmGenerator::LdmGenerator(const LdmRun& run, std::string sampler, int steps)
+    : run_(run),
+      sampler_(sampler.empty() ? run.config.ldm.sampler : std::move(sampler)),
+      steps_(steps > 0 ? steps : run.config.ldm.sample_steps) {}
+
+ObjectSample LdmGenerator::sample(const LocalBlock& block, const ClassBox& target, const std::vector<ClassBox>& pending,
+                                  std::uint64_t seed) const {
+  // Everything already in G_o is generated or structure.
+  const ObjectRequest rq = run_.request(block, target, pending, [](std::int32_t) { return true; }, seed);
+  return run_.sampleObjects({rq}, sampler_, steps_).front();
+}
+
+GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& model, const GenerateOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   LdmClasses classes;
-  classes.names = run.class_names;
+  classes.names = model.classNames();
   // The scene's vocabulary must be the model's (the class channels index it).
   const ClassTable table = ClassTable::load(scene.room_type);
   std::vector<std::string> vocab = table.classes();
   {
     std::vector<std::string> with_structure = vocab;
     with_structure.push_back(kStructureClass);
-    if (with_structure != run.class_names)
+    if (with_structure != model.classNames())
       throw ConfigError(scene.scene_id + ": room type '" + scene.room_type + "' has " + std::to_string(vocab.size()) +
                         " classes, the model was trained on another vocabulary (" +
                         std::to_string(classes.objectClasses()) + " classes): a model of another room type?");
@@ -158,11 +170,11 @@ GeneratedScene generateScene(const AnchorScene& scene, const LdmRun& run, const 
       throw FormatError(scene.scene_id + ": objects[" + std::to_string(i) + "]: category '" +
                         scene.objects[i].category + "' is not a class of the model");
 
-  ProjectConfig cfg = run.config;
-  const float s = run.voxel_size;
+  ProjectConfig cfg = model.config();
+  const float s = model.voxelSize();
   cfg.voxel.voxel_size = s;
   const glm::ivec3 E = cfg.block.shift_extent;
-  const int K = run.block_size;
+  const int K = model.blockSize();
   const RoomScene rs = structureScene(scene);
   Aabb extra;
   if (scene.floor.empty())
@@ -189,8 +201,6 @@ GeneratedScene generateScene(const AnchorScene& scene, const LdmRun& run, const 
   for (const auto& st : scene.structure) r.structure.push_back(ResultStructure{st.box, st.mesh});
   r.objects.resize(scene.objects.size());
 
-  const std::string sampler = opt.sampler.empty() ? cfg.ldm.sampler : opt.sampler;
-  const int steps = opt.steps > 0 ? opt.steps : cfg.ldm.sample_steps;
   const std::uint64_t scene_seed = splitmix(opt.seed ^ std::hash<std::string>{}(scene.scene_id));
   const std::vector<std::size_t> order = generationOrder(scene, opt.order, scene_seed);
   LocalBlockOptions lo;
@@ -215,8 +225,7 @@ GeneratedScene generateScene(const AnchorScene& scene, const LdmRun& run, const 
     bool placed = false, was_empty = true;
     for (int attempt = 0; attempt < std::max(1, opt.attempts) && !placed; ++attempt) {
       const std::uint64_t seed = splitmix(scene_seed + 1000003ull * (k + 1) + static_cast<std::uint64_t>(attempt));
-      const ObjectRequest rq = run.request(block, target, pending, [](std::int32_t) { return true; }, seed);
-      const ObjectSample sm = run.sampleObjects({rq}, sampler, steps).front();
+      const ObjectSample sm = model.sample(block, target, pending, seed);
       const WriteBack wb = collectWriteBack(g, anchor, sm.state, K, grow);
       if (attempt > 0) ++out.resampled;
       if (wb.voxels.empty()) {

@@ -24,6 +24,8 @@ struct GenerateJobOptions {
   std::filesystem::path vqvae;      // default: the run's
   std::filesystem::path retrieve_index;  // non-empty: retrieve after generating
   GenerateOptions generate;
+  std::string sampler;              // "": the run's ldm.sampler
+  int steps = 0;                    // 0: the run's ldm.sample_steps
   int shard_index = 0, shard_count = 1;
   bool overwrite = false;           // else scenes with a finished folder are skipped
   std::string device = "cpu";

@@ -37,8 +37,6 @@ struct GenerateOptions {
   AnchorOrder order = AnchorOrder::kLargestFirst;
   int attempts = 3;            // draws per object before it is marked empty / rejected
   float min_inside = 0.5f;     // share of an object's voxels inside its grown anchor box
-  std::string sampler;         // "": the run's ldm.sampler
-  int steps = 0;               // 0: the run's ldm.sample_steps
   std::uint64_t seed = 0;
 };
 
@@ -49,9 +47,40 @@ struct GeneratedScene {
   double seconds = 0;
 };
 
+// What the loop needs from a model: its lattice and vocabulary, and one sample of the
+// object at `target` given the current G_o block (in the anchor frame, shift 0) and
+// the pending anchors. LdmGenerator is the real one; tests substitute their own.
+class ObjectGenerator {
+ public:
+  virtual ~ObjectGenerator() = default;
+  virtual const std::vector<std::string>& classNames() const = 0;  // object classes, then "structure"
+  virtual float voxelSize() const = 0;
+  virtual int blockSize() const = 0;
+  virtual const ProjectConfig& config() const = 0;  // voxel, block (E, T) sections
+  virtual ObjectSample sample(const LocalBlock& block, const ClassBox& target, const std::vector<ClassBox>& pending,
+                              std::uint64_t seed) const = 0;
+};
+
+// A trained LDM run as an ObjectGenerator (sampler/steps: "" / 0 = the run's config).
+class LdmGenerator : public ObjectGenerator {
+ public:
+  LdmGenerator(const LdmRun& run, std::string sampler = "", int steps = 0);
+  const std::vector<std::string>& classNames() const override { return run_.class_names; }
+  float voxelSize() const override { return run_.voxel_size; }
+  int blockSize() const override { return run_.block_size; }
+  const ProjectConfig& config() const override { return run_.config; }
+  ObjectSample sample(const LocalBlock& block, const ClassBox& target, const std::vector<ClassBox>& pending,
+                      std::uint64_t seed) const override;
+
+ private:
+  const LdmRun& run_;
+  std::string sampler_;
+  int steps_;
+};
+
 // Throws FormatError naming the scene and object for categories outside the model's
 // vocabulary, ConfigError when the scene's room type has another vocabulary.
-GeneratedScene generateScene(const AnchorScene& scene, const LdmRun& run, const GenerateOptions& opt);
+GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& model, const GenerateOptions& opt);
 
 // Writes objects.json, layout.vdb and topdown.png into `dir` (FORMATS.md §5), through a
 // temporary sibling folder renamed into place: a reader never sees half a result, and

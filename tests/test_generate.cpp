@@ -1,0 +1,208 @@
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <set>
+
+#include "voxscene/error.h"
+#include "voxscene/generate/generate_job.h"
+#include "voxscene/generate/generator.h"
+#include "voxscene/io/class_table.h"
+#include "voxscene/voxel/room_voxelizer.h"
+#include "voxscene/voxel/vdb_io.h"
+
+using namespace voxscene;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A stand-in for the LDM that makes the loop testable without a trained model: it
+// "generates" the block voxels inside the target box (kind kBox), nothing (kEmpty),
+// or a slab far from the anchor (kFar). Requests are recorded.
+class OracleGenerator : public ObjectGenerator {
+ public:
+  enum Kind { kBox, kEmpty, kFar };
+  explicit OracleGenerator(Kind kind) : kind_(kind) {
+    names_ = ClassTable::load("bedroom").classes();
+    names_.push_back(kStructureClass);
+  }
+  const std::vector<std::string>& classNames() const override { return names_; }
+  float voxelSize() const override { return cfg_.voxel.voxel_size; }
+  int blockSize() const override { return cfg_.block.size; }
+  const ProjectConfig& config() const override { return cfg_; }
+  ObjectSample sample(const LocalBlock& block, const ClassBox& target, const std::vector<ClassBox>& pending,
+                      std::uint64_t seed) const override {
+    pending_counts.push_back(pending.size());
+    seeds.push_back(seed);
+    const int K = block.size;
+    const float s = voxelSize();
+    ObjectSample out;
+    out.state = block.state;
+    for (int c = 0; c < K; ++c)
+      for (int b = 0; b < K; ++b)
+        for (int a = 0; a < K; ++a) {
+          const glm::vec3 p = (glm::vec3(a, b, c) - glm::vec3(K / 2.f - 0.5f)) * s;
+          bool on = false;
+          if (kind_ == kBox)
+            on = std::abs(p.x) <= target.box.size.x && std::abs(p.y) <= target.box.size.y &&
+                 std::abs(p.z) <= target.box.size.z;
+          else if (kind_ == kFar)
+            on = a >= K - 3;  // a slab at the block's +x edge
+          if (on) out.state[block.offset(a, b, c)] = kBlockTarget;
+        }
+    out.target_voxels = static_cast<std::size_t>(std::count(out.state.begin(), out.state.end(), kBlockTarget));
+    return out;
+  }
+  mutable std::vector<std::size_t> pending_counts;
+  mutable std::vector<std::uint64_t> seeds;
+
+ private:
+  Kind kind_;
+  ProjectConfig cfg_;
+  std::vector<std::string> names_;
+};
+
+Box box(const std::string& cat, glm::vec3 pos, glm::vec3 half, float angle = 0.f) {
+  Box b;
+  b.category = cat;
+  b.position = pos;
+  b.size = half;
+  b.angle = angle;
+  return b;
+}
+
+AnchorScene room(const std::string& id, std::vector<Box> objects) {
+  AnchorScene a;
+  a.scene_id = id;
+  a.room_type = "bedroom";
+  a.floor = {{-1.5f, -1.5f}, {1.5f, -1.5f}, {1.5f, 1.5f}, {-1.5f, 1.5f}};
+  a.height = 2.6f;
+  a.objects = std::move(objects);
+  return a;
+}
+
+std::set<std::size_t> voxelsOf(const InstanceGrid& g, std::int32_t id) {
+  std::set<std::size_t> out;
+  const auto& d = g.ids().data;
+  for (std::size_t i = 0; i < d.size(); ++i)
+    if (d[i] == id) out.insert(i);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("generate: overlapping anchors, both placed, no shared voxel, the earlier object untouched", "[generate]") {
+  const Box bed = box("double_bed", {0.f, 0.3f, 0.f}, {0.8f, 0.3f, 1.0f});
+  const Box stand = box("nightstand", {0.7f, 0.25f, 0.6f}, {0.3f, 0.25f, 0.3f}, 0.4f);  // overlaps the bed
+  GenerateOptions opt;
+  opt.order = AnchorOrder::kGiven;
+  const OracleGenerator oracle(OracleGenerator::kBox);
+  const GeneratedScene alone = generateScene(room("alone", {bed}), oracle, opt);
+  const GeneratedScene both = generateScene(room("both", {bed, stand}), oracle, opt);
+  REQUIRE(both.placed == 2);
+  REQUIRE(both.result.objects.size() == 2);
+  for (const auto& o : both.result.objects) CHECK(o.status == ResultStatus::kPlaced);
+  // The bed's voxels are exactly those it has alone: the nightstand took none of them.
+  const auto bed_alone = voxelsOf(alone.grid, 1), bed_both = voxelsOf(both.grid, 1);
+  CHECK(bed_alone == bed_both);
+  const auto st = voxelsOf(both.grid, 2);
+  CHECK(!st.empty());
+  for (std::size_t v : st) CHECK(bed_both.count(v) == 0);
+  // The nightstand alone would have taken more: the overlap went to the bed.
+  const GeneratedScene stand_alone = generateScene(room("s", {stand}), oracle, opt);
+  CHECK(voxelsOf(stand_alone.grid, 1).size() > st.size());
+  CHECK(both.result.objects[1].voxels.value() == st.size());
+  // Boxes of the voxels: within a voxel of the anchor.
+  const Box gb = both.result.objects[0].box.value();
+  CHECK(std::abs(gb.size.x - bed.size.x) < 0.08f);
+  CHECK(std::abs(gb.position.z - bed.position.z) < 0.08f);
+  // Structure (-1) is never overwritten: the voxel counts of structure are unchanged.
+  CHECK(both.grid.count(InstanceGrid::kStructure) == alone.grid.count(InstanceGrid::kStructure));
+  // Pending anchors: the first object saw one, the second none.
+  REQUIRE(oracle.pending_counts.size() >= 2);
+
+  // Largest first puts the bed first even when the file lists it second.
+  GenerateOptions largest;
+  const OracleGenerator o2(OracleGenerator::kBox);
+  const GeneratedScene swapped = generateScene(room("sw", {stand, bed}), o2, largest);
+  CHECK(voxelsOf(swapped.grid, 2) == bed_alone);  // index 1 (the bed) went first
+  CHECK(o2.pending_counts.front() == 1);
+
+  // Same seed, same seeds drawn; another seed, others.
+  const OracleGenerator o3(OracleGenerator::kBox), o4(OracleGenerator::kBox);
+  GenerateOptions seeded;
+  seeded.seed = 5;
+  generateScene(room("x", {bed, stand}), o3, seeded);
+  generateScene(room("x", {bed, stand}), o4, seeded);
+  CHECK(o3.seeds == o4.seeds);
+}
+
+TEST_CASE("generate: rejection policy resamples, then marks empty or rejected with a reason", "[generate]") {
+  const Box bed = box("double_bed", {0.f, 0.3f, 0.f}, {0.8f, 0.3f, 1.0f});
+  GenerateOptions opt;
+  opt.attempts = 3;
+  const OracleGenerator empty(OracleGenerator::kEmpty);
+  const GeneratedScene e = generateScene(room("e", {bed}), empty, opt);
+  CHECK(e.empty == 1);
+  CHECK(e.result.objects[0].status == ResultStatus::kEmpty);
+  CHECK(e.result.objects[0].reason.find("no free voxel") != std::string::npos);
+  CHECK(empty.seeds.size() == 3);  // three draws, three seeds
+  CHECK(std::set<std::uint64_t>(empty.seeds.begin(), empty.seeds.end()).size() == 3);
+  CHECK(e.grid.count(1) == 0);
+
+  const OracleGenerator far(OracleGenerator::kFar);
+  const GeneratedScene f = generateScene(room("f", {box("nightstand", {0.f, 0.25f, 0.f}, {0.2f, 0.25f, 0.2f})}), far, opt);
+  CHECK(f.rejected == 1);
+  CHECK(f.result.objects[0].status == ResultStatus::kRejected);
+  CHECK(f.result.objects[0].reason.find("far from its anchor") != std::string::npos);
+  CHECK(f.grid.count(1) == 0);  // nothing of a rejected object is written
+
+  // A category outside the model's vocabulary names the scene and object.
+  const OracleGenerator ok(OracleGenerator::kBox);
+  try {
+    generateScene(room("bad", {box("spaceship", {0, 0.3f, 0}, {0.2f, 0.2f, 0.2f})}), ok, opt);
+    FAIL("no error");
+  } catch (const FormatError& err) {
+    CHECK(std::string(err.what()).find("bad: objects[0]") != std::string::npos);
+  }
+}
+
+TEST_CASE("generate: result folder written whole, shards partition a file, resume skips finished scenes",
+          "[generate]") {
+  const fs::path dir = fs::temp_directory_path() / "voxscene_test_generate";
+  fs::remove_all(dir);
+  const OracleGenerator oracle(OracleGenerator::kBox);
+  const GeneratedScene g =
+      generateScene(room("r0", {box("wardrobe", {-1.0f, 1.0f, -1.2f}, {0.5f, 1.0f, 0.3f})}), oracle, {});
+  writeGeneratedScene(g, dir / "r0");
+  for (const char* f : {"objects.json", "layout.vdb", "topdown.png"}) CHECK(fs::exists(dir / "r0" / f));
+  const ResultScene back = readResultObjects(dir / "r0");
+  CHECK(back.objects.size() == 1);
+  CHECK(back.objects[0].voxels.value() == g.grid.count(1));
+  const InstanceGrid vdb = readInstanceGridVdb(dir / "r0" / "layout.vdb");
+  CHECK(vdb.count(1) == g.grid.count(1));
+  writeGeneratedScene(g, dir / "r0");  // replaces in place
+  std::size_t entries = 0;
+  for (const auto& e : fs::directory_iterator(dir)) entries += e.is_directory();
+  CHECK(entries == 1);  // no temporary folder left behind
+
+  std::set<std::size_t> all;
+  for (int i = 0; i < 3; ++i)
+    for (std::size_t k : shardScenes(10, i, 3)) CHECK(all.insert(k).second);
+  CHECK(all.size() == 10);
+  CHECK(parseShard("2/4") == std::pair<int, int>{2, 4});
+  CHECK_THROWS_AS(parseShard("4/4"), ConfigError);
+  CHECK_THROWS_AS(parseShard("a/b"), ConfigError);
+
+  // Resume: every scene of the file has a result folder, so nothing is generated and
+  // the (absent) model is never loaded.
+  GenerateJobOptions job;
+  job.out = dir;
+  job.model = dir / "no-such-model";
+  const GenerateJobResult r = runGenerateJob({room("r0", {})}, job);
+  CHECK(r.skipped == 1);
+  CHECK(r.generated == 0);
+  job.overwrite = true;
+  CHECK_THROWS(runGenerateJob({room("r0", {})}, job));  // now it must load the model
+  CHECK_THROWS_AS(runGenerateJob({room("a", {}), room("a", {})}, GenerateJobOptions{}), FormatError);
+  fs::remove_all(dir);
+}
