@@ -1,0 +1,140 @@
+// The real path on the tiny 3D-FRONT fixture, end to end with tiny models: voxelize ->
+// blocks -> train-vqvae -> train-ldm (resume, refusal of another config) -> eval-ldm ->
+// generate. Numbers are meaningless at this size; the plumbing is what is tested.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+#include "voxscene/blocks/block_shard.h"
+#include "voxscene/blocks/blocks_job.h"
+#include "voxscene/error.h"
+#include "voxscene/generate/generate_job.h"
+#include "voxscene/io/json_io.h"
+#include "voxscene/io/result_folder.h"
+#include "voxscene/model/ldm_trainer.h"
+#include "voxscene/model/vqvae_trainer.h"
+#include "voxscene/util/runtime.h"
+#include "voxscene/voxel/vdb_io.h"
+#include "voxscene/voxel/voxelize_job.h"
+
+using namespace voxscene;
+namespace fs = std::filesystem;
+
+TEST_CASE("LDM pipeline on the tiny fixture: train, resume, refuse, evaluate, generate", "[ldm][pipeline]") {
+  applyRuntimeSettings();
+  const fs::path root = fs::temp_directory_path() / "voxscene_test_ldm_pipeline";
+  fs::remove_all(root);
+  const fs::path tiny = fs::path(VOXSCENE_TEST_DATA) / "front_tiny";
+
+  ProjectConfig cfg;
+  cfg.block.size = 16;
+  cfg.vqvae.base_channels = 8;
+  cfg.vqvae.codebook_size = 16;
+  cfg.vqvae.code_dim = 4;
+  cfg.ldm.base_channels = 8;
+  cfg.ldm.levels = 2;
+  cfg.ldm.cond_channels = 8;
+  cfg.ldm.timesteps = 50;
+  cfg.ldm.sample_steps = 3;
+  cfg.ldm.checkpoint_every = 2;
+  cfg.ldm.log_every = 1;
+
+  VoxelizeJobOptions vo;
+  vo.front = tiny / "house.json";
+  vo.future = tiny / "future";
+  vo.out = root / "rooms";
+  vo.config = cfg;
+  REQUIRE(runVoxelizeJob(vo).rooms_written == 1);
+  fs::path room_dir;
+  for (const auto& e : fs::directory_iterator(root / "rooms"))
+    if (e.is_directory()) room_dir = e.path();
+  const RoomBlockSource room = readRoomObjects(room_dir);
+  writeJsonFileAtomic(root / "splits.json", {{"train", {room.scene_id}}});
+  BlocksJobOptions bo;
+  bo.rooms = root / "rooms";
+  bo.out = root / "blocks";
+  bo.split_file = root / "splits.json";
+  bo.config = cfg;
+  const BlocksJobResult br = runBlocksJob(bo);
+  REQUIRE(br.blocks >= 2);
+  REQUIRE(BlockDataset::open(root / "blocks").classNames().back() == "structure");
+
+  VqvaeTrainOptions vt;
+  vt.config = cfg;
+  vt.data = root / "blocks";
+  vt.out = root / "vq";
+  vt.steps = 2;
+  vt.batch = 2;
+  trainVqvae(vt);
+
+  LdmTrainOptions lt;
+  lt.config = cfg;
+  lt.data = root / "blocks";
+  lt.vqvae = root / "vq";
+  lt.out = root / "ldm";
+  lt.steps = 3;
+  lt.batch = 2;
+  const LdmTrainResult a = trainLdm(lt);
+  CHECK(a.last_step == 3);
+  CHECK(a.latent_scale > 0.f);
+  CHECK(std::isfinite(a.loss));
+  CHECK(fs::exists(root / "ldm" / "checkpoint.pt"));
+  lt.resume = true;
+  lt.steps = 4;
+  CHECK(trainLdm(lt).first_step == 3);
+  LdmTrainOptions other = lt;
+  other.config.ldm.base_channels = 16;
+  CHECK_THROWS_WITH(trainLdm(other), Catch::Contains("ldm.base_channels"));
+  other = lt;
+  other.config.ldm.anchor_shift = false;
+  CHECK_THROWS_WITH(trainLdm(other), Catch::Contains("ldm.anchor_shift"));
+
+  LdmEvalOptions eo;
+  eo.run = root / "ldm";
+  eo.data = root / "blocks";
+  eo.split = "train";
+  eo.profile = "exact";
+  const LdmEvalResult er = evalLdm(eo);
+  CHECK(er.objects == br.blocks);
+  CHECK(er.empty_rate >= 0.0);
+  CHECK(er.empty_rate <= 1.0);
+  CHECK(er.gt_iou >= 0.0);
+  CHECK(er.context_overlap <= 1.0);
+  eo.profile = "no-such-profile";
+  eo.noise_profiles = fs::path(VOXSCENE_SOURCE_DIR) / "configs" / "noise_profiles.json";
+  CHECK_THROWS_AS(evalLdm(eo), ConfigError);
+
+  // generate with the real (tiny) model at the room's own boxes.
+  AnchorScene scene;
+  scene.scene_id = "tiny";
+  scene.room_type = "bedroom";
+  scene.height = 2.6f;
+  glm::vec2 lo(1e9f), hi(-1e9f);
+  for (const auto& o : room.objects) {
+    Box b = o.box;
+    b.category = o.category;
+    scene.objects.push_back(b);
+    lo = glm::min(lo, glm::vec2(b.position.x, b.position.z) - 1.f);
+    hi = glm::max(hi, glm::vec2(b.position.x, b.position.z) + 1.f);
+  }
+  scene.floor = {{lo.x, lo.y}, {hi.x, lo.y}, {hi.x, hi.y}, {lo.x, hi.y}};
+  GenerateJobOptions go;
+  go.out = root / "gen";
+  go.model = root / "ldm";
+  const GenerateJobResult gr = runGenerateJob({scene}, go);
+  CHECK(gr.generated == 1);
+  CHECK(gr.placed + gr.empty + gr.rejected == scene.objects.size());
+  const ResultScene res = readResultObjects(root / "gen" / "tiny");
+  REQUIRE(res.objects.size() == scene.objects.size());
+  const InstanceGrid layout = readInstanceGridVdb(root / "gen" / "tiny" / "layout.vdb");
+  for (const auto& o : res.objects) {
+    CHECK(o.voxels.value_or(0) == layout.count(o.index + 1));
+    if (o.status != ResultStatus::kPlaced) CHECK(!o.reason.empty());
+  }
+  // Same seed, same layout (a second run into another folder).
+  go.out = root / "gen2";
+  runGenerateJob({scene}, go);
+  const InstanceGrid again = readInstanceGridVdb(root / "gen2" / "tiny" / "layout.vdb");
+  CHECK(again.ids().data == layout.ids().data);
+  fs::remove_all(root);
+}
