@@ -1,12 +1,14 @@
 // `voxscene generate`: anchors (native or an upstream planner's format) -> one result
 // folder per scene (FORMATS.md §5), sequential anchor-conditioned sampling.
 #include <iostream>
+#include <set>
 
 #include <spdlog/spdlog.h>
 
 #include "cli/command.h"
 #include "voxscene/generate/generate_job.h"
 #include "voxscene/io/anchors.h"
+#include "voxscene/io/json_io.h"
 #include "voxscene/io/upstream_anchors.h"
 
 namespace voxscene::cli {
@@ -16,6 +18,8 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
     std::filesystem::path anchors;
     std::string format = "native", order = "largest", shard = "0/1";
     std::vector<float> room_size;
+    std::filesystem::path split_file;
+    std::string split = "test";
     UpstreamOptions upstream;
     GenerateJobOptions job;
   };
@@ -42,6 +46,8 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--steps", o->job.steps, "DDIM steps (default: the run's ldm.sample_steps)");
   sub.add_option("--shard", o->shard, "i/n: generate only every n-th scene starting at i (cluster array jobs)");
   sub.add_option("--retrieve", o->job.retrieve_index, "Asset index (`voxscene assets index`): retrieve too");
+  sub.add_option("--split-file", o->split_file, "splits.json of `voxscene synth`: generate only the scenes of --split");
+  sub.add_option("--split", o->split, "Split of --split-file (train | val | test)");
   sub.add_flag("--overwrite", o->job.overwrite, "Redo scenes that already have a result folder");
   return [o, &common] {
     if (o->room_size.size() == 2) {
@@ -49,7 +55,20 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
       if (!(w > 0 && d > 0)) throw ConfigError("--room-size: both extents must be positive");
       o->upstream.floor = {{-w, -d}, {w, -d}, {w, d}, {-w, d}};
     }
-    const std::vector<AnchorScene> scenes = readUpstreamAnchors(o->anchors, parseAnchorFormat(o->format), o->upstream);
+    std::vector<AnchorScene> scenes = readUpstreamAnchors(o->anchors, parseAnchorFormat(o->format), o->upstream);
+    if (!o->split_file.empty()) {
+      const nlohmann::json sj = readJsonFile(o->split_file);
+      if (!sj.contains(o->split) || !sj[o->split].is_array())
+        throw FormatError(o->split_file.string() + ": no split '" + o->split + "' (an array of scene ids)");
+      std::set<std::string> keep;
+      for (const auto& id : sj[o->split]) keep.insert(id.get<std::string>());
+      std::vector<AnchorScene> kept;
+      for (auto& s : scenes)
+        if (keep.count(s.scene_id)) kept.push_back(std::move(s));
+      spdlog::info("generate: {} of {} scenes are in split '{}' of {}", kept.size(), scenes.size(), o->split,
+                   o->split_file.string());
+      scenes = std::move(kept);
+    }
     std::tie(o->job.shard_index, o->job.shard_count) = parseShard(o->shard);
     o->job.generate.order = parseAnchorOrder(o->order);
     o->job.generate.seed = common.seed;
