@@ -98,7 +98,8 @@ TEST_CASE("every shipped config loads", "[cli]") {
   }
   CHECK(loadConfig(kConfigs + "/paper_3dfront.json").block.size == 64);
   CHECK(loadConfig(kConfigs + "/paper_shelf.json").block.shift_extent == glm::ivec3(6, 6, 6));
-  CHECK(loadConfig(kConfigs + "/shelf_cpu.json").voxel.voxel_size == Approx(0.02f));
+  CHECK(loadConfig(kConfigs + "/shelf_cpu.json").voxel.voxel_size == Approx(0.01f));  // the paper's shelf voxel
+  CHECK(loadConfig(kConfigs + "/paper_3dfront.json").ldm.learning_rate == Approx(1e-5f));
 }
 
 TEST_CASE("voxelize-mesh writes an occupancy VDB and prints its counts", "[cli]") {

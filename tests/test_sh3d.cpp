@@ -2,6 +2,8 @@
 // libzip (a few hundred bytes), so no binary is committed.
 #include <catch2/catch.hpp>
 
+#include "test_zip.h"
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -28,19 +30,7 @@ fs::path scratchDir(const std::string& name) {
   return d;
 }
 
-void writeZip(const fs::path& path, const std::vector<std::pair<std::string, std::string>>& entries) {
-  int err = 0;
-  zip_t* z = zip_open(path.string().c_str(), ZIP_CREATE | ZIP_TRUNCATE, &err);
-  REQUIRE(z != nullptr);
-  for (const auto& [name, bytes] : entries) {
-    // libzip keeps the pointer until zip_close: copy into a buffer it frees.
-    void* copy = std::malloc(bytes.size() + 1);
-    std::memcpy(copy, bytes.data(), bytes.size());
-    zip_source_t* src = zip_source_buffer(z, copy, bytes.size(), 1);
-    REQUIRE(zip_file_add(z, name.c_str(), src, ZIP_FL_OVERWRITE) >= 0);
-  }
-  REQUIRE(zip_close(z) == 0);
-}
+using testzip::writeZip;
 
 // A "bed" in Sweet Home 3D units and frame: a mattress 2 x 0.5 x 4 (x, y, z) and a tall
 // headboard at the back (-Z), two materials. Catalog size: 160 x 100 x 210 cm.

@@ -4,6 +4,8 @@
 #include <zip.h>
 
 #include <catch2/catch.hpp>
+
+#include "test_zip.h"
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -73,19 +75,7 @@ std::string npyString(const std::string& s) {
   return npyBytes("<U" + std::to_string(s.size()), {}, cps.data(), cps.size() * 4);
 }
 
-void writeZip(const fs::path& path, const std::vector<std::pair<std::string, std::string>>& entries) {
-  int err = 0;
-  zip_t* z = zip_open(path.string().c_str(), ZIP_CREATE | ZIP_TRUNCATE, &err);
-  REQUIRE(z != nullptr);
-  for (const auto& [name, bytes] : entries) {
-    // libzip keeps the pointer until zip_close: copy into a buffer it frees.
-    void* copy = std::malloc(bytes.size() + 1);
-    std::memcpy(copy, bytes.data(), bytes.size());
-    zip_source_t* src = zip_source_buffer(z, copy, bytes.size(), 1);
-    REQUIRE(zip_file_add(z, name.c_str(), src, ZIP_FL_OVERWRITE) >= 0);
-  }
-  REQUIRE(zip_close(z) == 0);
-}
+using testzip::writeZip;
 
 void writeText(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
 

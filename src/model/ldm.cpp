@@ -9,6 +9,7 @@
 
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
+#include "model/torch_checkpoint.h"
 
 namespace voxscene {
 
@@ -466,16 +467,10 @@ std::string LdmModel::load(const std::filesystem::path& file) {
   try {
     torch::serialize::InputArchive ar;
     ar.load_from(file.string(), impl_->device);
-    std::vector<std::vector<std::int64_t>> shapes;
-    for (const auto& p : impl_->net->named_parameters()) shapes.push_back(p.value().sizes().vec());
-    impl_->net->load(ar);
-    std::size_t i = 0;
-    for (const auto& p : impl_->net->named_parameters())
-      if (p.value().sizes().vec() != shapes[i++])
-        throw FormatError(file.string() + ": checkpoint of another model shape ('" + p.key() + "' differs)");
+    detail::loadModuleChecked(*impl_->net, ar, file);
     torch::serialize::InputArchive ema_ar;
     ar.read("ema", ema_ar);
-    impl_->ema->load(ema_ar);
+    detail::loadModuleChecked(*impl_->ema, ema_ar, file);
     torch::serialize::InputArchive opt_ar;
     if (ar.try_read("optimizer", opt_ar)) impl_->opt->load(opt_ar);
     torch::Tensor step;
@@ -491,16 +486,7 @@ std::string LdmModel::load(const std::filesystem::path& file) {
 }
 
 std::string LdmModel::readCheckpointExtra(const std::filesystem::path& file) {
-  if (!std::filesystem::exists(file)) throw IoError(file.string() + ": no such checkpoint");
-  try {
-    torch::serialize::InputArchive ar;
-    ar.load_from(file.string());
-    c10::IValue extra;
-    ar.read("extra_json", extra);
-    return extra.toStringRef();
-  } catch (const c10::Error& e) {
-    throw FormatError(file.string() + ": not an LDM checkpoint (" + std::string(e.what_without_backtrace()) + ")");
-  }
+  return detail::readCheckpointExtraJson(file, "LDM");
 }
 
 }  // namespace voxscene

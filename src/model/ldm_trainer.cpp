@@ -17,6 +17,7 @@
 #include "voxscene/io/json_io.h"
 #include "voxscene/model/ldm.h"
 #include "voxscene/model/ldm_sampling.h"
+#include "voxscene/model/training_run.h"
 #include "voxscene/model/vqvae.h"
 #include "voxscene/synth/noise.h"
 #include "voxscene/util/progress.h"
@@ -28,34 +29,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool runOnlyKey(const std::string& k) {
-  return k == "steps" || k == "checkpoint_every" || k == "log_every" || k == "batch_size" || k == "sampler" ||
-         k == "sample_steps";
-}
-
 // What must match between a checkpoint and a resumed run: the model's shape and
 // everything that changes what it learns.
 Json modelKey(const ProjectConfig& cfg, const BlockSetConfig& bc, const std::vector<std::string>& classes,
               int latent_channels) {
-  Json ldm = configToJson(cfg)["ldm"];
-  for (auto it = ldm.begin(); it != ldm.end();)
-    it = runOnlyKey(it.key()) ? ldm.erase(it) : std::next(it);
-  return Json{{"block_size", bc.size},      {"voxel_size", bc.voxel_size}, {"shift_extent", configToJson(cfg)["block"]["shift_extent"]},
-              {"class_names", classes},     {"latent_channels", latent_channels}, {"ldm", ldm}};
-}
-
-void checkSameModel(const Json& saved, const Json& now, const fs::path& file) {
-  for (auto it = now.begin(); it != now.end(); ++it) {
-    if (it.key() == "ldm") continue;
-    if (!saved.contains(it.key()) || saved[it.key()] != it.value())
-      throw ConfigError(file.string() + ": checkpoint of another model: '" + it.key() + "' was " +
-                        (saved.contains(it.key()) ? saved[it.key()].dump() : "missing") + ", now " + it.value().dump());
-  }
-  const Json& a = saved.at("ldm");
-  for (auto it = now["ldm"].begin(); it != now["ldm"].end(); ++it)
-    if (!a.contains(it.key()) || a[it.key()] != it.value())
-      throw ConfigError(file.string() + ": checkpoint of another model: 'ldm." + it.key() + "' was " +
-                        (a.contains(it.key()) ? a[it.key()].dump() : "missing") + ", now " + it.value().dump());
+  const Json c = configToJson(cfg);
+  return Json{{"block_size", bc.size},
+              {"voxel_size", bc.voxel_size},
+              {"shift_extent", c["block"]["shift_extent"]},
+              {"class_names", classes},
+              {"latent_channels", latent_channels},
+              {"ldm", withoutKeys(c["ldm"], {"steps", "checkpoint_every", "log_every", "batch_size", "sampler",
+                                             "sample_steps"})}};
 }
 
 // The cached block moved by δ_l: voxel a of the result is voxel a + δ_l of the block,
@@ -135,13 +120,6 @@ TrainingItem makeTrainingItem(const BlockDataset& data, const SceneObjects& scen
   return item;
 }
 
-std::vector<std::size_t> epochOrder(const std::vector<std::size_t>& idx, std::uint64_t seed, std::int64_t epoch) {
-  std::vector<std::size_t> o = idx;
-  std::mt19937_64 rng(seed * 1000003ull + static_cast<std::uint64_t>(epoch));
-  std::shuffle(o.begin(), o.end(), rng);
-  return o;
-}
-
 // Items and latents of a list of block indices; `rng_seed` seeds the policy draws.
 struct Batch {
   std::vector<BlockConditions> cond;
@@ -192,7 +170,7 @@ LdmTrainResult trainLdm(const LdmTrainOptions& opt) {
   LdmModel model(lc, shape, opt.device, opt.seed);
   if (opt.resume && fs::exists(ckpt)) {
     const Json saved = parseJson(LdmModel::readCheckpointExtra(ckpt), ckpt.string());
-    checkSameModel(saved.at("model"), key, ckpt);
+    checkSameModelKey(saved.at("model"), key, ckpt);
     model.load(ckpt);
     spdlog::info("resumed {} at step {}", ckpt.string(), model.step());
   } else if (opt.resume) {

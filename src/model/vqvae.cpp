@@ -8,6 +8,7 @@
 
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
+#include "model/torch_checkpoint.h"
 
 namespace voxscene {
 
@@ -369,18 +370,7 @@ std::string VqvaeModel::load(const std::filesystem::path& file) {
   try {
     torch::serialize::InputArchive ar;
     ar.load_from(file.string(), impl_->device);
-    // Module::load adopts the stored shapes silently: compare them with this model's.
-    std::vector<std::pair<std::string, std::vector<std::int64_t>>> shapes;
-    for (const auto& p : impl_->net->named_parameters()) shapes.emplace_back(p.key(), p.value().sizes().vec());
-    for (const auto& b : impl_->net->named_buffers()) shapes.emplace_back(b.key(), b.value().sizes().vec());
-    impl_->net->load(ar);
-    std::size_t i = 0;
-    auto check = [&](const std::string& name, const torch::Tensor& t) {
-      if (t.sizes().vec() != shapes[i++].second)
-        throw FormatError(file.string() + ": checkpoint of another model shape ('" + name + "' differs)");
-    };
-    for (const auto& p : impl_->net->named_parameters()) check(p.key(), p.value());
-    for (const auto& b : impl_->net->named_buffers()) check(b.key(), b.value());
+    detail::loadModuleChecked(*impl_->net, ar, file);
     torch::serialize::InputArchive opt_ar;
     if (ar.try_read("optimizer", opt_ar)) impl_->opt->load(opt_ar);
     torch::Tensor step;
@@ -396,16 +386,7 @@ std::string VqvaeModel::load(const std::filesystem::path& file) {
 }
 
 std::string VqvaeModel::readCheckpointExtra(const std::filesystem::path& file) {
-  if (!std::filesystem::exists(file)) throw IoError(file.string() + ": no such checkpoint");
-  try {
-    torch::serialize::InputArchive ar;
-    ar.load_from(file.string());
-    c10::IValue extra;
-    ar.read("extra_json", extra);
-    return extra.toStringRef();
-  } catch (const c10::Error& e) {
-    throw FormatError(file.string() + ": not a VQ-VAE checkpoint (" + std::string(e.what_without_backtrace()) + ")");
-  }
+  return detail::readCheckpointExtraJson(file, "VQ-VAE");
 }
 
 }  // namespace voxscene

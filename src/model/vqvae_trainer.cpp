@@ -13,6 +13,7 @@
 #include "voxscene/blocks/block_shard.h"
 #include "voxscene/error.h"
 #include "voxscene/io/json_io.h"
+#include "voxscene/model/training_run.h"
 #include "voxscene/util/progress.h"
 
 namespace voxscene {
@@ -21,39 +22,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Keys of the vqvae section that only steer the run, not the model.
-bool runOnlyKey(const std::string& k) {
-  return k == "steps" || k == "checkpoint_every" || k == "log_every" || k == "batch_size";
-}
-
-// Throws ConfigError naming the first model key that differs.
-void checkSameModel(const Json& saved, const Json& now, const fs::path& file) {
-  for (auto it = now.begin(); it != now.end(); ++it) {
-    if (it.key() == "vqvae") continue;
-    if (!saved.contains(it.key()) || saved[it.key()] != it.value())
-      throw ConfigError(file.string() + ": checkpoint of another model: '" + it.key() + "' was " +
-                        (saved.contains(it.key()) ? saved[it.key()].dump() : "missing") + ", now " +
-                        it.value().dump());
-  }
-  const Json& a = saved.at("vqvae");
-  const Json& b = now.at("vqvae");
-  for (auto it = b.begin(); it != b.end(); ++it) {
-    if (runOnlyKey(it.key())) continue;
-    if (!a.contains(it.key()) || a[it.key()] != it.value())
-      throw ConfigError(file.string() + ": checkpoint of another model: 'vqvae." + it.key() + "' was " +
-                        (a.contains(it.key()) ? a[it.key()].dump() : "missing") + ", now " + it.value().dump());
-  }
-}
-
 Json modelKey(const ProjectConfig& cfg, const BlockSetConfig& bc) {
-  return Json{{"block_size", bc.size}, {"sdf_truncation", bc.sdf_truncation}, {"vqvae", configToJson(cfg)["vqvae"]}};
-}
-
-std::vector<std::size_t> epochOrder(const std::vector<std::size_t>& idx, std::uint64_t seed, std::int64_t epoch) {
-  std::vector<std::size_t> o = idx;
-  std::mt19937_64 rng(seed * 1000003ull + static_cast<std::uint64_t>(epoch));
-  std::shuffle(o.begin(), o.end(), rng);
-  return o;
+  return Json{{"block_size", bc.size},
+              {"sdf_truncation", bc.sdf_truncation},
+              {"vqvae", withoutKeys(configToJson(cfg)["vqvae"], {"steps", "checkpoint_every", "log_every", "batch_size"})}};
 }
 
 }  // namespace
@@ -78,7 +50,7 @@ VqvaeTrainResult trainVqvae(const VqvaeTrainOptions& opt) {
   VqvaeModel model(vc, bc.size, bc.sdf_truncation, opt.device, opt.seed);
   if (opt.resume && fs::exists(ckpt)) {
     const Json saved = parseJson(VqvaeModel::readCheckpointExtra(ckpt), ckpt.string());
-    checkSameModel(saved.at("model"), key, ckpt);
+    checkSameModelKey(saved.at("model"), key, ckpt);
     model.load(ckpt);
     spdlog::info("resumed {} at step {}", ckpt.string(), model.step());
   } else if (opt.resume) {

@@ -1,0 +1,28 @@
+// Pieces the trainers (VQ-VAE, LDM) share: the sample stream and the check that a
+// checkpoint belongs to the run that resumes it.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+#include "voxscene/io/json_io.h"
+
+namespace voxscene {
+
+// Sample s of the stream is position s mod N of epoch s / N; each epoch is `idx`
+// shuffled by a generator seeded with (seed, epoch), so a resumed run continues the
+// very same stream.
+std::vector<std::size_t> epochOrder(const std::vector<std::size_t>& idx, std::uint64_t seed, std::int64_t epoch);
+
+// `section` of the resolved config without the keys that only steer a run.
+Json withoutKeys(Json section, std::initializer_list<const char*> run_only);
+
+// Throws ConfigError naming the checkpoint and the first key of `now` (dotted for
+// nested objects: "ldm.base_channels") whose value differs in `saved`, or that
+// `saved` lacks. Keys only in `saved` are ignored (older checkpoints stored more).
+void checkSameModelKey(const Json& saved, const Json& now, const std::filesystem::path& checkpoint);
+
+}  // namespace voxscene

@@ -1,0 +1,44 @@
+#include "voxscene/model/training_run.h"
+
+#include <algorithm>
+#include <random>
+
+#include "voxscene/error.h"
+
+namespace voxscene {
+
+std::vector<std::size_t> epochOrder(const std::vector<std::size_t>& idx, std::uint64_t seed, std::int64_t epoch) {
+  std::vector<std::size_t> o = idx;
+  std::mt19937_64 rng(seed * 1000003ull + static_cast<std::uint64_t>(epoch));
+  std::shuffle(o.begin(), o.end(), rng);
+  return o;
+}
+
+Json withoutKeys(Json section, std::initializer_list<const char*> run_only) {
+  for (const char* k : run_only) section.erase(k);
+  return section;
+}
+
+namespace {
+
+void compare(const Json& saved, const Json& now, const std::string& prefix, const std::filesystem::path& file) {
+  for (auto it = now.begin(); it != now.end(); ++it) {
+    const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
+    const bool has = saved.is_object() && saved.contains(it.key());
+    if (has && it.value().is_object() && saved[it.key()].is_object()) {
+      compare(saved[it.key()], it.value(), key, file);
+      continue;
+    }
+    if (!has || saved[it.key()] != it.value())
+      throw ConfigError(file.string() + ": checkpoint of another model: '" + key + "' was " +
+                        (has ? saved[it.key()].dump() : std::string("missing")) + ", now " + it.value().dump());
+  }
+}
+
+}  // namespace
+
+void checkSameModelKey(const Json& saved, const Json& now, const std::filesystem::path& checkpoint) {
+  compare(saved, now, "", checkpoint);
+}
+
+}  // namespace voxscene
