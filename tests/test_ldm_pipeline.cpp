@@ -136,5 +136,12 @@ TEST_CASE("LDM pipeline on the tiny fixture: train, resume, refuse, evaluate, ge
   runGenerateJob({scene}, go);
   const InstanceGrid again = readInstanceGridVdb(root / "gen2" / "tiny" / "layout.vdb");
   CHECK(again.ids().data == layout.ids().data);
+  // Two workers give every scene the layout one worker gives it.
+  AnchorScene second = scene;
+  second.scene_id = "tiny2";
+  go.out = root / "gen3";
+  go.jobs = 2;
+  CHECK(runGenerateJob({scene, second}, go).generated == 2);
+  CHECK(readInstanceGridVdb(root / "gen3" / "tiny" / "layout.vdb").ids().data == layout.ids().data);
   fs::remove_all(root);
 }

@@ -48,6 +48,7 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--retrieve", o->job.retrieve_index, "Asset index (`voxscene assets index`): retrieve too");
   sub.add_option("--split-file", o->split_file, "splits.json of `voxscene synth`: generate only the scenes of --split");
   sub.add_option("--split", o->split, "Split of --split-file (train | val | test)");
+  sub.add_option("--jobs", o->job.jobs, "Scenes generated at once (one model copy each; split --threads between them)");
   sub.add_flag("--overwrite", o->job.overwrite, "Redo scenes that already have a result folder");
   return [o, &common] {
     if (o->room_size.size() == 2) {
@@ -85,7 +86,8 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
                                 {"resampled", r.resampled},
                                 {"seconds", r.seconds},
                                 {"seconds_per_object", r.seconds_per_object},
-                                {"seconds_per_scene", r.seconds_per_scene}}
+                                {"seconds_per_scene", r.seconds_per_scene},
+                                {"wall_seconds_per_object", r.wall_seconds_per_object}}
                      .dump()
               << "\n";
   };

@@ -1,6 +1,11 @@
 #include "voxscene/generate/generate_job.h"
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <set>
 
 #include <spdlog/spdlog.h>
@@ -55,32 +60,54 @@ GenerateJobResult runGenerateJob(const std::vector<AnchorScene>& scenes, const G
   if (res.skipped) spdlog::info("generate: {} scenes already done in {} (--overwrite redoes them)", res.skipped,
                                 opt.out.string());
   if (todo.empty()) return res;
-  const LdmRun run = LdmRun::load(opt.model, opt.vqvae, opt.device);
-  const LdmGenerator model(run, opt.sampler, opt.steps);
+  const int jobs = std::max(1, std::min<int>(opt.jobs, static_cast<int>(todo.size())));
+  // One model per worker: no state is shared between concurrent samplers.
+  std::vector<std::unique_ptr<LdmRun>> runs;
+  for (int j = 0; j < jobs; ++j) runs.push_back(std::make_unique<LdmRun>(LdmRun::load(opt.model, opt.vqvae, opt.device)));
   std::unique_ptr<AssetIndex> index;
-  if (!opt.retrieve_index.empty()) index = std::make_unique<AssetIndex>(AssetIndex::load(opt.retrieve_index, run.config));
+  if (!opt.retrieve_index.empty())
+    index = std::make_unique<AssetIndex>(AssetIndex::load(opt.retrieve_index, runs.front()->config));
   fs::create_directories(opt.out);
   double object_seconds = 0;
   Progress progress("generate scenes", todo.size(), 5.0);
-  for (std::size_t i : todo) {
-    const AnchorScene& scene = scenes[i];
-    const GeneratedScene g = generateScene(scene, model, opt.generate);
-    const fs::path dir = opt.out / scene.scene_id;
-    writeGeneratedScene(g, dir);
-    if (index) retrieveResultFolder(dir, *index, run.config, RetrieveOptions{});
-    ++res.generated;
-    res.objects += scene.objects.size();
-    res.placed += g.placed;
-    res.empty += g.empty;
-    res.rejected += g.rejected;
-    res.resampled += g.resampled;
-    object_seconds += g.seconds;
-    progress.step();
-  }
+  std::mutex mu;  // results, retrieval, first error
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr error;
+  auto worker = [&](int j) {
+    const LdmGenerator model(*runs[static_cast<std::size_t>(j)], opt.sampler, opt.steps);
+    for (std::size_t t = next++; t < todo.size(); t = next++) {
+      try {
+        const AnchorScene& scene = scenes[todo[t]];
+        const GeneratedScene g = generateScene(scene, model, opt.generate);
+        const fs::path dir = opt.out / scene.scene_id;
+        writeGeneratedScene(g, dir);
+        std::lock_guard<std::mutex> lock(mu);
+        if (index) retrieveResultFolder(dir, *index, runs.front()->config, RetrieveOptions{});
+        ++res.generated;
+        res.objects += scene.objects.size();
+        res.placed += g.placed;
+        res.empty += g.empty;
+        res.rejected += g.rejected;
+        res.resampled += g.resampled;
+        object_seconds += g.seconds;
+        progress.step();
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!error) error = std::current_exception();
+        next = todo.size();  // the others stop after their scene
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 1; j < jobs; ++j) pool.emplace_back(worker, j);
+  worker(0);
+  for (auto& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
   progress.done();
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   res.seconds_per_object = res.objects ? object_seconds / res.objects : 0;
   res.seconds_per_scene = res.generated ? object_seconds / res.generated : 0;
+  res.wall_seconds_per_object = res.objects ? res.seconds / res.objects : 0;
   return res;
 }
 

@@ -28,13 +28,16 @@ struct GenerateJobOptions {
   int steps = 0;                    // 0: the run's ldm.sample_steps
   int shard_index = 0, shard_count = 1;
   bool overwrite = false;           // else scenes with a finished folder are skipped
+  int jobs = 1;                     // scenes generated concurrently (one model copy each)
   std::string device = "cpu";
 };
 
 struct GenerateJobResult {
   std::size_t scenes = 0, generated = 0, skipped = 0;
   std::size_t objects = 0, placed = 0, empty = 0, rejected = 0, resampled = 0;
-  double seconds = 0, seconds_per_object = 0, seconds_per_scene = 0;
+  double seconds = 0;                     // wall clock of the run
+  double seconds_per_object = 0, seconds_per_scene = 0;  // generation time (latency), per worker
+  double wall_seconds_per_object = 0;     // throughput: wall clock / objects
 };
 
 GenerateJobResult runGenerateJob(const std::vector<AnchorScene>& scenes, const GenerateJobOptions& opt);
