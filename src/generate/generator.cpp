@@ -119,18 +119,23 @@ WriteBack collectWriteBack(const InstanceGrid& g, const Box& anchor, const std::
   return wb;
 }
 
-// The box of the written voxels in the anchor's yaw.
-Box voxelBox(const std::vector<glm::ivec3>& voxels, const Lattice& L, const Box& anchor) {
+// The box of the written voxels in the anchor's yaw, as a mesh box. A solid voxel set
+// (voxelizer: every voxel whose centre lies within the surface band b of the mesh)
+// reaches b voxels beyond the surface, and its outermost centres lie on average half a
+// voxel inside that: half extent = (centre span) / 2 - (b - 1/2) s. Without this the
+// retrieved CAD models, scaled into the box, grow by about b s per side and collide
+// and poke through walls.
+Box voxelBox(const std::vector<glm::ivec3>& voxels, const Lattice& L, const Box& anchor, float band_voxels) {
   glm::vec3 lo(1e30f), hi(-1e30f);
   for (const auto& v : voxels) {
     const glm::vec3 p = anchor.toLocal(L.centre(v));
     lo = glm::min(lo, p);
     hi = glm::max(hi, p);
   }
-  const float half = 0.5f * L.voxel_size;
+  const float s = L.voxel_size;
   Box b;
   b.angle = anchor.angle;
-  b.size = (hi - lo) * 0.5f + half;
+  b.size = glm::max((hi - lo) * 0.5f - (band_voxels - 0.5f) * s, glm::vec3(0.5f * s));
   b.position = anchor.toWorld((lo + hi) * 0.5f);
   b.category = anchor.category;
   return b;
@@ -222,18 +227,18 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
     const ClassBox target{anchor, classes.classOf(anchor.category)};
     const LocalBlock block = extractLocalBlock(g, anchor, static_cast<int>(k), lo);
     std::string reason;
-    bool placed = false, was_empty = true;
+    bool placed = false, was_empty = true;  // was_empty: the last draw left no free voxel
     for (int attempt = 0; attempt < std::max(1, opt.attempts) && !placed; ++attempt) {
       const std::uint64_t seed = splitmix(scene_seed + 1000003ull * (k + 1) + static_cast<std::uint64_t>(attempt));
       const ObjectSample sm = model.sample(block, target, pending, seed);
       const WriteBack wb = collectWriteBack(g, anchor, sm.state, K, grow);
       if (attempt > 0) ++out.resampled;
+      was_empty = wb.voxels.empty();
       if (wb.voxels.empty()) {
         reason = "no free voxel generated (" + std::to_string(sm.target_voxels) + " target voxels sampled, " +
                  std::to_string(attempt + 1) + " draws)";
         continue;
       }
-      was_empty = false;
       const double share = static_cast<double>(wb.inside) / wb.voxels.size();
       if (share < opt.min_inside) {
         reason = "far from its anchor: " + std::to_string(static_cast<int>(100 * share)) +
@@ -246,7 +251,7 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
       for (const auto& v : wb.voxels) g.set(v, static_cast<std::int32_t>(k + 1), cls);
       ro.status = ResultStatus::kPlaced;
       ro.voxels = wb.voxels.size();
-      ro.box = voxelBox(wb.voxels, g.lattice(), anchor);
+      ro.box = voxelBox(wb.voxels, g.lattice(), anchor, cfg.voxel.surface_band);
       placed = true;
     }
     if (placed) {
