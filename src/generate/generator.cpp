@@ -211,7 +211,10 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
   LocalBlockOptions lo;
   lo.size = K;
   lo.sdf_truncation = cfg.block.sdf_truncation;
-  const glm::vec3 grow = glm::vec3(E) * s;
+  // The acceptance box: the anchor grown by E (the shift the model was trained to
+  // correct) plus the surface band b (true object voxels reach b voxels beyond the
+  // mesh box: without it thin objects, ceiling lamps above all, fail by one voxel).
+  const glm::vec3 grow = (glm::vec3(E) + cfg.voxel.surface_band) * s;
   for (std::size_t n = 0; n < order.size(); ++n) {
     const std::size_t k = order[n];
     const Box& anchor = scene.objects[k];
@@ -242,7 +245,7 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
       const double share = static_cast<double>(wb.inside) / wb.voxels.size();
       if (share < opt.min_inside) {
         reason = "far from its anchor: " + std::to_string(static_cast<int>(100 * share)) +
-                 "% of its voxels inside the anchor box grown by 2E (needs " +
+                 "% of its voxels inside the anchor box grown by 2E and the band (needs " +
                  std::to_string(static_cast<int>(100 * opt.min_inside)) + "%), " + std::to_string(attempt + 1) +
                  " draws";
         continue;

@@ -12,7 +12,8 @@
 // Previously placed geometry is never modified, so no voxel is shared by two objects.
 //
 // Rejection policy: a sample that leaves no free voxel ("empty") or whose voxels lie
-// mostly outside the anchor box grown by 2E ("far from its anchor") is drawn again
+// mostly outside the anchor box grown by 2E and the surface band ("far from its
+// anchor") is drawn again
 // with the next seed, up to `attempts` draws; then the object is marked empty or
 // rejected with the reason, and nothing of it is written.
 #pragma once
@@ -36,7 +37,7 @@ const char* toString(AnchorOrder o);
 struct GenerateOptions {
   AnchorOrder order = AnchorOrder::kLargestFirst;
   int attempts = 3;            // draws per object before it is marked empty / rejected
-  float min_inside = 0.5f;     // share of an object's voxels inside its grown anchor box
+  float min_inside = 0.5f;     // share of an object's voxels inside its grown anchor box (E + band per side)
   std::uint64_t seed = 0;
 };
 
