@@ -1,5 +1,6 @@
 // Throughput of the models on this machine, next to the measured Conv3d peak:
-//   - peak: one 3^3 Conv3d forward at the three shapes of LIBS.md (best of N);
+//   - peak: one 3^3 Conv3d forward at the three shapes of LIBS.md (best of N); every
+//     "of peak" is against the best of them (32 ch at 64^3), the machine's peak;
 //   - VQ-VAE: a training step and an encode + decode (reconstruct), samples/s and
 //     achieved GFLOP/s (training counted as 3 x the forward FLOPs);
 //   - LDM: a training step (model only, batch B) and DDIM sampling per object
@@ -145,14 +146,14 @@ int main(int argc, char** argv) {
   const double uf = ldm.unetFlops(), cf = ldm.conditionFlops();
   const double t_ltrain = best(reps, [&] { ldm.trainStep(cb, z0); });
   row("LDM train step (batch " + std::to_string(ldm_batch) + ", model only)", ldm_batch / t_ltrain, "samples/s",
-      3 * (uf + cf) * ldm_batch / t_ltrain / 1e9, p8);
+      3 * (uf + cf) * ldm_batch / t_ltrain / 1e9, p64);
   for (int b : {1, 8}) {
     std::vector<BlockConditions> cs(b, c);
     std::vector<std::uint64_t> seeds(b);
     for (int i = 0; i < b; ++i) seeds[i] = i;
     const double t = best(std::max(1, reps - 1), [&] { ldm.sample(cs, seeds, "ddim", ddim_steps); });
     row("LDM DDIM " + std::to_string(ddim_steps) + " steps (batch " + std::to_string(b) + ")", t / b, "s/object",
-        (ddim_steps * uf + cf) * b / t / 1e9, p8);
+        (ddim_steps * uf + cf) * b / t / 1e9, p64);
   }
 
   std::printf("K = %d, %d threads; VQ-VAE %lld parameters, %.2f GFLOP/block forward; LDM %lld parameters, "
