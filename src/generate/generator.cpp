@@ -125,20 +125,38 @@ WriteBack collectWriteBack(const InstanceGrid& g, const Box& anchor, const std::
 // voxel inside that: half extent = (centre span) / 2 - (b - 1/2) s. Without this the
 // retrieved CAD models, scaled into the box, grow by about b s per side and collide
 // and poke through walls.
-Box voxelBox(const std::vector<glm::ivec3>& voxels, const Lattice& L, const Box& anchor, float band_voxels) {
+Box voxelBoxAt(const std::vector<glm::ivec3>& voxels, const Lattice& L, const Box& anchor, float angle,
+               float band_voxels) {
+  Box frame = anchor;
+  frame.angle = angle;
   glm::vec3 lo(1e30f), hi(-1e30f);
   for (const auto& v : voxels) {
-    const glm::vec3 p = anchor.toLocal(L.centre(v));
+    const glm::vec3 p = frame.toLocal(L.centre(v));
     lo = glm::min(lo, p);
     hi = glm::max(hi, p);
   }
   const float s = L.voxel_size;
   Box b;
-  b.angle = anchor.angle;
+  b.angle = angle;
   b.size = glm::max((hi - lo) * 0.5f - (band_voxels - 0.5f) * s, glm::vec3(0.5f * s));
-  b.position = anchor.toWorld((lo + hi) * 0.5f);
+  b.position = frame.toWorld((lo + hi) * 0.5f);
   b.category = anchor.category;
   return b;
+}
+
+// The tighter of the boxes at the anchor's yaw and at that yaw snapped to the room's
+// axes (when within 10°): objects against a wall are voxelised along the room's axes,
+// and a box tilted by the anchor's few degrees of noise pokes its corners through the
+// wall.
+Box voxelBox(const std::vector<glm::ivec3>& voxels, const Lattice& L, const Box& anchor, float band_voxels) {
+  Box best = voxelBoxAt(voxels, L, anchor, anchor.angle, band_voxels);
+  const float quarter = static_cast<float>(M_PI / 2);
+  const float snapped = std::round(anchor.angle / quarter) * quarter;
+  if (std::abs(snapped - anchor.angle) < static_cast<float>(M_PI / 18) && snapped != anchor.angle) {
+    const Box b = voxelBoxAt(voxels, L, anchor, wrapAngle(snapped), band_voxels);
+    if (b.volume() < best.volume()) best = b;
+  }
+  return best;
 }
 
 }  // namespace
