@@ -451,15 +451,11 @@ std::vector<float> LdmModel::sample(const std::vector<BlockConditions>& conditio
 }
 
 void LdmModel::save(const std::filesystem::path& file, const std::string& extra_json) const {
-  torch::serialize::OutputArchive ar, ema_ar, opt_ar;
+  torch::serialize::OutputArchive ar, ema_ar;
   impl_->net->save(ar);
   impl_->ema->save(ema_ar);
   ar.write("ema", ema_ar);
-  impl_->opt->save(opt_ar);
-  ar.write("optimizer", opt_ar);
-  ar.write("step", torch::tensor(impl_->step, torch::kLong));
-  ar.write("extra_json", c10::IValue(extra_json));
-  writeAtomically(file, [&](const std::filesystem::path& tmp) { ar.save_to(tmp.string()); });
+  detail::saveTrainingState(ar, *impl_->opt, impl_->step, extra_json, file);
 }
 
 std::string LdmModel::load(const std::filesystem::path& file) {
@@ -471,14 +467,7 @@ std::string LdmModel::load(const std::filesystem::path& file) {
     torch::serialize::InputArchive ema_ar;
     ar.read("ema", ema_ar);
     detail::loadModuleChecked(*impl_->ema, ema_ar, file);
-    torch::serialize::InputArchive opt_ar;
-    if (ar.try_read("optimizer", opt_ar)) impl_->opt->load(opt_ar);
-    torch::Tensor step;
-    ar.read("step", step);
-    impl_->step = step.item<std::int64_t>();
-    c10::IValue extra;
-    ar.read("extra_json", extra);
-    return extra.toStringRef();
+    return detail::loadTrainingState(ar, *impl_->opt, impl_->step);
   } catch (const c10::Error& e) {
     throw FormatError(file.string() + ": not an LDM checkpoint of this shape (" +
                       std::string(e.what_without_backtrace()) + ")");

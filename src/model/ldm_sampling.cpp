@@ -10,10 +10,12 @@ namespace voxscene {
 
 namespace fs = std::filesystem;
 
-int LdmClasses::objectClasses() const {
+int objectClassCount(const std::vector<std::string>& names) {
   const bool has_structure = !names.empty() && names.back() == kStructureClass;
   return static_cast<int>(names.size()) - (has_structure ? 1 : 0);
 }
+
+int LdmClasses::objectClasses() const { return objectClassCount(names); }
 
 int LdmClasses::classOf(const std::string& category) const {
   const int n = objectClasses();
@@ -77,9 +79,7 @@ LdmRun LdmRun::load(const fs::path& run, const fs::path& vqvae, const std::strin
   if (r.vqvae_->config().code_dim != mk.at("latent_channels").get<int>())
     throw ConfigError(vq_run.string() + ": VQ-VAE latents of " + std::to_string(r.vqvae_->config().code_dim) +
                       " channels, the LDM was trained on " + mk.at("latent_channels").dump());
-  LdmClasses classes;
-  classes.names = r.class_names;
-  const LdmShape shape{r.block_size, r.vqvae_->config().code_dim, classes.objectClasses()};
+  const LdmShape shape{r.block_size, r.vqvae_->config().code_dim, objectClassCount(r.class_names)};
   r.ldm_ = std::make_shared<LdmModel>(r.config.ldm, shape, device, 0);
   r.ldm_->load(ckpt);
   return r;
@@ -97,13 +97,11 @@ void LdmRun::checkCompatible(const BlockSetConfig& bc, const LdmClasses& classes
 
 ObjectRequest LdmRun::request(const LocalBlock& block, const ClassBox& target, const std::vector<ClassBox>& pending,
                               std::function<bool(std::int32_t)> generated, std::uint64_t seed) const {
-  LdmClasses classes;
-  classes.names = class_names;
   ConditionInputs in;
   in.lattice.frame = target.box;
   in.lattice.size = block.size;
   in.lattice.voxel_size = voxel_size;
-  in.num_classes = classes.objectClasses();
+  in.num_classes = objectClassCount(class_names);
   in.expand = config.block.shift_extent;
   in.cls = &block.cls;
   in.instance = &block.instance;

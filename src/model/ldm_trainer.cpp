@@ -168,14 +168,7 @@ LdmTrainResult trainLdm(const LdmTrainOptions& opt) {
   const Json key = modelKey(opt.config, bc, classes.names, vq.config().code_dim);
   LdmShape shape{bc.size, vq.config().code_dim, classes.objectClasses()};
   LdmModel model(lc, shape, opt.device, opt.seed);
-  if (opt.resume && fs::exists(ckpt)) {
-    const Json saved = parseJson(LdmModel::readCheckpointExtra(ckpt), ckpt.string());
-    checkSameModelKey(saved.at("model"), key, ckpt);
-    model.load(ckpt);
-    spdlog::info("resumed {} at step {}", ckpt.string(), model.step());
-  } else if (opt.resume) {
-    spdlog::warn("--resume: {} does not exist, starting from scratch", ckpt.string());
-  }
+  if (opt.resume) resumeFromCheckpoint(model, ckpt, key);
   saveResolvedConfig(opt.config, opt.out);
   const Json extra{{"model", key},
                    {"config", configToJson(opt.config)},

@@ -8,6 +8,7 @@
 #include <torch/torch.h>
 
 #include "voxscene/error.h"
+#include "voxscene/io/atomic_file.h"
 
 namespace voxscene::detail {
 
@@ -42,6 +43,32 @@ inline void loadModuleChecked(torch::nn::Module& module, torch::serialize::Input
   };
   for (const auto& p : module.named_parameters()) check(p.key(), p.value());
   for (const auto& b : module.named_buffers()) check(b.key(), b.value());
+}
+
+// The training state every checkpoint carries beside the weights: the optimiser, the
+// step and the run's extra JSON; then the archive is written atomically to `file`.
+inline void saveTrainingState(torch::serialize::OutputArchive& ar, const torch::optim::Optimizer& opt,
+                              std::int64_t step, const std::string& extra_json, const std::filesystem::path& file) {
+  torch::serialize::OutputArchive opt_ar;
+  opt.save(opt_ar);
+  ar.write("optimizer", opt_ar);
+  ar.write("step", torch::tensor(step, torch::kLong));
+  ar.write("extra_json", c10::IValue(extra_json));
+  writeAtomically(file, [&](const std::filesystem::path& tmp) { ar.save_to(tmp.string()); });
+}
+
+// Reads what saveTrainingState wrote (the optimiser only where present); returns the
+// extra JSON.
+inline std::string loadTrainingState(torch::serialize::InputArchive& ar, torch::optim::Optimizer& opt,
+                                     std::int64_t& step) {
+  torch::serialize::InputArchive opt_ar;
+  if (ar.try_read("optimizer", opt_ar)) opt.load(opt_ar);
+  torch::Tensor st;
+  ar.read("step", st);
+  step = st.item<std::int64_t>();
+  c10::IValue extra;
+  ar.read("extra_json", extra);
+  return extra.toStringRef();
 }
 
 }  // namespace voxscene::detail

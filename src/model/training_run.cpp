@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <random>
 
+#include <spdlog/spdlog.h>
+
 #include "voxscene/error.h"
 
 namespace voxscene {
@@ -36,6 +38,14 @@ void compare(const Json& saved, const Json& now, const std::string& prefix, cons
 }
 
 }  // namespace
+
+void warnNoCheckpoint(const std::filesystem::path& checkpoint) {
+  spdlog::warn("--resume: {} does not exist, starting from scratch", checkpoint.string());
+}
+
+void logResumed(const std::filesystem::path& checkpoint, std::int64_t step) {
+  spdlog::info("resumed {} at step {}", checkpoint.string(), step);
+}
 
 void checkSameModelKey(const Json& saved, const Json& now, const std::filesystem::path& checkpoint) {
   compare(saved, now, "", checkpoint);

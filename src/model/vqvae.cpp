@@ -357,12 +357,7 @@ double VqvaeModel::codebookPerplexity() const {
 void VqvaeModel::save(const std::filesystem::path& file, const std::string& extra_json) const {
   torch::serialize::OutputArchive ar;
   impl_->net->save(ar);
-  torch::serialize::OutputArchive opt_ar;
-  impl_->opt->save(opt_ar);
-  ar.write("optimizer", opt_ar);
-  ar.write("step", torch::tensor(impl_->step, torch::kLong));
-  ar.write("extra_json", c10::IValue(extra_json));
-  writeAtomically(file, [&](const std::filesystem::path& tmp) { ar.save_to(tmp.string()); });
+  detail::saveTrainingState(ar, *impl_->opt, impl_->step, extra_json, file);
 }
 
 std::string VqvaeModel::load(const std::filesystem::path& file) {
@@ -371,14 +366,7 @@ std::string VqvaeModel::load(const std::filesystem::path& file) {
     torch::serialize::InputArchive ar;
     ar.load_from(file.string(), impl_->device);
     detail::loadModuleChecked(*impl_->net, ar, file);
-    torch::serialize::InputArchive opt_ar;
-    if (ar.try_read("optimizer", opt_ar)) impl_->opt->load(opt_ar);
-    torch::Tensor step;
-    ar.read("step", step);
-    impl_->step = step.item<std::int64_t>();
-    c10::IValue extra;
-    ar.read("extra_json", extra);
-    return extra.toStringRef();
+    return detail::loadTrainingState(ar, *impl_->opt, impl_->step);
   } catch (const c10::Error& e) {
     throw FormatError(file.string() + ": not a VQ-VAE checkpoint of this shape (" +
                       std::string(e.what_without_backtrace()) + ")");

@@ -48,14 +48,7 @@ VqvaeTrainResult trainVqvae(const VqvaeTrainOptions& opt) {
   const fs::path ckpt = opt.out / "checkpoint.pt";
   const Json key = modelKey(opt.config, bc);
   VqvaeModel model(vc, bc.size, bc.sdf_truncation, opt.device, opt.seed);
-  if (opt.resume && fs::exists(ckpt)) {
-    const Json saved = parseJson(VqvaeModel::readCheckpointExtra(ckpt), ckpt.string());
-    checkSameModelKey(saved.at("model"), key, ckpt);
-    model.load(ckpt);
-    spdlog::info("resumed {} at step {}", ckpt.string(), model.step());
-  } else if (opt.resume) {
-    spdlog::warn("--resume: {} does not exist, starting from scratch", ckpt.string());
-  }
+  if (opt.resume) resumeFromCheckpoint(model, ckpt, key);
   saveResolvedConfig(opt.config, opt.out);
   const Json extra{{"model", key}, {"config", configToJson(opt.config)}, {"data", opt.data.string()},
                    {"seed", opt.seed}};

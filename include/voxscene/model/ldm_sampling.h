@@ -20,6 +20,9 @@
 
 namespace voxscene {
 
+// N_c of a vocabulary: its names without a trailing "structure".
+int objectClassCount(const std::vector<std::string>& names);
+
 // The class vocabulary of a block cache: object classes first, "structure" last.
 struct LdmClasses {
   std::vector<std::string> names;  // as in the rooms' class_names

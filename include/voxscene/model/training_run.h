@@ -25,4 +25,22 @@ Json withoutKeys(Json section, std::initializer_list<const char*> run_only);
 // `saved` lacks. Keys only in `saved` are ignored (older checkpoints stored more).
 void checkSameModelKey(const Json& saved, const Json& now, const std::filesystem::path& checkpoint);
 
+// The log lines of resumeFromCheckpoint (kept out of this header).
+void warnNoCheckpoint(const std::filesystem::path& checkpoint);
+void logResumed(const std::filesystem::path& checkpoint, std::int64_t step);
+
+// --resume: when `checkpoint` exists, checks that its model key is `key`
+// (checkSameModelKey) and loads it into `model` (VqvaeModel, LdmModel); without it,
+// a warning and a fresh start.
+template <class Model>
+void resumeFromCheckpoint(Model& model, const std::filesystem::path& checkpoint, const Json& key) {
+  if (!std::filesystem::exists(checkpoint)) {
+    warnNoCheckpoint(checkpoint);
+    return;
+  }
+  const Json saved = parseJson(Model::readCheckpointExtra(checkpoint), checkpoint.string());
+  checkSameModelKey(saved.at("model"), key, checkpoint);
+  model.load(checkpoint);
+  logResumed(checkpoint, model.step());
+}
 }  // namespace voxscene
