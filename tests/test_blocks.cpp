@@ -277,7 +277,7 @@ TEST_CASE("runBlocksJob writes shards and an index the dataset reads back; resum
   BlocksJobOptions opt;
   opt.rooms = rooms;
   opt.out = out;
-  opt.split_file = root / "splits.json";
+  opt.split_files = {root / "splits.json"};
   opt.config.block.size = 16;
   opt.config.voxel.voxel_size = kS;
   opt.blocks_per_shard = 3;  // room0+room1 -> shard 0 (4 blocks), room2 -> shard 1

@@ -53,7 +53,7 @@ TEST_CASE("LDM pipeline on the tiny fixture: train, resume, refuse, evaluate, ge
   BlocksJobOptions bo;
   bo.rooms = root / "rooms";
   bo.out = root / "blocks";
-  bo.split_file = root / "splits.json";
+  bo.split_files = {root / "splits.json"};
   bo.config = cfg;
   const BlocksJobResult br = runBlocksJob(bo);
   REQUIRE(br.blocks >= 2);

@@ -62,22 +62,6 @@ bool isAttributionLicence(const std::string& licence) {
          l.find("cc by") != std::string::npos;
 }
 
-// Replaces dest by the staged folder; the old one is removed only once the new one is in.
-void replaceFolder(const fs::path& staged, const fs::path& dest) {
-  std::error_code ec;
-  fs::path old;
-  if (fs::exists(dest)) {
-    old = temporaryPathFor(dest);
-    fs::rename(dest, old, ec);
-    if (ec) throw IoError("cannot move aside " + dest.string() + ": " + ec.message());
-  }
-  fs::rename(staged, dest, ec);
-  if (ec) {
-    if (!old.empty()) fs::rename(old, dest);
-    throw IoError("cannot rename " + staged.string() + " to " + dest.string() + ": " + ec.message());
-  }
-  if (!old.empty()) fs::remove_all(old, ec);
-}
 
 Json readExistingModelInfo(const fs::path& path) {
   if (!fs::exists(path)) return Json::array();

@@ -124,16 +124,21 @@ BlocksJobResult runBlocksJob(const BlocksJobOptions& opt) {
   if (opt.blocks_per_shard < 1) throw ConfigError("blocks: --blocks-per-shard must be at least 1");
 
   std::map<std::string, std::string> split_of;
-  if (!opt.split_file.empty()) {
-    const Json s = readJsonFile(opt.split_file);
+  std::string split_names;  // for messages and index.json
+  for (const fs::path& file : opt.split_files) {
+    const Json s = readJsonFile(file);
     for (const char* name : {"train", "val", "test"}) {
       if (!s.contains(name)) continue;
-      if (!s[name].is_array()) throw FormatError(opt.split_file.string() + "." + name + ": expected an array");
+      if (!s[name].is_array()) throw FormatError(file.string() + "." + name + ": expected an array");
       for (const auto& id : s[name]) {
-        if (!id.is_string()) throw FormatError(opt.split_file.string() + "." + name + ": expected scene ids");
-        split_of[id.get<std::string>()] = name;
+        if (!id.is_string()) throw FormatError(file.string() + "." + name + ": expected scene ids");
+        const auto [it, added] = split_of.emplace(id.get<std::string>(), name);
+        if (!added && it->second != name)
+          throw FormatError(file.string() + "." + name + ": scene '" + it->first + "' is also in split '" +
+                            it->second + "'");
       }
     }
+    split_names += (split_names.empty() ? "" : ", ") + file.string();
   }
 
   std::vector<fs::path> folders;
@@ -218,8 +223,8 @@ BlocksJobResult runBlocksJob(const BlocksJobOptions& opt) {
         }
         ++res.rooms_read;
         const auto sit = split_of.find(pr.scene_id);
-        if (!opt.split_file.empty() && sit == split_of.end())
-          spdlog::warn("{}: not in {}", pr.scene_id, opt.split_file.string());
+        if (!opt.split_files.empty() && sit == split_of.end())
+          spdlog::warn("{}: not in {}", pr.scene_id, split_names);
         for (std::size_t i = 0; i < src.objects.size(); ++i) {
           const auto& o = src.objects[i];
           if (emptyObject(o)) continue;
@@ -275,7 +280,7 @@ BlocksJobResult runBlocksJob(const BlocksJobOptions& opt) {
                                                    {"config", bcfg_json},
                                                    {"rooms", fs::absolute(opt.rooms).lexically_normal().string()},
                                                    {"class_names", class_names},
-                                                   {"split_file", opt.split_file.string()},
+                                                   {"split_file", split_names},
                                                    {"shards", all_shards},
                                                    {"blocks", all_blocks}});
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -12,7 +12,9 @@ Action setupBlocks(CLI::App& sub, const CommonOptions& common) {
   auto opt = std::make_shared<BlocksJobOptions>();
   sub.add_option("--rooms", opt->rooms, "Folder of room folders (output of `voxscene voxelize`)")->required();
   sub.add_option("--out", opt->out, "Output folder (index.json + shard-NNNNN.vxb)")->required();
-  sub.add_option("--split-file", opt->split_file, "splits.json of `voxscene synth` (train/val/test scene ids)");
+  sub.add_option("--split-file", opt->split_files,
+                 "splits.json of `voxscene synth` (train/val/test scene ids); repeat it for rooms of several "
+                 "`synth` runs");
   sub.add_option("--blocks-per-shard", opt->blocks_per_shard, "Blocks per shard (a shard closes at the room "
                                                               "that reaches it)");
   return [opt, &common] {

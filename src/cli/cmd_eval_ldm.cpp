@@ -7,7 +7,7 @@ namespace voxscene::cli {
 
 Action setupEvalLdm(CLI::App& sub, const CommonOptions& common) {
   auto opt = std::make_shared<LdmEvalOptions>();
-  sub.add_option("--model", opt->run, "Run folder of `voxscene train-ldm` (checkpoint.pt)")->required();
+  sub.add_option("--model", opt->run, "Run folder of `voxscene train-ldm` (checkpoint.pt) or a model package (model.json)")->required();
   sub.add_option("--data", opt->data, "Block folder (output of `voxscene blocks`)")->required();
   sub.add_option("--rooms", opt->rooms, "Room folders the blocks came from (default: the one index.json names)");
   sub.add_option("--vqvae", opt->vqvae, "VQ-VAE run folder (default: the one the LDM was trained with)");

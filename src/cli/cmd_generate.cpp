@@ -26,7 +26,9 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
   auto o = std::make_shared<Opt>();
   sub.add_option("--anchors", o->anchors, "Anchors file (FORMATS.md §4; other formats with --anchor-format)")
       ->required();
-  sub.add_option("--model", o->job.model, "Run folder of `voxscene train-ldm`")->required();
+  sub.add_option("--model", o->job.model,
+                 "Run folder of `voxscene train-ldm` or a model package (default: the shipped model of each "
+                 "scene's room type, data/models)");
   sub.add_option("--out", o->job.out, "Output folder: one result folder per scene")->required();
   sub.add_option("--anchor-format", o->format,
                  "native | atiss (= diffuscene: boxes.npz or JSON) | physcene | layoutgpt | m3dlayout");

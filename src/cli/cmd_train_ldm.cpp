@@ -24,6 +24,7 @@ Action setupTrainLdm(CLI::App& sub, const CommonOptions& common) {
     if (*no_pending) opt->config.ldm.pending = false;
     opt->device = common.device;
     opt->seed = common.seed;
+    recordCommandLine(opt->out, common);
     SigintGuard sigint;
     opt->stop = sigint.flag();
     const LdmTrainResult r = trainLdm(*opt);

@@ -22,6 +22,7 @@ Action setupTrainVqvae(CLI::App& sub, const CommonOptions& common) {
     if (*no_sdf) opt->config.vqvae.sdf_head = false;
     opt->device = common.device;
     opt->seed = common.seed;
+    recordCommandLine(opt->out, common);
     SigintGuard sigint;
     opt->stop = sigint.flag();
     const VqvaeTrainResult r = trainVqvae(*opt);

@@ -2,6 +2,7 @@
 // to a CLI11 sub-app and calls into the core library. Shared flags live here, once.
 #pragma once
 
+#include <filesystem>
 #include <functional>
 #include <string>
 
@@ -20,6 +21,7 @@ struct CommonOptions {
   std::string config;            // configs/*.json; empty = built-in defaults
   std::string log_level = "info";
   bool quiet = false;
+  std::string command_line;      // argv joined (recorded by the trainers)
 };
 
 struct Command {
@@ -32,6 +34,10 @@ struct Command {
 
 // The config of --config over the built-in defaults.
 ProjectConfig resolveConfig(const CommonOptions& common);
+
+// Appends the command line to RUN/commands.txt: a run records how it was trained
+// (every start and resume), and export-model copies it into the package.
+void recordCommandLine(const std::filesystem::path& run, const CommonOptions& common);
 
 // Every subcommand, in the order `--help` lists them.
 const std::vector<Command>& commandTable();
@@ -53,5 +59,7 @@ Action setupEvalVqvae(CLI::App& sub, const CommonOptions& common);
 Action setupTrainLdm(CLI::App& sub, const CommonOptions& common);
 Action setupEvalLdm(CLI::App& sub, const CommonOptions& common);
 Action setupGenerate(CLI::App& sub, const CommonOptions& common);
+Action setupExportModel(CLI::App& sub, const CommonOptions& common);
+Action setupDemo(CLI::App& sub, const CommonOptions& common);
 
 }  // namespace voxscene::cli

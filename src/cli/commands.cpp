@@ -1,6 +1,16 @@
 #include "cli/command.h"
 
+#include <fstream>
+
+#include "voxscene/error.h"
+
 namespace voxscene::cli {
+
+void recordCommandLine(const std::filesystem::path& run, const CommonOptions& common) {
+  std::filesystem::create_directories(run);
+  std::ofstream out(run / "commands.txt", std::ios::app);
+  if (!(out << common.command_line << "\n")) throw IoError((run / "commands.txt").string() + ": cannot append");
+}
 
 const std::vector<Command>& commandTable() {
   static const std::vector<Command> table = {
@@ -18,6 +28,9 @@ const std::vector<Command>& commandTable() {
       {"eval-vqvae", "Evaluate a VQ-VAE run on the validation blocks (target IoU, context accuracy)", setupEvalVqvae},
       {"train-ldm", "Train the anchor-conditioned LDM over blocks and a VQ-VAE (checkpoints, --resume)", setupTrainLdm},
       {"generate", "Generate scenes from anchors: sequential anchor-conditioned sampling, exclusive write-back", setupGenerate},
+      {"export-model", "Pack a trained LDM and its VQ-VAE into a compact model package (data/models/)",
+       setupExportModel},
+      {"demo", "Generate, retrieve and render the shipped example anchors with the shipped models", setupDemo},
       {"eval-ldm", "Evaluate an LDM run at exact or noisy anchors (GT IoU, empty rate, context overlap)", setupEvalLdm},
   };
   return table;

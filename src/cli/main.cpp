@@ -25,6 +25,11 @@ int main(int argc, char** argv) {
   });
 
   cli::CommonOptions common;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool plain = !a.empty() && a.find_first_of(" \t'\"$\\") == std::string::npos;
+    common.command_line += (i ? " " : "") + (plain ? a : "'" + a + "'");
+  }
   app.add_option("--threads", common.threads, "Worker threads (0 = one per hardware thread)");
   app.add_option("--seed", common.seed, "Random seed");
   app.add_option("--device", common.device, "cpu or cuda")->check(CLI::IsMember({"cpu", "cuda"}));

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <exception>
+#include <map>
 #include <mutex>
 #include <thread>
 #include <set>
@@ -11,6 +12,7 @@
 #include <spdlog/spdlog.h>
 
 #include "voxscene/error.h"
+#include "voxscene/model/model_package.h"
 #include "voxscene/retrieve/asset_index.h"
 #include "voxscene/retrieve/result_retrieval.h"
 #include "voxscene/util/progress.h"
@@ -40,36 +42,19 @@ std::pair<int, int> parseShard(const std::string& s) {
   throw ConfigError("--shard '" + s + "': expected i/n with 0 <= i < n (e.g. 0/4)");
 }
 
-GenerateJobResult runGenerateJob(const std::vector<AnchorScene>& scenes, const GenerateJobOptions& opt) {
-  const auto t0 = std::chrono::steady_clock::now();
-  std::set<std::string> ids;
-  for (const auto& s : scenes)
-    if (!ids.insert(s.scene_id).second)
-      throw FormatError("anchors: scene_id '" + s.scene_id + "' appears twice (result folders are named by it)");
-  const std::vector<std::size_t> mine = shardScenes(scenes.size(), opt.shard_index, opt.shard_count);
-  GenerateJobResult res;
-  res.scenes = mine.size();
-  std::vector<std::size_t> todo;
-  for (std::size_t i : mine) {
-    if (!opt.overwrite && fs::exists(opt.out / scenes[i].scene_id / "objects.json")) {
-      ++res.skipped;
-      continue;
-    }
-    todo.push_back(i);
-  }
-  if (res.skipped) spdlog::info("generate: {} scenes already done in {} (--overwrite redoes them)", res.skipped,
-                                opt.out.string());
-  if (todo.empty()) return res;
+// Generates scenes[todo] with one model, adding to `res` and `object_seconds`.
+void generateWith(const fs::path& model_path, const std::vector<AnchorScene>& scenes,
+                  const std::vector<std::size_t>& todo, const GenerateJobOptions& opt, GenerateJobResult& res,
+                  double& object_seconds) {
   const int jobs = std::max(1, std::min<int>(opt.jobs, static_cast<int>(todo.size())));
   // One model per worker: no state is shared between concurrent samplers.
   std::vector<std::unique_ptr<LdmRun>> runs;
-  for (int j = 0; j < jobs; ++j) runs.push_back(std::make_unique<LdmRun>(LdmRun::load(opt.model, opt.vqvae, opt.device)));
+  for (int j = 0; j < jobs; ++j) runs.push_back(std::make_unique<LdmRun>(LdmRun::load(model_path, opt.vqvae, opt.device)));
   std::unique_ptr<AssetIndex> index;
   if (!opt.retrieve_index.empty())
     index = std::make_unique<AssetIndex>(AssetIndex::load(opt.retrieve_index, runs.front()->config));
   fs::create_directories(opt.out);
-  double object_seconds = 0;
-  Progress progress("generate scenes", todo.size(), 5.0);
+  Progress progress("generate scenes (" + model_path.filename().string() + ")", todo.size(), 5.0);
   std::mutex mu;  // results, retrieval, first error
   std::atomic<std::size_t> next{0};
   std::exception_ptr error;
@@ -104,6 +89,40 @@ GenerateJobResult runGenerateJob(const std::vector<AnchorScene>& scenes, const G
   for (auto& th : pool) th.join();
   if (error) std::rethrow_exception(error);
   progress.done();
+}
+
+GenerateJobResult runGenerateJob(const std::vector<AnchorScene>& scenes, const GenerateJobOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::set<std::string> ids;
+  for (const auto& s : scenes)
+    if (!ids.insert(s.scene_id).second)
+      throw FormatError("anchors: scene_id '" + s.scene_id + "' appears twice (result folders are named by it)");
+  const std::vector<std::size_t> mine = shardScenes(scenes.size(), opt.shard_index, opt.shard_count);
+  GenerateJobResult res;
+  res.scenes = mine.size();
+  std::vector<std::size_t> todo;
+  for (std::size_t i : mine) {
+    if (!opt.overwrite && fs::exists(opt.out / scenes[i].scene_id / "objects.json")) {
+      ++res.skipped;
+      continue;
+    }
+    todo.push_back(i);
+  }
+  if (res.skipped) spdlog::info("generate: {} scenes already done in {} (--overwrite redoes them)", res.skipped,
+                                opt.out.string());
+  if (todo.empty()) return res;
+  double object_seconds = 0;
+  if (!opt.model.empty()) {
+    generateWith(opt.model, scenes, todo, opt, res, object_seconds);
+  } else {
+    // No --model: each room type's shipped package (data/models).
+    std::map<fs::path, std::vector<std::size_t>> by_model;
+    for (std::size_t i : todo) by_model[defaultModelFor(scenes[i].room_type)].push_back(i);
+    for (const auto& [model, idx] : by_model) {
+      spdlog::info("generate: {} scenes with the shipped model {}", idx.size(), model.string());
+      generateWith(model, scenes, idx, opt, res, object_seconds);
+    }
+  }
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   res.seconds_per_object = res.objects ? object_seconds / res.objects : 0;
   res.seconds_per_scene = res.generated ? object_seconds / res.generated : 0;

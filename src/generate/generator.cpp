@@ -6,11 +6,10 @@
 #include <numeric>
 #include <random>
 
-#include <unistd.h>
-
 #include <spdlog/spdlog.h>
 
 #include "voxscene/error.h"
+#include "voxscene/io/atomic_file.h"
 #include "voxscene/io/class_table.h"
 #include "voxscene/io/obj_io.h"
 #include "voxscene/render/image.h"
@@ -292,8 +291,7 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
 void writeGeneratedScene(const GeneratedScene& gs, const fs::path& dir) {
   const fs::path parent = dir.parent_path().empty() ? fs::path(".") : dir.parent_path();
   fs::create_directories(parent);
-  const fs::path tmp = parent / ("." + dir.filename().string() + ".tmp-" + std::to_string(::getpid()));
-  fs::remove_all(tmp);
+  const fs::path tmp = temporaryPathFor(dir);
   fs::create_directories(tmp);
   try {
     writeResultObjects(tmp / "objects.json", gs.result);
@@ -301,14 +299,7 @@ void writeGeneratedScene(const GeneratedScene& gs, const fs::path& dir) {
                          {{"scene_id", gs.result.scene_id}, {"room_type", gs.result.room_type}});
     RenderOptions ro = defaultRenderOptions();
     writePng(tmp / "topdown.png", renderTop(renderSceneFromGrid(gs.grid), ro));
-    if (fs::exists(dir)) {
-      const fs::path old = parent / ("." + dir.filename().string() + ".old-" + std::to_string(::getpid()));
-      fs::rename(dir, old);
-      fs::rename(tmp, dir);
-      fs::remove_all(old);
-    } else {
-      fs::rename(tmp, dir);
-    }
+    replaceFolder(tmp, dir);
   } catch (...) {
     std::error_code ec;
     fs::remove_all(tmp, ec);

@@ -19,6 +19,22 @@ fs::path temporaryPathFor(const fs::path& dest) {
   return dest.parent_path() / name.str();
 }
 
+void replaceFolder(const fs::path& staged, const fs::path& dest) {
+  std::error_code ec;
+  fs::path old;
+  if (fs::exists(dest)) {
+    old = temporaryPathFor(dest);
+    fs::rename(dest, old, ec);
+    if (ec) throw IoError("cannot move aside " + dest.string() + ": " + ec.message());
+  }
+  fs::rename(staged, dest, ec);
+  if (ec) {
+    if (!old.empty()) fs::rename(old, dest);
+    throw IoError("cannot rename " + staged.string() + " to " + dest.string() + ": " + ec.message());
+  }
+  if (!old.empty()) fs::remove_all(old, ec);
+}
+
 void writeAtomically(const fs::path& dest, const std::function<void(const fs::path&)>& write) {
   if (dest.has_parent_path()) {
     std::error_code ec;

@@ -458,11 +458,23 @@ void LdmModel::save(const std::filesystem::path& file, const std::string& extra_
   detail::saveTrainingState(ar, *impl_->opt, impl_->step, extra_json, file);
 }
 
+void LdmModel::saveWeights(const std::filesystem::path& file, const std::string& extra_json) const {
+  torch::serialize::OutputArchive ar;
+  detail::writeWeights(ar, *impl_->ema);
+  detail::saveWeightsOnly(ar, impl_->step, extra_json, file);
+}
+
 std::string LdmModel::load(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file)) throw IoError(file.string() + ": no such checkpoint");
   try {
     torch::serialize::InputArchive ar;
     ar.load_from(file.string(), impl_->device);
+    if (detail::isWeightsOnly(ar)) {
+      // The EMA weights only: both copies start from them.
+      detail::readWeights(ar, *impl_->ema, file);
+      detail::readWeights(ar, *impl_->net, file);
+      return detail::loadTrainingState(ar, *impl_->opt, impl_->step);
+    }
     detail::loadModuleChecked(*impl_->net, ar, file);
     torch::serialize::InputArchive ema_ar;
     ar.read("ema", ema_ar);

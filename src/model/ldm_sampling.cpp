@@ -4,6 +4,7 @@
 
 #include "voxscene/error.h"
 #include "voxscene/io/json_io.h"
+#include "voxscene/model/model_package.h"
 #include "voxscene/voxel/room_voxelizer.h"
 
 namespace voxscene {
@@ -49,7 +50,7 @@ LdmClasses LdmClasses::of(const BlockDataset& data, const fs::path& where) {
 }
 
 VqvaeModel loadVqvaeRun(const fs::path& run, const BlockSetConfig& bc, const std::string& device) {
-  const fs::path ckpt = run / "checkpoint.pt";
+  const fs::path ckpt = vqvaeCheckpoint(run);
   const Json extra = parseJson(VqvaeModel::readCheckpointExtra(ckpt), ckpt.string());
   const ProjectConfig cfg = configFromJson(extra.at("config"), ckpt.string() + ": config");
   const Json& mk = extra.at("model");
@@ -61,8 +62,9 @@ VqvaeModel loadVqvaeRun(const fs::path& run, const BlockSetConfig& bc, const std
   return m;
 }
 
-LdmRun LdmRun::load(const fs::path& run, const fs::path& vqvae, const std::string& device) {
-  const fs::path ckpt = run / "checkpoint.pt";
+LdmRun LdmRun::load(const fs::path& model, const fs::path& vqvae, const std::string& device) {
+  const ModelFiles files = resolveModelFiles(model, vqvae);
+  const fs::path& ckpt = files.ldm;
   const Json extra = parseJson(LdmModel::readCheckpointExtra(ckpt), ckpt.string());
   LdmRun r;
   r.config = configFromJson(extra.at("config"), ckpt.string() + ": config");
@@ -74,7 +76,12 @@ LdmRun LdmRun::load(const fs::path& run, const fs::path& vqvae, const std::strin
   bc.size = r.block_size;
   bc.voxel_size = r.voxel_size;
   bc.sdf_truncation = r.config.block.sdf_truncation;
-  const fs::path vq_run = vqvae.empty() ? fs::path(extra.at("vqvae").get<std::string>()) : vqvae;
+  fs::path vq_run = files.vqvae;
+  if (vq_run.empty()) {
+    // The VQ-VAE the LDM was trained on (a relative path is beside the checkpoint).
+    vq_run = fs::path(requireKey(extra, "vqvae", ckpt.string() + ": extra").get<std::string>());
+    if (vq_run.is_relative()) vq_run = ckpt.parent_path() / vq_run;
+  }
   r.vqvae_ = std::make_shared<VqvaeModel>(loadVqvaeRun(vq_run, bc, device));
   if (r.vqvae_->config().code_dim != mk.at("latent_channels").get<int>())
     throw ConfigError(vq_run.string() + ": VQ-VAE latents of " + std::to_string(r.vqvae_->config().code_dim) +

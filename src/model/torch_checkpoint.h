@@ -71,4 +71,43 @@ inline std::string loadTrainingState(torch::serialize::InputArchive& ar, torch::
   return extra.toStringRef();
 }
 
+// Weights-only files (the shipped models): every parameter in float16 (half the
+// bytes; the model still runs in float32) and every buffer as it is, flat under the
+// module's dotted names, beside a "weights_only" marker, the step and the extra JSON.
+// No optimiser state: such a file samples, and a training run started from it begins
+// with a fresh optimiser.
+inline void writeWeights(torch::serialize::OutputArchive& ar, const torch::nn::Module& module) {
+  for (const auto& p : module.named_parameters()) ar.write(p.key(), p.value().detach().to(torch::kHalf));
+  for (const auto& b : module.named_buffers()) ar.write(b.key(), b.value().detach(), /*is_buffer=*/true);
+}
+
+inline void saveWeightsOnly(torch::serialize::OutputArchive& ar, std::int64_t step, const std::string& extra_json,
+                            const std::filesystem::path& file) {
+  ar.write("weights_only", torch::tensor(1, torch::kLong));
+  ar.write("step", torch::tensor(step, torch::kLong));
+  ar.write("extra_json", c10::IValue(extra_json));
+  writeAtomically(file, [&](const std::filesystem::path& tmp) { ar.save_to(tmp.string()); });
+}
+
+inline bool isWeightsOnly(torch::serialize::InputArchive& ar) {
+  torch::Tensor marker;
+  return ar.try_read("weights_only", marker);
+}
+
+// Copies what writeWeights wrote into `module` (converting to its dtype and device),
+// checking every name and shape.
+inline void readWeights(torch::serialize::InputArchive& ar, torch::nn::Module& module,
+                        const std::filesystem::path& file) {
+  torch::NoGradGuard no_grad;
+  auto copy = [&](const std::string& name, torch::Tensor& dst, bool is_buffer) {
+    torch::Tensor t;
+    if (!ar.try_read(name, t, is_buffer)) throw FormatError(file.string() + ": no weights for '" + name + "'");
+    if (t.sizes() != dst.sizes())
+      throw FormatError(file.string() + ": checkpoint of another model shape ('" + name + "' differs)");
+    dst.copy_(t);
+  };
+  for (auto& p : module.named_parameters()) copy(p.key(), p.value(), false);
+  for (auto& b : module.named_buffers()) copy(b.key(), b.value(), true);
+}
+
 }  // namespace voxscene::detail

@@ -360,11 +360,21 @@ void VqvaeModel::save(const std::filesystem::path& file, const std::string& extr
   detail::saveTrainingState(ar, *impl_->opt, impl_->step, extra_json, file);
 }
 
+void VqvaeModel::saveWeights(const std::filesystem::path& file, const std::string& extra_json) const {
+  torch::serialize::OutputArchive ar;
+  detail::writeWeights(ar, *impl_->net);
+  detail::saveWeightsOnly(ar, impl_->step, extra_json, file);
+}
+
 std::string VqvaeModel::load(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file)) throw IoError(file.string() + ": no such checkpoint");
   try {
     torch::serialize::InputArchive ar;
     ar.load_from(file.string(), impl_->device);
+    if (detail::isWeightsOnly(ar)) {
+      detail::readWeights(ar, *impl_->net, file);
+      return detail::loadTrainingState(ar, *impl_->opt, impl_->step);
+    }
     detail::loadModuleChecked(*impl_->net, ar, file);
     return detail::loadTrainingState(ar, *impl_->opt, impl_->step);
   } catch (const c10::Error& e) {

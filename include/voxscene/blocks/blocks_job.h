@@ -48,7 +48,9 @@ LocalBlock extractObjectBlock(const RoomBlockSource& room, std::size_t i, const 
 struct BlocksJobOptions {
   std::filesystem::path rooms;       // folder of room folders
   std::filesystem::path out;
-  std::filesystem::path split_file;  // splits.json of `synth` (optional)
+  // splits.json files of `synth` (optional; several when the rooms mix room types of
+  // one vocabulary, e.g. living and dining rooms).
+  std::vector<std::filesystem::path> split_files;
   ProjectConfig config;
   int blocks_per_shard = 256;
 };

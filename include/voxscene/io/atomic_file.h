@@ -16,6 +16,10 @@ std::filesystem::path temporaryPathFor(const std::filesystem::path& dest);
 void writeAtomically(const std::filesystem::path& dest,
                      const std::function<void(const std::filesystem::path& tmp)>& write);
 
+// Folders: replaces `dest` by the staged folder `staged` (beside it, made with
+// temporaryPathFor); the old `dest` is removed only once the new one is in place.
+void replaceFolder(const std::filesystem::path& staged, const std::filesystem::path& dest);
+
 // Convenience: writes bytes atomically.
 void writeFileAtomic(const std::filesystem::path& dest, const std::string& bytes);
 

@@ -82,6 +82,10 @@ class LdmModel {
   // Checkpoint: weights, EMA weights, AdamW state, step, latent scale and extra_json,
   // written atomically.
   void save(const std::filesystem::path& file, const std::string& extra_json = "{}") const;
+  // The EMA weights only (float16 parameters, buffers as they are, no optimiser): what
+  // a shipped model holds. load() reads both kinds; from weights only, the training
+  // and the EMA weights both start from them.
+  void saveWeights(const std::filesystem::path& file, const std::string& extra_json = "{}") const;
   std::string load(const std::filesystem::path& file);
   static std::string readCheckpointExtra(const std::filesystem::path& file);
 

@@ -33,7 +33,8 @@ struct LdmClasses {
   static LdmClasses of(const BlockDataset& data, const std::filesystem::path& where);
 };
 
-// Loads RUN/checkpoint.pt of a VQ-VAE and checks it was trained on blocks like `bc`.
+// Loads a VQ-VAE (a run folder, a package or a checkpoint file: vqvaeCheckpoint) and
+// checks it was trained on blocks like `bc`.
 VqvaeModel loadVqvaeRun(const std::filesystem::path& run, const BlockSetConfig& bc, const std::string& device);
 
 struct ObjectRequest {
@@ -49,8 +50,9 @@ struct ObjectSample {
 // A trained LDM with its VQ-VAE and resolved config.
 class LdmRun {
  public:
-  // `vqvae` empty: the VQ-VAE run recorded in the checkpoint.
-  static LdmRun load(const std::filesystem::path& run, const std::filesystem::path& vqvae = {},
+  // `model`: a train-ldm run, a model package or a checkpoint (resolveModelFiles);
+  // `vqvae` empty: the package's VQ-VAE, else the run recorded in the checkpoint.
+  static LdmRun load(const std::filesystem::path& model, const std::filesystem::path& vqvae = {},
                      const std::string& device = "cpu");
 
   // Throws ConfigError when the blocks' K, voxel size or classes differ from training.

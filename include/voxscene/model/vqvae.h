@@ -91,6 +91,9 @@ class VqvaeModel {
   // Checkpoint: weights, EMA codebook state, optimiser state, step and `extra_json`
   // (the trainer's resolved config), one file written atomically.
   void save(const std::filesystem::path& file, const std::string& extra_json = "{}") const;
+  // Weights only (float16 parameters, buffers as they are, no optimiser): what a
+  // shipped model holds. load() reads both kinds.
+  void saveWeights(const std::filesystem::path& file, const std::string& extra_json = "{}") const;
   // Restores a checkpoint of a model of the same shape; returns its extra_json.
   // Throws IoError / FormatError naming the file.
   std::string load(const std::filesystem::path& file);

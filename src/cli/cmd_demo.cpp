@@ -1,0 +1,34 @@
+// `voxscene demo --out DIR`: the README's first command after the build.
+#include <cstdio>
+#include <iostream>
+
+#include "cli/command.h"
+#include "voxscene/demo/demo.h"
+
+namespace voxscene::cli {
+
+Action setupDemo(CLI::App& sub, const CommonOptions& common) {
+  auto opt = std::make_shared<DemoOptions>();
+  sub.add_option("--out", opt->out, "Output folder (one folder an example, one a scene)")->required();
+  sub.add_option("--examples", opt->examples, "Folder of anchors files (default data/examples)");
+  sub.add_option("--models", opt->models, "Folder of model packages (default data/models)");
+  sub.add_option("--cad", opt->cad, "CAD folder (default data/cad, imported from the installed catalogs if missing)");
+  sub.add_option("--only", opt->only, "Only these examples (file stems: bedroom, shelf, ...)");
+  return [opt, &common] {
+    opt->seed = common.seed;
+    opt->threads = common.threads;
+    opt->device = common.device;
+    const DemoResult r = runDemo(*opt);
+    std::printf("\n%-12s %-40s %8s %8s  %s\n", "example", "scene", "placed", "seconds", "outputs");
+    for (const auto& s : r.scenes) {
+      std::printf("%-12s %-40s %4zu/%-3zu %8.1f  %s\n", s.example.c_str(), s.scene_id.c_str(), s.placed, s.objects,
+                  s.seconds, s.glb.string().c_str());
+      for (const auto& p : s.pngs) std::printf("%75s  %s\n", "", p.string().c_str());
+    }
+    std::printf("\n%zu scenes in %.1f s (set-up: CAD folder and asset index %.1f s). Open the scene.glb files in "
+                "any glTF viewer (e.g. Blender, https://gltf-viewer.donmccurdy.com).\n",
+                r.scenes.size(), r.seconds, r.setup_seconds);
+  };
+}
+
+}  // namespace voxscene::cli
