@@ -1,6 +1,8 @@
+// `voxscene evaluate`: the paper's metrics over result folders (eval/evaluate.h).
 #include <iostream>
 
 #include "cli/command.h"
+#include "voxscene/error.h"
 #include "voxscene/eval/evaluate.h"
 #include "voxscene/io/json_io.h"
 
@@ -12,9 +14,24 @@ Action setupEvaluate(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--results", opt->results, "A result folder, or a folder of them")->required();
   sub.add_option("--pitch", opt->pitch, "Evaluation voxel pitch s_e in metres (default 0.02 rooms, 0.012 shelves)");
   sub.add_option("--eta", opt->eta, "Floor-plan tolerance in metres");
+  sub.add_option("--gt", opt->gt,
+                 "Ground-truth result folder(s) (voxscene gt-result), matched by scene_id: gt_iou, gt_top1, "
+                 "gt_centre_error, gt_size_error")
+      ->check(CLI::ExistingDirectory);
+  sub.add_option("--future", opt->future,
+                 "3D-FUTURE folder: true meshes of ground-truth objects known only by gt_model_id (with --gt)")
+      ->check(CLI::ExistingDirectory);
+  sub.add_option("--llm-bundle", opt->llm_bundle,
+                 "Write the LLM assessment bundle (front render, four JSON blocks, prompt.txt) of every shelf scene "
+                 "here");
+  sub.add_option("--llm-image-size", opt->bundle.image_size, "Side of the bundle's front render in pixels")
+      ->check(CLI::Range(16, 16384));
+  // FID/KID/KL (`--inception FILE`) are added here by the image-metrics module.
   sub.add_option("--out", *out, "metrics.json to write")->required();
   return [opt, out, &common] {
+    if (!opt->future.empty() && opt->gt.empty()) throw ConfigError("evaluate: --future needs --gt");
     opt->threads = common.threads;
+    opt->bundle.threads = common.threads;
     const EvaluateResult r = evaluateResults(*opt);
     writeJsonFileAtomic(*out, r.toJson());
     std::cout << r.summary.dump() << "\n";

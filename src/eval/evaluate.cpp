@@ -8,6 +8,7 @@
 
 #include "voxscene/error.h"
 #include "voxscene/eval/geometry_metrics.h"
+#include "voxscene/io/future_db.h"
 #include "voxscene/io/obj_io.h"
 #include "voxscene/io/result_folder.h"
 #include "voxscene/util/progress.h"
@@ -48,6 +49,27 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? 0.0 : s / static_cast<double>(v.size());
 }
 
+// The compared view of a scene's objects (gt_metrics.h); `meshes[k]` is the placed mesh
+// of objects[`evaluated[k]`].
+std::vector<ComparedObject> comparedObjects(const ResultScene& scene, const std::vector<Mesh>& meshes,
+                                            const std::vector<std::size_t>& evaluated) {
+  std::vector<ComparedObject> out;
+  std::map<std::size_t, std::size_t> mesh_of;
+  for (std::size_t k = 0; k < evaluated.size(); ++k) mesh_of[evaluated[k]] = k;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const ResultObject& o = scene.objects[i];
+    ComparedObject c;
+    c.index = o.index;
+    c.category = o.category;
+    c.placed = o.status == ResultStatus::kPlaced;
+    c.box = o.box;
+    if (o.asset) c.model_id = o.asset->model_id;
+    if (auto it = mesh_of.find(i); it != mesh_of.end()) c.mesh = std::make_shared<const Mesh>(meshes[it->second]);
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
 }  // namespace
 
 Json EvaluateResult::toJson() const {
@@ -55,11 +77,17 @@ Json EvaluateResult::toJson() const {
   for (const auto& s : scenes) {
     Json j = {{"scene_id", s.scene_id}, {"room_type", s.room_type}, {"objects", s.objects},
               {"placed", s.placed},     {"evaluated", s.evaluated}, {"I_p", s.I_p},
-              {"OR", s.OR}};
-    if (s.room_type != "shelf") {
-      j["R_o"] = s.R_o;
+              {"OR", s.OR},             {"R_o", s.R_o}};
+    if (s.room_type == "shelf") {
+      j["R_s"] = s.R_s;
+      j["R_f"] = s.R_f;
+      j["contained"] = s.contained;
+      j["spilled"] = s.spilled;
+    } else {
       j["R_vo"] = s.R_vo;
     }
+    if (s.gt) j.update(s.gt->toJson(true));
+    if (!s.llm_bundle.empty()) j["llm_bundle"] = s.llm_bundle;
     sc.push_back(j);
   }
   return {{"scenes", sc}, {"summary", summary}};
@@ -67,11 +95,17 @@ Json EvaluateResult::toJson() const {
 
 EvaluateResult evaluateResults(const EvaluateOptions& opt) {
   const auto folders = listResultFolders(opt.results);
+  std::map<std::string, fs::path> gt_folders;
+  if (!opt.gt.empty()) gt_folders = indexGtFolders(opt.gt);
+  std::optional<FutureDatabase> future;
+  if (!opt.future.empty()) future.emplace(FutureDatabase::open(opt.future));
   MeshCache meshes;
   EvaluateResult res;
   std::map<std::string, std::set<std::string>> models_per_class;
   std::map<std::string, int> instances_per_class;
-  int failed = 0;
+  int failed = 0, gt_missing = 0, gt_failed = 0, bundle_failed = 0;
+  GtMetrics gt_total;
+  std::vector<std::string> bundles;
   Progress progress("evaluate", folders.size());
   for (const auto& folder : folders) {
     progress.step();
@@ -80,18 +114,23 @@ EvaluateResult evaluateResults(const EvaluateOptions& opt) {
       const ResultScene scene = readResultObjects(objects_json);
       const bool shelf = scene.room_type == "shelf";
       const float pitch = opt.pitch > 0.f ? opt.pitch : (shelf ? 0.012f : 0.02f);
+      const Lattice lattice{pitch, glm::vec3(0.f)};
       SceneMetrics m;
       m.scene_id = scene.scene_id;
       m.room_type = scene.room_type;
       m.objects = static_cast<int>(scene.objects.size());
+      // The placed CAD meshes in the room frame; evaluated[k]: the object of placed[k].
       std::vector<Mesh> placed;
-      for (const auto& o : scene.objects) {
+      std::vector<std::size_t> evaluated;
+      for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        const ResultObject& o = scene.objects[i];
         if (o.status != ResultStatus::kPlaced) continue;
         ++m.placed;
         if (!o.asset || !o.matrix) continue;
         Mesh mesh = *meshes.get(resolveResultPath(objects_json, o.asset->path));
         mesh.transform(*o.matrix);
         placed.push_back(std::move(mesh));
+        evaluated.push_back(i);
         models_per_class[o.category].insert(o.asset->model_id);
         ++instances_per_class[o.category];
       }
@@ -100,31 +139,80 @@ EvaluateResult evaluateResults(const EvaluateOptions& opt) {
         spdlog::warn("{}: {} placed objects have no retrieved asset and are not evaluated", scene.scene_id,
                      m.placed - m.evaluated);
       const auto solids = solidVoxelSets(placed, pitch, opt.threads);
-      const CollisionMetrics c = collisionMetrics(solids);
-      m.I_p = 1e3 * c.I_p;
-      m.OR = 1e3 * c.OR;
-      if (!shelf && !scene.floor.empty()) {
-        const FloorMetrics f = floorMetrics(solids, Lattice{pitch, glm::vec3(0.f)}, normalisePolygon(scene.floor), opt.eta);
-        m.R_o = f.R_o;
-        m.R_vo = f.R_vo;
+
+      if (shelf) {
+        // Shelves: the shelf volume, its boards, and collisions among the contained objects.
+        const ShelfMetrics s = shelfMetrics(shelfGeometryFromResult(scene, objects_json), placed, solids, lattice,
+                                            opt.shelf);
+        m.I_p = 1e3 * s.I_p;
+        m.OR = 1e3 * s.OR;
+        m.R_o = s.R_o;
+        m.R_s = s.R_s;
+        m.R_f = s.R_f;
+        m.contained = static_cast<int>(s.contained);
+        for (const auto& v : s.verdicts) m.spilled += v.spill;
+      } else {
+        const CollisionMetrics c = collisionMetrics(solids);
+        m.I_p = 1e3 * c.I_p;
+        m.OR = 1e3 * c.OR;
+        if (!scene.floor.empty()) {
+          const FloorMetrics f = floorMetrics(solids, lattice, normalisePolygon(scene.floor), opt.eta);
+          m.R_o = f.R_o;
+          m.R_vo = f.R_vo;
+        }
       }
-      res.scenes.push_back(m);
+
+      if (!opt.gt.empty()) {
+        const auto it = gt_folders.find(scene.scene_id);
+        if (it == gt_folders.end()) {
+          spdlog::warn("{}: no ground truth with scene_id {} in {}", objects_json.string(), scene.scene_id,
+                       opt.gt.string());
+          ++gt_missing;
+        } else {
+          try {
+            const auto truth = readGtObjects(it->second, future ? &*future : nullptr);
+            m.gt = gtMetrics(comparedObjects(scene, placed, evaluated), truth, pitch, opt.threads,
+                             objects_json.string() + " vs " + it->second.string());
+            gt_total += *m.gt;
+          } catch (const Error& e) {
+            spdlog::error("{}: ground truth: {}", folder.string(), e.what());
+            ++gt_failed;
+          }
+        }
+      }
+
+      if (!opt.llm_bundle.empty() && shelf) {
+        try {
+          m.llm_bundle = writeLlmBundle(objects_json, opt.llm_bundle, opt.bundle).string();
+          bundles.push_back(scene.scene_id);
+        } catch (const Error& e) {
+          spdlog::error("{}: LLM bundle: {}", folder.string(), e.what());
+          ++bundle_failed;
+        }
+      }
+      res.scenes.push_back(std::move(m));
     } catch (const Error& e) {
       spdlog::error("{}: {}", folder.string(), e.what());
       ++failed;
     }
   }
   progress.done();
+  if (!opt.llm_bundle.empty()) writeLlmBundleIndex(opt.llm_bundle, bundles);
 
-  std::vector<double> ip, orr, ro, rvo;
+  std::vector<double> ip, orr, ro, rvo, rs, rf;
   for (const auto& s : res.scenes) {
     ip.push_back(s.I_p);
     orr.push_back(s.OR);
-    if (s.room_type != "shelf") {
-      ro.push_back(s.R_o);
+    ro.push_back(s.R_o);
+    if (s.room_type == "shelf") {
+      rs.push_back(s.R_s);
+      rf.push_back(s.R_f);
+    } else {
       rvo.push_back(s.R_vo);
     }
   }
+  if (!rs.empty() && !rvo.empty())
+    spdlog::warn("evaluate: rooms and shelves in one run; summary R_o averages the floor-plan and the shelf version");
   std::size_t unique = 0, total = 0;
   for (const auto& [cls, models] : models_per_class) unique += models.size();
   for (const auto& [cls, n] : instances_per_class) total += static_cast<std::size_t>(n);
@@ -132,11 +220,27 @@ EvaluateResult evaluateResults(const EvaluateOptions& opt) {
                  {"failed", failed},
                  {"I_p", mean(ip)},
                  {"OR", mean(orr)},
+                 {"R_o", mean(ro)},
                  {"CD", total ? static_cast<double>(unique) / static_cast<double>(total) : 0.0},
-                 {"units", "I_p and OR x 10^3 (mean over scenes); R_o, R_vo fractions (mean over scenes)"}};
-  if (!ro.empty()) {
-    res.summary["R_o"] = mean(ro);
-    res.summary["R_vo"] = mean(rvo);
+                 {"units",
+                  "I_p and OR x 10^3 (shelves: over contained objects), R_o, R_vo, R_s, R_f fractions; all means "
+                  "over scenes"}};
+  if (!rvo.empty()) res.summary["R_vo"] = mean(rvo);
+  if (!rs.empty()) {
+    res.summary["R_s"] = mean(rs);
+    res.summary["R_f"] = mean(rf);
+  }
+  if (!opt.gt.empty()) {
+    res.summary.update(gt_total.toJson(false));
+    res.summary["gt_missing"] = gt_missing;
+    res.summary["gt_failed"] = gt_failed;
+    res.summary["gt_units"] =
+        "gt_iou, gt_top1 fractions, gt_centre_error (L2 of box centres) and gt_size_error (mean per-axis |full "
+        "extent difference|) metres; means over all compared objects";
+  }
+  if (!opt.llm_bundle.empty()) {
+    res.summary["llm_bundles"] = bundles.size();
+    res.summary["llm_bundle_failed"] = bundle_failed;
   }
   return res;
 }
