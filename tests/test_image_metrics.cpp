@@ -17,7 +17,9 @@
 #include <random>
 
 #include "voxscene/error.h"
+#include "voxscene/eval/distribution_metrics.h"
 #include "voxscene/eval/image_metrics.h"
+#include "voxscene/io/result_folder.h"
 #include "voxscene/render/image.h"
 
 namespace fs = std::filesystem;
@@ -315,4 +317,61 @@ TEST_CASE("image metrics: TorchScript features of PNGs", "[image_metrics]") {
     CHECK_THROWS_AS(inception.features({tmp.path / "nowhere.png"}), IoError);
     CHECK_THROWS_WITH(inception.features({tmp.path / "nowhere.png"}), Catch::Contains("nowhere.png"));
   }
+}
+
+TEST_CASE("distribution metrics: KL of placed classes, FID/KID of top-down renders", "[image_metrics][eval]") {
+  TempDir tmp("distribution");
+  // Two bedrooms as results and as ground truth: the results place two beds and a
+  // wardrobe, the truth a bed, a wardrobe and a nightstand.
+  auto scene = [](const std::string& id, const std::vector<std::pair<std::string, float>>& objects) {
+    ResultScene s;
+    s.scene_id = id;
+    s.room_type = "bedroom";
+    s.floor = {{-2.f, -2.f}, {2.f, -2.f}, {2.f, 2.f}, {-2.f, 2.f}};
+    for (const auto& [cls, x] : objects) {
+      ResultObject o;
+      o.index = static_cast<int>(s.objects.size());
+      o.category = cls;
+      o.anchor.position = {x, 0.4f, 0.f};
+      o.anchor.size = {0.4f, 0.4f, 0.6f};
+      o.box = o.anchor;
+      s.objects.push_back(o);
+    }
+    return s;
+  };
+  const std::vector<fs::path> res = {tmp.path / "res" / "a", tmp.path / "res" / "b"};
+  const std::vector<fs::path> gt = {tmp.path / "gt" / "a", tmp.path / "gt" / "b"};
+  writeResultObjects(res[0] / "objects.json", scene("a", {{"double_bed", -1.f}, {"wardrobe", 1.f}}));
+  writeResultObjects(res[1] / "objects.json", scene("b", {{"double_bed", 0.f}}));
+  writeResultObjects(gt[0] / "objects.json", scene("a", {{"double_bed", -1.f}, {"wardrobe", 1.f}}));
+  writeResultObjects(gt[1] / "objects.json", scene("b", {{"nightstand", 0.5f}}));
+
+  DistributionOptions opt;
+  opt.renders = tmp.path / "renders";
+  Json j = distributionMetrics(res, gt, opt);
+  // P = (1/3 bed, 1/3 wardrobe, 1/3 nightstand), Q = (2/3 bed, 1/3 wardrobe, 0).
+  const double e = 1e-6, third = 1.0 / 3;
+  const double kl = third * (std::log(third + e) - std::log(2 * third + e)) +
+                    third * (std::log(third + e) - std::log(third + e)) + third * (std::log(third + e) - std::log(e));
+  CHECK(j.at("KL").get<double>() == Approx(kl).epsilon(1e-9));
+  CHECK_FALSE(j.contains("FID"));
+
+  saveTiny(tmp.path / "tiny.pt");
+  opt.inception = tmp.path / "tiny.pt";
+  opt.image_size = 64;
+  opt.kid_subsets = 4;
+  j = distributionMetrics(res, gt, opt);
+  CHECK(j.at("fid_images").at("generated") == 2);
+  CHECK(j.at("fid_images").at("real") == 2);
+  CHECK(fs::exists(opt.renders / "generated" / "a.png"));
+  CHECK(fs::exists(opt.renders / "real" / "b.png"));
+  const double fid = j.at("FID").get<double>();
+  CHECK(fid > 1.0);
+  // The same set on both sides: FID ≈ 0 (two samples of squared pixel values: the
+  // rank-deficient covariances leave rounding of a few 1e-2 on values of 1e4).
+  opt.real_pngs = opt.renders / "generated";
+  CHECK(std::abs(distributionMetrics(res, gt, opt).at("FID").get<double>()) < 1e-3 * fid);
+  // Neither real images nor ground truth: a clear error.
+  opt.real_pngs.clear();
+  CHECK_THROWS_AS(distributionMetrics(res, {}, opt), ConfigError);
 }

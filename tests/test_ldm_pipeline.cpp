@@ -9,6 +9,7 @@
 #include "voxscene/blocks/blocks_job.h"
 #include "voxscene/error.h"
 #include "voxscene/generate/generate_job.h"
+#include "voxscene/model/model_package.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/result_folder.h"
 #include "voxscene/model/ldm_trainer.h"
@@ -143,5 +144,27 @@ TEST_CASE("LDM pipeline on the tiny fixture: train, resume, refuse, evaluate, ge
   go.jobs = 2;
   CHECK(runGenerateJob({scene, second}, go).generated == 2);
   CHECK(readInstanceGridVdb(root / "gen3" / "tiny" / "layout.vdb").ids().data == layout.ids().data);
+
+  // A model package (float16 weights only) generates like the run it was exported from,
+  // and is found by room type where no --model is given.
+  ExportModelOptions xo;
+  xo.ldm_run = root / "ldm";
+  xo.out = root / "models" / "tiny_bedroom";
+  xo.room_types = {"bedroom"};
+  const Json info = exportModelPackage(xo);
+  CHECK(info.at("ldm").at("steps").get<int>() == 4);
+  CHECK(info.at("vqvae").at("steps").get<int>() == 2);
+  CHECK(info.at("ldm").at("training").contains("records"));
+  CHECK(fs::file_size(xo.out / "ldm.pt") < fs::file_size(root / "ldm" / "checkpoint.pt") / 3);
+  CHECK(defaultModelFor("bedroom", root / "models") == xo.out);
+  CHECK_THROWS_WITH(defaultModelFor("shelf", root / "models"), Catch::Contains("tiny_bedroom (bedroom)"));
+  go.out = root / "gen4";
+  go.jobs = 1;
+  go.model = xo.out;
+  CHECK(runGenerateJob({scene}, go).generated == 1);
+  const InstanceGrid packaged = readInstanceGridVdb(root / "gen4" / "tiny" / "layout.vdb");
+  std::size_t same = 0, n = packaged.ids().data.size();
+  for (std::size_t i = 0; i < n; ++i) same += packaged.ids().data[i] == layout.ids().data[i];
+  CHECK(same >= n * 99 / 100);  // float16 rounding may move a few voxels, not the layout
   fs::remove_all(root);
 }

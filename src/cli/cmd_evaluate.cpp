@@ -26,11 +26,22 @@ Action setupEvaluate(CLI::App& sub, const CommonOptions& common) {
                  "here");
   sub.add_option("--llm-image-size", opt->bundle.image_size, "Side of the bundle's front render in pixels")
       ->check(CLI::Range(16, 16384));
-  // FID/KID/KL (`--inception FILE`) are added here by the image-metrics module.
+  sub.add_option("--inception", opt->distribution.inception,
+                 "Inception TorchScript file (e.g. clean-fid's inception-2015-12-05.pt): FID and KID of the 256² "
+                 "top-down renders against --fid-real or the --gt folders' renders")
+      ->check(CLI::ExistingFile);
+  sub.add_option("--fid-real", opt->distribution.real_pngs,
+                 "Folder of real top-down PNGs for FID/KID (default: renders of the --gt folders)")
+      ->check(CLI::ExistingDirectory);
   sub.add_option("--out", *out, "metrics.json to write")->required();
   return [opt, out, &common] {
     if (!opt->future.empty() && opt->gt.empty()) throw ConfigError("evaluate: --future needs --gt");
     opt->threads = common.threads;
+    opt->distribution.threads = common.threads;
+    opt->distribution.device = common.device;
+    // The renders FID/KID are computed on, kept beside metrics.json for a look.
+    const std::filesystem::path o(*out);
+    opt->distribution.renders = o.parent_path() / (o.stem().string() + "_topdown");
     opt->bundle.threads = common.threads;
     const EvaluateResult r = evaluateResults(*opt);
     writeJsonFileAtomic(*out, r.toJson());

@@ -19,7 +19,7 @@ const std::vector<Command>& commandTable() {
       {"voxelize", "Voxelize 3D-FRONT rooms into OpenVDB instance grids", setupVoxelize},
       {"synth", "Synthetic 3D-FRONT scenes and anchors furnished from a CAD folder", setupSynth},
       {"voxelize-mesh", "Voxelize one mesh into an OpenVDB occupancy grid", setupVoxelizeMesh},
-      {"evaluate", "The paper's metrics over result folders (I_p, OR, R_o, R_vo, CD)", setupEvaluate},
+      {"evaluate", "The paper's metrics over result folders (I_p, OR, R_o, R_vo, CD, R_s, R_f, GT, KL, FID, KID)", setupEvaluate},
       {"render", "Render a scene, result folder or voxel grid to PNG (top, front, persp)", setupRender},
       {"retrieve", "Retrieve CAD models for the objects of result folders (Soft Chamfer)", setupRetrieve},
       {"gt-result", "Turn voxelized ground-truth rooms into result folders (to measure retrieval)", setupGtResult},

@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "voxscene/error.h"
+#include "voxscene/eval/distribution_metrics.h"
 #include "voxscene/eval/geometry_metrics.h"
 #include "voxscene/io/future_db.h"
 #include "voxscene/io/obj_io.h"
@@ -106,6 +107,7 @@ EvaluateResult evaluateResults(const EvaluateOptions& opt) {
   int failed = 0, gt_missing = 0, gt_failed = 0, bundle_failed = 0;
   GtMetrics gt_total;
   std::vector<std::string> bundles;
+  std::vector<fs::path> evaluated_folders, matched_gt;  // for the distribution metrics
   Progress progress("evaluate", folders.size());
   for (const auto& folder : folders) {
     progress.step();
@@ -191,6 +193,8 @@ EvaluateResult evaluateResults(const EvaluateOptions& opt) {
         }
       }
       res.scenes.push_back(std::move(m));
+      evaluated_folders.push_back(folder);
+      if (auto g = gt_folders.find(scene.scene_id); g != gt_folders.end()) matched_gt.push_back(g->second.filename() == "objects.json" ? g->second.parent_path() : g->second);
     } catch (const Error& e) {
       spdlog::error("{}: {}", folder.string(), e.what());
       ++failed;
@@ -238,6 +242,8 @@ EvaluateResult evaluateResults(const EvaluateOptions& opt) {
         "gt_iou, gt_top1 fractions, gt_centre_error (L2 of box centres) and gt_size_error (mean per-axis |full "
         "extent difference|) metres; means over all compared objects";
   }
+  if (!matched_gt.empty() || !opt.distribution.inception.empty())
+    res.summary.update(distributionMetrics(evaluated_folders, matched_gt, opt.distribution));
   if (!opt.llm_bundle.empty()) {
     res.summary["llm_bundles"] = bundles.size();
     res.summary["llm_bundle_failed"] = bundle_failed;

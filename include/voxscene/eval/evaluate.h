@@ -18,8 +18,9 @@
 //   CD = Σ_c (n_c / N) · (u_c / n_c) = (Σ_c u_c) / N,
 // with n_c the placed instances of class c, u_c the distinct CAD models among them and
 // N = Σ_c n_c: the class-frequency-weighted utilisation of unique models.
-// Not here: FID/KID/KL on top-down renders (`--inception FILE`), which belong to an
-// image-metrics module of their own; EvaluateOptions keeps their place below.
+//  - over all scenes (distribution_metrics.h): KL of the class frequencies against the
+//    GT folders (with `gt`), FID and KID of the top-down renders (with an Inception
+//    TorchScript file).
 #pragma once
 
 #include <filesystem>
@@ -27,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "voxscene/eval/distribution_metrics.h"
 #include "voxscene/eval/gt_metrics.h"
 #include "voxscene/eval/llm_bundle.h"
 #include "voxscene/eval/shelf_metrics.h"
@@ -47,7 +49,8 @@ struct EvaluateOptions {
   // LLM assessment bundles of the shelf scenes are written here; empty: none.
   std::filesystem::path llm_bundle;
   LlmBundleOptions bundle;
-  // Reserved: `inception` (FID/KID/KL on top-down renders) joins here with its module.
+  // KL (with `gt`), FID and KID (with an Inception file): distribution_metrics.h.
+  DistributionOptions distribution;
   int threads = 0;
 };
 

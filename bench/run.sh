@@ -1,0 +1,110 @@
+#!/usr/bin/env bash
+# One table of the project's speed and memory, next to the paper's Table S2 (M3D-Shelf,
+# one RTX 4090), its training table (peak memory, time per step) and SceneWeaver's
+# Table S3. Everything runs here, on the shipped models (data/models) and on synthetic
+# scenes the models never saw (seed 99):
+#   - voxelization: bench/voxelize.sh (72 catalog models, 64 voxels, 1 thread), median ms;
+#   - generation: `generate` on N shelves and N bedrooms (jitter anchors), s/object,
+#     s/scene, peak RSS; retrieval: `retrieve` on those results, 1 thread, ms/object;
+#     end to end = generation + retrieval per scene;
+#   - training: 10 steps of train-vqvae and train-ldm with the CPU defaults
+#     (configs/shelf_cpu.json) and 2 steps with the paper's 64^3 settings
+#     (configs/paper_shelf.json), peak RSS and s/step.
+#   bench/run.sh [N scenes per room type (default 10)] [WORK (default /tmp/voxscene_bench_run)]
+# Env: BUILD_DIR (build/), THREADS (torch threads; default: all cores), SKIP_PAPER=1
+# skips the 64^3 training rows. Run it on an idle machine: timings are noisy under load.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${BUILD_DIR:-$root/build}"
+n="${1:-10}"
+work="${2:-/tmp/voxscene_bench_run}"
+threads="${THREADS:-0}"
+vs="$build/voxscene"
+cad="$root/data/cad"
+[[ -x "$vs" ]] || { echo "bench/run.sh: $vs missing: run scripts/setup.sh" >&2; exit 1; }
+[[ -f "$cad/model_info.json" ]] || "$vs" --quiet assets import-sh3d --out "$cad" >&2
+ninja -C "$build" voxscene_bench_voxelize >&2
+rm -rf "$work" && mkdir -p "$work"
+tm() { /usr/bin/time -f "%M %e" -o "$1" "${@:2}"; }  # peak RSS KiB, wall seconds
+
+# Voxelization.
+"$build/bench/voxscene_bench_voxelize" > "$work/voxelize.txt"
+
+# Scenes the shipped models never saw; their retrieval index.
+"$vs" --quiet --threads "$threads" assets index --future "$cad" --config "$root/configs/room_cpu.json" \
+  --out "$work/cad.vsidx" >&2
+for room in shelf bedroom; do
+  "$vs" --quiet synth --room-type "$room" --count "$n" --seed 99 --future "$cad" --out "$work/synth_$room" >&2
+  tm "$work/gen_$room.time" "$vs" --quiet --threads "$threads" generate \
+    --anchors "$work/synth_$room/anchors/jitter.json" --out "$work/gen_$room" > "$work/gen_$room.json"
+  tm "$work/ret_$room.time" "$vs" --quiet --threads 1 retrieve --result "$work/gen_$room" \
+    --index "$work/cad.vsidx" > "$work/ret_$room.json"
+done
+
+# Training memory and time per step: the CPU defaults, then the paper's 64^3 settings.
+train_rows() {  # name config steps [batch]
+  local name=$1 cfg=$2 steps=$3 d="$work/train_$1" batch=()
+  [[ -n "${4:-}" ]] && batch=(--batch "$4")
+  "$vs" --quiet --config "$cfg" voxelize --front "$work/synth_shelf/houses" --future "$work/synth_shelf/future" \
+    --room-type shelf --out "$d/rooms" >&2
+  "$vs" --quiet --config "$cfg" blocks --rooms "$d/rooms" --out "$d/blocks" >&2
+  tm "$d/vq.time" "$vs" --quiet --threads "$threads" --config "$cfg" train-vqvae --data "$d/blocks" \
+    --out "$d/vq" --steps "$steps" "${batch[@]}" > "$d/vq.json"
+  tm "$d/ldm.time" "$vs" --quiet --threads "$threads" --config "$cfg" train-ldm --data "$d/blocks" \
+    --vqvae "$d/vq" --out "$d/ldm" --steps "$steps" "${batch[@]}" > "$d/ldm.json"
+}
+train_rows cpu "$root/configs/shelf_cpu.json" 10
+[[ -n "${SKIP_PAPER:-}" ]] || train_rows paper "$root/configs/paper_shelf.json" 2 4  # the paper's batch
+
+python3 - "$work" "$n" <<'PY'
+import json, os, re, sys
+w, n = sys.argv[1], int(sys.argv[2])
+def rss_s(path):
+    kib, sec = open(path).read().split()[-2:]
+    return int(kib) / 1024, float(sec)
+cpu = "unknown"
+for line in open("/proc/cpuinfo"):
+    if line.startswith("model name"):
+        cpu = line.split(":", 1)[1].strip(); break
+load = open("/proc/loadavg").read().split()[0]
+print(f"machine: {os.cpu_count()} cores, {cpu}, {os.sysconf('SC_PAGE_SIZE') * os.sysconf('SC_PHYS_PAGES') / 2**30:.0f} GiB, load {load} at the end; paper: one RTX 4090")
+vox = open(f"{w}/voxelize.txt").read()
+m = re.search(r"ours \(flood\+parity\)\s+([\d.]+)", vox)
+print()
+print(f"| {'stage':<40} | {'ours':>12} | {'paper (Table S2, 4090)':>22} | {'SceneWeaver (S3)':>16} |")
+print(f"| {'-'*40} | {'-'*12}: | {'-'*22}: | {'-'*16}: |")
+row = lambda a, b, c="", d="": print(f"| {a:<40} | {b:>12} | {c:>22} | {d:>16} |")
+row("voxelization, ms/model (64^3, 1 thread)", m.group(1) if m else "?", "", "")
+for room, paper in (("shelf", True), ("bedroom", False)):
+    g = json.load(open(f"{w}/gen_{room}.json"))
+    r = json.load(open(f"{w}/ret_{room}.json"))
+    grss, gsec = rss_s(f"{w}/gen_{room}.time")
+    rrss, rsec = rss_s(f"{w}/ret_{room}.time")
+    obj, sc = max(1, g["objects"]), max(1, g["generated"])
+    ret_obj = r["ms_per_object"] / 1e3
+    ret_sc = ret_obj * obj / sc
+    label = f"{room}s ({g['generated']} scenes, {g['objects']} objects)"
+    row(f"{label}: generation s/object", f"{g['seconds_per_object']:.2f}", "2.86" if paper else "", "")
+    row(f"{room}s: generation s/scene", f"{g['seconds_per_scene']:.2f}", "23.15" if paper else "", "")
+    row(f"{room}s: retrieval ms/object (1 thread)", f"{r['ms_per_object']:.2f}", "2500" if paper else "", "")
+    e2e = g["seconds_per_scene"] + ret_sc
+    row(f"{room}s: end to end s/scene", f"{e2e:.2f}", "43.41" if paper else "", "612.14" if paper else "")
+    row(f"{room}s: end to end s/object", f"{e2e * sc / obj:.2f}", "5.37" if paper else "", "107.58" if paper else "")
+    row(f"{room}s: generate peak RSS", f"{grss:.0f} MiB", "", "")
+    row(f"{room}s: placed / empty / rejected", f"{g['placed']}/{g['empty']}/{g['rejected']}", "", "")
+for name, label in (("cpu", "CPU defaults (32^3 blocks)"), ("paper", "paper settings (64^3 blocks)")):
+    d = f"{w}/train_{name}"
+    if not os.path.exists(f"{d}/ldm.time"):
+        continue
+    for model, paper_mem, paper_step in (("vq", "8.1 GiB", "0.12 s"), ("ldm", "12.8 GiB", "0.45 s")):
+        j = json.load(open(f"{d}/{model}.json"))
+        rss, sec = rss_s(f"{d}/{model}.time")
+        steps = max(1, j["last_step"] - j["first_step"])
+        kind = "VQ-VAE" if model == "vq" else "LDM"
+        row(f"train {kind}, {label}: peak RSS", f"{rss / 1024:.2f} GiB", paper_mem if name == "paper" else "", "")
+        row(f"train {kind}, {label}: s/step", f"{j['seconds'] / steps:.2f}", paper_step if name == "paper" else "", "")
+print()
+print("Paper rows: Table S2 (M3D-Shelf, 200 scenes, 1,617 objects, one RTX 4090) and the training table")
+print("(batch 4 at 64^3, as our paper rows); SceneWeaver: Table S3 (shelf population only). CPU-default rows
+use the configs' batches (VQ-VAE 8, LDM 16).")
+PY

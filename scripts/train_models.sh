@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Retrains the shipped models (data/models) from scratch with the project's own commands
+# on its own synthetic data, evaluates them and exports the packages:
+#   scripts/train_models.sh [bedroom|livingdining|shelf|all (default)] [OUT (default data/models)]
+# Data goes to data/gen/<name>, runs to runs/<name>; every step resumes, so a stopped
+# run continues where it was. Times on 2 cores: bedroom ~1 h 45 min, livingdining
+# ~1 h 15 min (its VQ-VAE starts from the bedroom one), shelf ~1 h.
+# Env: VOXSCENE (binary, default build/voxscene), THREADS (default 2).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+which=${1:-all}
+out=${2:-data/models}
+B=${VOXSCENE:-build/voxscene}
+T=${THREADS:-2}
+[ -d data/cad ] || $B assets import-sh3d --out data/cad
+
+# train NAME CONFIG ROOM_TYPES VQ_STEPS LDM_STEPS [VQ_INIT_RUN]
+train() {
+  local name=$1 cfg=$2 types=$3 vq_steps=$4 ldm_steps=$5 vq_init=${6:-}
+  local data=data/gen/$name/blocks vq=runs/vq_$name ldm=runs/ldm_$name
+  # A VQ-VAE may start from another run (living/dining rooms from the bedroom one).
+  if [[ -n $vq_init && ! -f $vq/checkpoint.pt ]]; then mkdir -p "$vq" && cp "$vq_init"/checkpoint.pt "$vq_init"/log.jsonl "$vq"/ && cp "$vq_init"/commands.txt "$vq"/ 2>/dev/null || true; fi
+  $B --threads "$T" --config "$cfg" train-vqvae --data "$data" --out "$vq" --steps "$vq_steps" --resume
+  $B --threads "$T" --config "$cfg" train-ldm --data "$data" --vqvae "$vq" --out "$ldm" --steps "$ldm_steps" --resume
+  mkdir -p "runs/val_$name"
+  $B --threads "$T" eval-vqvae --model "$vq" --data "$data" --max-blocks 400 > "runs/val_$name/eval_vqvae.json"
+  $B --threads "$T" eval-ldm --model "$ldm" --data "$data" --profile jitter --max-blocks 200 \
+    > "runs/val_$name/eval_ldm_jitter.json"
+  local rt=()
+  IFS=+ read -ra ts <<< "$types"
+  for t in "${ts[@]}"; do rt+=(--room-type "$t"); done
+  $B export-model --ldm "$ldm" --vqvae "$vq" --out "$out/$name" "${rt[@]}" \
+    --validation "runs/val_$name/eval_vqvae.json" --validation "runs/val_$name/eval_ldm_jitter.json"
+}
+
+if [[ $which == bedroom || $which == all || $which == livingdining ]]; then
+  bash scripts/make_blocks.sh bedroom 1200 data/gen/bedroom
+  [[ $which == livingdining ]] || train bedroom configs/room_cpu.json bedroom 2200 5000
+fi
+if [[ $which == livingdining || $which == all ]]; then
+  bash scripts/make_blocks.sh livingroom+diningroom 600 data/gen/livingdining
+  # The VQ-VAE fine-tunes the bedroom one (train it first: 2200 steps).
+  $B --threads "$T" --config configs/room_cpu.json train-vqvae --data data/gen/bedroom/blocks --out runs/vq_bedroom \
+    --steps 2200 --resume
+  train livingdining configs/room_cpu.json livingroom+diningroom 3000 3000 runs/vq_bedroom
+fi
+if [[ $which == shelf || $which == all ]]; then
+  bash scripts/make_blocks.sh shelf 400 data/gen/shelf configs/shelf_cpu.json
+  train shelf configs/shelf_cpu.json shelf 1500 2500
+fi
