@@ -111,7 +111,7 @@ TEST_CASE("evaluate --gt: per-scene and summary GT metrics against the folder of
   CHECK(sc["gt_iou"].get<double>() == Approx((1.0 + 1.0 / 3.0) / 2.0));
   CHECK(sc["gt_top1"].get<double>() == Approx(0.5));
   CHECK(sc["gt_centre_error"].get<double>() == Approx(0.25));
-  CHECK(sc["gt_size_error"].get<double>() == Approx(0.0).margin(1e-9));
+  CHECK(sc["gt_size_error"].get<double>() == Approx(0.0).margin(1e-6));
   CHECK(sc["gt_objects"].size() == 2);
   CHECK(j["summary"]["gt_iou"].get<double>() == Approx((1.0 + 1.0 / 3.0) / 2.0));
   CHECK(j["summary"]["gt_top1"].get<double>() == Approx(0.5));

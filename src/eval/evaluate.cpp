@@ -1,5 +1,6 @@
 #include "voxscene/eval/evaluate.h"
 
+#include <cmath>
 #include <map>
 #include <memory>
 #include <set>
@@ -50,10 +51,24 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? 0.0 : s / static_cast<double>(v.size());
 }
 
+// The box a retrieved model was fitted into (the inverse of boxFitMatrix): its raw
+// bounds' centre through the matrix, half extents scaled by the matrix's axes. This is
+// the box the placed CAD model stands for, whatever the result's `box` says (gt-result
+// --anchors keeps the true box there while size retrieval fits the model to the anchor).
+Box fittedBox(const glm::mat4& m, const Aabb& raw, const std::string& category) {
+  Box b;
+  b.category = category;
+  const glm::vec3 half = 0.5f * (raw.hi - raw.lo);
+  b.position = glm::vec3(m * glm::vec4(0.5f * (raw.lo + raw.hi), 1.f));
+  for (int k = 0; k < 3; ++k) b.size[k] = glm::length(glm::vec3(m[k])) * half[k];
+  b.angle = std::atan2(-m[0].z, m[0].x);
+  return b;
+}
+
 // The compared view of a scene's objects (gt_metrics.h); `meshes[k]` is the placed mesh
-// of objects[`evaluated[k]`].
+// of objects[`evaluated[k]`] and `raw[k]` its raw bounds.
 std::vector<ComparedObject> comparedObjects(const ResultScene& scene, const std::vector<Mesh>& meshes,
-                                            const std::vector<std::size_t>& evaluated) {
+                                            const std::vector<Aabb>& raw, const std::vector<std::size_t>& evaluated) {
   std::vector<ComparedObject> out;
   std::map<std::size_t, std::size_t> mesh_of;
   for (std::size_t k = 0; k < evaluated.size(); ++k) mesh_of[evaluated[k]] = k;
@@ -65,7 +80,10 @@ std::vector<ComparedObject> comparedObjects(const ResultScene& scene, const std:
     c.placed = o.status == ResultStatus::kPlaced;
     c.box = o.box;
     if (o.asset) c.model_id = o.asset->model_id;
-    if (auto it = mesh_of.find(i); it != mesh_of.end()) c.mesh = std::make_shared<const Mesh>(meshes[it->second]);
+    if (auto it = mesh_of.find(i); it != mesh_of.end()) {
+      c.mesh = std::make_shared<const Mesh>(meshes[it->second]);
+      c.box = fittedBox(*o.matrix, raw[it->second], o.category);
+    }
     out.push_back(std::move(c));
   }
   return out;
@@ -123,6 +141,7 @@ EvaluateResult evaluateResults(const EvaluateOptions& opt) {
       m.objects = static_cast<int>(scene.objects.size());
       // The placed CAD meshes in the room frame; evaluated[k]: the object of placed[k].
       std::vector<Mesh> placed;
+      std::vector<Aabb> raw_bounds;  // of placed[k] before its matrix
       std::vector<std::size_t> evaluated;
       for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const ResultObject& o = scene.objects[i];
@@ -130,6 +149,7 @@ EvaluateResult evaluateResults(const EvaluateOptions& opt) {
         ++m.placed;
         if (!o.asset || !o.matrix) continue;
         Mesh mesh = *meshes.get(resolveResultPath(objects_json, o.asset->path));
+        raw_bounds.push_back(mesh.bounds());
         mesh.transform(*o.matrix);
         placed.push_back(std::move(mesh));
         evaluated.push_back(i);
@@ -173,7 +193,7 @@ EvaluateResult evaluateResults(const EvaluateOptions& opt) {
         } else {
           try {
             const auto truth = readGtObjects(it->second, future ? &*future : nullptr);
-            m.gt = gtMetrics(comparedObjects(scene, placed, evaluated), truth, pitch, opt.threads,
+            m.gt = gtMetrics(comparedObjects(scene, placed, raw_bounds, evaluated), truth, pitch, opt.threads,
                              objects_json.string() + " vs " + it->second.string());
             gt_total += *m.gt;
           } catch (const Error& e) {

@@ -11,9 +11,9 @@
 //                   is placed with an asset mesh.
 //   gt_top1         share of pairs with a retrieved model and a known true model whose
 //                   retrieved model_id equals the true one.
-//   gt_centre_error ‖c_g − c_t‖₂, metres, of the box centres (generated: `box` of the
-//                   generated voxels; true: the ground-truth `box`), over placed pairs
-//                   with both boxes.
+//   gt_centre_error ‖c_g − c_t‖₂, metres, of the box centres (generated: the box its
+//                   CAD model was fitted into, from asset + matrix, else `box`; true:
+//                   the ground-truth `box`), over placed pairs with both boxes.
 //   gt_size_error   (1/3) Σ_axes |2h_g − 2h_t|, metres: the mean per-axis absolute error
 //                   of the full box extents (L1 over the axes / 3), in each box's own
 //                   canonical axes, same pairs as the centre error.
@@ -50,7 +50,7 @@ struct ComparedObject {
   std::string category;
   bool placed = true;                   // status "placed"
   std::optional<std::string> model_id;  // generated: the retrieved asset; true: the true model
-  std::optional<Box> box;               // generated: `box`; true: the ground-truth box
+  std::optional<Box> box;               // generated: the fitted box (evaluate.cpp); true: the GT box
   std::shared_ptr<const Mesh> mesh;     // placed in the room frame; nullptr: none
 };
 
