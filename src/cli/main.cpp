@@ -1,5 +1,6 @@
 // voxscene: one binary, subcommands from one table, errors caught once here.
 #include <cstdlib>
+#include <unistd.h>
 #include <iostream>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -9,8 +10,24 @@
 #include "voxscene/error.h"
 #include "voxscene/util/runtime.h"
 
+namespace {
+
+// libgomp (the OpenMP of libtorch's pool and of Debian's OpenBLAS build) lets idle
+// threads spin; with another job on the cores they spin against it, and batch-1
+// sampling ran 5-7x slower on two shared cores. Passive waiting fixes that. libgomp
+// reads OMP_WAIT_POLICY when it loads, before main, so set it and exec ourselves once;
+// a user's own OMP_WAIT_POLICY is kept.
+void preferPassiveOpenMp(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY")) return;
+  setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+  execv("/proc/self/exe", argv);  // returns only if it failed: run as we are
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace voxscene;
+  preferPassiveOpenMp(argv);
   // Diagnostics go to stderr; results go to stdout or files.
   spdlog::set_default_logger(spdlog::stderr_color_mt("voxscene"));
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");

@@ -60,6 +60,8 @@ std::string RuntimeReport::toString() const {
      << "\n"
      << "malloc: " << (malloc_tuned ? "M_MMAP_MAX=0, M_TRIM_THRESHOLD=1GiB [ok]" : "default [not tuned]")
      << "\n"
+     << "OpenMP wait policy: " << (std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "default (spinning)")
+     << "\n"
      << "CUDA: " << (cuda_available ? "available" : "not available (CPU build)");
   return os.str();
 }
