@@ -20,7 +20,7 @@ namespace {
 // or a slab far from the anchor (kFar). Requests are recorded.
 class OracleGenerator : public ObjectGenerator {
  public:
-  enum Kind { kBox, kEmpty, kFar };
+  enum Kind { kBox, kEmpty, kFar, kTopHalf };
   explicit OracleGenerator(Kind kind) : kind_(kind) {
     names_ = ClassTable::load("bedroom").classes();
     names_.push_back(kStructureClass);
@@ -42,9 +42,9 @@ class OracleGenerator : public ObjectGenerator {
         for (int a = 0; a < K; ++a) {
           const glm::vec3 p = (glm::vec3(a, b, c) - glm::vec3(K / 2.f - 0.5f)) * s;
           bool on = false;
-          if (kind_ == kBox)
+          if (kind_ == kBox || kind_ == kTopHalf)
             on = std::abs(p.x) <= target.box.size.x && std::abs(p.y) <= target.box.size.y &&
-                 std::abs(p.z) <= target.box.size.z;
+                 std::abs(p.z) <= target.box.size.z && (kind_ == kBox || p.y > 0.f);
           else if (kind_ == kFar)
             on = a >= K - 3;  // a slab at the block's +x edge
           if (on) out.state[block.offset(a, b, c)] = kBlockTarget;
@@ -134,6 +134,21 @@ TEST_CASE("generate: overlapping anchors, both placed, no shared voxel, the earl
   generateScene(room("x", {bed, stand}), o3, seeded);
   generateScene(room("x", {bed, stand}), o4, seeded);
   CHECK(o3.seeds == o4.seeds);
+}
+
+TEST_CASE("generate: an object whose anchor stands on the floor stands on it (legs not generated)", "[generate]") {
+  // A table anchor on the floor and a ceiling lamp; the oracle generates only the upper
+  // half of each (a table top without its legs).
+  const Box table = box("table", {0.f, 0.4f, 0.f}, {0.6f, 0.4f, 0.4f});
+  const Box lamp = box("ceiling_lamp", {1.2f, 2.5f, 1.2f}, {0.2f, 0.15f, 0.2f});
+  const OracleGenerator top(OracleGenerator::kTopHalf);
+  const GeneratedScene g = generateScene(room("t", {table, lamp}), top, {});
+  REQUIRE(g.placed == 2);
+  const Box tb = g.result.objects[0].box.value();
+  CHECK(tb.position.y - tb.size.y == Approx(0.f).margin(1e-5));  // reaches the floor
+  CHECK(tb.position.y + tb.size.y == Approx(0.8f).margin(0.15f));  // the top stays (band, voxel rounding)
+  const Box lb = g.result.objects[1].box.value();
+  CHECK(lb.position.y - lb.size.y > 2.f);  // the lamp still hangs
 }
 
 TEST_CASE("generate: rejection policy resamples, then marks empty or rejected with a reason", "[generate]") {

@@ -158,6 +158,17 @@ Box voxelBox(const std::vector<glm::ivec3>& voxels, const Lattice& L, const Box&
   return best;
 }
 
+// An anchor that stands on the floor keeps its object on the floor: legs thinner than a
+// voxel (tables, chairs) are often not generated, and a CAD model scaled into the box of
+// the top alone would float. The box then reaches down to y = 0 (the floor).
+void standOnFloor(Box& box, const Box& anchor, float voxel_size) {
+  if (anchor.position.y - anchor.size.y > 1.5f * voxel_size) return;  // hangs or stands on something
+  const float bottom = box.position.y - box.size.y, top = box.position.y + box.size.y;
+  if (bottom <= 0.f || top <= 0.f) return;
+  box.position.y = 0.5f * top;
+  box.size.y = 0.5f * top;
+}
+
 }  // namespace
 
 LdmGenerator::LdmGenerator(const LdmRun& run, std::string sampler, int steps)
@@ -272,6 +283,7 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
       ro.status = ResultStatus::kPlaced;
       ro.voxels = wb.voxels.size();
       ro.box = voxelBox(wb.voxels, g.lattice(), anchor, cfg.voxel.surface_band);
+      if (!scene.floor.empty()) standOnFloor(*ro.box, anchor, s);
       placed = true;
     }
     if (placed) {

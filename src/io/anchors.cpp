@@ -183,7 +183,8 @@ std::vector<AnchorScene> readAnchors(const fs::path& path, const AnchorReadOptio
   } catch (const Json::exception& e) {
     throw FormatError(path.string() + ": " + e.what());
   }
-  const fs::path dir = path.parent_path();
+  // Absolute, so that the paths stay right when copied into result folders elsewhere.
+  const fs::path dir = fs::absolute(path).parent_path();
   for (auto& s : scenes)
     for (auto& st : s.structure)
       if (fs::path(st.mesh).is_relative()) st.mesh = (dir / st.mesh).lexically_normal().string();

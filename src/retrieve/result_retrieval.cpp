@@ -178,6 +178,15 @@ int gtResultFromRoomFolder(const fs::path& room_dir, const fs::path& out, const 
     if (voxels == 0) r["reason"] = "no voxel in the ground-truth grid";
     objects.push_back(r);
   }
+  // The anchors' fixed geometry (a shelf's body): the room folder has none to give.
+  Json structure = Json::array();
+  if (anchors)
+    for (const auto& st : anchors->structure)
+      structure.push_back({{"category", st.category},
+                           {"mesh", st.mesh},
+                           {"position", {st.box.position.x, st.box.position.y, st.box.position.z}},
+                           {"size", {st.box.size.x, st.box.size.y, st.box.size.z}},
+                           {"angle", st.box.angle}});
   const Json result = {{"format", "voxscene-result"},
                        {"version", 1},
                        {"scene_id", requireString(s, "scene_id", w)},
@@ -185,7 +194,7 @@ int gtResultFromRoomFolder(const fs::path& room_dir, const fs::path& out, const 
                        {"voxel_size", requireKey(s, "voxel_size", w)},
                        {"floor", requireKey(s, "floor", w)},
                        {"height", requireKey(s, "height", w)},
-                       {"structure", Json::array()},
+                       {"structure", structure},
                        {"objects", objects}};
   if (!out.parent_path().empty()) fs::create_directories(out.parent_path());
   const fs::path tmp = temporaryPathFor(out);

@@ -45,7 +45,8 @@ ResultRetrievalStats retrieveResultFolder(const std::filesystem::path& dir, cons
 // under a temporary name and renamed into place (an existing `out` is replaced).
 // With `anchors` (the scene of an anchors file with the same scene_id, objects in the
 // room's order), `anchor` is that noisy anchor instead (what an upstream planner gives
-// `--method size`); a count or category mismatch is a FormatError naming both.
+// `--method size`) and the anchors' structure (a shelf's body) is copied; a count or
+// category mismatch is a FormatError naming both.
 // Returns the number of objects.
 int gtResultFromRoomFolder(const std::filesystem::path& room_dir, const std::filesystem::path& out,
                            const AnchorScene* anchors = nullptr);
