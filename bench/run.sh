@@ -8,8 +8,8 @@
 #     s/scene, peak RSS; retrieval: `retrieve` on those results, 1 thread, ms/object;
 #     end to end = generation + retrieval per scene;
 #   - training: 10 steps of train-vqvae and train-ldm with the CPU defaults
-#     (configs/shelf_cpu.json) and 2 steps with the paper's 64^3 settings
-#     (configs/paper_shelf.json), peak RSS and s/step.
+#     (configs/shelf_cpu.json) and with the paper's 64^3 settings
+#     (configs/paper_shelf.json: 4 steps of batch 4, the paper's), peak RSS and s/step.
 #   bench/run.sh [N scenes per room type (default 10)] [WORK (default /tmp/voxscene_bench_run)]
 # Env: BUILD_DIR (build/), THREADS (torch threads; default: all cores), SKIP_PAPER=1
 # skips the 64^3 training rows. Run it on an idle machine: timings are noisy under load.
@@ -54,7 +54,7 @@ train_rows() {  # name config steps [batch]
     --vqvae "$d/vq" --out "$d/ldm" --steps "$steps" "${batch[@]}" > "$d/ldm.json"
 }
 train_rows cpu "$root/configs/shelf_cpu.json" 10
-[[ -n "${SKIP_PAPER:-}" ]] || train_rows paper "$root/configs/paper_shelf.json" 2 4  # the paper's batch
+[[ -n "${SKIP_PAPER:-}" ]] || train_rows paper "$root/configs/paper_shelf.json" 4 4  # the paper's batch
 
 python3 - "$work" "$n" <<'PY'
 import json, os, re, sys
@@ -75,23 +75,23 @@ print(f"| {'stage':<40} | {'ours':>12} | {'paper (Table S2, 4090)':>22} | {'Scen
 print(f"| {'-'*40} | {'-'*12}: | {'-'*22}: | {'-'*16}: |")
 row = lambda a, b, c="", d="": print(f"| {a:<40} | {b:>12} | {c:>22} | {d:>16} |")
 row("voxelization, ms/model (64^3, 1 thread)", m.group(1) if m else "?", "", "")
-for room, paper in (("shelf", True), ("bedroom", False)):
+for room, rooms, paper in (("shelf", "shelves", True), ("bedroom", "bedrooms", False)):
     g = json.load(open(f"{w}/gen_{room}.json"))
     r = json.load(open(f"{w}/ret_{room}.json"))
     grss, gsec = rss_s(f"{w}/gen_{room}.time")
     rrss, rsec = rss_s(f"{w}/ret_{room}.time")
     obj, sc = max(1, g["objects"]), max(1, g["generated"])
-    ret_obj = r["ms_per_object"] / 1e3
-    ret_sc = ret_obj * obj / sc
-    label = f"{room}s ({g['generated']} scenes, {g['objects']} objects)"
+    ret_sc = rsec / sc  # the whole retrieve run: index load, meshes, scene.glb export
+    label = f"{rooms} ({g['generated']} scenes, {g['objects']} objects)"
     row(f"{label}: generation s/object", f"{g['seconds_per_object']:.2f}", "2.86" if paper else "", "")
-    row(f"{room}s: generation s/scene", f"{g['seconds_per_scene']:.2f}", "23.15" if paper else "", "")
-    row(f"{room}s: retrieval ms/object (1 thread)", f"{r['ms_per_object']:.2f}", "2500" if paper else "", "")
+    row(f"{rooms}: generation s/scene", f"{g['seconds_per_scene']:.2f}", "23.15" if paper else "", "")
+    row(f"{rooms}: retrieval ms/object (1 thread, ranking)", f"{r['ms_per_object']:.2f}", "", "")
+    row(f"{rooms}: retrieval s/object (1 thread, whole run)", f"{rsec / obj:.3f}", "2.50" if paper else "", "")
     e2e = g["seconds_per_scene"] + ret_sc
-    row(f"{room}s: end to end s/scene", f"{e2e:.2f}", "43.41" if paper else "", "612.14" if paper else "")
-    row(f"{room}s: end to end s/object", f"{e2e * sc / obj:.2f}", "5.37" if paper else "", "107.58" if paper else "")
-    row(f"{room}s: generate peak RSS", f"{grss:.0f} MiB", "", "")
-    row(f"{room}s: placed / empty / rejected", f"{g['placed']}/{g['empty']}/{g['rejected']}", "", "")
+    row(f"{rooms}: end to end s/scene", f"{e2e:.2f}", "43.41" if paper else "", "612.14" if paper else "")
+    row(f"{rooms}: end to end s/object", f"{e2e * sc / obj:.2f}", "5.37" if paper else "", "107.58" if paper else "")
+    row(f"{rooms}: generate peak RSS", f"{grss:.0f} MiB", "", "")
+    row(f"{rooms}: placed / empty / rejected", f"{g['placed']}/{g['empty']}/{g['rejected']}", "", "")
 for name, label in (("cpu", "CPU defaults (32^3 blocks)"), ("paper", "paper settings (64^3 blocks)")):
     d = f"{w}/train_{name}"
     if not os.path.exists(f"{d}/ldm.time"):
@@ -105,6 +105,6 @@ for name, label in (("cpu", "CPU defaults (32^3 blocks)"), ("paper", "paper sett
         row(f"train {kind}, {label}: s/step", f"{j['seconds'] / steps:.2f}", paper_step if name == "paper" else "", "")
 print()
 print("Paper rows: Table S2 (M3D-Shelf, 200 scenes, 1,617 objects, one RTX 4090) and the training table")
-print("(batch 4 at 64^3, as our paper rows); SceneWeaver: Table S3 (shelf population only). CPU-default rows
-use the configs' batches (VQ-VAE 8, LDM 16).")
+print("(batch 4 at 64^3, as our paper rows); SceneWeaver: Table S3 (shelf population only). CPU-default rows")
+print("use the configs' batches (VQ-VAE 8, LDM 16).")
 PY
