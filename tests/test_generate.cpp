@@ -141,9 +141,15 @@ TEST_CASE("generate: an object whose anchor stands on the floor stands on it (le
   // half of each (a table top without its legs).
   const Box table = box("table", {0.f, 0.4f, 0.f}, {0.6f, 0.4f, 0.4f});
   const Box lamp = box("ceiling_lamp", {1.2f, 2.5f, 1.2f}, {0.2f, 0.15f, 0.2f});
+  // A stool standing on the table: it rests on the table's voxels, not on the floor.
+  const Box stool = box("stool", {0.f, 1.0f, 0.f}, {0.15f, 0.2f, 0.15f});
   const OracleGenerator top(OracleGenerator::kTopHalf);
-  const GeneratedScene g = generateScene(room("t", {table, lamp}), top, {});
-  REQUIRE(g.placed == 2);
+  const GeneratedScene g = generateScene(room("t", {table, lamp, stool}), top, {});
+  REQUIRE(g.placed == 3);
+  const Box sb = g.result.objects[2].box.value();
+  const float table_top = static_cast<float>(g.grid.lattice().voxel_size) * 11;  // the 11th voxel layer ends at 0.825
+  CHECK(sb.position.y - sb.size.y == Approx(table_top).margin(0.08f));
+  CHECK(sb.position.y - sb.size.y > 0.6f);
   const Box tb = g.result.objects[0].box.value();
   CHECK(tb.position.y - tb.size.y == Approx(0.f).margin(1e-5));  // reaches the floor
   CHECK(tb.position.y + tb.size.y == Approx(0.8f).margin(0.15f));  // the top stays (band, voxel rounding)

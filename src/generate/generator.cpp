@@ -4,6 +4,7 @@
 #include <chrono>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <random>
 
 #include <spdlog/spdlog.h>
@@ -158,15 +159,33 @@ Box voxelBox(const std::vector<glm::ivec3>& voxels, const Lattice& L, const Box&
   return best;
 }
 
-// An anchor that stands on the floor keeps its object on the floor: legs thinner than a
-// voxel (tables, chairs) are often not generated, and a CAD model scaled into the box of
-// the top alone would float. The box then reaches down to y = 0 (the floor).
-void standOnFloor(Box& box, const Box& anchor, float voxel_size) {
-  if (anchor.position.y - anchor.size.y > 1.5f * voxel_size) return;  // hangs or stands on something
+// The height of what is under `p` below `below_y`: the top of the first occupied voxel
+// (structure, such as a shelf board, or another object) in the column of `p` other than
+// `self`, else the floor (y = 0) in a room; nullopt when nothing is there.
+std::optional<float> supportHeight(const InstanceGrid& g, const glm::vec3& p, float below_y, std::int32_t self,
+                                   bool room) {
+  const float s = g.lattice().voxel_size;
+  const int i = static_cast<int>(std::floor(p.x / s)), k = static_cast<int>(std::floor(p.z / s));
+  for (int j = static_cast<int>(std::floor(below_y / s)); j >= g.lo().y; --j) {
+    const std::int32_t id = g.id({i, j, k});
+    if (id != InstanceGrid::kFree && id != self) return (j + 1) * s;
+  }
+  return room ? std::optional<float>(0.f) : std::nullopt;
+}
+
+// An anchor that rests on something (the floor, a board, another object) keeps its
+// object resting on it: legs thinner than a voxel (tables, chairs) are often not
+// generated, and the voxels of a board are structure, so the generated voxels start a
+// voxel above it; a CAD model scaled into the box alone would float. The box then
+// reaches down to the support under its centre.
+void restOnSupport(Box& box, const Box& anchor, const InstanceGrid& g, std::int32_t self, bool room) {
+  const float s = g.lattice().voxel_size;
   const float bottom = box.position.y - box.size.y, top = box.position.y + box.size.y;
-  if (bottom <= 0.f || top <= 0.f) return;
-  box.position.y = 0.5f * top;
-  box.size.y = 0.5f * top;
+  const auto support = supportHeight(g, box.position, bottom, self, room);
+  if (!support || bottom <= *support || top <= *support) return;
+  if (anchor.position.y - anchor.size.y > *support + 1.5f * s) return;  // the anchor hangs above it
+  box.position.y = 0.5f * (top + *support);
+  box.size.y = 0.5f * (top - *support);
 }
 
 }  // namespace
@@ -283,7 +302,7 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
       ro.status = ResultStatus::kPlaced;
       ro.voxels = wb.voxels.size();
       ro.box = voxelBox(wb.voxels, g.lattice(), anchor, cfg.voxel.surface_band);
-      if (!scene.floor.empty()) standOnFloor(*ro.box, anchor, s);
+      restOnSupport(*ro.box, anchor, g, static_cast<std::int32_t>(k + 1), !scene.floor.empty());
       placed = true;
     }
     if (placed) {
