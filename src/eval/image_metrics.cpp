@@ -130,9 +130,19 @@ torch::Tensor covariance(const torch::Tensor& x) {
 }
 
 // Symmetric PSD square root via eigh; tiny negative eigenvalues (rounding) become 0.
+// Eigenvalues of a PSD matrix with those below its rounding noise set to 0: with fewer
+// images than feature dimensions the covariances are rank-deficient, and the square
+// root of an eigenvalue that should be 0 but came out as eps * λ_max is sqrt(eps *
+// λ_max): tens of FID units on pixel-scale features, varying with the LAPACK thread
+// count.
+torch::Tensor cleanEigenvalues(const torch::Tensor& values) {
+  const double noise = 1e-10 * std::max(0.0, values.max().item<double>());
+  return torch::where(values > noise, values, torch::zeros_like(values));
+}
+
 torch::Tensor sqrtPsd(const torch::Tensor& s) {
   auto [values, vectors] = torch::linalg::eigh(s, "L");
-  return (vectors * values.clamp_min(0).sqrt().unsqueeze(0)).matmul(vectors.t());
+  return (vectors * cleanEigenvalues(values).sqrt().unsqueeze(0)).matmul(vectors.t());
 }
 
 // Uniform integer in [0, n) from the raw 64-bit stream (std distributions differ
@@ -284,7 +294,7 @@ double frechetDistance(const FeatureRows& a, const FeatureRows& b) {
   const torch::Tensor ra = sqrtPsd(sa);
   torch::Tensor m = ra.matmul(sb).matmul(ra);
   m = 0.5 * (m + m.t());
-  const double tr_sqrt = torch::linalg::eigvalsh(m, "L").clamp_min(0).sqrt().sum().item<double>();
+  const double tr_sqrt = cleanEigenvalues(torch::linalg::eigvalsh(m, "L")).sqrt().sum().item<double>();
   return dmu.dot(dmu).item<double>() + sa.trace().item<double>() + sb.trace().item<double>() - 2.0 * tr_sqrt;
 }
 
