@@ -16,6 +16,7 @@
 #include <fstream>
 #include <random>
 
+#include "test_scratch.h"
 #include "voxscene/error.h"
 #include "voxscene/eval/distribution_metrics.h"
 #include "voxscene/eval/image_metrics.h"
@@ -26,20 +27,6 @@ namespace fs = std::filesystem;
 using namespace voxscene;
 
 namespace {
-
-// A unique scratch folder, removed at the end of the test case.
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("voxscene_test_image_metrics_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
 
 // Four 2-D points with sample mean 0 and unbiased sample covariance exactly I.
 FeatureRows whiteSquare() {
@@ -243,7 +230,7 @@ TEST_CASE("image metrics: category KL", "[image_metrics]") {
 }
 
 TEST_CASE("image metrics: TorchScript features of PNGs", "[image_metrics]") {
-  TempDir tmp("features");
+  ScratchDir tmp("image_metrics_features");
   const fs::path net = tmp.path / "tiny.pt";
   saveTiny(net);
   const Rgb8 c1(200, 10, 30), c2(0, 128, 255);
@@ -320,7 +307,7 @@ TEST_CASE("image metrics: TorchScript features of PNGs", "[image_metrics]") {
 }
 
 TEST_CASE("distribution metrics: KL of placed classes, FID/KID of top-down renders", "[image_metrics][eval]") {
-  TempDir tmp("distribution");
+  ScratchDir tmp("image_metrics_distribution");
   // Two bedrooms as results and as ground truth: the results place two beds and a
   // wardrobe, the truth a bed, a wardrobe and a nightstand.
   auto scene = [](const std::string& id, const std::vector<std::pair<std::string, float>>& objects) {

@@ -9,6 +9,7 @@
 
 #include "test_cli_run.h"
 #include "test_meshes.h"
+#include "test_scratch.h"
 #include "voxscene/error.h"
 #include "voxscene/io/future_db.h"
 #include "voxscene/io/obj_io.h"
@@ -75,19 +76,6 @@ UnitShape randomShape(int k, double p, unsigned seed) {
   for (auto& v : o) v = occ(rng);
   return UnitShape::fromOccupancy(o, k);
 }
-
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name) {
-    path = fs::temp_directory_path() / ("voxscene_retrieve_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
 
 }  // namespace
 
@@ -283,7 +271,7 @@ TEST_CASE("the pruned top-k equals scoring every candidate; the upper bound hold
 }
 
 TEST_CASE("the asset index round-trips; a stale or missing index is a clear error naming the file", "[retrieve]") {
-  TempDir tmp("index");
+  ScratchDir tmp("retrieve_index");
   const fs::path cad = tmp.path / "cad";
   fs::create_directories(cad / "bed-1");
   fs::create_directories(cad / "ns-2");
@@ -344,7 +332,7 @@ int runCli(const std::string& args, std::string* output) {
 }  // namespace
 
 TEST_CASE("voxelize -> gt-result -> assets index -> retrieve on the tiny 3D-FRONT fixture", "[retrieve][cli]") {
-  TempDir tmp("cli");
+  ScratchDir tmp("retrieve_cli");
   const std::string data = VOXSCENE_TEST_DATA;
   VoxelizeJobOptions vj;
   vj.front = data + "/front_tiny/house.json";

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <limits>
 
+#include "test_scratch.h"
 #include "voxscene/error.h"
 #include "voxscene/io/class_table.h"
 #include "voxscene/io/json_io.h"
@@ -23,19 +24,6 @@ using namespace voxscene;
 namespace fs = std::filesystem;
 
 namespace {
-
-struct ScratchDir {
-  fs::path path;
-  explicit ScratchDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("voxscene_test_upstream_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
 
 // The bytes of a .npy file: magic, version, the header dict padded to 64 bytes, data.
 std::string npyBytes(const std::string& descr, const std::vector<std::size_t>& shape, const void* data,
@@ -135,7 +123,7 @@ TEST_CASE("upstream anchors: format names", "[anchors]") {
 }
 
 TEST_CASE("upstream anchors: ATISS / DiffuScene boxes.npz", "[anchors]") {
-  ScratchDir dir("atiss_npz");
+  ScratchDir dir("upstream_atiss_npz");
   writeZip(dir.path / "boxes.npz", atissEntries());
   const auto scenes = readUpstreamAnchors(dir.path / "boxes.npz", AnchorFormat::kAtiss);
   REQUIRE(scenes.size() == 1);
@@ -162,7 +150,7 @@ TEST_CASE("upstream anchors: ATISS / DiffuScene boxes.npz", "[anchors]") {
 }
 
 TEST_CASE("upstream anchors: ATISS arrays in JSON, many scenes, an empty one", "[anchors]") {
-  ScratchDir dir("atiss_json");
+  ScratchDir dir("upstream_atiss_json");
   const Json j = {{"room_type", "bedroom"},
                   {"scenes", Json::array({Json{{"class_labels", Json::array({oneHot(bedroomIndex("wardrobe"), 21)})},
                                                {"translations", Json::array({Json::array({1, 1, -1.7})})},
@@ -189,7 +177,7 @@ TEST_CASE("upstream anchors: ATISS arrays in JSON, many scenes, an empty one", "
 }
 
 TEST_CASE("upstream anchors: PhyScene batch JSON, objectness < 0 marks a slot", "[anchors]") {
-  ScratchDir dir("physcene");
+  ScratchDir dir("upstream_physcene");
   const int c = 21;
   const Json scene = {
       {"scene_id", "phy"},
@@ -226,7 +214,7 @@ TEST_CASE("upstream anchors: PhyScene batch JSON, objectness < 0 marks a slot", 
 }
 
 TEST_CASE("upstream anchors: LayoutGPT object lists in pixels", "[anchors]") {
-  ScratchDir dir("layoutgpt");
+  ScratchDir dir("upstream_layoutgpt");
   const Json scenes = Json::array(
       {Json{{"query_id", "q1"},
             {"px_per_metre", 50},
@@ -314,7 +302,7 @@ TEST_CASE("upstream anchors: LayoutGPT object lists in pixels", "[anchors]") {
 }
 
 TEST_CASE("upstream anchors: M3DLayout class names", "[anchors]") {
-  ScratchDir dir("m3d");
+  ScratchDir dir("upstream_m3d");
   Json s = {
       {"scene_id", "m3d-1"},
       {"room_type", "bedroom"},
@@ -340,7 +328,7 @@ TEST_CASE("upstream anchors: M3DLayout class names", "[anchors]") {
 }
 
 TEST_CASE("upstream anchors: errors name the file, scene and field", "[anchors]") {
-  ScratchDir dir("errors");
+  ScratchDir dir("upstream_errors");
   UpstreamOptions opt;
   opt.room_type = "bedroom";
 
