@@ -83,6 +83,12 @@ PY
       $B --quiet --threads 1 retrieve --result "$d/ours_nostyle_$p" --index "$idx" --no-style-cluster > /dev/null
       evaluate_run "ours_nostyle_$p" "$d/ours_nostyle_$p"
     fi
+    # Beyond the paper: retrieval that avoids what is already placed.
+    if [[ ! -f $d/ours_ca_$p.metrics.json ]]; then
+      rm -rf "$d/ours_ca_$p" && cp -r "$d/ours_$p" "$d/ours_ca_$p"
+      $B --quiet --threads 1 retrieve --result "$d/ours_ca_$p" --index "$idx" --collision-aware > /dev/null
+      evaluate_run "ours_ca_$p" "$d/ours_ca_$p"
+    fi
     # Ablation models (bedrooms only, where given).
     if [[ $room == bedroom && -n ${ABLATIONS:-} ]]; then
       for ab in no_sdf_head no_anchor_shift no_pending; do
@@ -112,7 +118,8 @@ for p in profiles:
         print(f"### Table 1 layout: rooms, `{p}` anchors\n")
         head = "| method | " + " | ".join(f"{names[r]} FID | I_p | OR | CD" for r in rr) + " |"
         print(head); print("|" + " --- |" * (1 + 4 * len(rr)))
-        for label, name in (("anchors + size retrieval", f"base_{p}"), ("**ours**", f"ours_{p}")):
+        for label, name in (("anchors + size retrieval", f"base_{p}"), ("**ours**", f"ours_{p}"),
+                            ("ours + collision-aware retrieval", f"ours_ca_{p}")):
             cells = []
             for r in rr:
                 s = load(r, name)
@@ -123,7 +130,7 @@ for p in profiles:
         print("| room | method | R_o | R_vo | KL | KID | gt_iou | gt_top1 | centre err (m) | scenes |")
         print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
         for r in rr:
-            for label, name in (("anchors", f"base_{p}"), ("ours", f"ours_{p}")):
+            for label, name in (("anchors", f"base_{p}"), ("ours", f"ours_{p}"), ("ours + c.-a.", f"ours_ca_{p}")):
                 s = load(r, name)
                 print(f"| {names[r]} | {label} | {fmt(s, 'R_o', 3)} | {fmt(s, 'R_vo', 4)} | {fmt(s, 'KL', 4)} | "
                       f"{fmt(s, 'KID', 2, 1e3)} | {fmt(s, 'gt_iou', 3)} | {fmt(s, 'gt_top1', 3)} | "
@@ -133,7 +140,8 @@ for p in profiles:
         print(f"### Table 3 layout: shelves, `{p}` anchors\n")
         print("| method | R_o | R_f | R_s | OR | I_p | gt_iou | gt_top1 | scenes |")
         print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
-        for label, name in (("anchors + size retrieval", f"base_{p}"), ("**ours**", f"ours_{p}")):
+        for label, name in (("anchors + size retrieval", f"base_{p}"), ("**ours**", f"ours_{p}"),
+                            ("ours + collision-aware retrieval", f"ours_ca_{p}")):
             s = load("shelf", name)
             print(f"| {label} | {fmt(s, 'R_o', 3)} | {fmt(s, 'R_f', 3)} | {fmt(s, 'R_s', 3)} | {fmt(s, 'OR')} | "
                   f"{fmt(s, 'I_p')} | {fmt(s, 'gt_iou', 3)} | {fmt(s, 'gt_top1', 3)} | {fmt(s, 'scenes', 0)} |")
