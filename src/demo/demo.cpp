@@ -13,6 +13,7 @@
 #include "voxscene/io/class_table.h"
 #include "voxscene/io/future_db.h"
 #include "voxscene/io/json_io.h"
+#include "voxscene/io/result_folder.h"
 #include "voxscene/model/model_package.h"
 #include "voxscene/render/image.h"
 #include "voxscene/render/render_input.h"
@@ -119,15 +120,13 @@ DemoResult runDemo(const DemoOptions& opt) {
     // One folder an example file; the shipped model of each scene's room type.
     GenerateJobOptions job;
     job.out = opt.out / example;
+    job.models_dir = opt.models;
     job.retrieve_index = index;
     job.overwrite = true;
     job.device = opt.device;
     job.generate.seed = opt.seed;
+    runGenerateJob(scenes[k], job);
     for (const auto& s : scenes[k]) {
-      // The package of this room type (models may be given in another folder).
-      job.model = defaultModelFor(s.room_type, opt.models);
-      std::vector<AnchorScene> one = {s};
-      runGenerateJob(one, job);
       DemoScene d;
       d.example = example;
       d.scene_id = s.scene_id;
@@ -137,10 +136,9 @@ DemoResult runDemo(const DemoOptions& opt) {
       d.pngs.push_back(d.folder / "topdown.png");
       renderView(d.folder, RenderView::kPersp, 512, opt.threads, d.pngs);
       if (s.room_type == "shelf") renderView(d.folder, RenderView::kFront, 512, opt.threads, d.pngs);
-      const Json objects = readJsonFile(d.folder / "objects.json");
-      for (const auto& o : objects.at("objects")) {
+      for (const auto& o : readResultObjects(d.folder / "objects.json").objects) {
         ++d.objects;
-        if (o.value("status", "") == "placed") ++d.placed;
+        d.placed += o.status == ResultStatus::kPlaced;
       }
       d.seconds = secondsSince(t1);
       res.scenes.push_back(d);

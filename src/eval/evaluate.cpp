@@ -184,17 +184,17 @@ EvaluateResult evaluateResults(const EvaluateOptions& opt) {
         }
       }
 
+      const auto gt_it = gt_folders.find(scene.scene_id);
       if (!opt.gt.empty()) {
-        const auto it = gt_folders.find(scene.scene_id);
-        if (it == gt_folders.end()) {
+        if (gt_it == gt_folders.end()) {
           spdlog::warn("{}: no ground truth with scene_id {} in {}", objects_json.string(), scene.scene_id,
                        opt.gt.string());
           ++gt_missing;
         } else {
           try {
-            const auto truth = readGtObjects(it->second, future ? &*future : nullptr);
+            const auto truth = readGtObjects(gt_it->second, future ? &*future : nullptr);
             m.gt = gtMetrics(comparedObjects(scene, placed, raw_bounds, evaluated), truth, pitch, opt.threads,
-                             objects_json.string() + " vs " + it->second.string());
+                             objects_json.string() + " vs " + gt_it->second.string());
             gt_total += *m.gt;
           } catch (const Error& e) {
             spdlog::error("{}: ground truth: {}", folder.string(), e.what());
@@ -214,7 +214,7 @@ EvaluateResult evaluateResults(const EvaluateOptions& opt) {
       }
       res.scenes.push_back(std::move(m));
       evaluated_folders.push_back(folder);
-      if (auto g = gt_folders.find(scene.scene_id); g != gt_folders.end()) matched_gt.push_back(g->second.filename() == "objects.json" ? g->second.parent_path() : g->second);
+      if (gt_it != gt_folders.end()) matched_gt.push_back(gt_it->second.parent_path());  // its objects.json's folder
     } catch (const Error& e) {
       spdlog::error("{}: {}", folder.string(), e.what());
       ++failed;

@@ -117,7 +117,7 @@ GenerateJobResult runGenerateJob(const std::vector<AnchorScene>& scenes, const G
   } else {
     // No --model: each room type's shipped package (data/models).
     std::map<fs::path, std::vector<std::size_t>> by_model;
-    for (std::size_t i : todo) by_model[defaultModelFor(scenes[i].room_type)].push_back(i);
+    for (std::size_t i : todo) by_model[defaultModelFor(scenes[i].room_type, opt.models_dir)].push_back(i);
     for (const auto& [model, idx] : by_model) {
       spdlog::info("generate: {} scenes with the shipped model {}", idx.size(), model.string());
       generateWith(model, scenes, idx, opt, res, object_seconds);

@@ -45,16 +45,23 @@ inline void loadModuleChecked(torch::nn::Module& module, torch::serialize::Input
   for (const auto& b : module.named_buffers()) check(b.key(), b.value());
 }
 
+// What every checkpoint ends with, full or weights only: the step and the run's extra
+// JSON; then the archive is written atomically to `file`.
+inline void saveStepAndExtra(torch::serialize::OutputArchive& ar, std::int64_t step, const std::string& extra_json,
+                             const std::filesystem::path& file) {
+  ar.write("step", torch::tensor(step, torch::kLong));
+  ar.write("extra_json", c10::IValue(extra_json));
+  writeAtomically(file, [&](const std::filesystem::path& tmp) { ar.save_to(tmp.string()); });
+}
+
 // The training state every checkpoint carries beside the weights: the optimiser, the
-// step and the run's extra JSON; then the archive is written atomically to `file`.
+// step and the run's extra JSON.
 inline void saveTrainingState(torch::serialize::OutputArchive& ar, const torch::optim::Optimizer& opt,
                               std::int64_t step, const std::string& extra_json, const std::filesystem::path& file) {
   torch::serialize::OutputArchive opt_ar;
   opt.save(opt_ar);
   ar.write("optimizer", opt_ar);
-  ar.write("step", torch::tensor(step, torch::kLong));
-  ar.write("extra_json", c10::IValue(extra_json));
-  writeAtomically(file, [&](const std::filesystem::path& tmp) { ar.save_to(tmp.string()); });
+  saveStepAndExtra(ar, step, extra_json, file);
 }
 
 // Reads what saveTrainingState wrote (the optimiser only where present); returns the
@@ -84,9 +91,7 @@ inline void writeWeights(torch::serialize::OutputArchive& ar, const torch::nn::M
 inline void saveWeightsOnly(torch::serialize::OutputArchive& ar, std::int64_t step, const std::string& extra_json,
                             const std::filesystem::path& file) {
   ar.write("weights_only", torch::tensor(1, torch::kLong));
-  ar.write("step", torch::tensor(step, torch::kLong));
-  ar.write("extra_json", c10::IValue(extra_json));
-  writeAtomically(file, [&](const std::filesystem::path& tmp) { ar.save_to(tmp.string()); });
+  saveStepAndExtra(ar, step, extra_json, file);
 }
 
 inline bool isWeightsOnly(torch::serialize::InputArchive& ar) {

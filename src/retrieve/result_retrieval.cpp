@@ -26,6 +26,12 @@ Box boxFromJson(const Json& j, const std::string& where) {
   return b;
 }
 
+Json boxToJson(const Box& b) {
+  return {{"position", {b.position.x, b.position.y, b.position.z}},
+          {"size", {b.size.x, b.size.y, b.size.z}},
+          {"angle", b.angle}};
+}
+
 std::string requireString(const Json& obj, const std::string& key, const std::string& where) {
   const Json& v = requireKey(obj, key, where);
   if (!v.is_string()) throw FormatError(where + "." + key + ": expected a string, got " + v.dump());
@@ -164,9 +170,7 @@ int gtResultFromRoomFolder(const fs::path& room_dir, const fs::path& out, const 
       if (a.category != category)
         throw FormatError(wo + ": category " + category + ", but anchor objects[" + std::to_string(i) + "] of scene " +
                           anchors->scene_id + " is " + a.category);
-      anchor = {{"position", {a.position.x, a.position.y, a.position.z}},
-                {"size", {a.size.x, a.size.y, a.size.z}},
-                {"angle", a.angle}};
+      anchor = boxToJson(a);
     }
     Json r = {{"index", requireKey(o, "index", wo)},
               {"category", category},
@@ -181,12 +185,12 @@ int gtResultFromRoomFolder(const fs::path& room_dir, const fs::path& out, const 
   // The anchors' fixed geometry (a shelf's body): the room folder has none to give.
   Json structure = Json::array();
   if (anchors)
-    for (const auto& st : anchors->structure)
-      structure.push_back({{"category", st.category},
-                           {"mesh", st.mesh},
-                           {"position", {st.box.position.x, st.box.position.y, st.box.position.z}},
-                           {"size", {st.box.size.x, st.box.size.y, st.box.size.z}},
-                           {"angle", st.box.angle}});
+    for (const auto& st : anchors->structure) {
+      Json js = boxToJson(st.box);
+      js["category"] = st.category;
+      js["mesh"] = st.mesh;
+      structure.push_back(std::move(js));
+    }
   const Json result = {{"format", "voxscene-result"},
                        {"version", 1},
                        {"scene_id", requireString(s, "scene_id", w)},

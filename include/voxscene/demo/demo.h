@@ -29,7 +29,7 @@ struct DemoScene {
   std::filesystem::path folder, glb;
   std::vector<std::filesystem::path> pngs;
   std::size_t objects = 0, placed = 0;
-  double seconds = 0;  // generate + retrieve + render of this scene
+  double seconds = 0;  // from the start of its example file: generate + retrieve + render
 };
 
 struct DemoResult {

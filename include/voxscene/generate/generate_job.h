@@ -21,6 +21,7 @@ std::pair<int, int> parseShard(const std::string& s);
 struct GenerateJobOptions {
   std::filesystem::path out;        // one folder per scene_id
   std::filesystem::path model;      // LDM run or package; empty: each room type's shipped package
+  std::filesystem::path models_dir; // where those packages are; empty: modelsDir() (data/models)
   std::filesystem::path vqvae;      // default: the run's
   std::filesystem::path retrieve_index;  // non-empty: retrieve after generating
   GenerateOptions generate;
