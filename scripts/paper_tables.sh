@@ -1,14 +1,18 @@
 #!/usr/bin/env bash
-# The paper's tables on our synthetic test splits: for each room type and noisy-anchor
-# profile, the upstream baseline (the anchors themselves with size-based retrieval:
-# gt-result --anchors + retrieve --method size) against ours (generate with the shipped
-# model + Soft Chamfer retrieval), both scored by `evaluate --gt` against the ground
-# truth; printed as markdown laid out like Tables 1 (3D-FRONT), 3 (M3D-Shelf) and the
-# ablation rows of Table 4.
+# The paper's tables on our synthetic test splits, with the rival rows of issue 14: for
+# each room type and noisy-anchor profile (exact, jitter, heavy, crowd),
+#   - the planner's boxes + size retrieval (gt-result --anchors + retrieve --method size),
+#   - the non-learned box solver + size retrieval (solve-boxes, then the same),
+#   - ours with the paper's retrieval (models stretched to their voxels' box, no settle),
+#   - ours fitted to the voxels without settle, and ours fitted and settled (the default),
+# all scored by `evaluate --gt` against the ground truth: collisions (I_p, OR), the floor
+# (R_o, R_vo), the share placed and fidelity (median centre error and box/true volume,
+# gt_iou); then the per-class size calibration (placed box / true box) and the ablation
+# rows of Table 4. FID and KID need an Inception file (INCEPTION); they are in metrics.json.
 #   scripts/paper_tables.sh [WORK (default out/tables)]
 # Env:
 #   ROOMS     room types (default "bedroom livingroom diningroom shelf")
-#   PROFILES  anchor profiles (default "jitter heavy")
+#   PROFILES  anchor profiles (default "exact jitter heavy crowd")
 #   SHARD     i/n: every n-th test scene (default 0/1 = the whole test split)
 #   INCEPTION an Inception TorchScript file: adds FID and KID (image_metrics.h says how
 #             to get one); without it those columns print "-"
@@ -24,7 +28,7 @@ work=${1:-out/tables}
 B=${VOXSCENE:-$root/build/voxscene}
 T=${THREADS:-0}
 rooms=${ROOMS:-bedroom livingroom diningroom shelf}
-profiles=${PROFILES:-jitter heavy}
+profiles=${PROFILES:-exact jitter heavy crowd}
 shard=${SHARD:-0/1}
 cad=$root/data/cad
 mkdir -p "$work"
@@ -65,30 +69,38 @@ PY
   [[ -d $d/gt ]] || $B --quiet gt-result --grid "$d/rooms" --out "$d/gt" > /dev/null
   for p in $profiles; do
     anchors=$d/synth/anchors/$p.json
-    # Baseline: the anchors, size retrieval.
+    if [[ ! -f $anchors ]]; then echo "paper_tables: no $anchors (a synth run older than profile $p); skipped" >&2; continue; fi
+    # Baseline: the planner's boxes, size retrieval.
     if [[ ! -f $d/base_$p.metrics.json ]]; then
       rm -rf "$d/base_$p"
       $B --quiet gt-result --grid "$d/rooms" --anchors "$anchors" --out "$d/base_$p" > /dev/null
       $B --quiet --threads 1 retrieve --result "$d/base_$p" --index "$idx" --method size > /dev/null
       evaluate_run "base_$p" "$d/base_$p"
     fi
-    # Ours: generate + Soft Chamfer retrieval (with and without style clustering).
+    # Rival: the non-learned box solver on the planner's boxes, size retrieval.
+    if [[ ! -f $d/solver_$p.metrics.json ]] && $B solve-boxes --help > /dev/null 2>&1; then
+      rm -rf "$d/solver_$p"
+      $B --quiet solve-boxes --anchors "$anchors" --out "$d/solver_$p.anchors.json" > /dev/null
+      $B --quiet gt-result --grid "$d/rooms" --anchors "$d/solver_$p.anchors.json" --out "$d/solver_$p" > /dev/null
+      $B --quiet --threads 1 retrieve --result "$d/solver_$p" --index "$idx" --method size > /dev/null
+      evaluate_run "solver_$p" "$d/solver_$p"
+    fi
+    # Ours: generate + Soft Chamfer retrieval, models fitted to their voxels, settled.
     if [[ ! -f $d/ours_$p.metrics.json ]]; then
       $B --quiet --threads "$T" generate --anchors "$anchors" --split-file "$d/splits_shard.json" \
         --out "$d/ours_$p" --retrieve "$idx" > "$d/ours_$p.generate.json"
       evaluate_run "ours_$p" "$d/ours_$p"
     fi
-    if [[ ! -f $d/ours_nostyle_$p.metrics.json ]]; then
-      rm -rf "$d/ours_nostyle_$p" && cp -r "$d/ours_$p" "$d/ours_nostyle_$p"
-      $B --quiet --threads 1 retrieve --result "$d/ours_nostyle_$p" --index "$idx" --no-style-cluster > /dev/null
-      evaluate_run "ours_nostyle_$p" "$d/ours_nostyle_$p"
-    fi
-    # Beyond the paper: retrieval that avoids what is already placed.
-    if [[ ! -f $d/ours_ca_$p.metrics.json ]]; then
-      rm -rf "$d/ours_ca_$p" && cp -r "$d/ours_$p" "$d/ours_ca_$p"
-      $B --quiet --threads 1 retrieve --result "$d/ours_ca_$p" --index "$idx" --collision-aware > /dev/null
-      evaluate_run "ours_ca_$p" "$d/ours_ca_$p"
-    fi
+    # The same generated voxels through the paper's retrieval (models stretched to the
+    # voxels' box, no settle), fitted without settle, and without style clustering.
+    for variant in "paper:--no-fit --no-settle" "nosettle:--no-settle" "nostyle:--no-style-cluster"; do
+      name=ours_${variant%%:*}_$p
+      [[ -f $d/$name.metrics.json ]] && continue
+      rm -rf "$d/$name" && cp -r "$d/ours_$p" "$d/$name"
+      # shellcheck disable=SC2086
+      $B --quiet --threads 1 retrieve --result "$d/$name" --index "$idx" ${variant#*:} > /dev/null
+      evaluate_run "$name" "$d/$name"
+    done
     # Ablation models (bedrooms only, where given).
     if [[ $room == bedroom && -n ${ABLATIONS:-} ]]; then
       for ab in no_sdf_head no_anchor_shift no_pending; do
@@ -108,45 +120,55 @@ def load(room, name):
     f = f"{work}/{room}/{name}.metrics.json"
     return json.load(open(f))["summary"] if os.path.exists(f) else None
 def fmt(s, key, digits=2, scale=1.0):
-    if s is None or key not in s: return "-"
+    if s is None or s.get(key) is None: return "-"
     return f"{s[key] * scale:.{digits}f}"
-names = {"bedroom": "Bedroom", "livingroom": "Living room", "diningroom": "Dining room"}
-print(f"Synthetic test splits (`SHARD={shard}`), commit `{commit}`. I_p and OR x 10^3; KID x 10^3.\n")
+def placed(s):
+    if s is None or not s.get("gt_pairs"): return "-"
+    return f"{(s['gt_pairs'] - s['gt_unplaced']) / s['gt_pairs']:.3f}"
+names = {"bedroom": "Bedroom", "livingroom": "Living room", "diningroom": "Dining room", "shelf": "Shelf"}
+methods = (("planner boxes + size retrieval", "base"), ("box solver + size retrieval", "solver"),
+           ("ours, paper retrieval (stretched, no settle)", "ours_paper"), ("ours, fitted, no settle", "ours_nosettle"),
+           ("**ours** (fitted + settle)", "ours"))
+print(f"Synthetic test splits (`SHARD={shard}`), commit `{commit}`. I_p and OR x 10^3; centre error "
+      "and volume ratio are medians over placed objects (placed box vs true box).\n")
 for p in profiles:
-    rr = [r for r in rooms if r != "shelf"]
-    if rr:
-        print(f"### Table 1 layout: rooms, `{p}` anchors\n")
-        head = "| method | " + " | ".join(f"{names[r]} FID | I_p | OR | CD" for r in rr) + " |"
-        print(head); print("|" + " --- |" * (1 + 4 * len(rr)))
-        for label, name in (("anchors + size retrieval", f"base_{p}"), ("**ours**", f"ours_{p}"),
-                            ("ours + collision-aware retrieval", f"ours_ca_{p}")):
-            cells = []
-            for r in rr:
-                s = load(r, name)
-                cells += [fmt(s, "FID"), fmt(s, "I_p"), fmt(s, "OR"), fmt(s, "CD")]
-            print(f"| {label} | " + " | ".join(cells) + " |")
+    print(f"### `{p}` anchors: collisions, floor and fidelity\n")
+    print("| room | method | I_p | OR | R_o | R_vo | placed | centre err (m) | box/true volume | gt_iou | CD | scenes |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for r in rooms:
+        for label, name in methods:
+            s = load(r, f"{name}_{p}")
+            if s is None: continue
+            print(f"| {names[r]} | {label} | {fmt(s, 'I_p')} | {fmt(s, 'OR')} | {fmt(s, 'R_o', 3)} | {fmt(s, 'R_vo', 4)} | "
+                  f"{placed(s)} | {fmt(s, 'gt_centre_error_median', 3)} | {fmt(s, 'gt_volume_ratio_median', 2)} | "
+                  f"{fmt(s, 'gt_iou', 3)} | {fmt(s, 'CD')} | {fmt(s, 'scenes', 0)} |")
+    print()
+    shelf = load("shelf", f"ours_{p}") if "shelf" in rooms else None
+    if shelf is not None:
+        print(f"Shelves (`{p}`): R_f, R_s\n")
+        print("| method | R_f | R_s |")
+        print("| --- | --- | --- |")
+        for label, name in methods:
+            s = load("shelf", f"{name}_{p}")
+            if s is not None: print(f"| {label} | {fmt(s, 'R_f', 3)} | {fmt(s, 'R_s', 3)} |")
         print()
-        print(f"Beside it (`{p}`): out of the floor, distribution and ground truth\n")
-        print("| room | method | R_o | R_vo | KL | KID | gt_iou | gt_top1 | centre err (m) | scenes |")
-        print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
-        for r in rr:
-            for label, name in (("anchors", f"base_{p}"), ("ours", f"ours_{p}"), ("ours + c.-a.", f"ours_ca_{p}")):
-                s = load(r, name)
-                print(f"| {names[r]} | {label} | {fmt(s, 'R_o', 3)} | {fmt(s, 'R_vo', 4)} | {fmt(s, 'KL', 4)} | "
-                      f"{fmt(s, 'KID', 2, 1e3)} | {fmt(s, 'gt_iou', 3)} | {fmt(s, 'gt_top1', 3)} | "
-                      f"{fmt(s, 'gt_centre_error', 3)} | {fmt(s, 'scenes', 0)} |")
-        print()
-    if "shelf" in rooms:
-        print(f"### Table 3 layout: shelves, `{p}` anchors\n")
-        print("| method | R_o | R_f | R_s | OR | I_p | gt_iou | gt_top1 | scenes |")
-        print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
-        for label, name in (("anchors + size retrieval", f"base_{p}"), ("**ours**", f"ours_{p}"),
-                            ("ours + collision-aware retrieval", f"ours_ca_{p}")):
-            s = load("shelf", name)
-            print(f"| {label} | {fmt(s, 'R_o', 3)} | {fmt(s, 'R_f', 3)} | {fmt(s, 'R_s', 3)} | {fmt(s, 'OR')} | "
-                  f"{fmt(s, 'I_p')} | {fmt(s, 'gt_iou', 3)} | {fmt(s, 'gt_top1', 3)} | {fmt(s, 'scenes', 0)} |")
-        print("\nS_r, S_l, S_c (the LLM scores) need an external evaluator: `evaluate --llm-bundle DIR`.\n")
-    if "bedroom" in rooms:
+print("### Object size calibration: placed box / true box, per class (ours, fitted + settle)\n")
+print("Median volume ratio, then the median [25th–75th percentile] of the full extents per axis; classes with "
+      "at least 10 test objects.\n")
+print("| room | class | profile | n | volume | x | y | z |")
+print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+for r in rooms:
+    for p in profiles:
+        for variant, tag in (("ours_paper", "paper"), ("ours", "ours")):
+            s = load(r, f"{variant}_{p}")
+            if s is None: continue
+            for cls, c in sorted(s.get("gt_box_ratio", {}).items()):
+                if c["n"] < 10: continue
+                ax = " | ".join(f"{c[a][1]:.2f} [{c[a][0]:.2f}–{c[a][2]:.2f}]" for a in "xyz")
+                print(f"| {names[r]} | {cls} | {p} ({tag}) | {c['n']} | {c['volume'][1]:.2f} | {ax} |")
+print()
+if "bedroom" in rooms:
+    for p in profiles:
         print(f"### Table 4 layout: ablations, bedrooms, `{p}` anchors\n")
         print("| setting | FID | I_p | OR | gt_iou |")
         print("| --- | --- | --- | --- | --- |")

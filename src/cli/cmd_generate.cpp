@@ -51,6 +51,14 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--split-file", o->split_file, "splits.json of `voxscene synth`: generate only the scenes of --split");
   sub.add_option("--split", o->split, "Split of --split-file (train | val | test)");
   sub.add_option("--jobs", o->job.jobs, "Scenes generated at once (one model copy each; split --threads between them)");
+  sub.add_flag("--no-fit", [o](std::int64_t) { o->job.retrieve.fit_to_voxels = false; },
+               "With --retrieve: stretch each model to its voxels' bounding box (the paper) instead of fitting it");
+  sub.add_flag("--no-settle", [o](std::int64_t) { o->job.retrieve.settle = false; },
+               "With --retrieve: no final settle of the placed models (the paper's pipeline)");
+  sub.add_option("--settle-move", o->job.retrieve.settle_max_move,
+                 "Settle: the largest translation of an object, metres (default: one layout voxel)");
+  sub.add_option("--settle-shrink", o->job.retrieve.settle_max_shrink,
+                 "Settle: the largest shrink per axis, a share of the extent (default 0.05)");
   sub.add_flag("--overwrite", o->job.overwrite, "Redo scenes that already have a result folder");
   return [o, &common] {
     if (o->room_size.size() == 2) {

@@ -35,6 +35,9 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
     bool no_style_cluster = false;
     bool no_glb = false;
     bool collision_aware = false;
+    bool no_fit = false;
+    bool no_settle = false, settle = false;
+    float settle_move = 0.f, settle_shrink = 0.05f;
   };
   auto a = std::make_shared<Args>();
   sub.add_option("--result", a->result, "Result folder, or a folder of them")->required();
@@ -47,6 +50,14 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
   sub.add_flag("--no-glb", a->no_glb, "Do not write scene.glb");
   sub.add_flag("--collision-aware", a->collision_aware,
                "Among the top-k, take the model that collides least with what is already placed");
+  sub.add_flag("--no-fit", a->no_fit,
+               "Stretch each model to its voxels' bounding box (the paper) instead of fitting it to the voxels");
+  sub.add_flag("--no-settle", a->no_settle, "No final settle of the placed models (the paper's pipeline)");
+  sub.add_flag("--settle", a->settle, "Settle the size method's placements too (off by default: the baseline)");
+  sub.add_option("--settle-move", a->settle_move,
+                 "Settle: the largest translation of an object, metres (default: one layout voxel)");
+  sub.add_option("--settle-shrink", a->settle_shrink,
+                 "Settle: the largest shrink per axis, a share of the extent (default 0.05)");
   return [a, &common] {
     const ProjectConfig cfg = resolveConfig(common);
     const auto t0 = std::chrono::steady_clock::now();
@@ -60,10 +71,16 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
     opt.style_cluster = !a->no_style_cluster;
     opt.export_glb = !a->no_glb;
     opt.collision_aware = a->collision_aware;
+    opt.fit_to_voxels = !a->no_fit;
+    opt.settle = !a->no_settle;
+    opt.settle_size = a->settle;
+    opt.settle_max_move = a->settle_move;
+    opt.settle_max_shrink = a->settle_shrink;
     ResultRetrievalStats total;
     const auto dirs = foldersWith(a->result, "objects.json");
     for (const auto& d : dirs) total += retrieveResultFolder(d, index, cfg, opt);
-    const double per = total.placed ? (total.ms_query + total.ms_retrieve) / total.placed : 0.0;
+    const double per =
+        total.placed ? (total.ms_query + total.ms_retrieve + total.ms_fit + total.ms_settle) / total.placed : 0.0;
     nlohmann::json j = {{"folders", dirs.size()},
                         {"method", a->method},
                         {"distance", a->distance},
@@ -77,7 +94,9 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
                         {"index_load_ms", ms_load},
                         {"ms_per_object", per},
                         {"ms_query_per_object", total.placed ? total.ms_query / total.placed : 0.0},
-                        {"ms_rank_per_object", total.placed ? total.ms_retrieve / total.placed : 0.0}};
+                        {"ms_rank_per_object", total.placed ? total.ms_retrieve / total.placed : 0.0},
+                        {"ms_fit_per_object", total.placed ? total.ms_fit / total.placed : 0.0},
+                        {"ms_settle_per_object", total.placed ? total.ms_settle / total.placed : 0.0}};
     if (total.gt_known) {
       j["gt_known"] = total.gt_known;
       j["gt_top1"] = total.gt_top1;

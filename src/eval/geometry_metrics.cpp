@@ -52,18 +52,6 @@ CollisionMetrics collisionMetrics(const std::vector<OccupancyGrid>& solids, doub
   return m;
 }
 
-float distanceToPolygonBoundary(const Polygon2& poly, const glm::vec2& p) {
-  float best = std::numeric_limits<float>::max();
-  for (std::size_t i = 0, n = poly.size(); i < n; ++i) {
-    const glm::vec2 a = poly[i], b = poly[(i + 1) % n];
-    const glm::vec2 ab = b - a;
-    const float len2 = glm::dot(ab, ab);
-    const float t = len2 > 0.f ? std::clamp(glm::dot(p - a, ab) / len2, 0.f, 1.f) : 0.f;
-    best = std::min(best, glm::length(p - (a + t * ab)));
-  }
-  return best;
-}
-
 FloorMetrics floorMetrics(const std::vector<OccupancyGrid>& solids, const Lattice& lattice, const Polygon2& floor,
                           float eta) {
   FloorMetrics m;

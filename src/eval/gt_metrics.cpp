@@ -1,6 +1,8 @@
 #include "voxscene/eval/gt_metrics.h"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 
 #include <spdlog/spdlog.h>
 
@@ -126,7 +128,39 @@ std::optional<double> GtMetrics::sizeError() const {
   return box_n ? std::optional<double>(size_sum / static_cast<double>(box_n)) : std::nullopt;
 }
 
+namespace {
+
+// The q-quantile (0..1) of `v` by linear interpolation; v must not be empty.
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const double at = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(at));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (at - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+Json spread(const std::vector<double>& v) {
+  return {quantile(v, 0.25), quantile(v, 0.5), quantile(v, 0.75)};
+}
+
+}  // namespace
+
+std::optional<double> GtMetrics::centreErrorMedian() const {
+  if (box_records.empty()) return std::nullopt;
+  std::vector<double> v;
+  for (const auto& b : box_records) v.push_back(b.centre_error);
+  return quantile(v, 0.5);
+}
+
+std::optional<double> GtMetrics::volumeRatioMedian() const {
+  if (box_records.empty()) return std::nullopt;
+  std::vector<double> v;
+  for (const auto& b : box_records) v.push_back(b.size_ratio.x * b.size_ratio.y * b.size_ratio.z);
+  return quantile(v, 0.5);
+}
+
 GtMetrics& GtMetrics::operator+=(const GtMetrics& o) {
+  box_records.insert(box_records.end(), o.box_records.begin(), o.box_records.end());
   pairs += o.pairs;
   unplaced += o.unplaced;
   category_mismatch += o.category_mismatch;
@@ -147,6 +181,8 @@ Json GtMetrics::toJson(bool with_objects) const {
             {"gt_top1", optionalJson(top1())},
             {"gt_centre_error", optionalJson(centreError())},
             {"gt_size_error", optionalJson(sizeError())},
+            {"gt_centre_error_median", optionalJson(centreErrorMedian())},
+            {"gt_volume_ratio_median", optionalJson(volumeRatioMedian())},
             {"gt_pairs", pairs},
             {"gt_iou_pairs", iou_n},
             {"gt_top1_known", top1_n},
@@ -155,6 +191,17 @@ Json GtMetrics::toJson(bool with_objects) const {
             {"gt_category_mismatch", category_mismatch},
             {"gt_missing_generated", missing_generated},
             {"gt_extra_generated", extra_generated}};
+  std::map<std::string, std::array<std::vector<double>, 4>> by_class;  // x, y, z, volume
+  for (const auto& b : box_records) {
+    auto& c = by_class[b.category];
+    for (int a = 0; a < 3; ++a) c[a].push_back(b.size_ratio[a]);
+    c[3].push_back(b.size_ratio.x * b.size_ratio.y * b.size_ratio.z);
+  }
+  Json ratio = Json::object();
+  for (const auto& [cls, c] : by_class)
+    ratio[cls] = {{"n", c[3].size()}, {"x", spread(c[0])}, {"y", spread(c[1])}, {"z", spread(c[2])},
+                  {"volume", spread(c[3])}};
+  j["gt_box_ratio"] = ratio;
   if (with_objects) {
     Json list = Json::array();
     for (const auto& o : objects) {
@@ -164,6 +211,7 @@ Json GtMetrics::toJson(bool with_objects) const {
                 {"top1", o.top1 ? Json(*o.top1) : Json(nullptr)},
                 {"centre_error", optionalJson(o.centre_error)},
                 {"size_error", optionalJson(o.size_error)}};
+      if (o.size_ratio) e["size_ratio"] = {o.size_ratio->x, o.size_ratio->y, o.size_ratio->z};
       if (o.gt_from_box) e["gt_from_box"] = true;
       list.push_back(e);
     }
@@ -210,6 +258,8 @@ GtMetrics gtMetrics(const std::vector<ComparedObject>& generated, const std::vec
       m.centre_error = glm::length(glm::dvec3(g.box->position) - glm::dvec3(t->box->position));
       const glm::dvec3 d = glm::abs(2.0 * (glm::dvec3(g.box->size) - glm::dvec3(t->box->size)));
       m.size_error = (d.x + d.y + d.z) / 3.0;
+      m.size_ratio = glm::dvec3(g.box->size) / glm::max(glm::dvec3(t->box->size), glm::dvec3(1e-6));
+      r.box_records.push_back({m.category, *m.centre_error, *m.size_ratio});
       ++r.box_n;
       r.centre_sum += *m.centre_error;
       r.size_sum += *m.size_error;

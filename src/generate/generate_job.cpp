@@ -67,7 +67,7 @@ void generateWith(const fs::path& model_path, const std::vector<AnchorScene>& sc
         const fs::path dir = opt.out / scene.scene_id;
         writeGeneratedScene(g, dir);
         std::lock_guard<std::mutex> lock(mu);
-        if (index) retrieveResultFolder(dir, *index, runs.front()->config, RetrieveOptions{});
+        if (index) retrieveResultFolder(dir, *index, runs.front()->config, opt.retrieve);
         ++res.generated;
         res.objects += scene.objects.size();
         res.placed += g.placed;

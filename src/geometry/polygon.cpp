@@ -1,6 +1,7 @@
 #include "voxscene/geometry/polygon.h"
 
 #include <algorithm>
+#include <limits>
 
 namespace voxscene {
 
@@ -86,6 +87,18 @@ std::vector<glm::ivec3> triangulatePolygon(const Polygon2& in) {
   }
   for (std::size_t i = 1; i + 1 < idx.size(); ++i) tris.emplace_back(idx[0], idx[i], idx[i + 1]);
   return tris;
+}
+
+float distanceToPolygonBoundary(const Polygon2& poly, const glm::vec2& p) {
+  float best = std::numeric_limits<float>::max();
+  for (std::size_t i = 0, n = poly.size(); i < n; ++i) {
+    const glm::vec2 a = poly[i], b = poly[(i + 1) % n];
+    const glm::vec2 ab = b - a;
+    const float len2 = glm::dot(ab, ab);
+    const float t = len2 > 0.f ? std::clamp(glm::dot(p - a, ab) / len2, 0.f, 1.f) : 0.f;
+    best = std::min(best, glm::length(p - (a + t * ab)));
+  }
+  return best;
 }
 
 }  // namespace voxscene

@@ -1,14 +1,20 @@
 #include "voxscene/retrieve/result_retrieval.h"
 
 #include <chrono>
+#include <map>
+#include <memory>
+#include <optional>
 
 #include <spdlog/spdlog.h>
 
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
 #include "voxscene/io/json_io.h"
+#include "voxscene/io/obj_io.h"
 #include "voxscene/io/result_folder.h"
 #include "voxscene/io/scene_export.h"
+#include "voxscene/retrieve/settle.h"
+#include "voxscene/retrieve/voxel_fit.h"
 #include "voxscene/voxel/vdb_io.h"
 
 namespace voxscene {
@@ -57,6 +63,8 @@ ResultRetrievalStats& ResultRetrievalStats::operator+=(const ResultRetrievalStat
   gt_top1 += o.gt_top1;
   ms_query += o.ms_query;
   ms_retrieve += o.ms_retrieve;
+  ms_fit += o.ms_fit;
+  ms_settle += o.ms_settle;
   return *this;
 }
 
@@ -112,8 +120,74 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
 
   const auto t_ret = Clock::now();
   const Retriever retriever(index, room_type, cfg.retrieve);
-  const std::vector<Placement> placed = retriever.retrieve(queries, opt);
+  std::vector<Placement> placed = retriever.retrieve(queries, opt);
   st.ms_retrieve = msSince(t_ret);
+
+  // The chosen models fitted to their voxels (one fine solid per model).
+  std::vector<std::optional<VoxelFit>> fits(placed.size());
+  if (opt.method == RetrievalMethod::kChamfer && opt.fit_to_voxels && grid_read) {
+    const auto t_fit = Clock::now();
+    const bool room = !j["floor"].empty();
+    VoxelizeOptions vox;
+    vox.surface_band = cfg.voxel.surface_band;
+    vox.parity = cfg.voxel.parity;
+    vox.hole_fill = cfg.voxel.hole_fill;
+    std::map<int, std::unique_ptr<FineSolid>> solids;
+    for (std::size_t n = 0; n < placed.size(); ++n) {
+      const int a = placed[n].asset;
+      if (a < 0) continue;
+      const IndexedAsset& asset = index.assets()[a];
+      auto& fs_ptr = solids[a];
+      if (!fs_ptr) fs_ptr = std::make_unique<FineSolid>(readObj(asset.obj_path), grid.lattice().voxel_size, vox);
+      const int id = objs[which[n]]["index"].get<int>() + 1;
+      fits[n] = fitToVoxels(*fs_ptr, asset.centre, asset.half_size, grid, id, queries[n].box, vox.surface_band, room);
+      placed[n].matrix = placementMatrix(asset, fits[n]->box);
+    }
+    st.ms_fit = msSince(t_fit);
+  }
+
+  // The bounded settle of the placed models.
+  std::vector<std::optional<SettleMove>> settled(placed.size());
+  const bool settle = opt.settle && (opt.method == RetrievalMethod::kChamfer || opt.settle_size);
+  if (settle) {
+    const auto t_settle = Clock::now();
+    std::vector<SettleObject> so;
+    std::vector<std::size_t> so_of;
+    std::map<int, std::shared_ptr<const Mesh>> meshes;
+    for (std::size_t n = 0; n < placed.size(); ++n) {
+      const int a = placed[n].asset;
+      if (a < 0) continue;
+      auto& m = meshes[a];
+      if (!m) m = std::make_shared<const Mesh>(readObj(index.assets()[a].obj_path));
+      SettleObject o;
+      o.mesh = *m;
+      o.mesh.transform(placed[n].matrix);
+      o.box = fits[n] ? fits[n]->box : queries[n].box;
+      so.push_back(std::move(o));
+      so_of.push_back(n);
+    }
+    const ResultScene scene = resultSceneFromJson(j, w);
+    std::vector<Mesh> structure;
+    for (const auto& s : scene.structure) {
+      if (s.mesh.empty()) continue;
+      const fs::path mp = fs::path(s.mesh).is_absolute() ? fs::path(s.mesh) : dir / s.mesh;
+      Mesh m = readObj(mp);
+      m.transform(boxFitMatrix(m.bounds(), s.box));
+      structure.push_back(std::move(m));
+    }
+    const bool shelf = room_type == "shelf";
+    SettleOptions sopt;
+    sopt.pitch = opt.settle_pitch > 0 ? opt.settle_pitch : (shelf ? 0.012f : 0.02f);
+    sopt.max_move = opt.settle_max_move > 0 ? opt.settle_max_move : requireKey(j, "voxel_size", w).get<float>();
+    sopt.max_shrink = opt.settle_max_shrink;
+    const std::vector<SettleMove> moves = settleObjects(so, scene.floor, structure, sopt);
+    for (std::size_t k = 0; k < moves.size(); ++k) {
+      const std::size_t n = so_of[k];
+      settled[n] = moves[k];
+      placed[n].matrix = moves[k].matrix(so[k].box) * placed[n].matrix;
+    }
+    st.ms_settle = msSince(t_settle);
+  }
 
   for (std::size_t n = 0; n < which.size(); ++n) {
     Json& o = objs[which[n]];
@@ -132,6 +206,19 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     st.clustered += (!p.top.empty() && p.top[0].asset != p.asset);
     o["asset"] = {{"model_id", a.model_id}, {"path", a.obj_path.string()}, {"score", p.score}};
     o["matrix"] = matrixJson(p.matrix);
+    if (fits[n])
+      o["fit"] = {{"iou", fits[n]->iou}, {"initial_iou", fits[n]->initial_iou}, {"box", boxToJson(fits[n]->box)}};
+    else
+      o.erase("fit");
+    if (settled[n]) {
+      const SettleMove& m = *settled[n];
+      o["settle"] = {{"translation", {m.translation.x, m.translation.y, m.translation.z}},
+                     {"scale", {m.scale.x, m.scale.y, m.scale.z}},
+                     {"conflicts_before", m.cost_before},
+                     {"conflicts_after", m.cost_after}};
+    } else {
+      o.erase("settle");
+    }
     if (o.contains("gt_model_id") && o["gt_model_id"].is_string()) {
       ++st.gt_known;
       st.gt_top1 += o["gt_model_id"].get<std::string>() == a.model_id;

@@ -44,7 +44,5 @@ struct FloorMetrics {
 FloorMetrics floorMetrics(const std::vector<OccupancyGrid>& solids, const Lattice& lattice, const Polygon2& floor,
                           float eta);
 
-// Distance (metres) from `p` to the polygon's boundary; 0 on it.
-float distanceToPolygonBoundary(const Polygon2& poly, const glm::vec2& p);
 
 }  // namespace voxscene

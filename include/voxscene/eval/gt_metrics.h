@@ -17,6 +17,11 @@
 //   gt_size_error   (1/3) Σ_axes |2h_g − 2h_t|, metres: the mean per-axis absolute error
 //                   of the full box extents (L1 over the axes / 3), in each box's own
 //                   canonical axes, same pairs as the centre error.
+//   gt_box_ratio    per class, the placed box over the true box per canonical axis
+//                   (full extents, x y z) and in volume: the median and the 25th and
+//                   75th percentiles over the class's pairs (issue 14: an unbiased
+//                   placement has medians near 1); gt_volume_ratio_median and
+//                   gt_centre_error_median pool every class.
 // Unplaced generated objects (empty, rejected) enter none of the means; they are counted.
 //
 // The true object's geometry, first that applies:
@@ -70,6 +75,7 @@ struct GtObjectMetrics {
   int index = 0;
   std::string category;
   std::optional<double> iou, centre_error, size_error;
+  std::optional<glm::dvec3> size_ratio;  // placed / true full extent per canonical axis
   std::optional<bool> top1;
   bool gt_from_box = false;  // the true geometry is its box (rule 3)
 };
@@ -84,15 +90,25 @@ struct GtMetrics {
   // Sums and counts behind the means (so scenes pool exactly).
   double iou_sum = 0, centre_sum = 0, size_sum = 0;
   std::size_t iou_n = 0, box_n = 0, top1_hits = 0, top1_n = 0;
+  // Per-pair box figures of every scene added (for medians and per-class ratios).
+  struct BoxRecord {
+    std::string category;
+    double centre_error = 0;
+    glm::dvec3 size_ratio{1.0};
+  };
+  std::vector<BoxRecord> box_records;
 
   std::optional<double> iou() const;
   std::optional<double> top1() const;
   std::optional<double> centreError() const;
   std::optional<double> sizeError() const;
-  // Adds another scene's pairs (counts and sums; not the object list).
+  std::optional<double> centreErrorMedian() const;
+  std::optional<double> volumeRatioMedian() const;
+  // Adds another scene's pairs (counts, sums and box records; not the object list).
   GtMetrics& operator+=(const GtMetrics& o);
-  // {"gt_iou", "gt_top1", "gt_centre_error", "gt_size_error"} (null where nothing was
-  // compared) and the counts; with `objects`, the per-pair list as "gt_objects".
+  // {"gt_iou", "gt_top1", "gt_centre_error", "gt_size_error", "gt_centre_error_median",
+  // "gt_volume_ratio_median", "gt_box_ratio"} (null where nothing was compared) and the
+  // counts; with `objects`, the per-pair list as "gt_objects".
   Json toJson(bool with_objects) const;
 };
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "voxscene/generate/generator.h"
+#include "voxscene/retrieve/retriever.h"
 #include "voxscene/io/anchors.h"
 
 namespace voxscene {
@@ -24,6 +25,7 @@ struct GenerateJobOptions {
   std::filesystem::path models_dir; // where those packages are; empty: modelsDir() (data/models)
   std::filesystem::path vqvae;      // default: the run's
   std::filesystem::path retrieve_index;  // non-empty: retrieve after generating
+  RetrieveOptions retrieve;         // how (fit to the voxels and settle: on)
   GenerateOptions generate;
   std::string sampler;              // "": the run's ldm.sampler
   int steps = 0;                    // 0: the run's ldm.sample_steps

@@ -15,6 +15,8 @@ double signedArea(const Polygon2& poly);
 Polygon2 normalisePolygon(const Polygon2& poly);
 // Even-odd point-in-polygon test; points on the boundary may go either way.
 bool pointInPolygon(const Polygon2& poly, const glm::vec2& p);
+// Distance from `p` to the polygon's boundary (same units); 0 on it.
+float distanceToPolygonBoundary(const Polygon2& poly, const glm::vec2& p);
 // True when no two non-adjacent edges intersect.
 bool isSimplePolygon(const Polygon2& poly);
 // Ear-clipping triangulation of a simple polygon (either orientation): [N-2] index

@@ -27,13 +27,19 @@ struct ResultRetrievalStats {
   int gt_top1 = 0;     // ... whose retrieved model is that one
   double ms_query = 0;     // building the unit shapes of the queries
   double ms_retrieve = 0;  // ranking, clustering, placement
+  double ms_fit = 0;       // fitting the chosen models to their voxels
+  double ms_settle = 0;    // the bounded settle
   ResultRetrievalStats& operator+=(const ResultRetrievalStats& o);
 };
 
 // Fills `asset` {model_id, path (absolute), score} and `matrix` (row-major 4x4) of every
 // placed object of the result folder `dir` and rewrites objects.json atomically. The
 // chamfer method uses each object's `box` (else its anchor) and its voxels in
-// layout.vdb (instance id index + 1); the size method the anchor. Throws IoError naming
+// layout.vdb (instance id index + 1), and fits the chosen model's box to those voxels
+// (opt.fit_to_voxels; recorded as `fit`: {iou, initial_iou, box}); the size method
+// uses the anchor. Then the bounded settle (opt.settle; recorded per object as
+// `settle`: {translation (metres), scale (per box axis), conflicts_before,
+// conflicts_after (solid voxels at the settle pitch)}), already part of `matrix`. Throws IoError naming
 // the file when objects.json or layout.vdb is missing, or when a chosen asset's
 // raw_model.obj is gone; FormatError naming the file and key for malformed JSON.
 ResultRetrievalStats retrieveResultFolder(const std::filesystem::path& dir, const AssetIndex& index,

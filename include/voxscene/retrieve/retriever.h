@@ -75,6 +75,17 @@ struct RetrieveOptions {
   // placed (retrieve/collision_aware.h); solids at `collision_pitch` metres.
   bool collision_aware = false;
   float collision_pitch = 0.04f;
+  // kChamfer on result folders: the chosen model's box fitted to the object's voxels
+  // (retrieve/voxel_fit.h) instead of stretched to their bounding box.
+  bool fit_to_voxels = true;
+  // Result folders: the bounded final settle of the placed models (retrieve/settle.h);
+  // max_move <= 0 means one layout voxel, pitch <= 0 the evaluation's (2 cm, shelves
+  // 1.2 cm). Off for the size method unless `settle_size` (the planners' baseline).
+  bool settle = true;
+  bool settle_size = false;
+  float settle_max_move = 0.f;
+  float settle_max_shrink = 0.05f;
+  float settle_pitch = 0.f;
 };
 
 class Retriever {

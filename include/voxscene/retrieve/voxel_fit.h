@@ -1,0 +1,78 @@
+// CAD fitted to its voxels (issue 14, beyond the paper): after retrieval, the placed
+// model's box (half extents and centre in the object's yaw; the yaw itself is kept) is
+// chosen so that the model's solid on the layout lattice matches the object's own
+// generated voxels, instead of stretching the model to their bounding box (which grows
+// with every stray voxel and made small objects up to 2x too big).
+//
+// The model's solid on the layout lattice is what the voxelizer would make of the placed
+// mesh: every layout voxel whose centre lies within the surface band b·s of the mesh's
+// solid (surface or interior). It is evaluated without re-voxelising: the raw mesh is
+// voxelised once at a fine pitch (s/4) in its own frame, its distance transform taken,
+// and each layout voxel centre mapped into the raw frame through the candidate box.
+//
+// Score of a candidate box (maximised by coordinate descent over the box's six faces in
+// its own frame, steps s/2, s/4, s/8):
+//   (|M ∩ V| − λ · |C ∩ X|) / |M ∪ V|
+// M: the model's banded solid, V: the object's voxels, both over layout voxels that are
+// free or the object's own (voxels of others were never the object's to take);
+// C: the model's core (voxel centres inside its solid); X: voxels of the structure and
+// the interior of other objects (their voxels whose six neighbours are all occupied by
+// others: the band of a neighbour that only touches is not a collision).
+// An object that rests on something (the floor, a board, another object: an occupied
+// voxel or y = 0 just below its box) keeps its bottom.
+#pragma once
+
+#include <cstdint>
+
+#include "voxscene/geometry/aabb.h"
+#include "voxscene/geometry/box.h"
+#include "voxscene/geometry/mesh.h"
+#include "voxscene/voxel/instance_grid.h"
+#include "voxscene/voxel/voxelizer.h"
+
+namespace voxscene {
+
+struct VoxelFitOptions {
+  // λ: a model voxel deep inside another object or the structure is a collision a voxel
+  // deep (at the evaluation's 2 cm: dozens of shared voxels), while a matched voxel only
+  // adds fidelity; one such voxel outweighs ten matched ones.
+  float collision_weight = 10.f;
+  float max_grow = 1.5f;         // a half extent stays within [1/max_grow, max_grow] × the initial one
+  int fine_divisions = 4;        // the raw mesh's solid at s / fine_divisions
+};
+
+// A raw mesh's solid and distance transform at a fine pitch, reusable for every object
+// that takes the same model.
+class FineSolid {
+ public:
+  // `vox`: the layout voxelizer's options (parity, hole filling); `layout_voxel`: s.
+  FineSolid(const Mesh& raw_mesh, float layout_voxel, const VoxelizeOptions& vox, int divisions = 4);
+  // Distance (metres, raw frame) from `p_raw` to the solid; 0 inside; a large value
+  // outside the padded grid.
+  float distance(const glm::vec3& p_raw) const;
+  const Aabb& bounds() const { return bounds_; }  // raw mesh bounds
+
+ private:
+  float pitch_ = 0;
+  glm::ivec3 lo_{0}, dims_{0};
+  std::vector<float> dist_;  // metres
+  Aabb bounds_;
+};
+
+struct VoxelFit {
+  Box box;                 // the fitted box (room frame, yaw of the initial box)
+  double iou = 0;          // |M ∩ V| / |M ∪ V| at the fitted box
+  double initial_iou = 0;  // ... at the initial box
+  std::size_t collisions = 0;  // |C ∩ X| at the fitted box
+  int evaluations = 0;
+};
+
+// Fits `solid` to the voxels of instance `id` of `grid`, starting from `initial` (the box
+// the model would be stretched to). The model's raw box (`raw_centre`, `raw_half`: what
+// placementMatrix scales onto a box) maps onto the candidate boxes. `band` is b in
+// voxels (the layout voxelizer's surface band); `room`: y = 0 is a floor to rest on.
+VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const glm::vec3& raw_half,
+                     const InstanceGrid& grid, std::int32_t id, const Box& initial, float band, bool room,
+                     const VoxelFitOptions& opt = {});
+
+}  // namespace voxscene

@@ -1,0 +1,229 @@
+#include "voxscene/retrieve/settle.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "voxscene/geometry/aabb.h"
+#include "voxscene/voxel/voxelizer.h"
+
+namespace voxscene {
+
+glm::mat4 SettleMove::matrix(const Box& box) const {
+  // x' = c + t + R S (R^T (x - c) - o) + R o, with o the pivot in the box frame (the
+  // bottom centre: y shrinks about the bottom, x and z about the centre).
+  const glm::mat3 r = yawMatrix(box.angle);
+  const glm::vec3 o(0.f, -box.size.y, 0.f);
+  const glm::mat3 a = r * glm::mat3(glm::vec3(scale.x, 0, 0), glm::vec3(0, scale.y, 0), glm::vec3(0, 0, scale.z)) *
+                      glm::transpose(r);
+  const glm::vec3 pivot = box.position + r * o;
+  glm::mat4 m(a);
+  m[3] = glm::vec4(pivot + translation - a * pivot, 1.f);
+  return m;
+}
+
+namespace {
+
+struct Move {
+  glm::ivec2 step{0};   // translation in lattice steps (x, z)
+  glm::vec3 scale{1.f};
+  float size = 0;       // how big the move is: smaller moves win ties
+};
+
+// Where the solid voxel `p` of an object lands under a move, as a lattice index.
+struct Mapper {
+  float pitch;
+  glm::mat3 r, rt;
+  glm::vec3 pivot;  // room frame
+  glm::ivec3 operator()(const glm::ivec3& p, const Move& m) const {
+    if (m.scale == glm::vec3(1.f)) return p + glm::ivec3(m.step.x, 0, m.step.y);
+    const glm::vec3 w = (glm::vec3(p) + 0.5f) * pitch;
+    const glm::vec3 l = rt * (w - pivot);
+    const glm::vec3 q = pivot + r * (l * m.scale) + glm::vec3(m.step.x * pitch, 0.f, m.step.y * pitch);
+    return glm::ivec3(glm::floor(q / pitch));
+  }
+};
+
+}  // namespace
+
+std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, const Polygon2& floor,
+                                      const std::vector<Mesh>& structure, const SettleOptions& opt) {
+  const float pitch = opt.pitch;
+  const Lattice lattice{pitch, glm::vec3(0.f)};
+  VoxelizeOptions vopt;  // the evaluation's solids
+  vopt.parity = false;
+  const std::size_t n = objects.size();
+  std::vector<SettleMove> out(n);
+  if (n == 0) return out;
+
+  std::vector<std::vector<glm::ivec3>> points(n);
+  Aabb all;  // lattice indices, as floats
+  for (std::size_t i = 0; i < n; ++i) {
+    const OccupancyGrid g = voxelizeMesh(objects[i].mesh, lattice, vopt);
+    for (int z = 0; z < g.dims.z; ++z)
+      for (int y = 0; y < g.dims.y; ++y)
+        for (int x = 0; x < g.dims.x; ++x)
+          if (g.data[g.offset(x, y, z)]) points[i].push_back(g.lo + glm::ivec3(x, y, z));
+    if (!g.data.empty()) {
+      all.add(glm::vec3(g.lo));
+      all.add(glm::vec3(g.lo + g.dims));
+    }
+  }
+  if (all.empty()) return out;
+  const int reach = static_cast<int>(std::ceil(opt.max_move / pitch)) + 2;
+  const glm::ivec3 lo = glm::ivec3(all.lo) - reach, hi = glm::ivec3(all.hi) + reach;
+  DenseGrid<std::uint16_t> count(lo, hi - lo, 0);
+  DenseGrid<std::uint8_t> fixed(lo, hi - lo, 0);  // structure solid
+  for (const Mesh& m : structure) {
+    const OccupancyGrid g = voxelizeMesh(m, lattice, vopt);
+    forEachShared(fixed, g, [&](const glm::ivec3& p) { fixed.at(p) |= g.at(p); });
+  }
+  // Columns outside the floor dilated by the margin (x, z over the grid).
+  std::vector<std::uint8_t> outside;
+  const int nx = hi.x - lo.x, nz = hi.z - lo.z;
+  if (!floor.empty()) {
+    outside.assign(static_cast<std::size_t>(nx) * nz, 0);
+    for (int k = 0; k < nz; ++k)
+      for (int i = 0; i < nx; ++i) {
+        const glm::vec2 q((lo.x + i + 0.5f) * pitch, (lo.z + k + 0.5f) * pitch);
+        outside[static_cast<std::size_t>(k) * nx + i] =
+            !(pointInPolygon(floor, q) || distanceToPolygonBoundary(floor, q) <= opt.floor_margin);
+      }
+  }
+  // Cost of one voxel landing at `c` (the object itself is not in `count`).
+  auto voxelCost = [&](const glm::ivec3& c) -> std::size_t {
+    if (!count.contains(c)) return floor.empty() ? 0 : 1;
+    std::size_t cost = (count.at(c) > 0) + fixed.at(c);
+    if (!outside.empty()) cost += outside[static_cast<std::size_t>(c.z - lo.z) * nx + (c.x - lo.x)];
+    return cost;
+  };
+
+  std::vector<Mapper> mappers(n);
+  std::vector<Move> current(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Box& b = objects[i].box;
+    mappers[i].pitch = pitch;
+    mappers[i].r = yawMatrix(b.angle);
+    mappers[i].rt = glm::transpose(mappers[i].r);
+    mappers[i].pivot = b.position + mappers[i].r * glm::vec3(0.f, -b.size.y, 0.f);
+  }
+  auto place = [&](std::size_t i, int delta) {
+    for (const auto& p : points[i]) {
+      const glm::ivec3 c = mappers[i](p, current[i]);
+      if (count.contains(c)) count.at(c) = static_cast<std::uint16_t>(count.at(c) + delta);
+    }
+  };
+  for (std::size_t i = 0; i < n; ++i) place(i, +1);
+  auto costOf = [&](std::size_t i, const std::vector<glm::ivec3>& pts, const Move& m, std::size_t stop_at) {
+    std::size_t cost = 0;
+    for (const auto& p : pts) {
+      cost += voxelCost(mappers[i](p, m));
+      if (cost >= stop_at) break;
+    }
+    return cost;
+  };
+
+  // The moves, smallest first.
+  std::vector<Move> moves;
+  {
+    const int r = static_cast<int>(std::floor(opt.max_move / pitch + 1e-4f));
+    const float shrinks[3] = {1.f, 1.f - 0.5f * opt.max_shrink, 1.f - opt.max_shrink};
+    const int ns = opt.max_shrink > 0 ? 3 : 1;
+    for (int a = -r; a <= r; ++a)
+      for (int b = -r; b <= r; ++b) {
+        const float len = pitch * std::sqrt(static_cast<float>(a * a + b * b));
+        if (len > opt.max_move + 1e-5f) continue;
+        for (int sx = 0; sx < ns; ++sx)
+          for (int sy = 0; sy < ns; ++sy)
+            for (int sz = 0; sz < ns; ++sz) {
+              Move m;
+              m.step = {a, b};
+              m.scale = {shrinks[sx], shrinks[sy], shrinks[sz]};
+              const float shrink = (3.f - m.scale.x - m.scale.y - m.scale.z) / std::max(1e-6f, opt.max_shrink);
+              m.size = (opt.max_move > 0 ? len / opt.max_move : 0.f) + shrink;
+              moves.push_back(m);
+            }
+      }
+    std::stable_sort(moves.begin(), moves.end(), [](const Move& x, const Move& y) { return x.size < y.size; });
+  }
+
+  // Danger zones: other solids' bounds, the structure's and the walls, grown by what a
+  // move can reach; voxels away from all of them cost nothing under any move.
+  std::vector<Aabb> bounds(n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (const auto& p : points[i]) bounds[i].add(glm::vec3(p));
+  Aabb fixed_bounds;
+  for (int z = 0; z < fixed.dims.z; ++z)
+    for (int y = 0; y < fixed.dims.y; ++y)
+      for (int x = 0; x < fixed.dims.x; ++x)
+        if (fixed.data[fixed.offset(x, y, z)]) fixed_bounds.add(glm::vec3(fixed.lo + glm::ivec3(x, y, z)));
+  auto atRisk = [&](std::size_t i) {
+    const float grow_m = opt.max_move + opt.max_shrink * 2.f * glm::length(objects[i].box.size) + 2.f * pitch;
+    const float g = grow_m / pitch;
+    std::vector<glm::ivec3> pts;
+    for (const auto& p : points[i]) {
+      const glm::vec3 q(p);
+      bool risk = false;
+      auto near = [&](const Aabb& b) {
+        return !b.empty() && q.x >= b.lo.x - g && q.x <= b.hi.x + g && q.y >= b.lo.y - g && q.y <= b.hi.y + g &&
+               q.z >= b.lo.z - g && q.z <= b.hi.z + g;
+      };
+      for (std::size_t j = 0; j < n && !risk; ++j) risk = j != i && near(bounds[j]);
+      if (!risk) risk = near(fixed_bounds);
+      if (!risk && !floor.empty()) {
+        const glm::vec2 w((q.x + 0.5f) * pitch, (q.z + 0.5f) * pitch);
+        risk = !pointInPolygon(floor, w) || distanceToPolygonBoundary(floor, w) <= grow_m + opt.floor_margin;
+      }
+      if (risk) pts.push_back(p);
+    }
+    return pts;
+  };
+  std::vector<std::vector<glm::ivec3>> risky(n);
+  for (std::size_t i = 0; i < n; ++i) risky[i] = atRisk(i);
+
+  auto fullCost = [&](std::size_t i) {
+    place(i, -1);
+    const std::size_t c = costOf(i, risky[i], current[i], static_cast<std::size_t>(-1));
+    place(i, +1);
+    return c;
+  };
+  for (std::size_t i = 0; i < n; ++i) out[i].cost_before = fullCost(i);
+
+  for (int round = 0; round < opt.rounds; ++round) {
+    std::vector<std::size_t> cost(n), order;
+    for (std::size_t i = 0; i < n; ++i) {
+      cost[i] = fullCost(i);
+      if (cost[i] > 0) order.push_back(i);
+    }
+    if (order.empty()) break;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+    bool changed = false;
+    for (std::size_t i : order) {
+      place(i, -1);
+      std::size_t best_cost = costOf(i, risky[i], current[i], static_cast<std::size_t>(-1));
+      Move best = current[i];
+      for (const Move& m : moves) {
+        if (best_cost == 0 && m.size >= best.size) break;
+        const std::size_t c = costOf(i, risky[i], m, best_cost + 1);
+        if (c < best_cost || (c == best_cost && m.size < best.size)) {
+          best_cost = c;
+          best = m;
+          if (c == 0) break;  // moves come smallest first
+        }
+      }
+      changed |= best.step != current[i].step || best.scale != current[i].scale;
+      current[i] = best;
+      place(i, +1);
+    }
+    if (!changed) break;
+  }
+
+  for (std::size_t i = 0; i < n; ++i) {
+    out[i].translation = glm::vec3(current[i].step.x * pitch, 0.f, current[i].step.y * pitch);
+    out[i].scale = current[i].scale;
+    out[i].cost_after = fullCost(i);
+  }
+  return out;
+}
+
+}  // namespace voxscene

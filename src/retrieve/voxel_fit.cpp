@@ -1,0 +1,188 @@
+#include "voxscene/retrieve/voxel_fit.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "voxscene/retrieve/unit_shape.h"
+
+namespace voxscene {
+
+FineSolid::FineSolid(const Mesh& raw_mesh, float layout_voxel, const VoxelizeOptions& vox, int divisions)
+    : pitch_(layout_voxel / static_cast<float>(std::max(1, divisions))), bounds_(raw_mesh.bounds()) {
+  VoxelizeOptions fine = vox;
+  fine.surface_band = 0.87f;  // the fine solid's own surface: one fine voxel thick
+  const OccupancyGrid occ = voxelizeMesh(raw_mesh, Lattice{pitch_, glm::vec3(0.f)}, fine);
+  // Padding: the layout band (b <= 1 layout voxel) plus the largest shrink's reach.
+  const int pad = 2 * std::max(1, divisions) + 2;
+  lo_ = occ.lo - pad;
+  dims_ = occ.dims + 2 * pad;
+  std::vector<std::uint8_t> padded(static_cast<std::size_t>(dims_.x) * dims_.y * dims_.z, 0);
+  for (int z = 0; z < occ.dims.z; ++z)
+    for (int y = 0; y < occ.dims.y; ++y)
+      for (int x = 0; x < occ.dims.x; ++x)
+        if (occ.data[occ.offset(x, y, z)])
+          padded[(static_cast<std::size_t>(z + pad) * dims_.y + (y + pad)) * dims_.x + (x + pad)] = 1;
+  const std::vector<std::uint32_t> sq = squaredDistanceTransform(padded, dims_.x, dims_.y, dims_.z);
+  dist_.resize(sq.size());
+  // Centre-to-centre distance minus half a fine voxel: the distance to the solid's cells.
+  for (std::size_t i = 0; i < sq.size(); ++i)
+    dist_[i] = sq[i] ? std::max(0.f, std::sqrt(static_cast<float>(sq[i])) - 0.5f) * pitch_ : 0.f;
+}
+
+float FineSolid::distance(const glm::vec3& p) const {
+  const glm::ivec3 l = glm::ivec3(glm::floor(p / pitch_)) - lo_;
+  if (l.x < 0 || l.y < 0 || l.z < 0 || l.x >= dims_.x || l.y >= dims_.y || l.z >= dims_.z) return 1e9f;
+  return dist_[(static_cast<std::size_t>(l.z) * dims_.y + l.y) * dims_.x + l.x];
+}
+
+namespace {
+
+// One layout voxel near the object, classified once.
+struct RegionVoxel {
+  glm::vec3 centre;  // room frame
+  bool own = false;       // the object's voxel (V)
+  bool allowed = false;   // free or own: counted in the IoU
+  bool forbidden = false; // structure or the interior of another object (X)
+};
+
+struct Score {
+  double value = -1e30;
+  double iou = 0;
+  std::size_t collisions = 0;
+};
+
+}  // namespace
+
+VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const glm::vec3& raw_half,
+                     const InstanceGrid& grid, std::int32_t id, const Box& initial, float band, bool room,
+                     const VoxelFitOptions& opt) {
+  const Lattice& L = grid.lattice();
+  const float s = L.voxel_size;
+  const glm::vec3 half_raw = glm::max(raw_half, glm::vec3(1e-6f));
+
+  // The region: every layout voxel any candidate's band can reach.
+  Aabb reach;
+  {
+    Box big = initial;
+    big.size = initial.size * opt.max_grow + glm::vec3(2.f * s);
+    for (const auto& c : big.corners()) reach.add(c);
+  }
+  const glm::ivec3 lo = glm::max(L.indexOf(reach.lo), grid.lo());
+  const glm::ivec3 hi = glm::min(L.indexOf(reach.hi), grid.lo() + grid.dims() - 1);
+  auto taken = [&](const glm::ivec3& v) {
+    const std::int32_t o = grid.id(v, InstanceGrid::kStructure);
+    return o != InstanceGrid::kFree && o != id;
+  };
+  std::vector<RegionVoxel> region;
+  for (int z = lo.z; z <= hi.z; ++z)
+    for (int y = lo.y; y <= hi.y; ++y)
+      for (int x = lo.x; x <= hi.x; ++x) {
+        const glm::ivec3 v(x, y, z);
+        RegionVoxel r;
+        r.centre = L.centre(v);
+        const std::int32_t o = grid.id(v);
+        r.own = o == id;
+        r.allowed = o == id || o == InstanceGrid::kFree;
+        if (o == InstanceGrid::kStructure) {
+          r.forbidden = true;
+        } else if (o != InstanceGrid::kFree && o != id) {
+          static const std::array<glm::ivec3, 6> n6 = {glm::ivec3(1, 0, 0), glm::ivec3(-1, 0, 0), glm::ivec3(0, 1, 0),
+                                                       glm::ivec3(0, -1, 0), glm::ivec3(0, 0, 1), glm::ivec3(0, 0, -1)};
+          r.forbidden = std::all_of(n6.begin(), n6.end(), [&](const glm::ivec3& d) { return taken(v + d); });
+        }
+        if (r.own || r.allowed || r.forbidden) region.push_back(r);
+      }
+  std::size_t own_total = 0;
+  for (const auto& r : region) own_total += r.own;
+
+  const float band_m = band * s;
+  // Candidate: faces lo/hi (object frame of `initial`, relative to its centre).
+  auto evaluate = [&](const glm::vec3& flo, const glm::vec3& fhi) {
+    Box b = initial;
+    const glm::vec3 half = 0.5f * (fhi - flo);
+    b.position = initial.toWorld(0.5f * (flo + fhi));
+    b.size = half;
+    const glm::vec3 sc = half / half_raw;
+    const float sc_mean = (sc.x + sc.y + sc.z) / 3.f;
+    std::size_t inter = 0, model = 0, collisions = 0;
+    for (const auto& r : region) {
+      const glm::vec3 p = raw_centre + b.toLocal(r.centre) / sc;
+      const float d = solid.distance(p) * sc_mean;
+      const bool in_band = d <= band_m;
+      if (r.allowed && in_band) {
+        ++model;
+        inter += r.own;
+      }
+      if (r.forbidden && d == 0.f) ++collisions;
+    }
+    Score sc_out;
+    const double uni = static_cast<double>(model + own_total - inter);
+    sc_out.iou = uni > 0 ? static_cast<double>(inter) / uni : 0.0;
+    sc_out.collisions = collisions;
+    sc_out.value = uni > 0 ? (static_cast<double>(inter) - opt.collision_weight * collisions) / uni : -1e30;
+    return sc_out;
+  };
+
+  // Does the object rest on something? Then its bottom stays.
+  bool rests = false;
+  {
+    const float bottom = initial.position.y - initial.size.y;
+    if (room && bottom <= 0.5f * s) rests = true;
+    const glm::ivec3 below = L.indexOf(glm::vec3(initial.position.x, bottom - 0.5f * s, initial.position.z));
+    if (taken(below)) rests = true;
+  }
+
+  glm::vec3 flo = -initial.size, fhi = initial.size;
+  VoxelFit out;
+  Score best = evaluate(flo, fhi);
+  out.initial_iou = best.iou;
+  out.evaluations = 1;
+  const glm::vec3 min_half = initial.size / opt.max_grow, max_half = initial.size * opt.max_grow;
+  // Per face, a line search over its whole range (quarter-voxel steps), sweeps until
+  // nothing changes; then eighth-voxel steps. One face at a time would stop in a local
+  // optimum where leaving a neighbour's interior first costs matched voxels.
+  auto tryFace = [&](int a, int face, float offset) {
+    glm::vec3 nlo = flo, nhi = fhi;
+    (face ? nhi : nlo)[a] = offset;
+    const float h = 0.5f * (nhi[a] - nlo[a]);
+    if (h < std::max(min_half[a], 0.25f * s) || h > max_half[a]) return false;
+    const Score sc = evaluate(nlo, nhi);
+    ++out.evaluations;
+    if (sc.value <= best.value + 1e-9) return false;
+    best = sc;
+    flo = nlo;
+    fhi = nhi;
+    return true;
+  };
+  for (int sweep = 0; sweep < 4; ++sweep) {
+    bool improved = false;
+    for (int a = 0; a < 3; ++a)
+      for (int face = 0; face < 2; ++face) {
+        if (a == 1 && face == 0 && rests) continue;
+        const float at = face ? fhi[a] : flo[a];
+        const float lo_lim = face ? flo[a] + 2.f * min_half[a] : flo[a] - 2.f * (max_half[a] - 0.5f * (fhi[a] - flo[a]));
+        const float hi_lim = face ? flo[a] + 2.f * max_half[a] : fhi[a] - 2.f * min_half[a];
+        for (float off = lo_lim; off <= hi_lim + 1e-6f; off += 0.25f * s)
+          if (std::abs(off - at) > 1e-6f) improved |= tryFace(a, face, off);
+      }
+    if (!improved) break;
+  }
+  for (int sweep = 0; sweep < 4; ++sweep) {
+    bool improved = false;
+    for (int a = 0; a < 3; ++a)
+      for (int face = 0; face < 2; ++face) {
+        if (a == 1 && face == 0 && rests) continue;
+        for (float dir : {-1.f, 1.f}) improved |= tryFace(a, face, (face ? fhi[a] : flo[a]) + dir * 0.125f * s);
+      }
+    if (!improved) break;
+  }
+  out.box = initial;
+  out.box.position = initial.toWorld(0.5f * (flo + fhi));
+  out.box.size = 0.5f * (fhi - flo);
+  out.iou = best.iou;
+  out.collisions = best.collisions;
+  return out;
+}
+
+}  // namespace voxscene

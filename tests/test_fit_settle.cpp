@@ -1,0 +1,198 @@
+// Issue 14: object boxes calibrated against the true object, CAD fitted to its voxels,
+// and the bounded final settle.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "voxscene/eval/geometry_metrics.h"
+#include "voxscene/eval/gt_metrics.h"
+#include "voxscene/generate/generator.h"
+#include "voxscene/io/class_table.h"
+#include "voxscene/retrieve/settle.h"
+#include "voxscene/retrieve/voxel_fit.h"
+#include "voxscene/voxel/room_voxelizer.h"
+#include "voxscene/voxel/voxelizer.h"
+
+using namespace voxscene;
+
+namespace {
+
+Box makeBox(const std::string& cat, glm::vec3 pos, glm::vec3 half, float angle = 0.f) {
+  Box b;
+  b.category = cat;
+  b.position = pos;
+  b.size = half;
+  b.angle = angle;
+  return b;
+}
+
+// A stand-in for the LDM that "generates" what the voxelizer makes of the target's box
+// mesh: every block voxel whose centre lies within the surface band of the box (the
+// training targets look like this), so a calibrated box conversion returns the anchor.
+class BandedBoxGenerator : public ObjectGenerator {
+ public:
+  BandedBoxGenerator() {
+    names_ = ClassTable::load("bedroom").classes();
+    names_.push_back(kStructureClass);
+  }
+  const std::vector<std::string>& classNames() const override { return names_; }
+  float voxelSize() const override { return cfg_.voxel.voxel_size; }
+  int blockSize() const override { return cfg_.block.size; }
+  const ProjectConfig& config() const override { return cfg_; }
+  ObjectSample sample(const LocalBlock& block, const ClassBox& target, const std::vector<ClassBox>&,
+                      std::uint64_t) const override {
+    const int K = block.size;
+    const float s = voxelSize(), b = cfg_.voxel.surface_band * s;
+    ObjectSample out;
+    out.state = block.state;
+    for (int c = 0; c < K; ++c)
+      for (int y = 0; y < K; ++y)
+        for (int a = 0; a < K; ++a) {
+          const glm::vec3 p = (glm::vec3(a, y, c) - glm::vec3(K / 2.f - 0.5f)) * s;
+          const glm::vec3 d = glm::max(glm::abs(p) - target.box.size, glm::vec3(0.f));
+          if (glm::length(d) <= b && out.state[block.offset(a, y, c)] == 0)
+            out.state[block.offset(a, y, c)] = kBlockTarget;
+        }
+    out.target_voxels = static_cast<std::size_t>(std::count(out.state.begin(), out.state.end(), kBlockTarget));
+    return out;
+  }
+
+ private:
+  ProjectConfig cfg_;
+  std::vector<std::string> names_;
+};
+
+AnchorScene roomWith(std::vector<Box> objects) {
+  AnchorScene a;
+  a.scene_id = "fit";
+  a.room_type = "bedroom";
+  a.floor = {{-2.f, -2.f}, {2.f, -2.f}, {2.f, 2.f}, {-2.f, 2.f}};
+  a.height = 2.6f;
+  a.objects = std::move(objects);
+  return a;
+}
+
+// A grid of `dims` voxels at lattice origin 0 with the given ids set.
+InstanceGrid emptyGrid(float s, glm::ivec3 lo, glm::ivec3 dims) { return InstanceGrid(Lattice{s, glm::vec3(0.f)}, lo, dims); }
+
+}  // namespace
+
+TEST_CASE("calibration: a cube anchor gives a box of the cube's size", "[fit]") {
+  const BandedBoxGenerator gen;
+  const float s = gen.voxelSize();
+  // Off-lattice centres and sizes: the conversion must not rely on alignment.
+  for (const glm::vec3 half : {glm::vec3(0.3f), glm::vec3(0.23f, 0.27f, 0.41f), glm::vec3(0.6f, 0.35f, 0.9f)}) {
+    const Box cube = makeBox("nightstand", {0.31f, half.y + 0.2f, -0.17f}, half);  // hangs: no floor rule
+    const GeneratedScene g = generateScene(roomWith({cube}), gen, {});
+    REQUIRE(g.placed == 1);
+    const Box b = g.result.objects[0].box.value();
+    for (int a = 0; a < 3; ++a) {
+      CHECK(std::abs(b.size[a] - half[a]) <= 0.5f * s);
+      CHECK(std::abs(b.position[a] - cube.position[a]) <= 0.5f * s);
+    }
+  }
+}
+
+TEST_CASE("fit: a model stretched one voxel too far per side shrinks back onto its voxels", "[fit]") {
+  const float s = 0.075f;
+  const Box truth = makeBox("nightstand", {0.02f, 0.3f, -0.04f}, {0.25f, 0.3f, 0.2f});
+  const Mesh cube = boxMesh(makeBox("", {0.f, 0.5f, 0.f}, {0.5f, 0.5f, 0.5f}));  // raw model: a 1 m cube
+  Mesh placed_truth = boxMesh(truth);
+  VoxelizeOptions vox;
+  const OccupancyGrid occ = voxelizeMesh(placed_truth, Lattice{s, glm::vec3(0.f)}, vox);
+  InstanceGrid grid = emptyGrid(s, {-20, -2, -20}, {40, 20, 40});
+  grid.writeExclusive(occ, 1, 0);
+  const FineSolid solid(cube, s, vox);
+  Box grown = truth;
+  grown.size += glm::vec3(s);
+  grown.position.y = grown.size.y;  // still on the floor
+  const VoxelFit f = fitToVoxels(solid, {0.f, 0.5f, 0.f}, glm::vec3(0.5f), grid, 1, grown, vox.surface_band, true);
+  CHECK(f.iou > f.initial_iou);
+  CHECK(f.iou > 0.9);
+  for (int a = 0; a < 3; ++a) CHECK(std::abs(f.box.size[a] - truth.size[a]) <= 0.5f * s);
+  CHECK(f.box.position.y - f.box.size.y == Approx(0.f).margin(1e-4));  // the bottom stays on the floor
+}
+
+TEST_CASE("fit: a model fitted into an L-shaped voxel set does not cover the notch", "[fit]") {
+  const float s = 0.075f;
+  InstanceGrid grid = emptyGrid(s, {-2, -2, -2}, {20, 12, 20});
+  // Object 1: an 8 x 4 x 8 block without its (+x, +z) 4 x 4 x 4 quarter; the notch and
+  // beyond (and higher) belong to object 2.
+  for (int z = 0; z < 8; ++z)
+    for (int y = 0; y < 4; ++y)
+      for (int x = 0; x < 8; ++x) grid.set({x, y, z}, (x >= 4 && z >= 4) ? 2 : 1, 0);
+  for (int z = 4; z < 11; ++z)
+    for (int y = 0; y < 8; ++y)
+      for (int x = 4; x < 11; ++x) grid.set({x, y, z}, 2, 0);
+  const Mesh cube = boxMesh(makeBox("", {0.f, 0.5f, 0.f}, {0.5f, 0.5f, 0.5f}));
+  const FineSolid solid(cube, s, VoxelizeOptions{});
+  // Stretched to the voxels' bounding box (the paper): it fills the notch.
+  const Box bbox = makeBox("desk", {4 * s, 2 * s, 4 * s}, {4 * s - 0.37f * s, 2 * s - 0.37f * s, 4 * s - 0.37f * s});
+  const VoxelFit f = fitToVoxels(solid, {0.f, 0.5f, 0.f}, glm::vec3(0.5f), grid, 1, bbox, 0.87f, true);
+  CAPTURE(f.box.position.x, f.box.position.y, f.box.position.z, f.box.size.x, f.box.size.y, f.box.size.z, f.iou, f.initial_iou);
+  CHECK(f.collisions == 0);
+  // The fitted box leaves the notch's interior: its far corner does not reach the centres
+  // of the voxels at x, z index 5 (the first the other object surrounds).
+  const float notch = 5.5f * s;
+  const bool covers = f.box.position.x + f.box.size.x > notch && f.box.position.z + f.box.size.z > notch;
+  CHECK_FALSE(covers);
+  CHECK(f.iou > 0.5);
+}
+
+TEST_CASE("settle: two overlapping cubes end apart, within the bound", "[settle]") {
+  const Box a = makeBox("cabinet", {0.f, 0.25f, 0.f}, {0.25f, 0.25f, 0.25f});
+  const Box b = makeBox("cabinet", {0.46f, 0.25f, 0.03f}, {0.25f, 0.25f, 0.25f});  // 4 cm into a
+  const Polygon2 floor = {{-2.f, -2.f}, {2.f, -2.f}, {2.f, 2.f}, {-2.f, 2.f}};
+  SettleOptions opt;
+  std::vector<SettleObject> objs = {{boxMesh(a), a}, {boxMesh(b), b}};
+  const auto before = solidVoxelSets({objs[0].mesh, objs[1].mesh}, opt.pitch, 1);
+  REQUIRE(intersectionCount(before[0], before[1]) > 0);
+  const auto moves = settleObjects(objs, floor, {}, opt);
+  REQUIRE(moves.size() == 2);
+  std::vector<Mesh> after;
+  for (std::size_t i = 0; i < 2; ++i) {
+    CHECK(glm::length(moves[i].translation) <= opt.max_move + 1e-5f);
+    CHECK(moves[i].translation.y == 0.f);
+    for (int k = 0; k < 3; ++k) CHECK(moves[i].scale[k] >= 1.f - opt.max_shrink - 1e-6f);
+    Mesh m = objs[i].mesh;
+    m.transform(moves[i].matrix(objs[i].box));
+    after.push_back(m);
+  }
+  CHECK(moves[0].cost_before > 0);
+  CHECK(moves[0].cost_after + moves[1].cost_after == 0);
+  const auto solids = solidVoxelSets(after, opt.pitch, 1);
+  CHECK(intersectionCount(solids[0], solids[1]) == 0);
+}
+
+TEST_CASE("settle: no object moves further than the bound, however deep the collision", "[settle]") {
+  const Box a = makeBox("wardrobe", {0.f, 0.5f, 0.f}, {0.5f, 0.5f, 0.3f});
+  const Box b = makeBox("wardrobe", {0.5f, 0.5f, 0.f}, {0.5f, 0.5f, 0.3f});  // half inside a
+  SettleOptions opt;
+  opt.max_move = 0.04f;
+  opt.max_shrink = 0.02f;
+  const std::vector<SettleObject> objs = {{boxMesh(a), a}, {boxMesh(b), b}};
+  const auto moves = settleObjects(objs, {}, {}, opt);
+  for (const auto& m : moves) {
+    CHECK(glm::length(m.translation) <= opt.max_move + 1e-5f);
+    for (int k = 0; k < 3; ++k) CHECK(m.scale[k] >= 1.f - opt.max_shrink - 1e-6f);
+  }
+  CHECK(moves[0].cost_after + moves[1].cost_after < moves[0].cost_before + moves[1].cost_before);
+}
+
+TEST_CASE("settle: an object through a wall comes back inside the floor; lamps never drop", "[settle]") {
+  const Polygon2 floor = {{-1.f, -1.f}, {1.f, -1.f}, {1.f, 1.f}, {-1.f, 1.f}};
+  const Box a = makeBox("wardrobe", {0.72f, 0.5f, 0.f}, {0.3f, 0.5f, 0.3f});  // 2 cm through x = 1
+  const Box lamp = makeBox("pendant_lamp", {0.7f, 2.2f, 0.f}, {0.2f, 0.1f, 0.2f});
+  const std::vector<SettleObject> objs = {{boxMesh(a), a}, {boxMesh(lamp), lamp}};
+  const auto moves = settleObjects(objs, floor, {}, SettleOptions{});
+  CHECK(moves[0].cost_before > 0);
+  CHECK(moves[0].cost_after == 0);
+  CHECK(moves[1].translation == glm::vec3(0.f));  // nothing to settle: it stays
+  CHECK(moves[1].scale == glm::vec3(1.f));
+  Mesh m = objs[0].mesh;
+  m.transform(moves[0].matrix(a));
+  const auto solids = solidVoxelSets({m}, 0.02f, 1);
+  const FloorMetrics fm = floorMetrics(solids, Lattice{0.02f, glm::vec3(0.f)}, floor, 0.02f);
+  CHECK(fm.R_o == 0.0);
+  CHECK(m.bounds().lo.y == Approx(0.f).margin(1e-4));  // still on the floor
+}
