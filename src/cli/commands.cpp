@@ -28,6 +28,8 @@ const std::vector<Command>& commandTable() {
       {"eval-vqvae", "Evaluate a VQ-VAE run on the validation blocks (target IoU, context accuracy)", setupEvalVqvae},
       {"train-ldm", "Train the anchor-conditioned LDM over blocks and a VQ-VAE (checkpoints, --resume)", setupTrainLdm},
       {"generate", "Generate scenes from anchors: sequential anchor-conditioned sampling, exclusive write-back", setupGenerate},
+      {"solve-boxes", "Push anchor boxes apart and back inside the floor (the non-learned rival; native anchors out)",
+       setupSolveBoxes},
       {"export-model", "Pack a trained LDM and its VQ-VAE into a compact model package (data/models/)",
        setupExportModel},
       {"demo", "Generate, retrieve and render the shipped example anchors with the shipped models", setupDemo},
