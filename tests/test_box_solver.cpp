@@ -224,6 +224,12 @@ TEST_CASE("box solver: shelves separate items in 3D inside the structure's box",
   CHECK(s.objects[2].position.x == Approx(0.5f - 0.1f - BoxSolverOptions{}.gap).margin(1e-5));
   CHECK(s.objects[2].position.z == Approx(0.2f - 0.1f - BoxSolverOptions{}.gap).margin(1e-5));
   CHECK(s.objects[2].position.y == Approx(edge.position.y).margin(1e-6));
+  // An item inside its bounds and apart from the others is left exactly where it was.
+  AnchorScene kept = s;
+  kept.objects = {low, edge, box("cup", {-0.2f, 0.6f, 0}, {0.1f, 0.05f, 0.1f})};
+  solveBoxes(kept);
+  CHECK(kept.objects[0].position == low.position);
+  CHECK(kept.objects[2].position == glm::vec3(-0.2f, 0.6f, 0));
 }
 
 TEST_CASE("box solver: deterministic, and a crowded room ends clean", "[box_solver]") {

@@ -78,8 +78,8 @@ std::array<glm::dvec2, 4> cornersOf(const Footprint& f) {
 }
 
 // What is most outside: a footprint corner outside the floor (its distance to the
-// nearest edge) or a floor vertex inside the footprint (its depth), and the move of
-// the box (without gap) that undoes it; `gap_dir` is the unit direction the gap is
+// nearest edge) or a floor edge through the footprint (the least move that clears
+// it), and the move of the box (without gap) that undoes it; `gap_dir` is the unit direction the gap is
 // added along. `any` is false when the footprint is inside.
 struct Violation {
   bool any = false;
@@ -114,7 +114,7 @@ Violation worstFloorViolation(const Footprint& fp, const Floor& floor, double to
     if (line > 0) {
       v.move = line * nrm, v.gap_dir = nrm;
     } else if (best > 0) {
-      // Beyond the ends of the nearest edge's line: straight to the closest point.
+      // Past the end of the nearest edge, on its line's inner side: to the closest point.
       v.gap_dir = (closest - p) / best, v.move = closest - p;
     } else {
       v.gap_dir = nrm;
@@ -181,13 +181,15 @@ double outsideStructure(const Box& item, const Box& st) {
 }
 
 void clampIntoStructure(Box& item, const Box& st, double gap) {
-  glm::dvec3 l(st.toLocal(item.position));
+  const glm::dvec3 l0(st.toLocal(item.position));
   const glm::dvec3 e = extentIn(item, st);
+  glm::dvec3 l = l0;
   for (int k = 0; k < 3; ++k) {
     const double lim = st.size[k] - gap - e[k];
     l[k] = lim < 0 ? 0.0 : std::clamp(l[k], -lim, lim);
   }
-  item.position = st.toWorld(glm::vec3(l));
+  // Untouched unless clamped (the frame round trip would move it by rounding).
+  if (l != l0) item.position = st.toWorld(glm::vec3(l));
 }
 
 struct SceneBounds {
