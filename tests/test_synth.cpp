@@ -1,6 +1,7 @@
 // synth: invariants of generated scenes, read back through the 3D-FRONT reader and the
 // room voxelizer, on a tiny CAD folder of inline boxes.
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -213,7 +214,7 @@ TEST_CASE("synth bedrooms: readable, collision-free, inside the floor, a bed eac
   // Beds stand with their headboard (-Z, the back) at a wall.
   CHECK(r.stats.at("beds_against_wall_share") == 1.0);
   // Noisy anchors exist for every profile and read back.
-  for (const char* p : {"exact", "jitter", "heavy"}) {
+  for (const char* p : {"exact", "jitter", "heavy", "crowd"}) {
     const auto a = readAnchors(out / "anchors" / (std::string(p) + ".json"));
     CHECK(a.size() == 5);
   }
@@ -359,12 +360,93 @@ TEST_CASE("noise profiles: exact is the identity, heavy flips and pushes", "[syn
   CHECK(flips <= 20);
 }
 
+TEST_CASE("noise profile crowd: seeded, pulls each object 30 % towards its nearest neighbour", "[synth]") {
+  const auto profiles = loadNoiseProfiles(configsDir() / "noise_profiles.json");
+  const auto it = std::find_if(profiles.begin(), profiles.end(), [](const NoiseProfile& p) { return p.name == "crowd"; });
+  REQUIRE(it != profiles.end());
+  const NoiseProfile crowd = *it;
+  CHECK(crowd.pull_fraction == Approx(0.3f));
+  CHECK_FALSE(crowd.exact());
+  // Determinism on a scattered scene.
+  std::vector<Box> boxes;
+  for (int i = 0; i < 12; ++i) {
+    Box b;
+    b.position = glm::vec3(0.9f * (i % 4) + 0.1f * (i % 3), 0.4f, 1.1f * (i / 4) + 0.05f * i);
+    b.size = glm::vec3(0.3f, 0.4f, 0.25f);
+    b.category = "cabinet";
+    boxes.push_back(b);
+  }
+  const auto a = applyNoise(boxes, crowd, 11), b = applyNoise(boxes, crowd, 11), c = applyNoise(boxes, crowd, 12);
+  REQUIRE(a.size() == boxes.size());
+  bool differs = false;
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    CHECK(a[i].position == b[i].position);
+    CHECK(a[i].size == b[i].size);
+    CHECK(a[i].angle == b[i].angle);
+    CHECK(a[i].category == boxes[i].category);
+    differs = differs || a[i].position != c[i].position || a[i].size != c[i].size;
+  }
+  CHECK(differs);
+
+  // Two objects 2 m apart in x/z: each ends 30 % closer to where the other was.
+  Box p, q;
+  p.position = glm::vec3(0.f, 0.5f, 0.f);
+  q.position = glm::vec3(1.2f, 0.3f, 1.6f);
+  p.size = q.size = glm::vec3(0.4f, 0.5f, 0.3f);
+  const std::vector<Box> two = {p, q};
+  // Pure pull: exactly 0.3 of the way, both at once, y untouched.
+  NoiseProfile pull;
+  pull.name = "pull";
+  pull.pull_fraction = 0.3f;
+  CHECK_FALSE(pull.exact());
+  const auto pp = applyNoise(two, pull, 5);
+  CHECK(pp[0].position.x == Approx(0.36f));
+  CHECK(pp[0].position.z == Approx(0.48f));
+  CHECK(pp[1].position.x == Approx(0.84f));
+  CHECK(pp[1].position.z == Approx(1.12f));
+  CHECK(pp[0].position.y == p.position.y);
+  CHECK(pp[1].position.y == q.position.y);
+  CHECK(pp[0].size == p.size);
+  CHECK(pp[0].angle == p.angle);
+  // With crowd's jitter on top: the distance to the other's original centre is 70 % of
+  // 2 m, up to the position noise (sigma 5 cm, so well within 0.25 m over many seeds).
+  double mean = 0;
+  const int seeds = 200;
+  for (int seed = 0; seed < seeds; ++seed) {
+    const auto cc = applyNoise(two, crowd, static_cast<std::uint64_t>(seed));
+    const float d = glm::length(glm::vec2(cc[0].position.x - q.position.x, cc[0].position.z - q.position.z));
+    CHECK(std::abs(d - 1.4f) < 0.25f);
+    mean += d;
+  }
+  CHECK(mean / seeds == Approx(1.4).margin(0.02));
+  // The portable draws are Gaussian: the jitter of x has about crowd's sigma.
+  double sum = 0, sum2 = 0;
+  for (int seed = 0; seed < seeds; ++seed) {
+    const double dx = applyNoise(two, crowd, static_cast<std::uint64_t>(seed))[0].position.x - 0.36;
+    sum += dx;
+    sum2 += dx * dx;
+  }
+  const double sd = std::sqrt(sum2 / seeds - (sum / seeds) * (sum / seeds));
+  CHECK(sd == Approx(crowd.position_sigma).epsilon(0.2));
+  // One object alone has nobody to be pulled to.
+  CHECK(applyNoise({p}, pull, 5)[0].position == p.position);
+}
+
 TEST_CASE("bad noise profile files are ConfigErrors naming the key", "[synth]") {
   const fs::path dir = tempDir("noise");
   writeJsonFileAtomic(dir / "a.json", Json{{"profiles", Json::array({Json{{"name", "x"}, {"flip_prob", 2.0}}})}});
   CHECK_THROWS_WITH(loadNoiseProfiles(dir / "a.json"), Catch::Contains("flip_prob"));
   writeJsonFileAtomic(dir / "b.json", Json{{"profiles", Json::array({Json{{"name", "x"}, {"sigma", 1.0}}})}});
   CHECK_THROWS_WITH(loadNoiseProfiles(dir / "b.json"), Catch::Contains("sigma"));
+  // pull_fraction is a share of the way: [0, 1]; the message names file, profile and key.
+  for (double bad : {-0.1, 1.5}) {
+    writeJsonFileAtomic(dir / "c.json", Json{{"profiles", Json::array({Json{{"name", "packed"}, {"pull_fraction", bad}}})}});
+    CHECK_THROWS_AS(loadNoiseProfiles(dir / "c.json"), ConfigError);
+    CHECK_THROWS_WITH(loadNoiseProfiles(dir / "c.json"), Catch::Contains("c.json") && Catch::Contains("packed") &&
+                                                             Catch::Contains("pull_fraction"));
+  }
+  writeJsonFileAtomic(dir / "d.json", Json{{"profiles", Json::array({Json{{"name", "packed"}, {"pull_fraction", 1.0}}})}});
+  CHECK(loadNoiseProfiles(dir / "d.json").at(0).pull_fraction == 1.f);
 }
 
 TEST_CASE("shelf rooms are selected by type", "[synth][front]") {
@@ -407,6 +489,7 @@ TEST_CASE("voxscene synth on the command line", "[synth][cli]") {
   CHECK_THAT(text, Catch::Contains("3 scenes") && Catch::Contains("beds_against_wall_share"));
   CHECK(fs::exists(out / "splits.json"));
   CHECK(readAnchors(out / "anchors" / "heavy.json").size() == 3);
+  CHECK(readAnchors(out / "anchors" / "crowd.json").size() == 3);
   // A room type the tool does not make is refused by the flag check.
   const std::string bad = std::string(VOXSCENE_BINARY) + " synth --room-type garage --count 1 --future " +
                           tinyCad().string() + " --out " + out.string() + " >/dev/null 2>&1";

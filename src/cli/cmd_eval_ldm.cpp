@@ -11,7 +11,7 @@ Action setupEvalLdm(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--data", opt->data, "Block folder (output of `voxscene blocks`)")->required();
   sub.add_option("--rooms", opt->rooms, "Room folders the blocks came from (default: the one index.json names)");
   sub.add_option("--vqvae", opt->vqvae, "VQ-VAE run folder (default: the one the LDM was trained with)");
-  sub.add_option("--profile", opt->profile, "Anchor noise: exact, or a profile of --noise-profiles (jitter, heavy)");
+  sub.add_option("--profile", opt->profile, "Anchor noise: exact, or a profile of --noise-profiles (jitter, heavy, crowd)");
   sub.add_option("--noise-profiles", opt->noise_profiles, "Noise profile file");
   sub.add_option("--split", opt->split, "Split to evaluate (train | val | test)");
   sub.add_option("--max-blocks", opt->max_blocks, "Evaluate at most this many objects (0: all)");

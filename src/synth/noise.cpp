@@ -12,7 +12,7 @@ namespace voxscene {
 
 bool NoiseProfile::exact() const {
   return position_sigma == 0.f && height_sigma == 0.f && size_sigma == 0.f && yaw_sigma_deg == 0.f &&
-         flip_prob == 0.f && push_prob == 0.f;
+         flip_prob == 0.f && push_prob == 0.f && pull_fraction == 0.f;
 }
 
 std::vector<NoiseProfile> loadNoiseProfiles(const std::filesystem::path& path) {
@@ -42,7 +42,7 @@ std::vector<NoiseProfile> loadNoiseProfiles(const std::filesystem::path& path) {
     const Field fields[] = {{"position_sigma", &np.position_sigma, false}, {"height_sigma", &np.height_sigma, false},
                             {"size_sigma", &np.size_sigma, false},         {"yaw_sigma_deg", &np.yaw_sigma_deg, false},
                             {"flip_prob", &np.flip_prob, true},            {"push_prob", &np.push_prob, true},
-                            {"push_overlap", &np.push_overlap, true}};
+                            {"push_overlap", &np.push_overlap, true},      {"pull_fraction", &np.pull_fraction, true}};
     for (auto it = p.begin(); it != p.end(); ++it) {
       if (it.key() == "name") continue;
       const Field* f = std::find_if(std::begin(fields), std::end(fields),
@@ -68,20 +68,77 @@ float supportRadius(const Box& b, const glm::vec2& d) {
   return b.size.x * std::abs(d.x * c - d.y * s) + b.size.z * std::abs(d.x * s + d.y * c);
 }
 
+// The variates of one applyNoise call. The standard distributions are not specified
+// bit for bit, so profiles with a pull use the generator's bits directly (53-bit
+// uniforms, Box–Muller Gaussians); the older profiles keep the standard ones, which
+// made the anchors files that exist (see noise.h).
+class Variates {
+ public:
+  Variates(std::uint64_t seed, bool portable) : rng_(seed), portable_(portable) {}
+  double uniform() {
+    if (!portable_) return uni_(rng_);
+    return static_cast<double>(rng_() >> 11) * (1.0 / 9007199254740992.0);
+  }
+  double normal() {
+    if (!portable_) return normal_(rng_);
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    const double u1 = 1.0 - uniform(), u2 = uniform();  // u1 in (0, 1]: log is finite
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    spare_ = r * std::sin(2.0 * M_PI * u2);
+    has_spare_ = true;
+    return r * std::cos(2.0 * M_PI * u2);
+  }
+
+ private:
+  std::mt19937_64 rng_;
+  bool portable_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  std::uniform_real_distribution<double> uni_{0.0, 1.0};
+  bool has_spare_ = false;
+  double spare_ = 0;
+};
+
+// Each box's x/z displacement towards the centre of its nearest other box (by x/z
+// centre distance; the lowest index wins a tie), `fraction` of the way.
+std::vector<glm::vec2> pullsOf(const std::vector<Box>& boxes, float fraction) {
+  std::vector<glm::vec2> out(boxes.size(), glm::vec2(0.f));
+  if (!(fraction > 0.f)) return out;
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    const glm::vec2 ci(boxes[i].position.x, boxes[i].position.z);
+    float best_d = 1e30f;
+    glm::vec2 best(0.f);
+    for (std::size_t k = 0; k < boxes.size(); ++k) {
+      if (k == i) continue;
+      const glm::vec2 ck(boxes[k].position.x, boxes[k].position.z);
+      const float d = glm::length(ck - ci);
+      if (d < best_d) {
+        best_d = d;
+        best = ck - ci;
+      }
+    }
+    if (best_d < 1e29f) out[i] = fraction * best;
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<Box> applyNoise(const std::vector<Box>& boxes, const NoiseProfile& p, std::uint64_t seed) {
   if (p.exact()) return boxes;
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  Variates v(seed, p.pull_fraction > 0.f);
+  // The pulls come from the unperturbed boxes, every object at once.
+  const std::vector<glm::vec2> pulls = pullsOf(boxes, p.pull_fraction);
   // Draw a fixed number of variates per object so that one object's outcome does not
   // shift the others' streams.
   std::vector<Box> out = boxes;
-  for (auto& b : out) {
-    const double u_flip = uni(rng), u_dir = uni(rng);
-    const double n_yaw = normal(rng), n_sx = normal(rng), n_sy = normal(rng), n_sz = normal(rng);
-    const double n_px = normal(rng), n_py = normal(rng), n_pz = normal(rng);
+  for (std::size_t bi = 0; bi < out.size(); ++bi) {
+    Box& b = out[bi];
+    const double u_flip = v.uniform(), u_dir = v.uniform();
+    const double n_yaw = v.normal(), n_sx = v.normal(), n_sy = v.normal(), n_sz = v.normal();
+    const double n_px = v.normal(), n_py = v.normal(), n_pz = v.normal();
     if (u_flip < p.flip_prob) {
       if (u_dir < 1.0 / 3.0) {
         b.angle += static_cast<float>(M_PI);
@@ -98,10 +155,12 @@ std::vector<Box> applyNoise(const std::vector<Box>& boxes, const NoiseProfile& p
     b.position.x += static_cast<float>(n_px * p.position_sigma);
     b.position.y += static_cast<float>(n_py * p.height_sigma);
     b.position.z += static_cast<float>(n_pz * p.position_sigma);
+    b.position.x += pulls[bi].x;
+    b.position.z += pulls[bi].y;
   }
   // Pushes, against the already perturbed neighbours.
   for (std::size_t i = 0; i < out.size(); ++i) {
-    const double u_push = uni(rng);
+    const double u_push = v.uniform();
     if (!(u_push < p.push_prob) || out.size() < 2) continue;
     std::size_t best = i;
     float best_d = 1e30f;

@@ -1,7 +1,8 @@
 // Upstream-like noisy anchors (issue 3): seeded perturbations of ground-truth boxes that
 // imitate what layout planners hand to `generate` — position jitter, size error, yaw
-// error including 90° / 180° flips, and objects pushed into each other. The profiles and
-// the meaning of each parameter are in configs/noise_profiles.json.
+// error including 90° / 180° flips, objects pushed into each other, and objects pulled
+// towards their nearest neighbour (crowded rooms). The profiles and the meaning of each
+// parameter are in configs/noise_profiles.json.
 #pragma once
 
 #include <cstdint>
@@ -22,6 +23,10 @@ struct NoiseProfile {
   float flip_prob = 0.f;       // chance of a ±90° or 180° flip (a ±90° one swaps x/z sizes)
   float push_prob = 0.f;       // chance of being pushed into the nearest other object
   float push_overlap = 0.f;    // overlap after a push, share of the object's extent
+  // Share of the way each x/z centre moves towards the centre of its nearest other
+  // object (nearest by x/z centre distance on the unperturbed boxes; all objects move
+  // at once; y untouched). In [0, 1].
+  float pull_fraction = 0.f;
 
   // True when the profile changes nothing.
   bool exact() const;
@@ -33,7 +38,11 @@ struct NoiseProfile {
 std::vector<NoiseProfile> loadNoiseProfiles(const std::filesystem::path& path);
 
 // The noisy copy of `boxes` (room frame). Deterministic in (boxes, profile, seed);
-// an exact profile returns `boxes` unchanged. Categories are kept.
+// an exact profile returns `boxes` unchanged. Categories are kept. Profiles with a
+// pull (pull_fraction > 0) draw from the generator's raw bits through the project's own
+// uniform and Box–Muller Gaussian, so their anchors are the same with every standard
+// library; the older profiles keep std::normal_distribution / uniform_real_distribution
+// so that the anchors files already made from them stay reproducible.
 std::vector<Box> applyNoise(const std::vector<Box>& boxes, const NoiseProfile& profile, std::uint64_t seed);
 
 }  // namespace voxscene

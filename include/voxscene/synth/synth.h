@@ -12,7 +12,7 @@
 //                                   parametric shelves (<house uid>-body)
 //   <out>/anchors/gt.json           ground-truth anchors (the boxes the reader computes)
 //   <out>/anchors/<profile>.json    noisy anchors, one file a profile of
-//                                   configs/noise_profiles.json (exact, jitter, heavy, ...)
+//                                   configs/noise_profiles.json (exact, jitter, heavy, crowd)
 //   <out>/splits.json               train/val/test scene ids (deterministic in the seed)
 //   <out>/holdout.json              models held out of train/val, by class
 //   <out>/synth.json                the options, counts and statistics of the run
