@@ -11,6 +11,7 @@
 #include <catch2/catch.hpp>
 #include <unistd.h>
 
+#include "synth/synth_detail.h"
 #include "test_cli_run.h"
 #include "test_meshes.h"
 #include "voxscene/config.h"
@@ -149,7 +150,9 @@ std::vector<RoomScene> readAll(const fs::path& out, const std::string& room_type
 
 // Every object keeps >= 95 % of its voxels in the room grid: nothing contested, nothing
 // in the walls. For shelves, voxels lost to the structure (the board under an item)
-// do not count; voxels lost to other items do.
+// do not count; voxels lost to other items do. (Room furniture stands flush with walls
+// and each other, so its surface voxels are contested: rooms are checked at mesh level,
+// checkBoxesApart and checkMeshesApart.)
 void checkVoxels(const RoomScene& s, const std::string& config, bool shelf) {
   const ProjectConfig cfg = loadConfig(configsDir() / config);
   const ClassTable table = ClassTable::load(s.room_type);
@@ -178,6 +181,53 @@ void checkVoxels(const RoomScene& s, const std::string& config, bool shelf) {
   }
 }
 
+// Room furniture may stand flush (issue 14) but never in each other. The tiny folder's
+// models are solid boxes, so there the boxes are the meshes: every pair overlaps by at
+// most the contact world's 5 mm tolerance on some axis.
+void checkBoxesApart(const RoomScene& s) {
+  for (std::size_t i = 0; i < s.objects.size(); ++i)
+    for (std::size_t j = i + 1; j < s.objects.size(); ++j) {
+      Aabb a, b;
+      for (const auto& c : s.objects[i].box.corners()) a.add(c);
+      for (const auto& c : s.objects[j].box.corners()) b.add(c);
+      const glm::vec3 o = glm::min(a.hi, b.hi) - glm::max(a.lo, b.lo);
+      INFO(s.scene_id << " " << s.objects[i].category << " / " << s.objects[j].category << " overlap " << o.x << ", "
+                      << o.y << ", " << o.z);
+      CHECK(std::min({o.x, o.y, o.z}) <= 0.0055f);
+    }
+}
+
+// Any meshes, at the evaluation's pitch (2 cm solids, room lattice): after one voxel
+// of erosion (the surface band reaches 1.7 cm out of a mesh) no two objects share a
+// voxel, so none reaches more than about 2.5 cm into another; touching passes.
+void checkMeshesApart(const RoomScene& s) {
+  Lattice lat;
+  lat.voxel_size = 0.02f;
+  std::vector<OccupancyGrid> core;
+  for (const auto& o : s.objects) {
+    const OccupancyGrid g = voxelizeMesh(o.worldMesh(), lat);
+    OccupancyGrid e(g.lo, g.dims, 0);
+    for (int z = 1; z + 1 < g.dims.z; ++z)
+      for (int y = 1; y + 1 < g.dims.y; ++y)
+        for (int x = 1; x + 1 < g.dims.x; ++x) {
+          bool all = true;
+          for (const glm::ivec3 d : {glm::ivec3(0), glm::ivec3(1, 0, 0), glm::ivec3(-1, 0, 0), glm::ivec3(0, 1, 0),
+                                     glm::ivec3(0, -1, 0), glm::ivec3(0, 0, 1), glm::ivec3(0, 0, -1)})
+            all = all && g.data[g.offset(x + d.x, y + d.y, z + d.z)];
+          e.data[e.offset(x, y, z)] = all;
+        }
+    core.push_back(std::move(e));
+  }
+  for (std::size_t i = 0; i < core.size(); ++i)
+    for (std::size_t j = i + 1; j < core.size(); ++j) {
+      std::size_t shared = 0;
+      forEachShared(core[i], core[j], [&](const glm::ivec3& ijk) { shared += core[i].at(ijk) && core[j].at(ijk); });
+      INFO(s.scene_id << " " << s.objects[i].category << " / " << s.objects[j].category << ": " << shared
+                      << " shared core voxels");
+      CHECK(shared == 0);
+    }
+}
+
 void checkInsideFloor(const RoomScene& s) {
   for (const auto& o : s.objects)
     for (const auto& c : o.box.corners()) {
@@ -188,11 +238,40 @@ void checkInsideFloor(const RoomScene& s) {
       CHECK(c.y >= -1e-4f);
       CHECK(c.y <= s.height + 1e-4f);
     }
+  // Nor does an L-shaped room's inner corner reach into a footprint.
+  for (const auto& o : s.objects)
+    for (const auto& v : s.floor) {
+      const glm::vec3 l = o.box.toLocal(glm::vec3(v.x, o.box.position.y, v.y));
+      INFO(s.scene_id << " " << o.category << " over floor vertex " << v.x << ", " << v.y);
+      CHECK_FALSE((std::abs(l.x) < o.box.size.x - 1e-3f && std::abs(l.z) < o.box.size.z - 1e-3f));
+    }
+}
+
+// x/z gap between two boxes turned by quarter turns (0 when they overlap).
+float footprintGap(const Box& a, const Box& b) {
+  Aabb p, q;
+  for (const auto& c : a.corners()) p.add(c);
+  for (const auto& c : b.corners()) q.add(c);
+  const float dx = std::max({p.lo.x - q.hi.x, q.lo.x - p.hi.x, 0.f});
+  const float dz = std::max({p.lo.z - q.hi.z, q.lo.z - p.hi.z, 0.f});
+  return std::sqrt(dx * dx + dz * dz);
+}
+
+// Distance from an object's back (the -Z face's centre) to the nearest wall.
+float backToWall(const RoomScene& s, const Box& b) {
+  const glm::vec3 back = b.toWorld(glm::vec3(0.f, 0.f, -b.size.z));
+  float best = 1e30f;
+  for (std::size_t i = 0; i < s.floor.size(); ++i) {
+    const glm::vec2 a = s.floor[i], d = s.floor[(i + 1) % s.floor.size()] - a;
+    const float t = std::clamp(glm::dot(glm::vec2(back.x, back.z) - a, d) / glm::dot(d, d), 0.f, 1.f);
+    best = std::min(best, glm::length(glm::vec2(back.x, back.z) - (a + t * d)));
+  }
+  return best;
 }
 
 }  // namespace
 
-TEST_CASE("synth bedrooms: readable, collision-free, inside the floor, a bed each", "[synth]") {
+TEST_CASE("synth bedrooms: readable, not interpenetrating, inside the floor, a bed each", "[synth]") {
   const fs::path out = tempDir("bedroom");
   const SynthResult r = runSynth(options("bedroom", out, 5));
   REQUIRE(r.scenes.size() == 5);
@@ -205,7 +284,8 @@ TEST_CASE("synth bedrooms: readable, collision-free, inside the floor, a bed eac
     }));
     CHECK(beds >= 1);
     checkInsideFloor(s);
-    checkVoxels(s, "room_cpu.json", false);
+    checkBoxesApart(s);
+    checkMeshesApart(s);
     // Lamps hang from the ceiling.
     for (const auto& o : s.objects)
       if (o.category == "pendant_lamp" || o.category == "ceiling_lamp")
@@ -220,7 +300,7 @@ TEST_CASE("synth bedrooms: readable, collision-free, inside the floor, a bed eac
   }
 }
 
-TEST_CASE("synth living and dining rooms read back collision-free", "[synth]") {
+TEST_CASE("synth living and dining rooms read back, not interpenetrating", "[synth]") {
   for (const char* rt : {"livingroom", "diningroom"}) {
     const fs::path out = tempDir(rt);
     const SynthResult r = runSynth(options(rt, out, 3));
@@ -229,9 +309,147 @@ TEST_CASE("synth living and dining rooms read back collision-free", "[synth]") {
       CHECK(s.objects.size() >= 3);
       CHECK(s.objects.size() <= 21);
       checkInsideFloor(s);
-      checkVoxels(s, "room_cpu.json", false);
+      checkBoxesApart(s);
+      checkMeshesApart(s);
     }
   }
+}
+
+TEST_CASE("synth rooms are tight: flush against walls and beside each other", "[synth]") {
+  const fs::path out = tempDir("tight");
+  const SynthResult r = runSynth(options("bedroom", out, 30));
+  const auto scenes = readAll(out, "bedroom", r);
+  int nightstands = 0, flush = 0, wall_items = 0, two_wardrobes = 0, side_by_side = 0;
+  for (const auto& s : scenes) {
+    // The floors are drawn for the bed: the tiny folder's beds (1.0–1.6 m x 2 m) and
+    // nightstands give rooms of at most (1.6 + 2 x 0.5 + 0.1 + 0.6 + 1.2) x (2 + 0.9 + 1.2) m.
+    CHECK(std::abs(signedArea(s.floor)) <= 4.5 * 4.1 + 1e-3);
+    std::vector<const SceneObject*> wardrobes;
+    for (const auto& o : s.objects) {
+      const std::string& c = o.category;
+      // Headboards, wardrobes, desks and TV stands: their backs 0–2 cm from a wall.
+      if (c == "double_bed" || c == "single_bed" || c == "kids_bed" || c == "wardrobe" || c == "desk" ||
+          c == "tv_stand") {
+        ++wall_items;
+        INFO(s.scene_id << " " << c << " back " << backToWall(s, o.box) << " m from the wall");
+        CHECK(backToWall(s, o.box) <= 0.02f);
+      }
+      if (c == "nightstand") {
+        ++nightstands;
+        float gap = 1e9f;
+        for (const auto& b : s.objects)
+          if (b.category == "double_bed" || b.category == "single_bed" || b.category == "kids_bed")
+            gap = std::min(gap, footprintGap(o.box, b.box));
+        flush += gap <= 0.02f;
+      }
+      if (c == "wardrobe") wardrobes.push_back(&o);
+    }
+    if (wardrobes.size() < 2) continue;
+    ++two_wardrobes;
+    bool beside = false;
+    for (std::size_t i = 0; i < wardrobes.size(); ++i)
+      for (std::size_t j = i + 1; j < wardrobes.size(); ++j)
+        beside = beside || footprintGap(wardrobes[i]->box, wardrobes[j]->box) <= 0.02f;
+    side_by_side += beside;
+  }
+  REQUIRE(wall_items >= 12);
+  REQUIRE(nightstands >= 6);
+  // A nightstand touches its bed unless the wall or a wardrobe is in the way.
+  CHECK(flush >= 0.75 * nightstands);
+  // Two wardrobes in a room mostly stand side by side.
+  REQUIRE(two_wardrobes >= 1);
+  INFO(side_by_side << " of " << two_wardrobes << " rooms with two wardrobes have them side by side");
+  CHECK(side_by_side >= 0.5 * two_wardrobes);
+}
+
+// A table (top at 0.72–0.75 m on four legs) and a chair (seat at 0.43–0.47 m, back at
+// its rear up to 0.92 m), front +Z, bottoms at y = 0: a chair may go under the top until
+// its back meets the top's edge.
+TEST_CASE("contact world: flush boxes pass, a chair goes under the table until its back meets it", "[synth]") {
+  const fs::path root = tempDir("contact_cad");
+  Mesh table = testmesh::box({-0.6f, 0.72f, -0.4f}, {0.6f, 0.75f, 0.4f});
+  for (float x : {-0.6f, 0.55f})
+    for (float z : {-0.4f, 0.35f}) table.append(testmesh::box({x, 0.f, z}, {x + 0.05f, 0.72f, z + 0.05f}));
+  Mesh chair = testmesh::box({-0.225f, 0.43f, -0.225f}, {0.225f, 0.47f, 0.225f});
+  chair.append(testmesh::box({-0.225f, 0.47f, -0.225f}, {0.225f, 0.92f, -0.185f}));
+  for (float x : {-0.225f, 0.19f})
+    for (float z : {-0.225f, 0.19f}) chair.append(testmesh::box({x, 0.f, z}, {x + 0.035f, 0.43f, z + 0.035f}));
+  const Mesh block = testmesh::box({-0.3f, 0.f, -0.3f}, {0.3f, 0.8f, 0.3f});
+  Json info = Json::array();
+  for (const auto& [id, mesh] : std::vector<std::pair<std::string, const Mesh*>>{
+           {"table-t", &table}, {"chair-t", &chair}, {"block-t", &block}}) {
+    fs::create_directories(root / id);
+    writeObj(root / id / "raw_model.obj", *mesh);
+    info.push_back(Json{{"model_id", id}, {"super-category", nullptr}, {"category", "Dining Table"},
+                        {"style", nullptr}, {"theme", nullptr}, {"material", nullptr}});
+  }
+  writeJsonFileAtomic(root / "model_info.json", info);
+  const FutureDatabase db = FutureDatabase::open(root);
+  synth::VoxelCache cores(db, 0.01f, VoxelizeOptions{}, 1, true);
+  const synth::ModelEntry t{"table-t", "dining_table", table.bounds()}, c{"chair-t", "dining_chair", chair.bounds()},
+      b{"block-t", "cabinet", block.bounds()};
+  auto item = [](const synth::ModelEntry& m, int k, glm::ivec3 shift) {
+    synth::ContactWorld::Item it;
+    it.model = &m;
+    it.k = k;
+    it.shift = shift;
+    const Box box = synth::placementBox(m.bounds, k, glm::vec3(shift) * 0.01f, m.cls);
+    for (const auto& corner : box.corners()) it.box.add(corner);
+    return it;
+  };
+  synth::ContactWorld world(cores, 0.005f);
+  world.add(item(t, 0, {0, 0, 0}));
+  // tuck = how far the seat's front is under the top's edge (z = -0.4): the chair's
+  // centre at z = tuck - 0.625, its back's front face at tuck - 0.81.
+  CHECK(world.fits(item(c, 0, {0, 0, -32})));   // tuck 0.305: seat under the top, back 10 cm clear
+  CHECK(world.fits(item(c, 0, {0, 0, -22})));   // tuck 0.405: the back 5 mm from the edge
+  CHECK_FALSE(world.fits(item(c, 0, {0, 0, -19})));  // tuck 0.435: the back 2.5 cm into the top
+  CHECK_FALSE(world.fits(item(c, 0, {0, 0, 0})));    // in the middle of the table
+  // At the table's end, 0.75 m left of its centre: turned to face it (k = 1 faces +x)
+  // the seat's front is 7.5 cm under the top, clear of the legs; facing away, its back
+  // stands in the top.
+  CHECK(world.fits(item(c, 1, {-75, 0, 0})));
+  CHECK_FALSE(world.fits(item(c, 3, {-75, 0, 0})));
+  // Solid blocks: flush passes (boxes), 2 cm into each other fails (meshes).
+  synth::ContactWorld blocks(cores, 0.005f);
+  blocks.add(item(b, 0, {0, 0, 0}));
+  CHECK(blocks.fits(item(b, 0, {60, 0, 0})));
+  CHECK(blocks.fits(item(b, 2, {0, 0, 61})));
+  CHECK_FALSE(blocks.fits(item(b, 0, {58, 0, 0})));
+  CHECK(blocks.fits(item(b, 0, {0, 80, 0})));  // stacked: touching in y
+}
+
+TEST_CASE("turned voxel grids equal the voxelised turned mesh", "[synth]") {
+  // An asymmetric mesh off the lattice's planes.
+  Mesh m = testmesh::box({-0.213f, 0.f, -0.117f}, {0.331f, 0.093f, 0.254f});
+  m.append(testmesh::box({0.151f, 0.093f, -0.117f}, {0.331f, 0.417f, 0.017f}));
+  Lattice lat;
+  lat.voxel_size = 0.02f;
+  const OccupancyGrid g0 = voxelizeMesh(m, lat);
+  for (int k = 1; k < 4; ++k) {
+    Mesh turned = m;
+    turned.transform(synth::quarterMatrix(k));
+    const OccupancyGrid want = voxelizeMesh(turned, lat), got = synth::turnGrid(g0, k);
+    INFO("k = " << k);
+    CHECK(got.lo == want.lo);
+    REQUIRE(got.dims == want.dims);
+    CHECK(got.data == want.data);
+  }
+}
+
+TEST_CASE("footprints inside the floor: corners inside and no outline edge through them", "[synth]") {
+  const Polygon2 u = normalisePolygon({{0, 0}, {6, 0}, {6, 4}, {4, 4}, {4, 1}, {2, 1}, {2, 4}, {0, 4}});
+  auto rect = [](float x0, float z0, float x1, float z1) {
+    Aabb a;
+    a.add(glm::vec3(x0, 0.f, z0));
+    a.add(glm::vec3(x1, 1.f, z1));
+    return a;
+  };
+  CHECK(synth::footprintInFloor(u, rect(0.5f, 0.2f, 5.5f, 0.9f)));
+  CHECK(synth::footprintInFloor(u, rect(0.f + 1e-3f, 1.f, 2.f - 1e-3f, 4.f - 1e-3f)));  // flush with three walls
+  CHECK_FALSE(synth::footprintInFloor(u, rect(1.f, 2.f, 5.f, 3.f)));  // corners in the arms, across the notch
+  CHECK_FALSE(synth::footprintInFloor(u, rect(1.f, 0.5f, 3.f, 1.5f)));  // a corner in the notch
+  CHECK_FALSE(synth::footprintInFloor(u, rect(-0.1f, 0.5f, 1.f, 1.f)));  // through the outer wall
 }
 
 TEST_CASE("synth shelves: items rest on boards, the shelf is structure", "[synth]") {
@@ -473,7 +691,8 @@ TEST_CASE("synth on the real CAD folder keeps the invariants", "[synth][.slow]")
     const auto scenes = readAll(out, rt, r);
     for (const auto& s : scenes) {
       checkInsideFloor(s);
-      checkVoxels(s, std::string(rt) == "shelf" ? "shelf_cpu.json" : "room_cpu.json", std::string(rt) == "shelf");
+      if (std::string(rt) == "shelf") checkVoxels(s, "shelf_cpu.json", true);
+      else checkMeshesApart(s);
     }
   }
 }

@@ -1,5 +1,7 @@
 // Designer rules for rooms and shelves. Every candidate goes through Placer::place,
-// which snaps it to the lattice and accepts it only when its voxels are free.
+// which snaps it to a lattice and accepts it only when it is free: room furniture in
+// the contact world (it may stand flush against walls and other furniture, as people
+// place it), shelf items in the voxel world.
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -11,7 +13,12 @@
 namespace voxscene::synth {
 namespace {
 
-constexpr float kWallGap = 0.07f;  // metres between a back and the wall, before snapping
+// Target gaps, metres, before snapping to the contact lattice (±half its 1 cm pitch):
+// a back to its wall (0.5–1.5 cm), and furniture flush with furniture (0–1 cm).
+constexpr float kWallGap = 0.01f;
+constexpr float kSideGap = 0.005f;
+// Box overlap the contact world lets pass without looking at the meshes, metres.
+constexpr float kContactTolerance = 0.005f;
 
 int kFromDir(glm::vec2 d) {
   if (std::abs(d.x) > std::abs(d.y)) return d.x > 0 ? 1 : 3;
@@ -44,10 +51,19 @@ std::vector<Wall> wallsOf(const Polygon2& floor) {
   return out;
 }
 
+// Cases that line up along a wall, flush side by side when several share one.
+bool isCase(const std::string& cls) {
+  return cls == "wardrobe" || cls == "cabinet" || cls == "bookshelf" || cls == "shelf" || cls == "children_cabinet" ||
+         cls == "wine_cabinet";
+}
+
 class Placer {
  public:
+  // Room furniture: checked in `contact`; shelf items: in `world`.
+  Placer(const LayoutContext& ctx, Plan& plan, Rng& rng, ContactWorld& contact)
+      : ctx_(ctx), plan_(plan), rng_(rng), contact_(&contact), walls_(wallsOf(plan.floor)) {}
   Placer(const LayoutContext& ctx, Plan& plan, Rng& rng, VoxelWorld& world)
-      : ctx_(ctx), plan_(plan), rng_(rng), world_(world), walls_(wallsOf(plan.floor)) {}
+      : ctx_(ctx), plan_(plan), rng_(rng), world_(&world), walls_(wallsOf(plan.floor)) {}
 
   const std::vector<Wall>& walls() const { return walls_; }
   bool test() const { return plan_.split == "test"; }
@@ -70,6 +86,7 @@ class Placer {
   // Places `m` turned by k with its box centred at `centre` (x, z), pos.y = `pos_y`.
   // Returns the placement's index, or -1.
   int place(const ModelEntry& m, int k, glm::vec2 centre, float pos_y, int contact_y = -1, float support = -1.f) {
+    if (contact_) return placeInContact(m, k, centre, pos_y);
     const float s = ctx_.voxel_size;
     const glm::vec2 c_raw(m.bounds.centre().x, m.bounds.centre().z);
     const glm::vec2 p = centre - rotateQuarter(k, c_raw);
@@ -92,7 +109,7 @@ class Placer {
       }
     const auto occ = ctx_.cache.get(m.id, k, res);
     const glm::ivec3 shift(i, j, kz);
-    if (!world_.fits(*occ, shift, contact_y)) {
+    if (!world_->fits(*occ, shift, contact_y)) {
       ++plan_.rejected;
       return -1;
     }
@@ -104,7 +121,39 @@ class Placer {
     pl.pos = glm::vec3(i * s, static_cast<float>(j * static_cast<double>(s) + res * 1e-5), kz * s);
     pl.box = placementBox(m.bounds, k, pl.pos, m.cls);
     pl.support_y = support;
-    world_.add(*occ, shift, count() + 1);
+    world_->add(*occ, shift, count() + 1);
+    plan_.objects.push_back(pl);
+    return count() - 1;
+  }
+  // Room furniture: on the contact lattice, the box inside the floor and below the
+  // ceiling (exact), then the contact world.
+  int placeInContact(const ModelEntry& m, int k, glm::vec2 centre, float pos_y) {
+    const float f = contact_->pitch();
+    const glm::vec2 c_raw(m.bounds.centre().x, m.bounds.centre().z);
+    const glm::vec2 p = centre - rotateQuarter(k, c_raw);
+    ContactWorld::Item item;
+    item.model = &m;
+    item.k = k;
+    int j;
+    splitHeight(pos_y, f, j, item.residue_q);
+    item.shift = glm::ivec3(static_cast<int>(std::lround(p.x / f)), j, static_cast<int>(std::lround(p.y / f)));
+    const glm::vec3 pos(item.shift.x * f, static_cast<float>(j * static_cast<double>(f) + item.residue_q * 1e-5),
+                        item.shift.z * f);
+    ++plan_.candidates;
+    const Box box = placementBox(m.bounds, k, pos, m.cls);
+    for (const auto& c : box.corners()) item.box.add(c);
+    if (item.box.hi.y > plan_.height + 1e-3f || !footprintInFloor(plan_.floor, item.box) || !contact_->fits(item)) {
+      ++plan_.rejected;
+      return -1;
+    }
+    Placement pl;
+    pl.model = &m;
+    pl.model_id = m.id;
+    pl.cls = m.cls;
+    pl.k = k;
+    pl.pos = pos;
+    pl.box = box;
+    contact_->add(item);
     plan_.objects.push_back(pl);
     return count() - 1;
   }
@@ -112,16 +161,35 @@ class Placer {
   int placeFromCeiling(const ModelEntry& m, int k, glm::vec2 centre) {
     return place(m, k, centre, plan_.height - m.bounds.hi.y);
   }
-  // Back against wall `w` at distance t along it (t = the box centre's coordinate).
-  int atWall(const ModelEntry& m, const Wall& w, float t, float extra_gap = 0.f) {
+  // Back against wall `w` (one of walls()) at distance t along it (t = the box centre's
+  // coordinate).
+  int atWall(const ModelEntry& m, const Wall& w, float t) {
     const glm::vec3 h = m.half();
-    if (t < h.x + 0.02f || t > w.len - h.x - 0.02f) return -1;
-    const float gap = kWallGap + 0.5f * ctx_.voxel_size + extra_gap;
-    return placeOnFloor(m, w.k, w.a + w.u * t + w.n * (gap + h.z));
+    if (t < h.x || t > w.len - h.x) return -1;
+    const int idx = placeOnFloor(m, w.k, w.a + w.u * t + w.n * (kWallGap + h.z));
+    if (idx >= 0) at_wall_.push_back({static_cast<int>(&w - walls_.data()), t, h.x, idx});
+    return idx;
   }
-  // Up to `tries` random walls and positions; returns the index or -1.
+  // Up to `tries` random walls and positions; returns the index or -1. A case first
+  // tries to stand flush beside a case already at a wall, as rows of wardrobes do.
   int anyWall(const ModelEntry& m, int tries = 12, int* wall_out = nullptr, float* t_out = nullptr) {
     const glm::vec3 h = m.half();
+    if (isCase(m.cls) && chance(rng_, 0.75)) {
+      std::vector<WallSlot> rows;
+      for (const auto& a : at_wall_)
+        if (isCase(at(a.index).cls)) rows.push_back(a);
+      std::shuffle(rows.begin(), rows.end(), rng_);
+      for (const auto& a : rows)
+        for (float side : {1.f, -1.f}) {
+          const float t = a.t + side * (a.half_x + kSideGap + h.x);
+          const int idx = atWall(m, walls_[static_cast<std::size_t>(a.wall)], t);
+          if (idx >= 0) {
+            if (wall_out) *wall_out = a.wall;
+            if (t_out) *t_out = t;
+            return idx;
+          }
+        }
+    }
     for (int i = 0; i < tries; ++i) {
       const int wi = uniformInt(rng_, 0, static_cast<int>(walls_.size()) - 1);
       const Wall& w = walls_[wi];
@@ -129,8 +197,8 @@ class Placer {
       // Corners are popular: a third of the tries hug one end of the wall.
       float t;
       const double r = uniform(rng_, 0, 1);
-      if (r < 0.17) t = h.x + 0.05f;
-      else if (r < 0.33) t = w.len - h.x - 0.05f;
+      if (r < 0.17) t = h.x + kWallGap;
+      else if (r < 0.33) t = w.len - h.x - kWallGap;
       else t = static_cast<float>(uniform(rng_, h.x + 0.05, w.len - h.x - 0.05));
       const int idx = atWall(m, w, t);
       if (idx >= 0) {
@@ -145,17 +213,25 @@ class Placer {
   float height() const { return plan_.height; }
 
  private:
+  struct WallSlot {
+    int wall = 0;
+    float t = 0, half_x = 0;
+    int index = 0;  // the placement
+  };
   const LayoutContext& ctx_;
   Plan& plan_;
   Rng& rng_;
-  VoxelWorld& world_;
+  ContactWorld* contact_ = nullptr;
+  VoxelWorld* world_ = nullptr;
   std::vector<Wall> walls_;
+  std::vector<WallSlot> at_wall_;  // what stands with its back to a wall
 };
 
 // --- floor plans -------------------------------------------------------------------
 
-Polygon2 makeFloor(Rng& rng, double lo, double hi, double l_shape_prob) {
-  const double w = uniform(rng, lo, hi), d = uniform(rng, lo, hi);
+// A w x d rectangle or, with l_shape_prob, an L (a corner cut away), turned by a random
+// quarter, its bounding box centred on the origin.
+Polygon2 makeFloor(Rng& rng, double w, double d, double l_shape_prob) {
   Polygon2 p;
   if (chance(rng, l_shape_prob)) {
     const double a = w * uniform(rng, 0.3, 0.5), b = d * uniform(rng, 0.3, 0.5);
@@ -176,16 +252,29 @@ float roomHeight(Rng& rng, float s) {
 
 // --- furniture groups --------------------------------------------------------------
 
-// A table with chairs around it, all facing it; returns the table's index or -1.
+// A chair facing the opposite of `out`, its front at `edge` (a table's or desk's edge)
+// and pushed under it as far as the meshes allow, as people leave dining and desk
+// chairs: from a random 15–40 % of its depth under the edge out to 4 cm clear of it.
+int tuckedChair(Placer& p, const ModelEntry& chair, int ck, glm::vec2 edge, glm::vec2 out) {
+  const float hz = chair.half().z;
+  for (float tuck = static_cast<float>(uniform(p.rng(), 0.3, 0.8)) * hz; tuck >= -0.041f; tuck -= 0.02f) {
+    const int idx = p.placeOnFloor(chair, ck, edge + out * (hz - tuck));
+    if (idx >= 0) return idx;
+  }
+  return -1;
+}
+
+// A table with chairs around it, all facing it; returns the table's index or -1. The
+// models are picked here unless given.
 int diningSet(Placer& p, const std::string& table_cls, const std::string& chair_cls, glm::vec2 centre, int k,
-              int max_objects) {
-  const ModelEntry* table = p.pick(table_cls);
+              int max_objects, const ModelEntry* table = nullptr, const ModelEntry* chair = nullptr) {
+  if (!table) table = p.pick(table_cls);
   if (!table) return -1;
   const int ti = p.placeOnFloor(*table, k, centre);
   if (ti < 0) return -1;
-  const ModelEntry* chair = p.pick(chair_cls);
+  if (!chair) chair = p.pick(chair_cls);
   if (!chair) return ti;
-  const glm::vec3 th = table->half(), ch = chair->half();
+  const glm::vec3 th = table->half(), ch = chair->half();  // ch.x: the seats' spacing
   const glm::vec2 c = xz(p.at(ti).box.position);
   struct Seat {
     glm::vec2 local;  // chair centre in the table's frame (before the chair's own depth)
@@ -201,11 +290,7 @@ int diningSet(Placer& p, const std::string& table_cls, const std::string& chair_
   for (const auto& seat : seats) {
     if (p.count() >= max_objects) break;
     const glm::vec2 out = rotateQuarter(k, seat.out);
-    const int ck = kFromDir(-out);  // the chair faces the table
-    for (float tuck : {0.6f * ch.z, 0.3f * ch.z, 0.05f, -0.05f}) {
-      const glm::vec2 at = c + rotateQuarter(k, seat.local) + out * (ch.z - tuck);
-      if (p.placeOnFloor(*chair, ck, at) >= 0) break;
-    }
+    tuckedChair(p, *chair, kFromDir(-out), c + rotateQuarter(k, seat.local), out);  // facing the table
   }
   return ti;
 }
@@ -220,10 +305,7 @@ void deskSet(Placer& p, const std::string& chair_cls, int max_objects) {
   if (!chair) return;
   const Placement& d = p.at(di);
   const glm::vec2 f = frontOf(d.k);
-  for (float tuck : {0.5f * chair->half().z, 0.2f * chair->half().z, 0.05f, -0.1f}) {
-    const glm::vec2 at = xz(d.box.position) + f * (desk->half().z + chair->half().z - tuck);
-    if (p.placeOnFloor(*chair, (d.k + 2) % 4, at) >= 0) break;
-  }
+  tuckedChair(p, *chair, (d.k + 2) % 4, xz(d.box.position) + f * desk->half().z, f);
 }
 
 void lampAbove(Placer& p, glm::vec2 where, int max_objects) {
@@ -243,8 +325,8 @@ void againstWalls(Placer& p, const std::vector<std::pair<std::string, double>>& 
 // A sofa against a wall, a coffee table in front, a TV stand on the opposite wall,
 // armchairs at the table's sides. Returns the coffee table's index (or the sofa's).
 int sofaSet(Placer& p, const std::vector<std::string>& sofa_classes, const std::string& armchair_cls,
-            const std::string& side_table_cls, int max_objects) {
-  const ModelEntry* sofa = p.pickAny(sofa_classes);
+            const std::string& side_table_cls, int max_objects, const ModelEntry* sofa = nullptr) {
+  if (!sofa) sofa = p.pickAny(sofa_classes);
   if (!sofa) return -1;
   int wall = -1;
   float t = 0;
@@ -257,7 +339,8 @@ int sofaSet(Placer& p, const std::vector<std::string>& sofa_classes, const std::
   if (const ModelEntry* st = p.pick(side_table_cls))
     for (float side : {1.f, -1.f})
       if (p.count() < max_objects && chance(p.rng(), 0.35))
-        p.atWall(*st, p.walls()[wall], t + side * (sofa->half().x + 0.06f + st->half().x));
+        for (float gap : {kSideGap, 0.05f})
+          if (p.atWall(*st, p.walls()[wall], t + side * (sofa->half().x + gap + st->half().x)) >= 0) break;
   // Coffee table in front.
   if (const ModelEntry* ct = p.pick("coffee_table"); ct && p.count() < max_objects && chance(p.rng(), 0.85)) {
     for (float gap : {0.4f, 0.3f, 0.5f}) {
@@ -295,14 +378,74 @@ glm::vec2 roomCentre(Placer& p, double spread) {
   return {static_cast<float>(uniform(p.rng(), -spread, spread)), static_cast<float>(uniform(p.rng(), -spread, spread))};
 }
 
-bool layoutBedroom(Placer& p, int max_objects) {
+// The models a room is built around, picked before its floor is drawn so that the floor
+// can be tight for them.
+struct Core {
+  const ModelEntry* bed = nullptr;       // bedrooms
+  const ModelEntry* nightstand = nullptr;
+  const ModelEntry* sofa = nullptr;      // living rooms
+  const ModelEntry* table = nullptr;     // dining rooms
+  const ModelEntry* chair = nullptr;
+};
+
+const std::vector<std::string> kLivingSofas = {"multi_seat_sofa", "multi_seat_sofa", "loveseat_sofa", "l_shaped_sofa",
+                                               "lazy_sofa"};
+
+Core pickCore(const ModelPool& pool, Rng& rng, bool test, const std::string& room_type) {
+  Core c;
+  auto any = [&](std::vector<std::string> classes) -> const ModelEntry* {
+    std::shuffle(classes.begin(), classes.end(), rng);
+    for (const auto& cls : classes)
+      if (const ModelEntry* m = pool.pick(cls, rng, test)) return m;
+    return nullptr;
+  };
+  if (room_type == "bedroom") {
+    const double r = uniform(rng, 0, 1);
+    c.bed = pool.pick(r < 0.6 ? "double_bed" : (r < 0.8 ? "single_bed" : "kids_bed"), rng, test);
+    if (!c.bed) c.bed = any({"double_bed", "single_bed", "kids_bed"});
+    c.nightstand = pool.pick("nightstand", rng, test);
+  } else if (room_type == "livingroom") {
+    c.sofa = any(kLivingSofas);
+  } else {
+    c.table = pool.pick("dining_table", rng, test);
+    c.chair = pool.pick("dining_chair", rng, test);
+  }
+  return c;
+}
+
+// Floor sides tight for the core, as in real rooms: what its group needs along and
+// across (the bed with its nightstands and a passage at its foot; the sofa, coffee table,
+// TV stand and passages; the table with chairs pulled out all round) plus a little
+// slack, within the room type's range; the long need on a random side.
+glm::dvec2 floorSides(Rng& rng, const std::string& room_type, const Core& c) {
+  double along, across, slack_lo, slack_hi, lo, hi;
+  if (room_type == "bedroom") {
+    const glm::vec3 b = c.bed ? 2.f * c.bed->half() : glm::vec3(1.6f, 0.5f, 2.f);
+    along = b.x + (c.nightstand ? 4 * c.nightstand->half().x + 0.1 : 0.0) + 0.6;
+    across = b.z + 0.9;
+    slack_lo = 0.0, slack_hi = 1.2, lo = 3.0, hi = 5.8;
+  } else if (room_type == "livingroom") {
+    const glm::vec3 s = c.sofa ? 2.f * c.sofa->half() : glm::vec3(2.f, 0.8f, 0.9f);
+    along = s.x + 1.0;
+    across = s.z + 2.45;  // gap, coffee table, gap, TV stand, passage
+    slack_lo = 0.3, slack_hi = 2.0, lo = 3.5, hi = 8.0;
+  } else {
+    const glm::vec3 t = c.table ? 2.f * c.table->half() : glm::vec3(1.6f, 0.75f, 0.9f);
+    const double ring = 2 * ((c.chair ? 2 * c.chair->half().z : 0.5) + 0.45);
+    along = t.x + ring;
+    across = t.z + ring;
+    slack_lo = 0.2, slack_hi = 1.5, lo = 3.5, hi = 8.0;
+  }
+  glm::dvec2 sides(along + uniform(rng, slack_lo, slack_hi), across + uniform(rng, slack_lo, slack_hi));
+  if (chance(rng, 0.5)) std::swap(sides.x, sides.y);
+  return glm::clamp(sides, glm::dvec2(lo), glm::dvec2(hi));
+}
+
+bool layoutBedroom(Placer& p, int max_objects, const Core& core) {
   // The bed: headboard against a wall, preferring walls with room for nightstands.
-  const double r = uniform(p.rng(), 0, 1);
-  const std::string bed_cls = r < 0.6 ? "double_bed" : (r < 0.8 ? "single_bed" : "kids_bed");
-  const ModelEntry* bed = p.pick(bed_cls);
-  if (!bed) bed = p.pickAny({"double_bed", "single_bed", "kids_bed"});
+  const ModelEntry* bed = core.bed;
   if (!bed) return false;
-  const ModelEntry* ns = p.pick("nightstand");
+  const ModelEntry* ns = core.nightstand;
   const float want = 2 * bed->half().x + (ns ? 4 * ns->half().x + 0.3f : 0.4f);
   int bi = -1, wall = -1;
   float t = 0;
@@ -320,7 +463,7 @@ bool layoutBedroom(Placer& p, int max_objects) {
   if (ns)
     for (float side : {-1.f, 1.f})
       if (chance(p.rng(), 0.8))
-        for (float gap : {0.05f, 0.12f})
+        for (float gap : {kSideGap, 0.02f, 0.05f, 0.12f})
           if (p.atWall(*ns, p.walls()[wall], t + side * (bed->half().x + gap + ns->half().x)) >= 0) break;
   const Placement b = p.at(bi);
   // A bench or stool at the foot of the bed.
@@ -338,7 +481,7 @@ bool layoutBedroom(Placer& p, int max_objects) {
       if (di >= 0 && p.count() < max_objects)
         if (const ModelEntry* st = p.pickAny({"dressing_chair", "stool"})) {
           const Placement d = p.at(di);
-          p.placeOnFloor(*st, (d.k + 2) % 4, xz(d.box.position) + frontOf(d.k) * (dt->half().z + st->half().z));
+          tuckedChair(p, *st, (d.k + 2) % 4, xz(d.box.position) + frontOf(d.k) * dt->half().z, frontOf(d.k));
         }
     }
   }
@@ -359,9 +502,9 @@ bool layoutBedroom(Placer& p, int max_objects) {
   return p.count() >= 3;
 }
 
-bool layoutLiving(Placer& p, int max_objects) {
-  const int focus = sofaSet(p, {"multi_seat_sofa", "multi_seat_sofa", "loveseat_sofa", "l_shaped_sofa", "lazy_sofa"},
-                            chance(p.rng(), 0.5) ? "armchair" : "lounge_chair", "corner_side_table", max_objects);
+bool layoutLiving(Placer& p, int max_objects, const Core& core) {
+  const int focus = sofaSet(p, kLivingSofas, chance(p.rng(), 0.5) ? "armchair" : "lounge_chair", "corner_side_table",
+                            max_objects, core.sofa);
   if (focus < 0) return false;
   if (chance(p.rng(), 0.5)) lampAbove(p, xz(p.at(focus).box.position), max_objects);
   // A dining corner in larger rooms.
@@ -381,11 +524,11 @@ bool layoutLiving(Placer& p, int max_objects) {
   return p.count() >= 3;
 }
 
-bool layoutDining(Placer& p, int max_objects) {
+bool layoutDining(Placer& p, int max_objects, const Core& core) {
   int ti = -1;
   for (int i = 0; i < 10 && ti < 0; ++i)
     ti = diningSet(p, "dining_table", "dining_chair", roomCentre(p, i < 5 ? 0.4 : 1.2), uniformInt(p.rng(), 0, 1),
-                   max_objects);
+                   max_objects, core.table, core.chair);
   if (ti < 0) return false;
   if (chance(p.rng(), 0.8)) lampAbove(p, xz(p.at(ti).box.position), max_objects);
   againstWalls(p, {{"cabinet", 0.5}, {"wine_cabinet", 0.35}, {"console_table", 0.35}, {"bookshelf", 0.25},
@@ -403,15 +546,17 @@ bool layoutDining(Placer& p, int max_objects) {
 bool layoutRoom(const LayoutContext& ctx, Rng& rng, Plan& plan) {
   plan.objects.clear();
   const bool bedroom = plan.room_type == "bedroom";
-  plan.floor = bedroom ? makeFloor(rng, 3.0, 5.8, 0.3) : makeFloor(rng, 3.5, 8.0, 0.35);
+  VOX_CHECK(ctx.cores != nullptr);
+  const Core core = pickCore(ctx.pool, rng, plan.split == "test", plan.room_type);
+  const glm::dvec2 sides = floorSides(rng, plan.room_type, core);
+  plan.floor = makeFloor(rng, sides.x, sides.y, bedroom ? 0.3 : 0.35);
   plan.height = roomHeight(rng, ctx.voxel_size);
-  const int top = static_cast<int>(std::floor(plan.height / ctx.voxel_size));
-  VoxelWorld world(ctx.voxel_size, plan.floor, top);
+  ContactWorld world(*ctx.cores, kContactTolerance);
   Placer p(ctx, plan, rng, world);
   const int max_objects = bedroom ? 13 : 21;
-  if (bedroom) return layoutBedroom(p, max_objects);
-  if (plan.room_type == "livingroom") return layoutLiving(p, max_objects);
-  return layoutDining(p, max_objects);
+  if (bedroom) return layoutBedroom(p, max_objects, core);
+  if (plan.room_type == "livingroom") return layoutLiving(p, max_objects, core);
+  return layoutDining(p, max_objects, core);
 }
 
 // --- shelves -------------------------------------------------------------------------

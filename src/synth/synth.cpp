@@ -96,6 +96,23 @@ void splitHeight(float y, float s, int& j, std::int64_t& residue_q) {
   }
 }
 
+namespace {
+
+// The voxels whose six neighbours are all occupied (beyond the grid counts as empty).
+OccupancyGrid erodeOnce(const OccupancyGrid& g) {
+  OccupancyGrid out(g.lo, g.dims, 0);
+  for (int z = 1; z + 1 < g.dims.z; ++z)
+    for (int y = 1; y + 1 < g.dims.y; ++y)
+      for (int x = 1; x + 1 < g.dims.x; ++x)
+        out.data[out.offset(x, y, z)] =
+            g.data[g.offset(x, y, z)] && g.data[g.offset(x - 1, y, z)] && g.data[g.offset(x + 1, y, z)] &&
+            g.data[g.offset(x, y - 1, z)] && g.data[g.offset(x, y + 1, z)] && g.data[g.offset(x, y, z - 1)] &&
+            g.data[g.offset(x, y, z + 1)];
+  return out;
+}
+
+}  // namespace
+
 std::shared_ptr<const OccupancyGrid> VoxelCache::get(const std::string& key, const Mesh& mesh, int k,
                                                      std::int64_t residue_q) {
   const auto id = std::make_tuple(key, k, residue_q);
@@ -104,14 +121,43 @@ std::shared_ptr<const OccupancyGrid> VoxelCache::get(const std::string& key, con
     auto it = cache_.find(id);
     if (it != cache_.end()) return it->second;
   }
+  if (turn_ && ((k % 4) + 4) % 4 != 0) {
+    auto occ = std::make_shared<const OccupancyGrid>(turnGrid(*get(key, mesh, 0, residue_q), k));
+    std::lock_guard<std::mutex> lock(mutex_);
+    return cache_.emplace(id, occ).first->second;
+  }
   Mesh placed = mesh;
   placed.transform(glm::translate(glm::mat4(1.f), glm::vec3(0.f, static_cast<float>(residue_q * 1e-5), 0.f)) *
                    quarterMatrix(k));
   Lattice lat;
   lat.voxel_size = s_;
-  auto occ = std::make_shared<const OccupancyGrid>(voxelizeMesh(placed, lat, opt_));
+  OccupancyGrid grid = voxelizeMesh(placed, lat, opt_);
+  for (int pass = 0; pass < erode_; ++pass) grid = erodeOnce(grid);
+  auto occ = std::make_shared<const OccupancyGrid>(std::move(grid));
   std::lock_guard<std::mutex> lock(mutex_);
   return cache_.emplace(id, occ).first->second;  // a racing thread's equal grid may win
+}
+
+OccupancyGrid turnGrid(const OccupancyGrid& g, int k) {
+  k = ((k % 4) + 4) % 4;
+  // Voxel (i, l) has its centre at ((i + 1/2) s, (l + 1/2) s); rotateQuarter takes that
+  // centre to another voxel's: k = 1 (x, z) -> (z, -x), 2 -> (-x, -z), 3 -> (-z, x).
+  auto to = [k](glm::ivec3 v) {
+    switch (k) {
+      case 1: return glm::ivec3(v.z, v.y, -v.x - 1);
+      case 2: return glm::ivec3(-v.x - 1, v.y, -v.z - 1);
+      case 3: return glm::ivec3(-v.z - 1, v.y, v.x);
+      default: return v;
+    }
+  };
+  if (g.data.empty()) return OccupancyGrid(g.lo, glm::ivec3(0), 0);
+  const glm::ivec3 a = to(g.lo), b = to(g.lo + g.dims - 1);
+  OccupancyGrid out(glm::min(a, b), glm::abs(b - a) + 1, 0);
+  for (int z = 0; z < g.dims.z; ++z)
+    for (int y = 0; y < g.dims.y; ++y)
+      for (int x = 0; x < g.dims.x; ++x)
+        if (g.data[g.offset(x, y, z)]) out.at(to(g.lo + glm::ivec3(x, y, z))) = 1;
+  return out;
 }
 
 std::shared_ptr<const OccupancyGrid> VoxelCache::get(const std::string& model_id, int k, std::int64_t residue_q) {
@@ -181,6 +227,8 @@ void VoxelWorld::add(const OccupancyGrid& occ, glm::ivec3 shift, int id) {
 
 namespace {
 using namespace synth;
+
+constexpr float kContactPitch = 0.01f;  // metres; meshes never interpenetrate by more than ~1.3 pitches
 
 std::uint64_t fnv1a(const std::string& s) {
   std::uint64_t h = 1469598103934665603ull;
@@ -499,7 +547,10 @@ SynthResult runSynth(const SynthOptions& opt) {
 
   // Layouts, in parallel; each scene has its own generator, so threads do not matter.
   VoxelCache cache(db, s, opt.voxelize);
-  const LayoutContext ctx{pool, cache, db, s, opt.seed};
+  // Room furniture may touch: the contact world compares 1 cm solids less their outer
+  // layer where boxes overlap (synth_detail.h).
+  VoxelCache cores(db, kContactPitch, opt.voxelize, 1, true);
+  const LayoutContext ctx{pool, cache, db, s, opt.seed, shelf ? nullptr : &cores};
   std::vector<Plan> plans(static_cast<std::size_t>(opt.count));
   std::vector<std::string> failures(plans.size());
   Progress progress("synth " + opt.room_type, plans.size());
@@ -578,7 +629,7 @@ SynthResult runSynth(const SynthOptions& opt) {
   // Houses, statistics, anchors, splits.
   SynthResult result;
   result.models_used = static_cast<int>(info_out.size());
-  result.voxelizations = cache.voxelizations();
+  result.voxelizations = cache.voxelizations() + cores.voxelizations();
   Json splits{{"format", "voxscene-splits"}, {"version", 1}, {"room_type", opt.room_type},
               {"seed", opt.seed}, {"train", Json::array()}, {"val", Json::array()}, {"test", Json::array()}};
   std::vector<AnchorScene> gt;

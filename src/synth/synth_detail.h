@@ -1,5 +1,6 @@
 // Internals of `synth` shared by its .cpp files: model pools, the voxel world that
-// checks placements, and the scene plan the writer turns into files.
+// checks shelf items, the contact world that checks room furniture, and the scene plan
+// the writer turns into files.
 #pragma once
 
 #include <cstdint>
@@ -70,7 +71,8 @@ struct Placement {
   const ModelEntry* model = nullptr;  // null for generated models (see Plan::generated)
   std::string model_id, cls;
   int k = 0;                // quarter turns
-  glm::vec3 pos{0.f};       // 3D-FRONT `pos`, room frame, snapped to the lattice in x/z
+  glm::vec3 pos{0.f};       // 3D-FRONT `pos`, room frame, x/z snapped to the lattice of the
+                            // check (rooms: the contact world's; shelves: the voxel world's)
   Box box;                  // the ATISS box the reader will compute
   float support_y = -1.f;   // shelf items: the board top they rest on
 };
@@ -78,10 +80,16 @@ struct Placement {
 Box placementBox(const Aabb& raw, int k, const glm::vec3& pos, const std::string& cls);
 
 // Voxelisations of (model, quarter turn, pos.y residue) at pos.x = pos.z = 0, shared by
-// every scene: a placement at x/z lattice multiples is the cached grid shifted.
+// every scene: a placement at x/z lattice multiples is the cached grid shifted. With
+// `erode` > 0 each grid loses that many outer layers (6-neighbourhood): the cores the
+// contact world compares. With `turn`, turns k = 1..3 are the k = 0 grid turned (the
+// lattice's origin is a voxel corner, so a quarter turn maps voxels onto voxels; the
+// voxeliser's rules are the same along every axis): one voxelisation a model and
+// residue, which is what makes 1 cm grids affordable.
 class VoxelCache {
  public:
-  VoxelCache(const FutureDatabase& db, float voxel_size, VoxelizeOptions opt) : db_(db), s_(voxel_size), opt_(opt) {}
+  VoxelCache(const FutureDatabase& db, float voxel_size, VoxelizeOptions opt, int erode = 0, bool turn = false)
+      : db_(db), s_(voxel_size), opt_(opt), erode_(erode), turn_(turn) {}
   // The grid of `mesh` under quarterMatrix(k) translated by (0, y_residue, 0).
   std::shared_ptr<const OccupancyGrid> get(const std::string& key, const Mesh& mesh, int k, std::int64_t residue_q);
   std::shared_ptr<const OccupancyGrid> get(const std::string& model_id, int k, std::int64_t residue_q);
@@ -92,9 +100,14 @@ class VoxelCache {
   const FutureDatabase& db_;
   float s_;
   VoxelizeOptions opt_;
+  int erode_ = 0;
+  bool turn_ = false;
   mutable std::mutex mutex_;
   std::map<std::tuple<std::string, int, std::int64_t>, std::shared_ptr<const OccupancyGrid>> cache_;
 };
+
+// `g` turned by k quarter turns about +Y through the lattice origin (as quarterMatrix).
+OccupancyGrid turnGrid(const OccupancyGrid& g, int k);
 
 // pos.y = j * s + residue_q * 1e-5: the split used as cache key.
 void splitHeight(float y, float s, int& j, std::int64_t& residue_q);
@@ -118,6 +131,38 @@ class VoxelWorld {
   DenseGrid<std::int32_t> ids_;
 };
 
+// The acceptance test of room furniture, fine enough for furniture to stand flush as in
+// real rooms (a nightstand touching the bed, wardrobes side by side, a chair's seat under
+// the table top). Two objects collide when their boxes overlap by more than `tolerance`
+// on every axis and, then, the eroded solids of their meshes (VoxelCache with erode 1
+// at a fine pitch) share a voxel. The solid's surface band reaches 0.87 voxel out of
+// the mesh and the erosion pulls it one voxel in, so meshes that touch pass and meshes
+// that interpenetrate by more than 1.3 voxels never do. Placements are at x/z multiples
+// of the pitch (the cached grids shifted).
+class ContactWorld {
+ public:
+  struct Item {
+    const ModelEntry* model = nullptr;
+    int k = 0;
+    glm::ivec3 shift{0};  // pos = shift * pitch (+ the y residue)
+    std::int64_t residue_q = 0;
+    Aabb box;             // room frame
+  };
+  ContactWorld(VoxelCache& cores, float tolerance) : cores_(cores), tolerance_(tolerance) {}
+  float pitch() const { return cores_.voxelSize(); }
+  bool fits(const Item& item) const;
+  void add(const Item& item) { items_.push_back(item); }
+
+ private:
+  VoxelCache& cores_;
+  float tolerance_;
+  std::vector<Item> items_;
+};
+
+// True when the x/z footprint of `box` lies in the floor: its corners inside and no
+// edge of the outline through it (an L-shaped room's inner corner).
+bool footprintInFloor(const Polygon2& floor, const Aabb& box);
+
 // A scene ready to be written.
 struct Plan {
   int index = 0;
@@ -140,6 +185,7 @@ struct LayoutContext {
   const FutureDatabase& db;
   float voxel_size;
   std::uint64_t seed;
+  VoxelCache* cores = nullptr;  // rooms: the contact world's eroded fine solids
 };
 
 // One attempt at a layout; false when the rules could not be met (the caller retries).

@@ -1,7 +1,9 @@
 // `voxscene synth`: a synthetic scene world furnished with the real models of a CAD
-// folder (issue 3). Rooms (bedroom, livingroom, diningroom) and M3D-Shelf-style shelves
-// are arranged by designer rules, checked collision-free at voxel level, and written in
-// the formats every later stage reads (FORMATS.md §2–4):
+// folder (issue 3). Rooms (bedroom, livingroom, diningroom) are arranged by designer
+// rules, tight as people furnish them (floors drawn for their main group, furniture
+// flush with walls and each other, chairs pushed under tables; meshes checked not to
+// interpenetrate, issue 14), M3D-Shelf-style shelves checked collision-free at voxel
+// level, and everything written in the formats every later stage reads (FORMATS.md §2–4):
 //
 //   <out>/houses/<house uid>.json   one 3D-FRONT house a scene, one room in it; the
 //                                   reader's scene id is "<house uid>_<room instanceid>"
@@ -38,8 +40,9 @@ struct SynthOptions {
   std::uint64_t seed = 0;
   std::filesystem::path future;   // input CAD folder (3D-FUTURE format)
   std::filesystem::path out;
-  // Voxel size of the collision check, metres; <= 0: configs/room_cpu.json for rooms,
-  // configs/shelf_cpu.json for shelves (the sizes the scenes are later voxelised at).
+  // Voxel size, metres, of the shelves' collision check and of the rooms' height (n + 1/2
+  // voxels); <= 0: configs/room_cpu.json for rooms, configs/shelf_cpu.json for shelves
+  // (the sizes the scenes are later voxelised at). Room furniture is checked finer.
   float voxel_size = 0.f;
   VoxelizeOptions voxelize;
   std::filesystem::path noise_profiles;  // empty: configsDir()/noise_profiles.json
@@ -61,7 +64,7 @@ struct SynthResult {
   std::vector<SynthSceneInfo> scenes;  // in index order
   int models_used = 0;
   long long candidates = 0, rejected = 0;  // placements tried / refused (box test, then voxels)
-  int voxelizations = 0;                   // distinct (model, rotation, height residue)
+  int voxelizations = 0;                   // distinct (model, rotation, height residue, pitch)
   double seconds = 0;
   // Layout statistics by name (objects_per_scene_mean, beds_against_wall_share, ...),
   // also written to synth.json.
