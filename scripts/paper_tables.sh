@@ -78,7 +78,7 @@ PY
       evaluate_run "base_$p" "$d/base_$p"
     fi
     # Rival: the non-learned box solver on the planner's boxes, size retrieval.
-    if [[ ! -f $d/solver_$p.metrics.json ]] && $B solve-boxes --help > /dev/null 2>&1; then
+    if [[ ! -f $d/solver_$p.metrics.json ]] && $B --help 2>/dev/null | grep -c "solve-boxes" > /dev/null; then
       rm -rf "$d/solver_$p"
       $B --quiet solve-boxes --anchors "$anchors" --out "$d/solver_$p.anchors.json" > /dev/null
       $B --quiet gt-result --grid "$d/rooms" --anchors "$d/solver_$p.anchors.json" --out "$d/solver_$p" > /dev/null

@@ -158,7 +158,8 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
       for (int x = 0; x < fixed.dims.x; ++x)
         if (fixed.data[fixed.offset(x, y, z)]) fixed_bounds.add(glm::vec3(fixed.lo + glm::ivec3(x, y, z)));
   auto atRisk = [&](std::size_t i) {
-    const float grow_m = opt.max_move + opt.max_shrink * 2.f * glm::length(objects[i].box.size) + 2.f * pitch;
+    // Both this object and the other may move by max_move.
+    const float grow_m = 2.f * opt.max_move + opt.max_shrink * 2.f * glm::length(objects[i].box.size) + 2.f * pitch;
     const float g = grow_m / pitch;
     std::vector<glm::ivec3> pts;
     for (const auto& p : points[i]) {
