@@ -4,7 +4,8 @@
 #   - the planner's boxes + size retrieval (gt-result --anchors + retrieve --method size),
 #   - the non-learned box solver + size retrieval (solve-boxes, then the same),
 #   - ours with the paper's retrieval (models stretched to their voxels' box, no settle),
-#   - ours fitted to the voxels without settle, and ours fitted and settled (the default),
+#   - ours fitted to the voxels, ours anchor first (a free anchor box is kept, the rest
+#     fitted to the voxels) without settle, and with the bounded settle (the default),
 # all scored by `evaluate --gt` against the ground truth: collisions (I_p, OR), the floor
 # (R_o, R_vo), the share placed and fidelity (median centre error and box/true volume,
 # gt_iou); then the per-class size calibration (placed box / true box) and the ablation
@@ -92,8 +93,10 @@ PY
       evaluate_run "ours_$p" "$d/ours_$p"
     fi
     # The same generated voxels through the paper's retrieval (models stretched to the
-    # voxels' box, no settle), fitted without settle, and without style clustering.
-    for variant in "paper:--no-fit --no-settle" "nosettle:--no-settle" "nostyle:--no-style-cluster"; do
+    # voxels' box, no settle), fitted to the voxels only, anchor first without settle,
+    # and without style clustering.
+    for variant in "paper:--no-fit --no-settle" "fit:--no-anchor-first --no-settle" "nosettle:--no-settle" \
+      "nostyle:--no-style-cluster"; do
       name=ours_${variant%%:*}_$p
       [[ -f $d/$name.metrics.json ]] && continue
       rm -rf "$d/$name" && cp -r "$d/ours_$p" "$d/$name"
@@ -127,8 +130,9 @@ def placed(s):
     return f"{(s['gt_pairs'] - s['gt_unplaced']) / s['gt_pairs']:.3f}"
 names = {"bedroom": "Bedroom", "livingroom": "Living room", "diningroom": "Dining room", "shelf": "Shelf"}
 methods = (("planner boxes + size retrieval", "base"), ("box solver + size retrieval", "solver"),
-           ("ours, paper retrieval (stretched, no settle)", "ours_paper"), ("ours, fitted, no settle", "ours_nosettle"),
-           ("**ours** (fitted + settle)", "ours"))
+           ("ours, paper retrieval (stretched to the voxels' box)", "ours_paper"),
+           ("ours, fitted to the voxels", "ours_fit"), ("ours, anchor first + fit, no settle", "ours_nosettle"),
+           ("**ours** (anchor first + fit + settle)", "ours"))
 print(f"Synthetic test splits (`SHARD={shard}`), commit `{commit}`. I_p and OR x 10^3; centre error "
       "and volume ratio are medians over placed objects (placed box vs true box).\n")
 for p in profiles:
@@ -152,14 +156,14 @@ for p in profiles:
             s = load("shelf", f"{name}_{p}")
             if s is not None: print(f"| {label} | {fmt(s, 'R_f', 3)} | {fmt(s, 'R_s', 3)} |")
         print()
-print("### Object size calibration: placed box / true box, per class (ours, fitted + settle)\n")
+print("### Object size calibration: placed box / true box, per class (paper retrieval, fitted, ours)\n")
 print("Median volume ratio, then the median [25th–75th percentile] of the full extents per axis; classes with "
       "at least 10 test objects.\n")
 print("| room | class | profile | n | volume | x | y | z |")
 print("| --- | --- | --- | --- | --- | --- | --- | --- |")
 for r in rooms:
     for p in profiles:
-        for variant, tag in (("ours_paper", "paper"), ("ours", "ours")):
+        for variant, tag in (("ours_paper", "paper"), ("ours_fit", "fit"), ("ours", "ours")):
             s = load(r, f"{variant}_{p}")
             if s is None: continue
             for cls, c in sorted(s.get("gt_box_ratio", {}).items()):

@@ -350,8 +350,9 @@ TEST_CASE("voxelize -> gt-result -> assets index -> retrieve on the tiny 3D-FRON
   CHECK(runCli("retrieve --result " + (tmp.path / "res").string() + " --index " + (tmp.path / "nope.vsidx").string(),
                &out) != 0);
   CHECK(out.find("nope.vsidx") != std::string::npos);
-  REQUIRE(runCli("--config " + cfg + " retrieve --result " + (tmp.path / "res").string() + " --index " +
-                     index.string(),
+  // The paper's placement first (each model stretched to its box, no settle).
+  REQUIRE(runCli("--config " + cfg + " retrieve --no-fit --no-settle --result " + (tmp.path / "res").string() +
+                     " --index " + index.string(),
                  &out) == 0);
   CHECK(out.find("\"gt_top1_rate\":1.0") != std::string::npos);
 
@@ -393,4 +394,27 @@ TEST_CASE("voxelize -> gt-result -> assets index -> retrieve on the tiny 3D-FRON
     }
   }
   CHECK(checked >= 2);
+
+  // Fitted to the voxels and settled (the default): the same models, each fitted box
+  // within half a voxel of the true box, each settle within its bound.
+  REQUIRE(runCli("--config " + cfg + " retrieve --result " + (tmp.path / "res").string() + " --index " +
+                     index.string(),
+                 &out) == 0);
+  CHECK(out.find("\"gt_top1_rate\":1.0") != std::string::npos);
+  for (const auto& e : fs::directory_iterator(tmp.path / "res")) {
+    const Json j = readJsonFile(e.path() / "objects.json");
+    const float s = j["voxel_size"].get<float>();
+    for (const auto& o : j["objects"]) {
+      if (o["status"] != "placed") continue;
+      REQUIRE(o.contains("fit"));
+      REQUIRE(o.contains("settle"));
+      const glm::vec3 fitted = requireVec3(o["fit"]["box"]["position"], ""), truth = requireVec3(o["box"]["position"], "");
+      const glm::vec3 fs_ = requireVec3(o["fit"]["box"]["size"], ""), ts = requireVec3(o["box"]["size"], "");
+      for (int a = 0; a < 3; ++a) {
+        CHECK(std::abs(fitted[a] - truth[a]) <= 0.5f * s + 1e-4f);
+        CHECK(std::abs(fs_[a] - ts[a]) <= 0.5f * s + 1e-4f);
+      }
+      CHECK(glm::length(requireVec3(o["settle"]["translation"], "")) <= s + 1e-4f);
+    }
+  }
 }

@@ -53,6 +53,8 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--jobs", o->job.jobs, "Scenes generated at once (one model copy each; split --threads between them)");
   sub.add_flag("--no-fit", [o](std::int64_t) { o->job.retrieve.fit_to_voxels = false; },
                "With --retrieve: stretch each model to its voxels' bounding box (the paper) instead of fitting it");
+  sub.add_flag("--no-anchor-first", [o](std::int64_t) { o->job.retrieve.anchor_first = false; },
+               "With --retrieve: fit every model to its voxels, even where its anchor's box is free");
   sub.add_flag("--no-settle", [o](std::int64_t) { o->job.retrieve.settle = false; },
                "With --retrieve: no final settle of the placed models (the paper's pipeline)");
   sub.add_option("--settle-move", o->job.retrieve.settle_max_move,

@@ -35,7 +35,7 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
     bool no_style_cluster = false;
     bool no_glb = false;
     bool collision_aware = false;
-    bool no_fit = false;
+    bool no_fit = false, no_anchor_first = false;
     bool no_settle = false, settle = false;
     float settle_move = 0.f, settle_shrink = 0.05f;
   };
@@ -52,6 +52,8 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
                "Among the top-k, take the model that collides least with what is already placed");
   sub.add_flag("--no-fit", a->no_fit,
                "Stretch each model to its voxels' bounding box (the paper) instead of fitting it to the voxels");
+  sub.add_flag("--no-anchor-first", a->no_anchor_first,
+               "Fit every model to its voxels, even where its anchor's box is free");
   sub.add_flag("--no-settle", a->no_settle, "No final settle of the placed models (the paper's pipeline)");
   sub.add_flag("--settle", a->settle, "Settle the size method's placements too (off by default: the baseline)");
   sub.add_option("--settle-move", a->settle_move,
@@ -72,6 +74,7 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
     opt.export_glb = !a->no_glb;
     opt.collision_aware = a->collision_aware;
     opt.fit_to_voxels = !a->no_fit;
+    opt.anchor_first = !a->no_anchor_first;
     opt.settle = !a->no_settle;
     opt.settle_size = a->settle;
     opt.settle_max_move = a->settle_move;

@@ -139,8 +139,11 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
       const IndexedAsset& asset = index.assets()[a];
       auto& fs_ptr = solids[a];
       if (!fs_ptr) fs_ptr = std::make_unique<FineSolid>(readObj(asset.obj_path), grid.lattice().voxel_size, vox);
-      const int id = objs[which[n]]["index"].get<int>() + 1;
-      fits[n] = fitToVoxels(*fs_ptr, asset.centre, asset.half_size, grid, id, queries[n].box, vox.surface_band, room);
+      const Json& o = objs[which[n]];
+      const int id = o["index"].get<int>() + 1;
+      const Box anchor = boxFromJson(o["anchor"], w + ".anchor");
+      fits[n] = fitToVoxels(*fs_ptr, asset.centre, asset.half_size, grid, id, queries[n].box, vox.surface_band, room,
+                            VoxelFitOptions{}, opt.anchor_first ? &anchor : nullptr);
       placed[n].matrix = placementMatrix(asset, fits[n]->box);
     }
     st.ms_fit = msSince(t_fit);
@@ -207,7 +210,10 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     o["asset"] = {{"model_id", a.model_id}, {"path", a.obj_path.string()}, {"score", p.score}};
     o["matrix"] = matrixJson(p.matrix);
     if (fits[n])
-      o["fit"] = {{"iou", fits[n]->iou}, {"initial_iou", fits[n]->initial_iou}, {"box", boxToJson(fits[n]->box)}};
+      o["fit"] = {{"iou", fits[n]->iou},
+                  {"initial_iou", fits[n]->initial_iou},
+                  {"kept_anchor", fits[n]->kept_anchor},
+                  {"box", boxToJson(fits[n]->box)}};
     else
       o.erase("fit");
     if (settled[n]) {

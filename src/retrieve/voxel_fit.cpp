@@ -56,7 +56,7 @@ struct Score {
 
 VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const glm::vec3& raw_half,
                      const InstanceGrid& grid, std::int32_t id, const Box& initial, float band, bool room,
-                     const VoxelFitOptions& opt) {
+                     const VoxelFitOptions& opt, const Box* anchor) {
   const Lattice& L = grid.lattice();
   const float s = L.voxel_size;
   const glm::vec3 half_raw = glm::max(raw_half, glm::vec3(1e-6f));
@@ -67,6 +67,11 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
     Box big = initial;
     big.size = initial.size * opt.max_grow + glm::vec3(2.f * s);
     for (const auto& c : big.corners()) reach.add(c);
+    if (anchor) {
+      Box a = *anchor;
+      a.size += glm::vec3(2.f * s);
+      for (const auto& c : a.corners()) reach.add(c);
+    }
   }
   const glm::ivec3 lo = glm::max(L.indexOf(reach.lo), grid.lo());
   const glm::ivec3 hi = glm::min(L.indexOf(reach.hi), grid.lo() + grid.dims() - 1);
@@ -98,12 +103,8 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
 
   const float band_m = band * s;
   // Candidate: faces lo/hi (object frame of `initial`, relative to its centre).
-  auto evaluate = [&](const glm::vec3& flo, const glm::vec3& fhi) {
-    Box b = initial;
-    const glm::vec3 half = 0.5f * (fhi - flo);
-    b.position = initial.toWorld(0.5f * (flo + fhi));
-    b.size = half;
-    const glm::vec3 sc = half / half_raw;
+  auto evaluateBox = [&](const Box& b) {
+    const glm::vec3 sc = glm::max(b.size, glm::vec3(1e-6f)) / half_raw;
     const float sc_mean = (sc.x + sc.y + sc.z) / 3.f;
     std::size_t inter = 0, model = 0, collisions = 0;
     for (const auto& r : region) {
@@ -123,6 +124,12 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
     sc_out.value = uni > 0 ? (static_cast<double>(inter) - opt.collision_weight * collisions) / uni : -1e30;
     return sc_out;
   };
+  auto evaluate = [&](const glm::vec3& flo, const glm::vec3& fhi) {
+    Box b = initial;
+    b.position = initial.toWorld(0.5f * (flo + fhi));
+    b.size = 0.5f * (fhi - flo);
+    return evaluateBox(b);
+  };
 
   // Does the object rest on something? Then its bottom stays.
   bool rests = false;
@@ -138,6 +145,24 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
   Score best = evaluate(flo, fhi);
   out.initial_iou = best.iou;
   out.evaluations = 1;
+  if (anchor) {
+    Box a = *anchor;
+    if (rests) {  // the anchor's bottom on the support the object rests on, its top kept
+      const float bottom = initial.position.y - initial.size.y, top = a.position.y + a.size.y;
+      if (top > bottom + 0.25f * s) {
+        a.position.y = 0.5f * (top + bottom);
+        a.size.y = 0.5f * (top - bottom);
+      }
+    }
+    const Score sa = evaluateBox(a);
+    ++out.evaluations;
+    if (sa.collisions == 0) {
+      out.box = a;
+      out.iou = sa.iou;
+      out.kept_anchor = true;
+      return out;
+    }
+  }
   const glm::vec3 min_half = initial.size / opt.max_grow, max_half = initial.size * opt.max_grow;
   // Per face, a line search over its whole range (quarter-voxel steps), sweeps until
   // nothing changes; then eighth-voxel steps. One face at a time would stop in a local

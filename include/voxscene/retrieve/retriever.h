@@ -78,6 +78,8 @@ struct RetrieveOptions {
   // kChamfer on result folders: the chosen model's box fitted to the object's voxels
   // (retrieve/voxel_fit.h) instead of stretched to their bounding box.
   bool fit_to_voxels = true;
+  // ... trying the anchor's box first and keeping it where it is free (voxel_fit.h).
+  bool anchor_first = true;
   // Result folders: the bounded final settle of the placed models (retrieve/settle.h);
   // max_move <= 0 means one layout voxel, pitch <= 0 the evaluation's (2 cm, shelves
   // 1.2 cm). Off for the size method unless `settle_size` (the planners' baseline).

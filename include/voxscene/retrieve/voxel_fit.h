@@ -20,6 +20,14 @@
 // others: the band of a neighbour that only touches is not a collision).
 // An object that rests on something (the floor, a board, another object: an occupied
 // voxel or y = 0 just below its box) keeps its bottom.
+//
+// Anchor first (beyond the paper): given the object's anchor, the model is first tried
+// in the anchor's box (its bottom on the support where the object rests). When that
+// costs no collision (C ∩ X empty: the anchor's place is free of the structure and of
+// what was generated before), the anchor is kept: the planner's box is the better
+// estimate of where the object is wherever it leaves room for it (a model trained with
+// anchor shifts moves objects by up to E voxels even from perfect anchors), and the
+// generated voxels decide only where the anchors conflict.
 #pragma once
 
 #include <cstdint>
@@ -64,6 +72,7 @@ struct VoxelFit {
   double iou = 0;          // |M ∩ V| / |M ∪ V| at the fitted box
   double initial_iou = 0;  // ... at the initial box
   std::size_t collisions = 0;  // |C ∩ X| at the fitted box
+  bool kept_anchor = false;    // the anchor's box was free and is the result
   int evaluations = 0;
 };
 
@@ -73,6 +82,6 @@ struct VoxelFit {
 // voxels (the layout voxelizer's surface band); `room`: y = 0 is a floor to rest on.
 VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const glm::vec3& raw_half,
                      const InstanceGrid& grid, std::int32_t id, const Box& initial, float band, bool room,
-                     const VoxelFitOptions& opt = {});
+                     const VoxelFitOptions& opt = {}, const Box* anchor = nullptr);
 
 }  // namespace voxscene
