@@ -101,7 +101,7 @@ PY
       [[ -f $d/$name.metrics.json ]] && continue
       rm -rf "$d/$name" && cp -r "$d/ours_$p" "$d/$name"
       # shellcheck disable=SC2086
-      $B --quiet --threads 1 retrieve --result "$d/$name" --index "$idx" ${variant#*:} > /dev/null
+      $B --quiet --threads 1 --config "$cfg" retrieve --result "$d/$name" --index "$idx" ${variant#*:} > /dev/null
       evaluate_run "$name" "$d/$name"
     done
     # Ablation models (bedrooms only, where given).

@@ -129,7 +129,6 @@ TEST_CASE("fit: a model fitted into an L-shaped voxel set does not cover the not
   // Stretched to the voxels' bounding box (the paper): it fills the notch.
   const Box bbox = makeBox("desk", {4 * s, 2 * s, 4 * s}, {4 * s - 0.37f * s, 2 * s - 0.37f * s, 4 * s - 0.37f * s});
   const VoxelFit f = fitToVoxels(solid, {0.f, 0.5f, 0.f}, glm::vec3(0.5f), grid, 1, bbox, 0.87f, true);
-  CAPTURE(f.box.position.x, f.box.position.y, f.box.position.z, f.box.size.x, f.box.size.y, f.box.size.z, f.iou, f.initial_iou);
   CHECK(f.collisions == 0);
   // The fitted box leaves the notch's interior: its far corner does not reach the centres
   // of the voxels at x, z index 5 (the first the other object surrounds).
@@ -195,4 +194,36 @@ TEST_CASE("settle: an object through a wall comes back inside the floor; lamps n
   const FloorMetrics fm = floorMetrics(solids, Lattice{0.02f, glm::vec3(0.f)}, floor, 0.02f);
   CHECK(fm.R_o == 0.0);
   CHECK(m.bounds().lo.y == Approx(0.f).margin(1e-4));  // still on the floor
+}
+
+TEST_CASE("fit: anchor first keeps a free anchor's box and fits a colliding one to its voxels", "[fit]") {
+  const float s = 0.075f;
+  const Mesh cube = boxMesh(makeBox("", {0.f, 0.5f, 0.f}, {0.5f, 0.5f, 0.5f}));
+  const FineSolid solid(cube, s, VoxelizeOptions{});
+  InstanceGrid grid = emptyGrid(s, {-20, -2, -20}, {40, 20, 40});
+  // Object 1's voxels: a cube of 6 voxels a side on the floor at x in [0, 6s).
+  for (int z = 0; z < 6; ++z)
+    for (int y = 0; y < 6; ++y)
+      for (int x = 0; x < 6; ++x) grid.set({x, y, z}, 1, 0);
+  // Object 2 fills x in [-8s, -1s): the anchor below reaches 3 voxels into it.
+  for (int z = 0; z < 6; ++z)
+    for (int y = 0; y < 6; ++y)
+      for (int x = -8; x < -1; ++x) grid.set({x, y, z}, 2, 0);
+  const Box voxel_box = makeBox("cabinet", {3 * s, 3 * s, 3 * s}, {2.6f * s, 3 * s, 2.6f * s});
+  // A free anchor, off the voxels by a voxel: kept as it is (on the floor).
+  const Box free_anchor = makeBox("cabinet", {4 * s, 3 * s, 3 * s}, {2.5f * s, 3 * s, 2.5f * s});
+  const VoxelFit kept =
+      fitToVoxels(solid, {0.f, 0.5f, 0.f}, glm::vec3(0.5f), grid, 1, voxel_box, 0.87f, true, {}, &free_anchor);
+  CHECK(kept.placement == FitPlacement::kAnchor);
+  CHECK(kept.box.position == free_anchor.position);
+  CHECK(kept.box.size == free_anchor.size);
+  // An anchor 3 voxels deep in object 2: shifted out of its interior (or fitted to the
+  // voxels), free of object 2.
+  const Box bad_anchor = makeBox("cabinet", {-1 * s, 3 * s, 3 * s}, {3 * s, 3 * s, 3 * s});
+  const VoxelFit moved =
+      fitToVoxels(solid, {0.f, 0.5f, 0.f}, glm::vec3(0.5f), grid, 1, voxel_box, 0.87f, true, {}, &bad_anchor);
+  CHECK(moved.placement != FitPlacement::kAnchor);
+  CHECK(moved.collisions == 0);
+  CHECK(moved.box.position.x - moved.box.size.x > -3.f * s);  // was -4 s; object 2's interior ends at -2.5 s
+  CHECK(glm::length(moved.box.position - bad_anchor.position) <= 0.15f + 1e-4f);
 }

@@ -133,6 +133,10 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     vox.parity = cfg.voxel.parity;
     vox.hole_fill = cfg.voxel.hole_fill;
     std::map<int, std::unique_ptr<FineSolid>> solids;
+    // An anchor is shifted at most by what the model was trained to correct (E voxels).
+    VoxelFitOptions fit_opt;
+    const glm::ivec3 E = cfg.block.shift_extent;
+    fit_opt.anchor_reach = static_cast<float>(std::max(1, std::max(E.x, E.z))) * grid.lattice().voxel_size;
     for (std::size_t n = 0; n < placed.size(); ++n) {
       const int a = placed[n].asset;
       if (a < 0) continue;
@@ -143,7 +147,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
       const int id = o["index"].get<int>() + 1;
       const Box anchor = boxFromJson(o["anchor"], w + ".anchor");
       fits[n] = fitToVoxels(*fs_ptr, asset.centre, asset.half_size, grid, id, queries[n].box, vox.surface_band, room,
-                            VoxelFitOptions{}, opt.anchor_first ? &anchor : nullptr);
+                            fit_opt, opt.anchor_first ? &anchor : nullptr);
       placed[n].matrix = placementMatrix(asset, fits[n]->box);
     }
     st.ms_fit = msSince(t_fit);
@@ -212,7 +216,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     if (fits[n])
       o["fit"] = {{"iou", fits[n]->iou},
                   {"initial_iou", fits[n]->initial_iou},
-                  {"kept_anchor", fits[n]->kept_anchor},
+                  {"placement", toString(fits[n]->placement)},
                   {"box", boxToJson(fits[n]->box)}};
     else
       o.erase("fit");

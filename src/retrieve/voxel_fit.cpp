@@ -8,6 +8,15 @@
 
 namespace voxscene {
 
+const char* toString(FitPlacement p) {
+  switch (p) {
+    case FitPlacement::kAnchor: return "anchor";
+    case FitPlacement::kAnchorShifted: return "anchor_shifted";
+    case FitPlacement::kVoxels: return "voxels";
+  }
+  return "?";
+}
+
 FineSolid::FineSolid(const Mesh& raw_mesh, float layout_voxel, const VoxelizeOptions& vox, int divisions)
     : pitch_(layout_voxel / static_cast<float>(std::max(1, divisions))), bounds_(raw_mesh.bounds()) {
   VoxelizeOptions fine = vox;
@@ -69,7 +78,7 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
     for (const auto& c : big.corners()) reach.add(c);
     if (anchor) {
       Box a = *anchor;
-      a.size += glm::vec3(2.f * s);
+      a.size += glm::vec3(2.f * s + opt.anchor_reach);
       for (const auto& c : a.corners()) reach.add(c);
     }
   }
@@ -154,13 +163,26 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
         a.size.y = 0.5f * (top - bottom);
       }
     }
-    const Score sa = evaluateBox(a);
-    ++out.evaluations;
-    if (sa.collisions == 0) {
-      out.box = a;
-      out.iou = sa.iou;
-      out.kept_anchor = true;
-      return out;
+    // The anchor, else the nearest shift of it (x/z, quarter voxels, up to
+    // anchor_reach) that collides with nothing.
+    std::vector<glm::vec2> shifts;
+    const int r = static_cast<int>(std::floor(opt.anchor_reach / (0.25f * s) + 1e-4f));
+    for (int i = -r; i <= r; ++i)
+      for (int k = -r; k <= r; ++k)
+        if (i * i + k * k <= r * r) shifts.emplace_back(i * 0.25f * s, k * 0.25f * s);
+    std::stable_sort(shifts.begin(), shifts.end(),
+                     [](const glm::vec2& x, const glm::vec2& y) { return glm::dot(x, x) < glm::dot(y, y); });
+    for (const glm::vec2& t : shifts) {
+      Box c = a;
+      c.position += glm::vec3(t.x, 0.f, t.y);
+      const Score sa = evaluateBox(c);
+      ++out.evaluations;
+      if (sa.collisions == 0) {
+        out.box = c;
+        out.iou = sa.iou;
+        out.placement = t == glm::vec2(0.f) ? FitPlacement::kAnchor : FitPlacement::kAnchorShifted;
+        return out;
+      }
     }
   }
   const glm::vec3 min_half = initial.size / opt.max_grow, max_half = initial.size * opt.max_grow;
@@ -207,6 +229,7 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
   out.box.size = 0.5f * (fhi - flo);
   out.iou = best.iou;
   out.collisions = best.collisions;
+  out.placement = FitPlacement::kVoxels;
   return out;
 }
 

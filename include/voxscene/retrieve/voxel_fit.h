@@ -24,10 +24,13 @@
 // Anchor first (beyond the paper): given the object's anchor, the model is first tried
 // in the anchor's box (its bottom on the support where the object rests). When that
 // costs no collision (C ∩ X empty: the anchor's place is free of the structure and of
-// what was generated before), the anchor is kept: the planner's box is the better
-// estimate of where the object is wherever it leaves room for it (a model trained with
-// anchor shifts moves objects by up to E voxels even from perfect anchors), and the
-// generated voxels decide only where the anchors conflict.
+// the other objects' voxels), the anchor is kept; else the nearest shift of the anchor's
+// box in x/z (quarter-voxel steps, up to anchor_reach) that costs none; only when there
+// is none is the model fitted to the voxels. The planner's box is the better estimate of
+// where an object is wherever it leaves room for it (a model trained with anchor shifts
+// moves objects by up to E voxels even from perfect anchors); the generated voxels
+// decide the shape (retrieval), who gets contested space (X), and where the anchors
+// conflict too much to be repaired by a small shift.
 #pragma once
 
 #include <cstdint>
@@ -40,7 +43,11 @@
 
 namespace voxscene {
 
+enum class FitPlacement { kAnchor, kAnchorShifted, kVoxels };
+const char* toString(FitPlacement p);  // "anchor" | "anchor_shifted" | "voxels"
+
 struct VoxelFitOptions {
+  float anchor_reach = 0.15f;    // metres: the largest shift of an anchor's box
   // λ: a model voxel deep inside another object or the structure is a collision a voxel
   // deep (at the evaluation's 2 cm: dozens of shared voxels), while a matched voxel only
   // adds fidelity; one such voxel outweighs ten matched ones.
@@ -72,7 +79,7 @@ struct VoxelFit {
   double iou = 0;          // |M ∩ V| / |M ∪ V| at the fitted box
   double initial_iou = 0;  // ... at the initial box
   std::size_t collisions = 0;  // |C ∩ X| at the fitted box
-  bool kept_anchor = false;    // the anchor's box was free and is the result
+  FitPlacement placement = FitPlacement::kVoxels;
   int evaluations = 0;
 };
 
