@@ -161,6 +161,7 @@ TEST_CASE("generate: rejection policy resamples, then marks empty or rejected wi
   const Box bed = box("double_bed", {0.f, 0.3f, 0.f}, {0.8f, 0.3f, 1.0f});
   GenerateOptions opt;
   opt.attempts = 3;
+  opt.anchor_fallback = false;
   const OracleGenerator empty(OracleGenerator::kEmpty);
   const GeneratedScene e = generateScene(room("e", {bed}), empty, opt);
   CHECK(e.empty == 1);
@@ -176,6 +177,35 @@ TEST_CASE("generate: rejection policy resamples, then marks empty or rejected wi
   CHECK(f.result.objects[0].status == ResultStatus::kRejected);
   CHECK(f.result.objects[0].reason.find("far from its anchor") != std::string::npos);
   CHECK(f.grid.count(1) == 0);  // nothing of a rejected object is written
+
+  // With the anchor fallback (the default), a failed object takes its free anchor box...
+  opt.anchor_fallback = true;
+  const GeneratedScene ea = generateScene(room("ea", {bed}), empty, opt);
+  CHECK(ea.placed == 1);
+  CHECK(ea.from_anchor == 1);
+  CHECK(ea.result.objects[0].status == ResultStatus::kPlaced);
+  CHECK(ea.result.objects[0].reason.find("anchor's box") != std::string::npos);
+  const Box eb = ea.result.objects[0].box.value();
+  for (int a = 0; a < 3; ++a) CHECK(std::abs(eb.size[a] - bed.size[a]) <= 0.5f * ea.grid.lattice().voxel_size);
+  // ... but not one that is mostly taken: a second bed on the first stays empty.
+  const OracleGenerator ok_first(OracleGenerator::kBox);
+  struct FirstOnly : ObjectGenerator {
+    const OracleGenerator &box, &none;
+    FirstOnly(const OracleGenerator& b, const OracleGenerator& n) : box(b), none(n) {}
+    const std::vector<std::string>& classNames() const override { return box.classNames(); }
+    float voxelSize() const override { return box.voxelSize(); }
+    int blockSize() const override { return box.blockSize(); }
+    const ProjectConfig& config() const override { return box.config(); }
+    ObjectSample sample(const LocalBlock& b, const ClassBox& t, const std::vector<ClassBox>& p,
+                        std::uint64_t seed) const override {
+      return (t.box.position.x < 0.05f ? box : none).sample(b, t, p, seed);
+    }
+  } first_only(ok_first, empty);
+  Box bed2 = bed;
+  bed2.position.x = 0.1f;
+  const GeneratedScene two = generateScene(room("two", {bed, bed2}), first_only, opt);
+  CHECK(two.placed == 1);
+  CHECK(two.result.objects[1].status == ResultStatus::kEmpty);
 
   // A category outside the model's vocabulary names the scene and object.
   const OracleGenerator ok(OracleGenerator::kBox);

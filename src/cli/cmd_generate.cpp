@@ -53,6 +53,8 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--jobs", o->job.jobs, "Scenes generated at once (one model copy each; split --threads between them)");
   sub.add_flag("--no-fit", [o](std::int64_t) { o->job.retrieve.fit_to_voxels = false; },
                "With --retrieve: stretch each model to its voxels' bounding box (the paper) instead of fitting it");
+  sub.add_flag("--no-anchor-fallback", [o](std::int64_t) { o->job.generate.anchor_fallback = false; },
+               "Leave an object the model fails on empty/rejected instead of placing it in its anchor's box");
   sub.add_flag("--no-anchor-first", [o](std::int64_t) { o->job.retrieve.anchor_first = false; },
                "With --retrieve: fit every model to its voxels, even where its anchor's box is free");
   sub.add_flag("--no-settle", [o](std::int64_t) { o->job.retrieve.settle = false; },
@@ -96,6 +98,7 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
                                 {"empty", r.empty},
                                 {"rejected", r.rejected},
                                 {"resampled", r.resampled},
+                                {"from_anchor", r.from_anchor},
                                 {"seconds", r.seconds},
                                 {"seconds_per_object", r.seconds_per_object},
                                 {"seconds_per_scene", r.seconds_per_scene},

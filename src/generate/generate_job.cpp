@@ -74,6 +74,7 @@ void generateWith(const fs::path& model_path, const std::vector<AnchorScene>& sc
         res.empty += g.empty;
         res.rejected += g.rejected;
         res.resampled += g.resampled;
+        res.from_anchor += static_cast<std::size_t>(g.from_anchor);
         object_seconds += g.seconds;
         progress.step();
       } catch (...) {

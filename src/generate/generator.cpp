@@ -193,6 +193,33 @@ void restOnSupport(Box& box, const Box& anchor, const InstanceGrid& g, std::int3
   box.size.y = 0.5f * (top - *support);
 }
 
+// The free G_o voxels of an anchor's box as the voxelizer would make it (centres within
+// the surface band of the box), and how many voxels that box has in all.
+WriteBack anchorBoxVoxels(const InstanceGrid& g, const Box& anchor, float band_voxels, std::size_t* total) {
+  WriteBack wb;
+  const Lattice& L = g.lattice();
+  const float b = band_voxels * L.voxel_size;
+  Box grown = anchor;
+  grown.size += glm::vec3(b);
+  Aabb foot;
+  for (const auto& c : grown.corners()) foot.add(c);
+  const glm::ivec3 lo = glm::max(L.indexOf(foot.lo), g.lo());
+  const glm::ivec3 hi = glm::min(L.indexOf(foot.hi), g.lo() + g.dims() - 1);
+  *total = 0;
+  for (int z = lo.z; z <= hi.z; ++z)
+    for (int y = lo.y; y <= hi.y; ++y)
+      for (int x = lo.x; x <= hi.x; ++x) {
+        const glm::ivec3 ijk(x, y, z);
+        const glm::vec3 d = glm::max(glm::abs(anchor.toLocal(L.centre(ijk))) - anchor.size, glm::vec3(0.f));
+        if (glm::length(d) > b) continue;
+        ++*total;
+        if (g.id(ijk) != InstanceGrid::kFree) continue;
+        wb.voxels.push_back(ijk);
+        ++wb.inside;
+      }
+  return wb;
+}
+
 }  // namespace
 
 LdmGenerator::LdmGenerator(const LdmRun& run, std::string sampler, int steps)
@@ -309,6 +336,22 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
       ro.box = voxelBox(wb.voxels, g.lattice(), anchor, cfg.voxel.surface_band);
       restOnSupport(*ro.box, anchor, g, static_cast<std::int32_t>(k + 1), !scene.floor.empty());
       placed = true;
+    }
+    if (!placed && opt.anchor_fallback) {
+      std::size_t total = 0;
+      const WriteBack wb = anchorBoxVoxels(g, anchor, cfg.voxel.surface_band, &total);
+      if (!wb.voxels.empty() && 2 * wb.voxels.size() >= total) {
+        const auto cls = static_cast<std::int16_t>(target.cls);
+        for (const auto& v : wb.voxels) g.set(v, static_cast<std::int32_t>(k + 1), cls);
+        ro.status = ResultStatus::kPlaced;
+        ro.voxels = wb.voxels.size();
+        ro.box = voxelBox(wb.voxels, g.lattice(), anchor, cfg.voxel.surface_band);
+        restOnSupport(*ro.box, anchor, g, static_cast<std::int32_t>(k + 1), !scene.floor.empty());
+        ro.reason = "placed in its anchor's box after the model's draws failed (" + reason + ")";
+        placed = true;
+        ++out.from_anchor;
+        spdlog::info("{}: object {} ({}) {}", scene.scene_id, k, anchor.category, ro.reason);
+      }
     }
     if (placed) {
       ++out.placed;

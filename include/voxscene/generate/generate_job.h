@@ -38,6 +38,7 @@ struct GenerateJobOptions {
 struct GenerateJobResult {
   std::size_t scenes = 0, generated = 0, skipped = 0;
   std::size_t objects = 0, placed = 0, empty = 0, rejected = 0, resampled = 0;
+  std::size_t from_anchor = 0;  // placed in their anchor's box after the model failed
   double seconds = 0;                     // wall clock of the run
   double seconds_per_object = 0, seconds_per_scene = 0;  // generation time (latency), per worker
   double wall_seconds_per_object = 0;     // throughput: wall clock / objects

@@ -14,8 +14,9 @@
 // Rejection policy: a sample that leaves no free voxel ("empty") or whose voxels lie
 // mostly outside the anchor box grown by 2E and the surface band ("far from its
 // anchor") is drawn again
-// with the next seed, up to `attempts` draws; then the object is marked empty or
-// rejected with the reason, and nothing of it is written.
+// with the next seed, up to `attempts` draws; then (anchor_fallback) the object takes
+// its anchor's box where that is mostly free, else it is marked empty or rejected with
+// the reason, and nothing of it is written.
 #pragma once
 
 #include <cstdint>
@@ -38,6 +39,10 @@ struct GenerateOptions {
   AnchorOrder order = AnchorOrder::kLargestFirst;
   int attempts = 3;            // draws per object before it is marked empty / rejected
   float min_inside = 0.5f;     // share of an object's voxels inside its grown anchor box (E + band per side)
+  // An object the model leaves empty or rejected after `attempts` draws takes the free
+  // voxels of its anchor's box (the voxelizer's surface band included) when at least
+  // half of them are free: placed, with the reason saying so.
+  bool anchor_fallback = true;
   std::uint64_t seed = 0;
 };
 
@@ -45,6 +50,7 @@ struct GeneratedScene {
   ResultScene result;          // objects.json content (no assets yet)
   InstanceGrid grid;           // layout: 0 free, -1 structure, index + 1
   int placed = 0, empty = 0, rejected = 0, resampled = 0;
+  int from_anchor = 0;         // placed in the anchor's box (anchor_fallback)
   double seconds = 0;
 };
 
