@@ -1,7 +1,6 @@
 // Issue 14: object boxes calibrated against the true object, CAD fitted to its voxels,
 // and the bounded final settle.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "voxscene/eval/geometry_metrics.h"
@@ -73,7 +72,9 @@ AnchorScene roomWith(std::vector<Box> objects) {
 }
 
 // A grid of `dims` voxels at lattice origin 0 with the given ids set.
-InstanceGrid emptyGrid(float s, glm::ivec3 lo, glm::ivec3 dims) { return InstanceGrid(Lattice{s, glm::vec3(0.f)}, lo, dims); }
+InstanceGrid emptyGrid(float s, glm::ivec3 lo, glm::ivec3 dims) {
+  return InstanceGrid(Lattice{s, glm::vec3(0.f)}, lo, dims);
+}
 
 }  // namespace
 
@@ -143,6 +144,7 @@ TEST_CASE("settle: two overlapping cubes end apart, within the bound", "[settle]
   const Box b = makeBox("cabinet", {0.46f, 0.25f, 0.03f}, {0.25f, 0.25f, 0.25f});  // 4 cm into a
   const Polygon2 floor = {{-2.f, -2.f}, {2.f, -2.f}, {2.f, 2.f}, {-2.f, 2.f}};
   SettleOptions opt;
+  opt.contact_ok = false;  // apart: not even the surface layers of the solids meet
   std::vector<SettleObject> objs = {{boxMesh(a), a}, {boxMesh(b), b}};
   const auto before = solidVoxelSets({objs[0].mesh, objs[1].mesh}, opt.pitch, 1);
   REQUIRE(intersectionCount(before[0], before[1]) > 0);
@@ -226,4 +228,24 @@ TEST_CASE("fit: anchor first keeps a free anchor's box and fits a colliding one 
   CHECK(moved.collisions == 0);
   CHECK(moved.box.position.x - moved.box.size.x > -3.f * s);  // was -4 s; object 2's interior ends at -2.5 s
   CHECK(glm::length(moved.box.position - bad_anchor.position) <= 0.15f + 1e-4f);
+}
+
+TEST_CASE("settle: furniture standing flush is contact, not a collision, and stays", "[settle]") {
+  const Box a = makeBox("nightstand", {0.f, 0.25f, 0.f}, {0.25f, 0.25f, 0.25f});
+  const Box b = makeBox("double_bed", {1.25f, 0.25f, 0.f}, {1.f, 0.25f, 1.f});  // touching a's +x side
+  const std::vector<SettleObject> objs = {{boxMesh(a), a}, {boxMesh(b), b}};
+  const auto solids = solidVoxelSets({objs[0].mesh, objs[1].mesh}, 0.02f, 1);
+  REQUIRE(intersectionCount(solids[0], solids[1]) > 0);  // the evaluation's solids share their surface layers
+  const auto moves = settleObjects(objs, {}, {}, SettleOptions{});
+  for (const auto& m : moves) {
+    CHECK(m.cost_before == 0);
+    CHECK(m.translation == glm::vec3(0.f));
+    CHECK(m.scale == glm::vec3(1.f));
+  }
+  // 3 cm into the bed is a collision: settled.
+  Box c = a;
+  c.position.x += 0.03f;
+  const auto deep = settleObjects({{boxMesh(c), c}, {boxMesh(b), b}}, {}, {}, SettleOptions{});
+  CHECK(deep[0].cost_before + deep[1].cost_before > 0);
+  CHECK(deep[0].cost_after + deep[1].cost_after == 0);
 }

@@ -1,13 +1,13 @@
 #include "voxscene/generate/generator.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <chrono>
 #include <memory>
 #include <numeric>
 #include <optional>
 #include <random>
-
-#include <spdlog/spdlog.h>
 
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
@@ -33,9 +33,12 @@ AnchorOrder parseAnchorOrder(const std::string& s) {
 
 const char* toString(AnchorOrder o) {
   switch (o) {
-    case AnchorOrder::kGiven: return "given";
-    case AnchorOrder::kLargestFirst: return "largest";
-    case AnchorOrder::kRandom: return "random";
+    case AnchorOrder::kGiven:
+      return "given";
+    case AnchorOrder::kLargestFirst:
+      return "largest";
+    case AnchorOrder::kRandom:
+      return "random";
   }
   return "?";
 }
@@ -86,6 +89,19 @@ std::vector<std::size_t> generationOrder(const AnchorScene& a, AnchorOrder order
   return o;
 }
 
+// Calls f(ijk) for every voxel of `g` in the axis-aligned bounds of `box`.
+template <class F>
+void forEachVoxelAround(const InstanceGrid& g, const Box& box, F&& f) {
+  const Lattice& L = g.lattice();
+  Aabb bounds;
+  for (const auto& c : box.corners()) bounds.add(c);
+  const glm::ivec3 lo = glm::max(L.indexOf(bounds.lo), g.lo());
+  const glm::ivec3 hi = glm::min(L.indexOf(bounds.hi), g.lo() + g.dims() - 1);
+  for (int z = lo.z; z <= hi.z; ++z)
+    for (int y = lo.y; y <= hi.y; ++y)
+      for (int x = lo.x; x <= hi.x; ++x) f(glm::ivec3(x, y, z));
+}
+
 struct WriteBack {
   std::vector<glm::ivec3> voxels;  // free G_o voxels the sample claims
   std::size_t inside = 0;          // ... of them inside the grown anchor box
@@ -97,25 +113,18 @@ WriteBack collectWriteBack(const InstanceGrid& g, const Box& anchor, const std::
   WriteBack wb;
   const Lattice& L = g.lattice();
   const float s = L.voxel_size;
-  Aabb foot;
-  const float h = 0.5f * K * s;
-  for (int c = 0; c < 8; ++c)
-    foot.add(anchor.toWorld(glm::vec3((c & 1) ? h : -h, (c & 2) ? h : -h, (c & 4) ? h : -h)));
-  const glm::ivec3 lo = glm::max(L.indexOf(foot.lo), g.lo());
-  const glm::ivec3 hi = glm::min(L.indexOf(foot.hi), g.lo() + g.dims() - 1);
-  for (int z = lo.z; z <= hi.z; ++z)
-    for (int y = lo.y; y <= hi.y; ++y)
-      for (int x = lo.x; x <= hi.x; ++x) {
-        const glm::ivec3 ijk(x, y, z);
-        if (g.id(ijk) != InstanceGrid::kFree) continue;
-        const glm::vec3 local = anchor.toLocal(L.centre(ijk));
-        const glm::ivec3 a = glm::ivec3(glm::floor(local / s + 0.5f * K));
-        if (a.x < 0 || a.y < 0 || a.z < 0 || a.x >= K || a.y >= K || a.z >= K) continue;
-        if (state[(static_cast<std::size_t>(a.z) * K + a.y) * K + a.x] != kBlockTarget) continue;
-        wb.voxels.push_back(ijk);
-        const glm::vec3 lim = anchor.size + grow;
-        if (std::abs(local.x) <= lim.x && std::abs(local.y) <= lim.y && std::abs(local.z) <= lim.z) ++wb.inside;
-      }
+  Box block = anchor;
+  block.size = glm::vec3(0.5f * K * s);
+  forEachVoxelAround(g, block, [&](const glm::ivec3& ijk) {
+    if (g.id(ijk) != InstanceGrid::kFree) return;
+    const glm::vec3 local = anchor.toLocal(L.centre(ijk));
+    const glm::ivec3 a = glm::ivec3(glm::floor(local / s + 0.5f * K));
+    if (a.x < 0 || a.y < 0 || a.z < 0 || a.x >= K || a.y >= K || a.z >= K) return;
+    if (state[(static_cast<std::size_t>(a.z) * K + a.y) * K + a.x] != kBlockTarget) return;
+    wb.voxels.push_back(ijk);
+    const glm::vec3 lim = anchor.size + grow;
+    if (std::abs(local.x) <= lim.x && std::abs(local.y) <= lim.y && std::abs(local.z) <= lim.z) ++wb.inside;
+  });
   return wb;
 }
 
@@ -201,22 +210,15 @@ WriteBack anchorBoxVoxels(const InstanceGrid& g, const Box& anchor, float band_v
   const float b = band_voxels * L.voxel_size;
   Box grown = anchor;
   grown.size += glm::vec3(b);
-  Aabb foot;
-  for (const auto& c : grown.corners()) foot.add(c);
-  const glm::ivec3 lo = glm::max(L.indexOf(foot.lo), g.lo());
-  const glm::ivec3 hi = glm::min(L.indexOf(foot.hi), g.lo() + g.dims() - 1);
   *total = 0;
-  for (int z = lo.z; z <= hi.z; ++z)
-    for (int y = lo.y; y <= hi.y; ++y)
-      for (int x = lo.x; x <= hi.x; ++x) {
-        const glm::ivec3 ijk(x, y, z);
-        const glm::vec3 d = glm::max(glm::abs(anchor.toLocal(L.centre(ijk))) - anchor.size, glm::vec3(0.f));
-        if (glm::length(d) > b) continue;
-        ++*total;
-        if (g.id(ijk) != InstanceGrid::kFree) continue;
-        wb.voxels.push_back(ijk);
-        ++wb.inside;
-      }
+  forEachVoxelAround(g, grown, [&](const glm::ivec3& ijk) {
+    const glm::vec3 d = glm::max(glm::abs(anchor.toLocal(L.centre(ijk))) - anchor.size, glm::vec3(0.f));
+    if (glm::length(d) > b) return;
+    ++*total;
+    if (g.id(ijk) != InstanceGrid::kFree) return;
+    wb.voxels.push_back(ijk);
+    ++wb.inside;
+  });
   return wb;
 }
 
@@ -230,7 +232,8 @@ LdmGenerator::LdmGenerator(const LdmRun& run, std::string sampler, int steps)
 ObjectSample LdmGenerator::sample(const LocalBlock& block, const ClassBox& target, const std::vector<ClassBox>& pending,
                                   std::uint64_t seed) const {
   // Everything already in G_o is generated or structure.
-  const ObjectRequest rq = run_.request(block, target, pending, [](std::int32_t) { return true; }, seed);
+  const ObjectRequest rq = run_.request(
+      block, target, pending, [](std::int32_t) { return true; }, seed);
   return run_.sampleObjects({rq}, sampler_, steps_).front();
 }
 

@@ -1,11 +1,11 @@
 #include "voxscene/retrieve/result_retrieval.h"
 
+#include <spdlog/spdlog.h>
+
 #include <chrono>
 #include <map>
 #include <memory>
 #include <optional>
-
-#include <spdlog/spdlog.h>
 
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
@@ -252,8 +252,8 @@ int gtResultFromRoomFolder(const fs::path& room_dir, const fs::path& out, const 
   Json objects = Json::array();
   const Json& in = requireKey(s, "objects", w);
   if (anchors && anchors->objects.size() != in.size())
-    throw FormatError(w + ": " + std::to_string(in.size()) + " objects, but the anchors of scene " +
-                      anchors->scene_id + " have " + std::to_string(anchors->objects.size()));
+    throw FormatError(w + ": " + std::to_string(in.size()) + " objects, but the anchors of scene " + anchors->scene_id +
+                      " have " + std::to_string(anchors->objects.size()));
   for (std::size_t i = 0; i < in.size(); ++i) {
     const Json& o = in[i];
     const std::string wo = w + ".objects[" + std::to_string(i) + "]";

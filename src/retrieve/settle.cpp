@@ -14,8 +14,8 @@ glm::mat4 SettleMove::matrix(const Box& box) const {
   // bottom centre: y shrinks about the bottom, x and z about the centre).
   const glm::mat3 r = yawMatrix(box.angle);
   const glm::vec3 o(0.f, -box.size.y, 0.f);
-  const glm::mat3 a = r * glm::mat3(glm::vec3(scale.x, 0, 0), glm::vec3(0, scale.y, 0), glm::vec3(0, 0, scale.z)) *
-                      glm::transpose(r);
+  const glm::mat3 a =
+      r * glm::mat3(glm::vec3(scale.x, 0, 0), glm::vec3(0, scale.y, 0), glm::vec3(0, 0, scale.z)) * glm::transpose(r);
   const glm::vec3 pivot = box.position + r * o;
   glm::mat4 m(a);
   m[3] = glm::vec4(pivot + translation - a * pivot, 1.f);
@@ -24,10 +24,15 @@ glm::mat4 SettleMove::matrix(const Box& box) const {
 
 namespace {
 
+struct SolidVoxel {
+  glm::ivec3 v;
+  bool core = true;
+};
+
 struct Move {
-  glm::ivec2 step{0};   // translation in lattice steps (x, z)
+  glm::ivec2 step{0};  // translation in lattice steps (x, z)
   glm::vec3 scale{1.f};
-  float size = 0;       // how big the move is: smaller moves win ties
+  float size = 0;  // how big the move is: smaller moves win ties
 };
 
 // Where the solid voxel `p` of an object lands under a move, as a lattice index.
@@ -56,14 +61,24 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
   std::vector<SettleMove> out(n);
   if (n == 0) return out;
 
-  std::vector<std::vector<glm::ivec3>> points(n);
+  // Each object's solid voxels; `core`: all six neighbours solid too (with contact_ok,
+  // only cores collide with each other: two surface layers sharing voxels is contact).
+  std::vector<std::vector<SolidVoxel>> points(n);
   Aabb all;  // lattice indices, as floats
   for (std::size_t i = 0; i < n; ++i) {
     const OccupancyGrid g = voxelizeMesh(objects[i].mesh, lattice, vopt);
     for (int z = 0; z < g.dims.z; ++z)
       for (int y = 0; y < g.dims.y; ++y)
-        for (int x = 0; x < g.dims.x; ++x)
-          if (g.data[g.offset(x, y, z)]) points[i].push_back(g.lo + glm::ivec3(x, y, z));
+        for (int x = 0; x < g.dims.x; ++x) {
+          if (!g.data[g.offset(x, y, z)]) continue;
+          const glm::ivec3 v = g.lo + glm::ivec3(x, y, z);
+          bool core = true;
+          if (opt.contact_ok)
+            for (const glm::ivec3& d : {glm::ivec3(1, 0, 0), glm::ivec3(-1, 0, 0), glm::ivec3(0, 1, 0),
+                                        glm::ivec3(0, -1, 0), glm::ivec3(0, 0, 1), glm::ivec3(0, 0, -1)})
+              core = core && g.get(v + d, 0) != 0;
+          points[i].push_back({v, core});
+        }
     if (!g.data.empty()) {
       all.add(glm::vec3(g.lo));
       all.add(glm::vec3(g.lo + g.dims));
@@ -91,9 +106,9 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
       }
   }
   // Cost of one voxel landing at `c` (the object itself is not in `count`).
-  auto voxelCost = [&](const glm::ivec3& c) -> std::size_t {
+  auto voxelCost = [&](const glm::ivec3& c, bool core) -> std::size_t {
     if (!count.contains(c)) return floor.empty() ? 0 : 1;
-    std::size_t cost = (count.at(c) > 0) + fixed.at(c);
+    std::size_t cost = (core && count.at(c) > 0) + fixed.at(c);
     if (!outside.empty()) cost += outside[static_cast<std::size_t>(c.z - lo.z) * nx + (c.x - lo.x)];
     return cost;
   };
@@ -109,15 +124,16 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
   }
   auto place = [&](std::size_t i, int delta) {
     for (const auto& p : points[i]) {
-      const glm::ivec3 c = mappers[i](p, current[i]);
+      if (!p.core) continue;
+      const glm::ivec3 c = mappers[i](p.v, current[i]);
       if (count.contains(c)) count.at(c) = static_cast<std::uint16_t>(count.at(c) + delta);
     }
   };
   for (std::size_t i = 0; i < n; ++i) place(i, +1);
-  auto costOf = [&](std::size_t i, const std::vector<glm::ivec3>& pts, const Move& m, std::size_t stop_at) {
+  auto costOf = [&](std::size_t i, const std::vector<SolidVoxel>& pts, const Move& m, std::size_t stop_at) {
     std::size_t cost = 0;
     for (const auto& p : pts) {
-      cost += voxelCost(mappers[i](p, m));
+      cost += voxelCost(mappers[i](p.v, m), p.core);
       if (cost >= stop_at) break;
     }
     return cost;
@@ -151,7 +167,7 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
   // move can reach; voxels away from all of them cost nothing under any move.
   std::vector<Aabb> bounds(n);
   for (std::size_t i = 0; i < n; ++i)
-    for (const auto& p : points[i]) bounds[i].add(glm::vec3(p));
+    for (const auto& p : points[i]) bounds[i].add(glm::vec3(p.v));
   Aabb fixed_bounds;
   for (int z = 0; z < fixed.dims.z; ++z)
     for (int y = 0; y < fixed.dims.y; ++y)
@@ -161,9 +177,9 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
     // Both this object and the other may move by max_move.
     const float grow_m = 2.f * opt.max_move + opt.max_shrink * 2.f * glm::length(objects[i].box.size) + 2.f * pitch;
     const float g = grow_m / pitch;
-    std::vector<glm::ivec3> pts;
+    std::vector<SolidVoxel> pts;
     for (const auto& p : points[i]) {
-      const glm::vec3 q(p);
+      const glm::vec3 q(p.v);
       bool risk = false;
       auto near = [&](const Aabb& b) {
         return !b.empty() && q.x >= b.lo.x - g && q.x <= b.hi.x + g && q.y >= b.lo.y - g && q.y <= b.hi.y + g &&
@@ -179,7 +195,7 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
     }
     return pts;
   };
-  std::vector<std::vector<glm::ivec3>> risky(n);
+  std::vector<std::vector<SolidVoxel>> risky(n);
   for (std::size_t i = 0; i < n; ++i) risky[i] = atRisk(i);
 
   auto fullCost = [&](std::size_t i) {

@@ -10,9 +10,12 @@ namespace voxscene {
 
 const char* toString(FitPlacement p) {
   switch (p) {
-    case FitPlacement::kAnchor: return "anchor";
-    case FitPlacement::kAnchorShifted: return "anchor_shifted";
-    case FitPlacement::kVoxels: return "voxels";
+    case FitPlacement::kAnchor:
+      return "anchor";
+    case FitPlacement::kAnchorShifted:
+      return "anchor_shifted";
+    case FitPlacement::kVoxels:
+      return "voxels";
   }
   return "?";
 }
@@ -49,10 +52,10 @@ namespace {
 
 // One layout voxel near the object, classified once.
 struct RegionVoxel {
-  glm::vec3 centre;  // room frame
-  bool own = false;       // the object's voxel (V)
-  bool allowed = false;   // free or own: counted in the IoU
-  bool forbidden = false; // structure or the interior of another object (X)
+  glm::vec3 centre;        // room frame
+  bool own = false;        // the object's voxel (V)
+  bool allowed = false;    // free or own: counted in the IoU
+  bool forbidden = false;  // structure or the interior of another object (X)
 };
 
 struct Score {
@@ -101,8 +104,9 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
         if (o == InstanceGrid::kStructure) {
           r.forbidden = true;
         } else if (o != InstanceGrid::kFree && o != id) {
-          static const std::array<glm::ivec3, 6> n6 = {glm::ivec3(1, 0, 0), glm::ivec3(-1, 0, 0), glm::ivec3(0, 1, 0),
-                                                       glm::ivec3(0, -1, 0), glm::ivec3(0, 0, 1), glm::ivec3(0, 0, -1)};
+          static const std::array<glm::ivec3, 6> n6 = {glm::ivec3(1, 0, 0), glm::ivec3(-1, 0, 0),
+                                                       glm::ivec3(0, 1, 0), glm::ivec3(0, -1, 0),
+                                                       glm::ivec3(0, 0, 1), glm::ivec3(0, 0, -1)};
           r.forbidden = std::all_of(n6.begin(), n6.end(), [&](const glm::ivec3& d) { return taken(v + d); });
         }
         if (r.own || r.allowed || r.forbidden) region.push_back(r);
@@ -184,6 +188,27 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
         return out;
       }
     }
+    // The anchor's box (the planner's size: unbiased, where the voxels' box is not)
+    // moved to where it best matches the voxels, around their centre.
+    Score best_c;
+    Box best_box = a;
+    for (const glm::vec2& t : shifts) {
+      Box c = a;
+      c.position.x = initial.position.x + t.x;
+      c.position.z = initial.position.z + t.y;
+      const Score sc = evaluateBox(c);
+      ++out.evaluations;
+      if (sc.value > best_c.value + 1e-9) {
+        best_c = sc;
+        best_box = c;
+      }
+    }
+    if (best_c.collisions == 0 && best_c.iou > 0) {
+      out.box = best_box;
+      out.iou = best_c.iou;
+      out.placement = FitPlacement::kAnchorSizeAtVoxels;
+      return out;
+    }
   }
   const glm::vec3 min_half = initial.size / opt.max_grow, max_half = initial.size * opt.max_grow;
   // Per face, a line search over its whole range (quarter-voxel steps), sweeps until
@@ -208,7 +233,8 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
       for (int face = 0; face < 2; ++face) {
         if (a == 1 && face == 0 && rests) continue;
         const float at = face ? fhi[a] : flo[a];
-        const float lo_lim = face ? flo[a] + 2.f * min_half[a] : flo[a] - 2.f * (max_half[a] - 0.5f * (fhi[a] - flo[a]));
+        const float lo_lim =
+            face ? flo[a] + 2.f * min_half[a] : flo[a] - 2.f * (max_half[a] - 0.5f * (fhi[a] - flo[a]));
         const float hi_lim = face ? flo[a] + 2.f * max_half[a] : fhi[a] - 2.f * min_half[a];
         for (float off = lo_lim; off <= hi_lim + 1e-6f; off += 0.25f * s)
           if (std::abs(off - at) > 1e-6f) improved |= tryFace(a, face, off);

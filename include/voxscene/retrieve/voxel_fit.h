@@ -25,12 +25,15 @@
 // in the anchor's box (its bottom on the support where the object rests). When that
 // costs no collision (C ∩ X empty: the anchor's place is free of the structure and of
 // the other objects' voxels), the anchor is kept; else the nearest shift of the anchor's
-// box in x/z (quarter-voxel steps, up to anchor_reach) that costs none; only when there
-// is none is the model fitted to the voxels. The planner's box is the better estimate of
-// where an object is wherever it leaves room for it (a model trained with anchor shifts
-// moves objects by up to E voxels even from perfect anchors); the generated voxels
-// decide the shape (retrieval), who gets contested space (X), and where the anchors
-// conflict too much to be repaired by a small shift.
+// box in x/z (quarter-voxel steps, up to anchor_reach) that costs none; else the anchor's
+// box at the best-scoring position within anchor_reach of the voxels' centre, when that
+// costs none (the planner's size is unbiased, the voxels' box is not: exclusive
+// write-back clips an object where its neighbours came first); only when all of these
+// collide is the model fitted to the voxels face by face. The planner's box is the
+// better estimate of where an object is wherever it leaves room for it (a model
+// trained with anchor shifts moves objects by up to E voxels even from perfect
+// anchors); the generated voxels decide the shape (retrieval), who gets contested
+// space (X), and where the anchors conflict too much for a small shift.
 #pragma once
 
 #include <cstdint>
@@ -43,17 +46,18 @@
 
 namespace voxscene {
 
-enum class FitPlacement { kAnchor, kAnchorShifted, kVoxels };
-const char* toString(FitPlacement p);  // "anchor" | "anchor_shifted" | "voxels"
+enum class FitPlacement { kAnchor, kAnchorShifted, kAnchorSizeAtVoxels, kVoxels };
+// "anchor" | "anchor_shifted" | "anchor_size_at_voxels" | "voxels"
+const char* toString(FitPlacement p);
 
 struct VoxelFitOptions {
-  float anchor_reach = 0.15f;    // metres: the largest shift of an anchor's box
+  float anchor_reach = 0.15f;  // metres: the largest shift of an anchor's box
   // λ: a model voxel deep inside another object or the structure is a collision a voxel
   // deep (at the evaluation's 2 cm: dozens of shared voxels), while a matched voxel only
   // adds fidelity; one such voxel outweighs ten matched ones.
   float collision_weight = 10.f;
-  float max_grow = 1.5f;         // a half extent stays within [1/max_grow, max_grow] × the initial one
-  int fine_divisions = 4;        // the raw mesh's solid at s / fine_divisions
+  float max_grow = 1.5f;   // a half extent stays within [1/max_grow, max_grow] × the initial one
+  int fine_divisions = 4;  // the raw mesh's solid at s / fine_divisions
 };
 
 // A raw mesh's solid and distance transform at a fine pitch, reusable for every object
@@ -75,9 +79,9 @@ class FineSolid {
 };
 
 struct VoxelFit {
-  Box box;                 // the fitted box (room frame, yaw of the initial box)
-  double iou = 0;          // |M ∩ V| / |M ∪ V| at the fitted box
-  double initial_iou = 0;  // ... at the initial box
+  Box box;                     // the fitted box (room frame, yaw of the initial box)
+  double iou = 0;              // |M ∩ V| / |M ∪ V| at the fitted box
+  double initial_iou = 0;      // ... at the initial box
   std::size_t collisions = 0;  // |C ∩ X| at the fitted box
   FitPlacement placement = FitPlacement::kVoxels;
   int evaluations = 0;
