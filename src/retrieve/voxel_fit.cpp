@@ -14,6 +14,8 @@ const char* toString(FitPlacement p) {
       return "anchor";
     case FitPlacement::kAnchorShifted:
       return "anchor_shifted";
+    case FitPlacement::kAnchorSizeAtVoxels:
+      return "anchor_size_at_voxels";
     case FitPlacement::kVoxels:
       return "voxels";
   }
