@@ -103,9 +103,10 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
         const std::int32_t o = grid.id(v);
         r.own = o == id;
         r.allowed = o == id || o == InstanceGrid::kFree;
-        if (o == InstanceGrid::kStructure) {
-          r.forbidden = true;
-        } else if (o != InstanceGrid::kFree && o != id) {
+        // Structure and other objects alike: only their interior (every neighbour taken)
+        // is forbidden; their outer voxel layer is the band of a surface that one
+        // may touch (a board's top, a wall).
+        if (o != InstanceGrid::kFree && o != id) {
           static const std::array<glm::ivec3, 6> n6 = {glm::ivec3(1, 0, 0), glm::ivec3(-1, 0, 0),
                                                        glm::ivec3(0, 1, 0), glm::ivec3(0, -1, 0),
                                                        glm::ivec3(0, 0, 1), glm::ivec3(0, 0, -1)};
@@ -162,8 +163,11 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
   out.evaluations = 1;
   if (anchor) {
     Box a = *anchor;
-    if (rests) {  // the anchor's bottom on the support the object rests on, its top kept
-      const float bottom = initial.position.y - initial.size.y, top = a.position.y + a.size.y;
+    // An object on the floor stands on it: the anchor's bottom at y = 0, its top kept.
+    // On anything else (a board, another object) the anchor's own bottom stays: the
+    // support is known only to a voxel there (its voxels reach a band above it).
+    const float bottom = initial.position.y - initial.size.y, top = a.position.y + a.size.y;
+    if (room && rests && bottom <= 1e-4f) {
       if (top > bottom + 0.25f * s) {
         a.position.y = 0.5f * (top + bottom);
         a.size.y = 0.5f * (top - bottom);
