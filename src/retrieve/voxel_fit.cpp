@@ -103,10 +103,13 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
         const std::int32_t o = grid.id(v);
         r.own = o == id;
         r.allowed = o == id || o == InstanceGrid::kFree;
-        // Structure and other objects alike: only their interior (every neighbour taken)
-        // is forbidden; their outer voxel layer is the band of a surface that one
-        // may touch (a board's top, a wall).
-        if (o != InstanceGrid::kFree && o != id) {
+        // A room's structure is everything outside the floor polygon: a model voxel
+        // there is through a wall. Voxelised structure (a shelf's boards) and other
+        // objects: only their interior (every neighbour taken) is forbidden; their
+        // outer layer is the band of a surface one may touch (a board's top).
+        if (o == InstanceGrid::kStructure && room) {
+          r.forbidden = true;
+        } else if (o != InstanceGrid::kFree && o != id) {
           static const std::array<glm::ivec3, 6> n6 = {glm::ivec3(1, 0, 0), glm::ivec3(-1, 0, 0),
                                                        glm::ivec3(0, 1, 0), glm::ivec3(0, -1, 0),
                                                        glm::ivec3(0, 0, 1), glm::ivec3(0, 0, -1)};

@@ -15,9 +15,10 @@
 //   (|M ∩ V| − λ · |C ∩ X|) / |M ∪ V|
 // M: the model's banded solid, V: the object's voxels, both over layout voxels that are
 // free or the object's own (voxels of others were never the object's to take);
-// C: the model's core (voxel centres inside its solid); X: the interior of the
-// structure and of the other objects (their voxels whose six neighbours are all
-// occupied by others: the band of a board, a wall or a neighbour that the object only
+// C: the model's core (voxel centres inside its solid); X: a room's structure
+// (outside the floor polygon) and the interior of a voxelised structure (a shelf's
+// boards) and of the other objects (their voxels whose six neighbours are all
+// occupied by others: the band of a board or of a neighbour that the object only
 // touches is not a collision; the final settle handles what is finer than a voxel).
 // An object that rests on something (the floor, a board, another object: an occupied
 // voxel or y = 0 just below its box) keeps its bottom.
