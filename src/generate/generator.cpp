@@ -311,6 +311,15 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
     }
     const ClassBox target{anchor, classes.classOf(anchor.category)};
     const LocalBlock block = extractLocalBlock(g, anchor, static_cast<int>(k), lo);
+    // Writes the object's voxels into G_o and gives it its box.
+    auto claim = [&](const WriteBack& wb) {
+      const auto cls = static_cast<std::int16_t>(target.cls);
+      for (const auto& v : wb.voxels) g.set(v, static_cast<std::int32_t>(k + 1), cls);
+      ro.status = ResultStatus::kPlaced;
+      ro.voxels = wb.voxels.size();
+      ro.box = voxelBox(wb.voxels, g.lattice(), anchor, cfg.voxel.surface_band);
+      restOnSupport(*ro.box, anchor, g, static_cast<std::int32_t>(k + 1), !scene.floor.empty());
+    };
     std::string reason;
     bool placed = false, was_empty = true;  // was_empty: the last draw left no free voxel
     for (int attempt = 0; attempt < std::max(1, opt.attempts) && !placed; ++attempt) {
@@ -332,24 +341,14 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
                  " draws";
         continue;
       }
-      const auto cls = static_cast<std::int16_t>(target.cls);
-      for (const auto& v : wb.voxels) g.set(v, static_cast<std::int32_t>(k + 1), cls);
-      ro.status = ResultStatus::kPlaced;
-      ro.voxels = wb.voxels.size();
-      ro.box = voxelBox(wb.voxels, g.lattice(), anchor, cfg.voxel.surface_band);
-      restOnSupport(*ro.box, anchor, g, static_cast<std::int32_t>(k + 1), !scene.floor.empty());
+      claim(wb);
       placed = true;
     }
     if (!placed && opt.anchor_fallback) {
       std::size_t total = 0;
       const WriteBack wb = anchorBoxVoxels(g, anchor, cfg.voxel.surface_band, &total);
       if (!wb.voxels.empty() && 2 * wb.voxels.size() >= total) {
-        const auto cls = static_cast<std::int16_t>(target.cls);
-        for (const auto& v : wb.voxels) g.set(v, static_cast<std::int32_t>(k + 1), cls);
-        ro.status = ResultStatus::kPlaced;
-        ro.voxels = wb.voxels.size();
-        ro.box = voxelBox(wb.voxels, g.lattice(), anchor, cfg.voxel.surface_band);
-        restOnSupport(*ro.box, anchor, g, static_cast<std::int32_t>(k + 1), !scene.floor.empty());
+        claim(wb);
         ro.reason = "placed in its anchor's box after the model's draws failed (" + reason + ")";
         placed = true;
         ++out.from_anchor;
