@@ -67,17 +67,12 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
   Aabb all;  // lattice indices, as floats
   for (std::size_t i = 0; i < n; ++i) {
     const OccupancyGrid g = voxelizeMesh(objects[i].mesh, lattice, vopt);
+    const OccupancyGrid core = opt.contact_ok ? erodeOnce(g) : g;
     for (int z = 0; z < g.dims.z; ++z)
       for (int y = 0; y < g.dims.y; ++y)
         for (int x = 0; x < g.dims.x; ++x) {
-          if (!g.data[g.offset(x, y, z)]) continue;
-          const glm::ivec3 v = g.lo + glm::ivec3(x, y, z);
-          bool core = true;
-          if (opt.contact_ok)
-            for (const glm::ivec3& d : {glm::ivec3(1, 0, 0), glm::ivec3(-1, 0, 0), glm::ivec3(0, 1, 0),
-                                        glm::ivec3(0, -1, 0), glm::ivec3(0, 0, 1), glm::ivec3(0, 0, -1)})
-              core = core && g.get(v + d, 0) != 0;
-          points[i].push_back({v, core});
+          const std::size_t k = g.offset(x, y, z);
+          if (g.data[k]) points[i].push_back({g.lo + glm::ivec3(x, y, z), core.data[k] != 0});
         }
     if (!g.data.empty()) {
       all.add(glm::vec3(g.lo));

@@ -96,23 +96,6 @@ void splitHeight(float y, float s, int& j, std::int64_t& residue_q) {
   }
 }
 
-namespace {
-
-// The voxels whose six neighbours are all occupied (beyond the grid counts as empty).
-OccupancyGrid erodeOnce(const OccupancyGrid& g) {
-  OccupancyGrid out(g.lo, g.dims, 0);
-  for (int z = 1; z + 1 < g.dims.z; ++z)
-    for (int y = 1; y + 1 < g.dims.y; ++y)
-      for (int x = 1; x + 1 < g.dims.x; ++x)
-        out.data[out.offset(x, y, z)] =
-            g.data[g.offset(x, y, z)] && g.data[g.offset(x - 1, y, z)] && g.data[g.offset(x + 1, y, z)] &&
-            g.data[g.offset(x, y - 1, z)] && g.data[g.offset(x, y + 1, z)] && g.data[g.offset(x, y, z - 1)] &&
-            g.data[g.offset(x, y, z + 1)];
-  return out;
-}
-
-}  // namespace
-
 std::shared_ptr<const OccupancyGrid> VoxelCache::get(const std::string& key, const Mesh& mesh, int k,
                                                      std::int64_t residue_q) {
   const auto id = std::make_tuple(key, k, residue_q);

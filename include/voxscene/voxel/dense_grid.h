@@ -58,6 +58,20 @@ struct DenseGrid {
 
 using OccupancyGrid = DenseGrid<std::uint8_t>;  // 0 empty, 1 occupied
 
+// The voxels of `g` whose six neighbours are all occupied too (beyond the grid counts
+// as empty): one 6-neighbourhood erosion, the grid's core without its outer layer.
+inline OccupancyGrid erodeOnce(const OccupancyGrid& g) {
+  OccupancyGrid out(g.lo, g.dims, 0);
+  for (int z = 1; z + 1 < g.dims.z; ++z)
+    for (int y = 1; y + 1 < g.dims.y; ++y)
+      for (int x = 1; x + 1 < g.dims.x; ++x)
+        out.data[out.offset(x, y, z)] =
+            g.data[g.offset(x, y, z)] && g.data[g.offset(x - 1, y, z)] && g.data[g.offset(x + 1, y, z)] &&
+            g.data[g.offset(x, y - 1, z)] && g.data[g.offset(x, y + 1, z)] && g.data[g.offset(x, y, z - 1)] &&
+            g.data[g.offset(x, y, z + 1)];
+  return out;
+}
+
 // Calls f(ijk) for every lattice index that both grids cover (z outermost).
 template <class A, class B, class F>
 void forEachShared(const DenseGrid<A>& a, const DenseGrid<B>& b, F&& f) {
