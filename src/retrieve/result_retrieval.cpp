@@ -123,6 +123,14 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
   std::vector<Placement> placed = retriever.retrieve(queries, opt);
   st.ms_retrieve = msSince(t_ret);
 
+  // Each chosen model's raw mesh, read once for the fit and the settle.
+  std::map<int, std::shared_ptr<const Mesh>> meshes;
+  auto rawMesh = [&](int a) -> const Mesh& {
+    auto& m = meshes[a];
+    if (!m) m = std::make_shared<const Mesh>(readObj(index.assets()[a].obj_path));
+    return *m;
+  };
+
   // The chosen models fitted to their voxels (one fine solid per model).
   std::vector<std::optional<VoxelFit>> fits(placed.size());
   if (opt.method == RetrievalMethod::kChamfer && opt.fit_to_voxels && grid_read) {
@@ -142,7 +150,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
       if (a < 0) continue;
       const IndexedAsset& asset = index.assets()[a];
       auto& fs_ptr = solids[a];
-      if (!fs_ptr) fs_ptr = std::make_unique<FineSolid>(readObj(asset.obj_path), grid.lattice().voxel_size, vox);
+      if (!fs_ptr) fs_ptr = std::make_unique<FineSolid>(rawMesh(a), grid.lattice().voxel_size, vox);
       const Json& o = objs[which[n]];
       const int id = o["index"].get<int>() + 1;
       const Box anchor = boxFromJson(o["anchor"], w + ".anchor");
@@ -160,14 +168,11 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     const auto t_settle = Clock::now();
     std::vector<SettleObject> so;
     std::vector<std::size_t> so_of;
-    std::map<int, std::shared_ptr<const Mesh>> meshes;
     for (std::size_t n = 0; n < placed.size(); ++n) {
       const int a = placed[n].asset;
       if (a < 0) continue;
-      auto& m = meshes[a];
-      if (!m) m = std::make_shared<const Mesh>(readObj(index.assets()[a].obj_path));
       SettleObject o;
-      o.mesh = *m;
+      o.mesh = rawMesh(a);
       o.mesh.transform(placed[n].matrix);
       o.box = fits[n] ? fits[n]->box : queries[n].box;
       so.push_back(std::move(o));

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include "voxscene/geometry/aabb.h"
 #include "voxscene/retrieve/unit_shape.h"
 
 namespace voxscene {
@@ -23,7 +24,7 @@ const char* toString(FitPlacement p) {
 }
 
 FineSolid::FineSolid(const Mesh& raw_mesh, float layout_voxel, const VoxelizeOptions& vox, int divisions)
-    : pitch_(layout_voxel / static_cast<float>(std::max(1, divisions))), bounds_(raw_mesh.bounds()) {
+    : pitch_(layout_voxel / static_cast<float>(std::max(1, divisions))) {
   VoxelizeOptions fine = vox;
   fine.surface_band = 0.87f;  // the fine solid's own surface: one fine voxel thick
   const OccupancyGrid occ = voxelizeMesh(raw_mesh, Lattice{pitch_, glm::vec3(0.f)}, fine);
@@ -163,7 +164,6 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
   VoxelFit out;
   Score best = evaluate(flo, fhi);
   out.initial_iou = best.iou;
-  out.evaluations = 1;
   if (anchor) {
     Box a = *anchor;
     // An object on the floor stands on it: the anchor's bottom at y = 0, its top kept.
@@ -189,7 +189,6 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
       Box c = a;
       c.position += glm::vec3(t.x, 0.f, t.y);
       const Score sa = evaluateBox(c);
-      ++out.evaluations;
       if (sa.collisions == 0) {
         out.box = c;
         out.iou = sa.iou;
@@ -206,7 +205,6 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
       c.position.x = initial.position.x + t.x;
       c.position.z = initial.position.z + t.y;
       const Score sc = evaluateBox(c);
-      ++out.evaluations;
       if (sc.value > best_c.value + 1e-9) {
         best_c = sc;
         best_box = c;
@@ -229,7 +227,6 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
     const float h = 0.5f * (nhi[a] - nlo[a]);
     if (h < std::max(min_half[a], 0.25f * s) || h > max_half[a]) return false;
     const Score sc = evaluate(nlo, nhi);
-    ++out.evaluations;
     if (sc.value <= best.value + 1e-9) return false;
     best = sc;
     flo = nlo;

@@ -40,7 +40,6 @@
 
 #include <cstdint>
 
-#include "voxscene/geometry/aabb.h"
 #include "voxscene/geometry/box.h"
 #include "voxscene/geometry/mesh.h"
 #include "voxscene/voxel/instance_grid.h"
@@ -71,13 +70,11 @@ class FineSolid {
   // Distance (metres, raw frame) from `p_raw` to the solid; 0 inside; a large value
   // outside the padded grid.
   float distance(const glm::vec3& p_raw) const;
-  const Aabb& bounds() const { return bounds_; }  // raw mesh bounds
 
  private:
   float pitch_ = 0;
   glm::ivec3 lo_{0}, dims_{0};
   std::vector<float> dist_;  // metres
-  Aabb bounds_;
 };
 
 struct VoxelFit {
@@ -86,7 +83,6 @@ struct VoxelFit {
   double initial_iou = 0;      // ... at the initial box
   std::size_t collisions = 0;  // |C ∩ X| at the fitted box
   FitPlacement placement = FitPlacement::kVoxels;
-  int evaluations = 0;
 };
 
 // Fits `solid` to the voxels of instance `id` of `grid`, starting from `initial` (the box
