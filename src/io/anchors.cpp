@@ -6,6 +6,8 @@
 
 #include "voxscene/error.h"
 #include "voxscene/io/class_table.h"
+#include "voxscene/io/safe_name.h"
+#include "voxscene/util/limits.h"
 
 namespace voxscene {
 namespace fs = std::filesystem;
@@ -81,16 +83,51 @@ Json boxJson(const Box& b) {
 void validateAnchorScene(const AnchorScene& s, const std::vector<std::string>* vocabulary, const std::string& origin) {
   const std::string where = origin + ": scene '" + s.scene_id + "'";
   if (s.scene_id.empty()) throw FormatError(origin + ": a scene without scene_id");
+  requireSafeName(s.scene_id, origin + ": scene_id");  // it names the scene's result folder
+  const float max_extent = resourceLimits().max_extent;
+  auto tooFar = [&](float v) { return !(std::abs(v) <= max_extent); };
+  const std::string limit_hint = " (more than --max-extent " + std::to_string(static_cast<int>(max_extent)) + " m)";
   if (std::find(kAnchorRoomTypes.begin(), kAnchorRoomTypes.end(), s.room_type) == kAnchorRoomTypes.end())
     throw FormatError(where + ": room_type '" + s.room_type +
                       "' is not one of bedroom, livingroom, diningroom, library, shelf");
   if (!std::isfinite(s.height) || !(s.height > 0.f))
     throw FormatError(where + ": height must be positive, got " + std::to_string(s.height));
+  if (tooFar(s.height)) throw LimitError(where + ": height " + std::to_string(s.height) + " m is implausible" + limit_hint);
   for (std::size_t i = 0; i < s.floor.size(); ++i)
     if (!std::isfinite(s.floor[i].x) || !std::isfinite(s.floor[i].y))
       throw FormatError(where + ": floor[" + std::to_string(i) + "] is not finite");
+  if (s.floor.empty() && s.room_type != "shelf")
+    throw FormatError(where + ": floor is empty (a " + s.room_type +
+                      " needs a floor polygon of at least 3 points; for a planner's file that has none, give the "
+                      "room's size)");
   if (!s.floor.empty() && (s.floor.size() < 3 || !isSimplePolygon(s.floor)))
     throw FormatError(where + ": floor is not a simple polygon (" + std::to_string(s.floor.size()) + " vertices)");
+  glm::vec2 centre(0.f);  // objects may stand outside the floor (planners err), not arbitrarily far
+  if (!s.floor.empty()) {
+    if (!(std::abs(signedArea(s.floor)) >= 0.01))
+      throw FormatError(where + ": floor has no area (" + std::to_string(s.floor.size()) +
+                        " vertices on a line or a point)");
+    glm::vec2 lo(s.floor[0]), hi(s.floor[0]);
+    for (const auto& p : s.floor) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    if (tooFar(hi.x - lo.x) || tooFar(hi.y - lo.y))
+      throw LimitError(where + ": floor spans " + std::to_string(hi.x - lo.x) + " x " + std::to_string(hi.y - lo.y) +
+                       " m, an implausible room" + limit_hint);
+    centre = 0.5f * (lo + hi);
+  }
+  auto checkPlausible = [&](const Box& b, const std::string& w) {
+    for (int k = 0; k < 3; ++k) {
+      if (tooFar(2.f * b.size[k]))
+        throw LimitError(w + ": size[" + std::to_string(k) + "] = " + std::to_string(b.size[k]) +
+                         " m (half extent) is implausible" + limit_hint);
+      if (!(b.size[k] >= 1e-4f))
+        throw FormatError(w + ": size[" + std::to_string(k) + "] = " + std::to_string(b.size[k]) +
+                          " m (half extent) is below 0.1 mm: wrong units?");
+    }
+    const glm::vec2 d = glm::vec2(b.position.x, b.position.z) - centre;
+    if (tooFar(d.x) || tooFar(d.y) || tooFar(b.position.y))
+      throw LimitError(w + ": position is " + std::to_string(glm::length(glm::vec3(d.x, b.position.y, d.y))) +
+                       " m from the room's centre" + limit_hint);
+  };
   auto known = [&](const std::string& cls) {
     return !vocabulary || std::find(vocabulary->begin(), vocabulary->end(), cls) != vocabulary->end();
   };
@@ -98,6 +135,7 @@ void validateAnchorScene(const AnchorScene& s, const std::vector<std::string>* v
     const auto& st = s.structure[i];
     const std::string w = where + " structure[" + std::to_string(i) + "] (" + st.category + ")";
     checkBox(st.box, w);
+    checkPlausible(st.box, w);
     if (st.mesh.empty()) throw FormatError(w + ": no mesh");
     // Structure may be of a class outside the vocabulary (it is fixed geometry).
   }
@@ -105,6 +143,7 @@ void validateAnchorScene(const AnchorScene& s, const std::vector<std::string>* v
     const auto& o = s.objects[i];
     const std::string w = where + " objects[" + std::to_string(i) + "] (" + o.category + ")";
     checkBox(o, w);
+    checkPlausible(o, w);
     if (!known(o.category))
       throw FormatError(w + ": unknown category '" + o.category + "' for room type " + s.room_type);
   }

@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include "voxscene/error.h"
+#include "voxscene/io/safe_name.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/obj_io.h"
 
@@ -29,12 +30,6 @@ std::string optionalString(const Json& entry, const char* key, const std::string
   if (!it->is_string())
     throw FormatError(where + "." + key + ": expected a string or null, got " + it->dump());
   return it->get<std::string>();
-}
-
-// A model id names a folder under the root: no separators, no "." or "..".
-bool plainFolderName(const std::string& id) {
-  return !id.empty() && id != "." && id != ".." && id.find('/') == std::string::npos &&
-         id.find('\\') == std::string::npos && id.find('\0') == std::string::npos;
 }
 }  // namespace
 
@@ -64,8 +59,7 @@ FutureDatabase FutureDatabase::open(const fs::path& root) {
       throw FormatError(where + ".model_id: expected a string");
     FutureModel m;
     m.model_id = id_it->get<std::string>();
-    if (!plainFolderName(m.model_id))
-      throw FormatError(where + ".model_id: '" + m.model_id + "' is not a plain folder name");
+    requireSafeName(m.model_id, where + ".model_id");  // names the model's folder
     m.super_category = optionalString(e, "super-category", where);
     m.category = optionalString(e, "category", where);
     m.style = optionalString(e, "style", where);

@@ -1,8 +1,9 @@
 #include "voxscene/io/obj_io.h"
 
-#include <fstream>
 #include <algorithm>
-#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <sstream>
 
 #include <spdlog/spdlog.h>
@@ -15,30 +16,40 @@ namespace voxscene {
 namespace fs = std::filesystem;
 
 namespace {
-// tinyobjloader reads a "nan" coordinate as 0, silently: find such vertex lines first.
-void rejectNanVertices(const fs::path& path) {
+// tinyobjloader reads a coordinate it cannot parse ("nan", "a") as 0, silently: check
+// every vertex line first. Each needs 3 coordinates (an optional w or r g b may follow),
+// all finite numbers.
+void checkVertexLines(const fs::path& path) {
   const std::string text = readFileBytes(path);
-  std::size_t line = 1;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      continue;
+  std::size_t line = 0;
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t end = std::min(text.find('\n', i), text.size());
+    ++line;
+    if (end - i >= 2 && text[i] == 'v' && (text[i + 1] == ' ' || text[i + 1] == '\t')) {
+      std::istringstream fields(text.substr(i + 2, end - i - 2));
+      std::string tok;
+      int n = 0;
+      while (fields >> tok) {
+        if (tok[0] == '#') break;
+        char* stop = nullptr;
+        const double v = std::strtod(tok.c_str(), &stop);
+        if (stop == tok.c_str() || *stop != '\0' || !std::isfinite(v))
+          throw FormatError(path.string() + ": line " + std::to_string(line) + ": vertex coordinate '" +
+                            tok.substr(0, 40) + "' is not a finite number");
+        ++n;
+      }
+      if (n < 3)
+        throw FormatError(path.string() + ": line " + std::to_string(line) + ": a vertex needs 3 coordinates, got " +
+                          std::to_string(n));
     }
-    if ((i == 0 || text[i - 1] == '\n') && text[i] == 'v' && i + 1 < text.size() && (text[i + 1] == ' ' || text[i + 1] == '\t')) {
-      const std::size_t end = std::min(text.find('\n', i), text.size());
-      std::string l = text.substr(i, end - i);
-      for (auto& c : l) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-      if (l.find("nan") != std::string::npos)
-        throw FormatError(path.string() + ": line " + std::to_string(line) + ": vertex coordinate is NaN");
-      i = end - 1;
-    }
+    i = end + 1;
   }
 }
 }  // namespace
 
 Mesh readObj(const fs::path& path, ObjReadReport* report) {
   if (!fs::is_regular_file(path)) throw IoError("mesh not found: " + path.string());
-  rejectNanVertices(path);
+  checkVertexLines(path);
   tinyobj::ObjReaderConfig cfg;
   cfg.triangulate = true;
   cfg.vertex_color = false;

@@ -18,6 +18,7 @@
 #include "voxscene/error.h"
 #include "voxscene/io/class_table.h"
 #include "voxscene/io/json_io.h"
+#include "voxscene/util/limits.h"
 
 namespace voxscene {
 namespace fs = std::filesystem;
@@ -341,8 +342,12 @@ Fields readNpz(const fs::path& path) {
     if (!zf) throw FormatError(where + ": cannot open the zip entry: " + zip_strerror(z));
     std::string bytes(static_cast<std::size_t>(st.size), '\0');
     const zip_int64_t got = bytes.empty() ? 0 : zip_fread(zf, bytes.data(), bytes.size());
+    // libzip checks an entry's CRC-32 only when a read reaches its end: read once more.
+    char past_end = 0;
+    const zip_int64_t more = got < 0 ? 0 : zip_fread(zf, &past_end, 1);
     zip_fclose(zf);
     if (got < 0 || static_cast<zip_uint64_t>(got) != st.size) throw FormatError(where + ": short read (corrupt zip?)");
+    if (more != 0) throw FormatError(where + ": CRC-32 mismatch or trailing data (corrupt zip entry)");
     f[key] = parseNpy(bytes, where);
   }
   return f;
@@ -864,14 +869,14 @@ double layoutNumber(const Json& v, const std::string& where) {
     char* end = nullptr;
     d = std::strtod(s.c_str(), &end);
     std::string rest = lower(std::string(end));
-    rest.erase(std::remove_if(rest.begin(), rest.end(), [](unsigned char c) { return std::isspace(c) || c == ';'; }),
-               rest.end());
+    rest.erase(std::remove_if(rest.begin(), rest.end(), [](unsigned char c) { return std::isspace(c); }), rest.end());
     if (end == s.c_str() || !(rest.empty() || rest == "px" || rest == "deg" || rest == "degree" || rest == "degrees"))
       throw FormatError(where + ": expected a number (optionally with px or degrees), got " + v.dump());
   } else {
     throw FormatError(where + ": expected a number, got " + v.dump());
   }
   if (!std::isfinite(d)) throw FormatError(where + ": value is not finite");
+  if (std::abs(d) > 1e7) throw LimitError(where + ": " + v.dump() + " is implausible (more than 1e7 pixels or degrees)");
   return d;
 }
 
@@ -905,7 +910,12 @@ AnchorScene layoutGptScene(Context& ctx, const Json& sj, std::size_t k, const st
   }
   // The scale: the option, the file's key, or the room size against the floor.
   double ppm = ctx.opt->px_per_metre;
-  if (!(ppm > 0)) ppm = numberField(f, "px_per_metre", where).value_or(0.0);
+  if (!(ppm > 0)) {
+    const std::optional<double> in_file = numberField(f, "px_per_metre", where);
+    if (in_file && !(*in_file > 0 && *in_file < 1e7))
+      throw FormatError(where + ": px_per_metre: must be a positive number of pixels per metre, got " + num(*in_file));
+    ppm = in_file.value_or(0.0);
+  }
   if (!(ppm > 0) && room_px && !known_floor.empty()) {
     float lo = known_floor[0].x, hi = known_floor[0].x;
     for (const auto& p : known_floor) lo = std::min(lo, p.x), hi = std::max(hi, p.x);

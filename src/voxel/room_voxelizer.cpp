@@ -1,6 +1,7 @@
 #include "voxscene/voxel/room_voxelizer.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <numeric>
 #include <thread>
 
@@ -9,6 +10,7 @@
 #include <tbb/parallel_for.h>
 
 #include "voxscene/error.h"
+#include "voxscene/util/limits.h"
 
 namespace voxscene {
 
@@ -62,6 +64,14 @@ RoomGrid voxelizeRoom(const RoomScene& scene, const VoxelConfig& cfg, const std:
   lattice.voxel_size = s;
   lattice.origin = glm::vec3(0.f);
   const bool room = !scene.floor.empty();
+  {
+    // Before any integer conversion: absurd bounds must not overflow, nor allocate.
+    const glm::dvec3 cells = (glm::dvec3(bounds.hi) - glm::dvec3(bounds.lo)) / static_cast<double>(s) + 3.0;
+    char span[128];
+    std::snprintf(span, sizeof span, ": the room's grid (%.4g x %.4g x %.4g m at voxel size %g m)",
+                  bounds.hi.x - bounds.lo.x, bounds.hi.y - bounds.lo.y, bounds.hi.z - bounds.lo.z, s);
+    checkGridBudget(cells.x, cells.y, cells.z, 8.0, scene.scene_id + span);
+  }
   const glm::ivec3 lo = glm::ivec3(glm::floor(bounds.lo / s)) - glm::ivec3(1, room ? 0 : 1, 1);
   const glm::ivec3 hi = glm::ivec3(glm::ceil(bounds.hi / s)) - glm::ivec3(0, room ? 1 : 0, 0);
 

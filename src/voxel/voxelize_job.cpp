@@ -6,6 +6,7 @@
 #include "voxscene/io/atomic_file.h"
 #include "voxscene/io/front_reader.h"
 #include "voxscene/io/json_io.h"
+#include "voxscene/io/safe_name.h"
 #include "voxscene/util/progress.h"
 #include "voxscene/voxel/room_voxelizer.h"
 #include "voxscene/voxel/vdb_io.h"
@@ -59,14 +60,7 @@ void writeRoomFolder(const fs::path& dest, const RoomScene& scene, const RoomGri
     writeInstanceGridVdb(tmp / "grid.vdb", rg.grid, {{"scene_id", scene.scene_id}, {"room_type", scene.room_type}});
     writeJsonFileAtomic(tmp / "objects.json", sidecarJson(scene, rg));
     saveResolvedConfig(cfg, tmp);
-    if (fs::exists(dest)) {
-      const fs::path old = temporaryPathFor(dest);
-      fs::rename(dest, old);
-      fs::rename(tmp, dest);
-      fs::remove_all(old);
-    } else {
-      fs::rename(tmp, dest);
-    }
+    replaceFolder(tmp, dest);
   } catch (...) {
     std::error_code ec;
     fs::remove_all(tmp, ec);
@@ -102,6 +96,12 @@ VoxelizeJobResult runVoxelizeJob(const VoxelizeJobOptions& opt) {
     for (const auto& s : report.skipped)
       spdlog::debug("{}: {} skipped ({}): {}", s.scene_id, s.where, toString(s.reason), s.detail);
     for (const auto& room : rooms) {
+      if (!isSafeName(room.scene_id)) {
+        spdlog::error("{}: room id '{}' cannot name a folder (one path component expected)", house.string(),
+                      room.scene_id);
+        ++res.rooms_failed;
+        continue;
+      }
       const fs::path dest = opt.out / room.scene_id;
       if (fs::exists(dest / "objects.json") && !opt.overwrite) {
         ++res.rooms_existing;

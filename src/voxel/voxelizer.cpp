@@ -1,6 +1,7 @@
 #include "voxscene/voxel/voxelizer.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <chrono>
 #include <cmath>
 #include <mutex>
@@ -11,6 +12,7 @@
 
 #include "util/embree_device.h"
 #include "voxscene/error.h"
+#include "voxscene/util/limits.h"
 
 namespace voxscene {
 namespace {
@@ -346,6 +348,15 @@ OccupancyGrid voxelizeMesh(const Mesh& mesh, const Lattice& lattice, const Voxel
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
         throw FormatError("voxelizeMesh: vertex " + std::to_string(t[k]) + " is not finite");
     }
+  {
+    // Before any integer conversion: an absurd extent must not overflow, nor allocate
+    // (the surface, the solid and the exterior flood: three bytes a cell).
+    const glm::dvec3 cells = (glm::dvec3(bounds.hi) - glm::dvec3(bounds.lo)) / static_cast<double>(s) + 2.0 * band + 3.0;
+    char span[128];
+    std::snprintf(span, sizeof span, "voxelizing a mesh of %.4g x %.4g x %.4g at voxel size %g",
+                  bounds.hi.x - bounds.lo.x, bounds.hi.y - bounds.lo.y, bounds.hi.z - bounds.lo.z, s);
+    checkGridBudget(cells.x, cells.y, cells.z, 3.0, span);
+  }
   const glm::vec3 umin = (bounds.lo - lattice.origin) / s - 0.5f;
   const glm::vec3 umax = (bounds.hi - lattice.origin) / s - 0.5f;
   const glm::ivec3 lo = glm::ivec3(glm::ceil(umin - band)) - 1;

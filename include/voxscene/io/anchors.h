@@ -37,11 +37,13 @@ struct AnchorReadOptions {
   bool check_categories = true;
 };
 
-// Checks one scene: known room type, a floor that is empty or a simple polygon of at
-// least 3 finite vertices, positive finite height, finite positions and angles, sizes
-// finite and > 0, and (when `vocabulary` is not null) every category in it. Throws
-// FormatError naming `origin`, the scene id, the entry ("objects[3] (double_bed)") and
-// the field.
+// Checks one scene: a scene_id usable as a folder name (io/safe_name.h), known room
+// type, a floor that is a simple polygon of at least 3 finite vertices with an area
+// (empty only for shelves), positive finite height, finite positions and angles, half
+// sizes of at least 0.1 mm, and (when `vocabulary` is not null) every category in it.
+// Throws FormatError naming `origin`, the scene id, the entry ("objects[3] (double_bed)")
+// and the field; LimitError when a floor side, the height, an object's full size or its
+// distance from the room's centre exceeds resourceLimits().max_extent.
 void validateAnchorScene(const AnchorScene& scene, const std::vector<std::string>* vocabulary,
                          const std::string& origin);
 

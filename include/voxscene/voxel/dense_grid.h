@@ -9,6 +9,7 @@
 #include <glm/glm.hpp>
 
 #include "voxscene/error.h"
+#include "voxscene/util/limits.h"
 
 namespace voxscene {
 
@@ -33,6 +34,7 @@ struct DenseGrid {
   DenseGrid() = default;
   DenseGrid(glm::ivec3 lo_, glm::ivec3 dims_, T fill = T{}) : lo(lo_), dims(dims_) {
     VOX_CHECK(dims.x >= 0 && dims.y >= 0 && dims.z >= 0);
+    checkGridBudget(dims.x, dims.y, dims.z, sizeof(T), "a voxel grid");  // the backstop; callers say more first
     data.assign(static_cast<std::size_t>(dims.x) * dims.y * dims.z, fill);
   }
   std::size_t size() const { return data.size(); }

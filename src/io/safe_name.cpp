@@ -1,0 +1,30 @@
+#include "voxscene/io/safe_name.h"
+
+#include "voxscene/error.h"
+
+namespace voxscene {
+
+bool isSafeName(const std::string& name) {
+  if (name.empty() || name.size() > 255 || name == "." || name == "..") return false;
+  for (unsigned char c : name)
+    if (c < 0x20 || c == 0x7f || c == '/' || c == '\\') return false;
+  return true;
+}
+
+void requireSafeName(const std::string& name, const std::string& where) {
+  if (isSafeName(name)) return;
+  std::string shown;
+  for (unsigned char c : name.substr(0, 80)) {
+    if (c < 0x20 || c == 0x7f) {
+      static const char* hex = "0123456789abcdef";
+      shown += std::string("\\x") + hex[c >> 4] + hex[c & 15];
+    } else {
+      shown += static_cast<char>(c);
+    }
+  }
+  throw FormatError(where + ": '" + shown +
+                    "' cannot be used as a file name (one path component: no '/', '\\', '..' or control "
+                    "characters, at most 255 bytes)");
+}
+
+}  // namespace voxscene

@@ -1,0 +1,32 @@
+#include "voxscene/util/limits.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace voxscene {
+
+ResourceLimits& resourceLimits() {
+  static ResourceLimits limits;
+  return limits;
+}
+
+void checkMemoryBudget(double bytes, const std::string& what) {
+  const double budget = resourceLimits().max_memory_gb * 1e9;
+  if (std::isfinite(bytes) && bytes <= budget) return;
+  char buf[160];
+  if (std::isfinite(bytes) && bytes < 1e18)
+    std::snprintf(buf, sizeof buf, " would need %.3g GB, over the memory budget of %g GB (--max-memory-gb raises it)",
+                  bytes / 1e9, resourceLimits().max_memory_gb);
+  else
+    std::snprintf(buf, sizeof buf, " would need more memory than exists (budget %g GB, --max-memory-gb)",
+                  resourceLimits().max_memory_gb);
+  throw LimitError(what + buf);
+}
+
+void checkGridBudget(double nx, double ny, double nz, double bytes_per_cell, const std::string& what) {
+  char dims[96];
+  std::snprintf(dims, sizeof dims, " (%.4g x %.4g x %.4g cells)", nx, ny, nz);
+  checkMemoryBudget(nx * ny * nz * bytes_per_cell, what + dims);
+}
+
+}  // namespace voxscene
