@@ -30,6 +30,7 @@ find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(flann REQUIRED)
 find_package(OpenImageIO REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 # The core library: every subcommand is a call into it. Sources are globbed so that
 # a new concept is a new file pair, nothing else to edit.
@@ -44,7 +45,8 @@ target_compile_definitions(voxscene_core PUBLIC
 target_link_libraries(voxscene_core
   PUBLIC glm::glm nlohmann_json::nlohmann_json spdlog::spdlog
   PRIVATE ${TORCH_LIBRARIES} OpenVDB::openvdb TBB::tbb embree TinyGLTF::TinyGLTF
-          tinyobjloader::tinyobjloader PkgConfig::LIBZIP flann::flann_cpp OpenImageIO::OpenImageIO)
+          tinyobjloader::tinyobjloader PkgConfig::LIBZIP flann::flann_cpp OpenImageIO::OpenImageIO
+          OpenSSL::Crypto)
 
 # The binary: thin subcommands over the core.
 file(GLOB VOXSCENE_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)

@@ -11,7 +11,7 @@ PACKAGES=(
   libembree-dev libtinygltf-dev libstb-dev libtinyobjloader-dev
   libglm-dev libflann-dev liblz4-dev
   libopenimageio-dev openimageio-tools libopencv-core-dev
-  nlohmann-json3-dev catch2 libcli11-dev libspdlog-dev libzip-dev
+  nlohmann-json3-dev catch2 libcli11-dev libspdlog-dev libzip-dev libssl-dev
   sweethome3d-furniture
 )
 

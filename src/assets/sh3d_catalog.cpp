@@ -210,8 +210,12 @@ std::string readIndex(zip_t* zip, zip_int64_t index, const std::string& what) {
   if (!f) throw IoError(what + ": cannot open: " + zip_strerror(zip));
   std::string bytes(static_cast<std::size_t>(st.size), '\0');
   zip_int64_t got = bytes.empty() ? 0 : zip_fread(f, bytes.data(), bytes.size());
+  // libzip checks an entry's CRC-32 only when a read reaches its end: read once more.
+  char past_end = 0;
+  const zip_int64_t more = got < 0 ? 0 : zip_fread(f, &past_end, 1);
   zip_fclose(f);
   if (got < 0 || static_cast<zip_uint64_t>(got) != st.size) throw IoError(what + ": short read (corrupt zip?)");
+  if (more != 0) throw IoError(what + ": CRC-32 mismatch (corrupt zip entry)");
   return bytes;
 }
 }  // namespace

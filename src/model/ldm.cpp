@@ -455,12 +455,14 @@ void LdmModel::save(const std::filesystem::path& file, const std::string& extra_
   impl_->net->save(ar);
   impl_->ema->save(ema_ar);
   ar.write("ema", ema_ar);
+  detail::writeWeightsDigest(ar, detail::weightsDigest({impl_->net.get(), impl_->ema.get()}, false));
   detail::saveTrainingState(ar, *impl_->opt, impl_->step, extra_json, file);
 }
 
 void LdmModel::saveWeights(const std::filesystem::path& file, const std::string& extra_json) const {
   torch::serialize::OutputArchive ar;
   detail::writeWeights(ar, *impl_->ema);
+  detail::writeWeightsDigest(ar, detail::weightsDigest({impl_->ema.get()}, true));
   detail::saveWeightsOnly(ar, impl_->step, extra_json, file);
 }
 
@@ -472,6 +474,7 @@ std::string LdmModel::load(const std::filesystem::path& file) {
     if (detail::isWeightsOnly(ar)) {
       // The EMA weights only: both copies start from them.
       detail::readWeights(ar, *impl_->ema, file);
+      detail::checkWeightsDigest(ar, {impl_->ema.get()}, true, file);
       detail::readWeights(ar, *impl_->net, file);
       return detail::loadTrainingState(ar, *impl_->opt, impl_->step);
     }
@@ -479,6 +482,7 @@ std::string LdmModel::load(const std::filesystem::path& file) {
     torch::serialize::InputArchive ema_ar;
     ar.read("ema", ema_ar);
     detail::loadModuleChecked(*impl_->ema, ema_ar, file);
+    detail::checkWeightsDigest(ar, {impl_->net.get(), impl_->ema.get()}, false, file);
     return detail::loadTrainingState(ar, *impl_->opt, impl_->step);
   } catch (const c10::Error& e) {
     throw FormatError(file.string() + ": not an LDM checkpoint of this shape (" +

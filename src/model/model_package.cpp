@@ -1,15 +1,22 @@
 #include "voxscene/model/model_package.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <map>
+#include <set>
+
+#include <spdlog/spdlog.h>
 
 #include "voxscene/blocks/block_shard.h"
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/io/safe_name.h"
 #include "voxscene/model/ldm.h"
 #include "voxscene/model/ldm_sampling.h"
 #include "voxscene/model/vqvae.h"
+#include "voxscene/util/checksum.h"
 
 namespace voxscene {
 
@@ -48,6 +55,7 @@ ModelFiles resolveModelFiles(const fs::path& model, const fs::path& vqvae) {
   if (fs::is_regular_file(model)) {
     f.ldm = model;
   } else if (fs::is_regular_file(model / kPackageJson)) {
+    verifyModelPackage(model);
     f.ldm = model / kPackageLdm;
     f.vqvae = model / kPackageVqvae;
   } else if (fs::is_regular_file(model / "checkpoint.pt")) {
@@ -78,6 +86,84 @@ ModelPackageInfo readModelPackage(const fs::path& dir) {
     info.room_types.push_back(r.get<std::string>());
   }
   return info;
+}
+
+void verifyModelPackage(const fs::path& dir) {
+  const fs::path file = dir / kPackageJson;
+  const std::string where = file.string();
+  const Json j = readJsonFile(file);
+  if (!j.is_object()) throw FormatError(where + ": expected a JSON object");
+  static const std::set<std::string> known = {"format", "version", "name",   "room_types", "class_names",
+                                              "block_size", "voxel_size", "files", "ldm", "vqvae",
+                                              "validation", "precision", "bytes", "sha256"};
+  for (const auto& [key, value] : j.items())
+    if (!known.count(key)) throw FormatError(where + ": unknown key '" + key + "'");
+  auto str = [&](const Json& v, const std::string& field) {
+    if (!v.is_string() || v.get<std::string>().empty())
+      throw FormatError(where + ": " + field + ": expected a non-empty string, got " + v.dump());
+    return v.get<std::string>();
+  };
+  if (str(requireKey(j, "format", where), "format") != "voxscene-model")
+    throw FormatError(where + ": format: expected \"voxscene-model\"");
+  const Json& ver = requireKey(j, "version", where);
+  if (!ver.is_number_integer() || ver.get<int>() != 1) throw FormatError(where + ": version: expected 1, got " + ver.dump());
+  str(requireKey(j, "name", where), "name");
+  const ModelPackageInfo info = readModelPackage(dir);
+  static const std::set<std::string> room_types = {"bedroom", "livingroom", "diningroom", "library", "shelf"};
+  for (const auto& r : info.room_types)
+    if (!room_types.count(r)) throw FormatError(where + ": room_types: unknown room type '" + r + "'");
+  const Json& names = requireKey(j, "class_names", where);
+  if (!names.is_array() || names.empty()) throw FormatError(where + ": class_names: expected a non-empty array");
+  std::vector<std::string> class_names;
+  for (std::size_t i = 0; i < names.size(); ++i) class_names.push_back(str(names[i], "class_names[" + std::to_string(i) + "]"));
+  const Json& bs = requireKey(j, "block_size", where);
+  if (!bs.is_number_integer() || bs.get<int>() < 4) throw FormatError(where + ": block_size: expected an integer >= 4");
+  const float voxel = requireFiniteFloat(requireKey(j, "voxel_size", where), where + ": voxel_size");
+  if (!(voxel > 0.f)) throw FormatError(where + ": voxel_size: must be positive");
+  const Json& files = requireKey(j, "files", where);
+  if (!files.is_object()) throw FormatError(where + ": files: expected an object");
+  const std::map<std::string, std::string> expected = {{"ldm", kPackageLdm}, {"vqvae", kPackageVqvae},
+                                                       {"config", "config.json"}};
+  for (const auto& [key, name] : expected) {
+    const std::string got = str(requireKey(files, key, where + ": files"), "files." + key);
+    if (got != name) throw FormatError(where + ": files." + key + ": expected \"" + name + "\", got \"" + got + "\"");
+    if (!fs::is_regular_file(dir / name)) throw IoError((dir / name).string() + ": missing (listed in " + where + ")");
+  }
+
+  // Integrity: every listed file has its recorded digest.
+  if (!j.contains("sha256")) {
+    spdlog::warn("{}: no sha256 list (a package exported before checksums); its files are not verified", where);
+  } else {
+    const Json& sums = j["sha256"];
+    if (!sums.is_object() || sums.empty()) throw FormatError(where + ": sha256: expected an object of file -> digest");
+    for (const auto& [name, digest] : sums.items()) {
+      requireSafeName(name, where + ": sha256 key");
+      const std::string want = str(digest, "sha256." + name);
+      if (!fs::is_regular_file(dir / name)) throw IoError((dir / name).string() + ": missing (listed in " + where + ")");
+      if (sha256File(dir / name) != want)
+        throw FormatError((dir / name).string() + ": SHA-256 differs from " + where +
+                          " (the file is corrupt or was edited; export the package again)");
+    }
+    for (const auto& [key, name] : expected)
+      if (!sums.contains(name)) throw FormatError(where + ": sha256: no digest for " + name);
+  }
+
+  // Consistency with the weights: the config, vocabulary and lattice they were trained with.
+  const fs::path ldm = dir / kPackageLdm;
+  const Json extra = parseJson(LdmModel::readCheckpointExtra(ldm), ldm.string());
+  const ProjectConfig trained = configFromJson(requireKey(extra, "config", ldm.string()), ldm.string() + ": config");
+  const ProjectConfig given = loadConfig(dir / "config.json");
+  if (configToJson(given) != configToJson(trained))
+    throw FormatError((dir / "config.json").string() + ": differs from the config stored with the weights in " +
+                      ldm.string() + " (edited? export the package again)");
+  const Json& mk = requireKey(extra, "model", ldm.string());
+  std::vector<std::string> trained_names;
+  for (const auto& n : mk.at("class_names")) trained_names.push_back(n.get<std::string>());
+  if (trained_names != class_names)
+    throw FormatError(where + ": class_names differ from those of the weights in " + ldm.string());
+  if (mk.at("block_size").get<int>() != bs.get<int>() ||
+      std::abs(mk.at("voxel_size").get<float>() - voxel) > 1e-6f * voxel)
+    throw FormatError(where + ": block_size / voxel_size differ from those of the weights in " + ldm.string());
 }
 
 fs::path defaultModelFor(const std::string& room_type, const fs::path& dir_in) {
@@ -197,6 +283,8 @@ Json exportModelPackage(const ExportModelOptions& opt) {
             {"validation", validation},
             {"precision", "float16 weights (the LDM's EMA weights), float32 at run time"}};
     info["bytes"] = fs::file_size(staged / kPackageLdm) + fs::file_size(staged / kPackageVqvae);
+    info["sha256"] = Json::object();
+    for (const char* name : {kPackageLdm, kPackageVqvae, "config.json"}) info["sha256"][name] = sha256File(staged / name);
     writeJsonFileAtomic(staged / kPackageJson, info);
     replaceFolder(staged, opt.out);
   } catch (...) {

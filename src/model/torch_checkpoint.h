@@ -9,6 +9,7 @@
 
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/util/checksum.h"
 
 namespace voxscene::detail {
 
@@ -43,6 +44,41 @@ inline void loadModuleChecked(torch::nn::Module& module, torch::serialize::Input
   };
   for (const auto& p : module.named_parameters()) check(p.key(), p.value());
   for (const auto& b : module.named_buffers()) check(b.key(), b.value());
+}
+
+// The SHA-256 a checkpoint carries of its own weights (crash-safe: it is inside the one
+// file written atomically): every parameter (float16 where `half_params`, as
+// weights-only files store them) and buffer of `modules`, with names, dtypes and shapes.
+inline std::string weightsDigest(const std::vector<const torch::nn::Module*>& modules, bool half_params) {
+  torch::NoGradGuard no_grad;
+  Sha256 h;
+  auto add = [&](std::size_t m, const std::string& name, torch::Tensor t) {
+    t = t.detach().to(torch::kCPU).contiguous();
+    h.update(std::to_string(m) + "/" + name + ":" + std::string(c10::toString(t.scalar_type())));
+    for (const std::int64_t d : t.sizes()) h.update(&d, sizeof d);
+    h.update(t.data_ptr(), t.nbytes());
+  };
+  for (std::size_t m = 0; m < modules.size(); ++m) {
+    for (const auto& p : modules[m]->named_parameters())
+      add(m, p.key(), half_params ? p.value().to(torch::kHalf) : p.value());
+    for (const auto& b : modules[m]->named_buffers()) add(m, b.key(), b.value());
+  }
+  return h.hex();
+}
+
+inline void writeWeightsDigest(torch::serialize::OutputArchive& ar, const std::string& digest) {
+  ar.write("weights_sha256", c10::IValue(digest));
+}
+
+// After loading: the weights now in `modules` must have the digest the file carries
+// (files written before digests existed have none and are accepted).
+inline void checkWeightsDigest(torch::serialize::InputArchive& ar, const std::vector<const torch::nn::Module*>& modules,
+                               bool half_params, const std::filesystem::path& file) {
+  c10::IValue stored;
+  if (!ar.try_read("weights_sha256", stored)) return;
+  if (!stored.isString() || stored.toStringRef() != weightsDigest(modules, half_params))
+    throw FormatError(file.string() +
+                      ": the weights do not match the SHA-256 stored with them (the file is corrupt or was edited)");
 }
 
 // What every checkpoint ends with, full or weights only: the step and the run's extra

@@ -357,12 +357,14 @@ double VqvaeModel::codebookPerplexity() const {
 void VqvaeModel::save(const std::filesystem::path& file, const std::string& extra_json) const {
   torch::serialize::OutputArchive ar;
   impl_->net->save(ar);
+  detail::writeWeightsDigest(ar, detail::weightsDigest({impl_->net.get()}, false));
   detail::saveTrainingState(ar, *impl_->opt, impl_->step, extra_json, file);
 }
 
 void VqvaeModel::saveWeights(const std::filesystem::path& file, const std::string& extra_json) const {
   torch::serialize::OutputArchive ar;
   detail::writeWeights(ar, *impl_->net);
+  detail::writeWeightsDigest(ar, detail::weightsDigest({impl_->net.get()}, true));
   detail::saveWeightsOnly(ar, impl_->step, extra_json, file);
 }
 
@@ -373,9 +375,11 @@ std::string VqvaeModel::load(const std::filesystem::path& file) {
     ar.load_from(file.string(), impl_->device);
     if (detail::isWeightsOnly(ar)) {
       detail::readWeights(ar, *impl_->net, file);
+      detail::checkWeightsDigest(ar, {impl_->net.get()}, true, file);
       return detail::loadTrainingState(ar, *impl_->opt, impl_->step);
     }
     detail::loadModuleChecked(*impl_->net, ar, file);
+    detail::checkWeightsDigest(ar, {impl_->net.get()}, false, file);
     return detail::loadTrainingState(ar, *impl_->opt, impl_->step);
   } catch (const c10::Error& e) {
     throw FormatError(file.string() + ": not a VQ-VAE checkpoint of this shape (" +

@@ -17,6 +17,8 @@
 #include "voxscene/io/class_table.h"
 #include "voxscene/io/future_db.h"
 #include "voxscene/io/json_io.h"
+#include "voxscene/io/safe_name.h"
+#include "voxscene/util/checksum.h"
 #include "voxscene/util/progress.h"
 #include "voxscene/voxel/room_voxelizer.h"
 
@@ -25,6 +27,10 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr char kMagic[8] = {'V', 'O', 'X', 'S', 'I', 'D', 'X', '1'};
+// Version 2 ends with the SHA-256 (64 hex digits) of everything between the 16-byte
+// preamble and itself, so a flipped byte in the header or the grids is caught.
+constexpr int kIndexVersion = 2;
+constexpr std::size_t kDigestChars = 64;
 
 std::uint64_t fnv1a(const std::string& bytes) {
   std::uint64_t h = 1469598103934665603ull;
@@ -170,7 +176,7 @@ void AssetIndex::save(const fs::path& path) const {
                       {"centre", vec3Json(a.centre)},
                       {"half_size", vec3Json(a.half_size)},
                       {"voxels", a.shape.points.size()}});
-  const Json header = {{"format", "voxscene-asset-index"}, {"version", 1},
+  const Json header = {{"format", "voxscene-asset-index"}, {"version", kIndexVersion},
                        {"resolution", resolution_},        {"key", key_},
                        {"future_root", future_root_.string()}, {"model_info_hash", model_info_hash_},
                        {"models", models}};
@@ -184,6 +190,9 @@ void AssetIndex::save(const fs::path& path) const {
     VOX_CHECK_EQ(a.shape.sq_dist.size(), cells);
     bytes.append(reinterpret_cast<const char*>(a.shape.sq_dist.data()), cells * sizeof(std::uint16_t));
   }
+  Sha256 digest;
+  digest.update(bytes.data() + 16, bytes.size() - 16);
+  bytes += digest.hex();
   writeFileAtomic(path, bytes);
 }
 
@@ -205,6 +214,17 @@ AssetIndex AssetIndex::load(const fs::path& path, const ProjectConfig& cfg) {
     return v.get<std::string>();
   };
   if (str("format") != "voxscene-asset-index") throw FormatError(where + ": format is not voxscene-asset-index");
+  const Json& version = requireKey(h, "version", where);
+  if (!version.is_number_integer() || version.get<int>() != kIndexVersion)
+    throw ConfigError(where + ": version " + version.dump() + ", this voxscene reads version " +
+                      std::to_string(kIndexVersion) + " (with a checksum); rebuild it with `voxscene assets index`");
+  if (bytes.size() < 16 + n + kDigestChars) throw FormatError(where + ": truncated (no checksum)");
+  {
+    Sha256 digest;
+    digest.update(bytes.data() + 16, bytes.size() - 16 - kDigestChars);
+    if (digest.hex() != bytes.substr(bytes.size() - kDigestChars))
+      throw FormatError(where + ": SHA-256 mismatch (the file is corrupt; rebuild it with `voxscene assets index`)");
+  }
   AssetIndex idx;
   idx.resolution_ = requireKey(h, "resolution", where).get<int>();
   idx.key_ = str("key");
@@ -225,9 +245,11 @@ AssetIndex AssetIndex::load(const fs::path& path, const ProjectConfig& cfg) {
 
   const Json& models = requireKey(h, "models", where);
   const std::size_t cells = static_cast<std::size_t>(idx.resolution_) * idx.resolution_ * idx.resolution_;
-  if (bytes.size() != 16 + n + models.size() * cells * 2)
+  if (!models.is_array()) throw FormatError(where + ": models: expected an array");
+  if (idx.resolution_ < 1 || idx.resolution_ > 1024) throw FormatError(where + ": resolution out of range");
+  if (bytes.size() != 16 + n + models.size() * cells * 2 + kDigestChars)
     throw FormatError(where + ": truncated (" + std::to_string(bytes.size()) + " bytes, expected " +
-                      std::to_string(16 + n + models.size() * cells * 2) + ")");
+                      std::to_string(16 + n + models.size() * cells * 2 + kDigestChars) + ")");
   const char* grid = bytes.data() + 16 + n;
   idx.assets_.reserve(models.size());
   for (std::size_t i = 0; i < models.size(); ++i) {
@@ -235,6 +257,7 @@ AssetIndex AssetIndex::load(const fs::path& path, const ProjectConfig& cfg) {
     const std::string w = where + ": models[" + std::to_string(i) + "]";
     IndexedAsset a;
     a.model_id = requireKey(m, "model_id", w).get<std::string>();
+    requireSafeName(a.model_id, w + ".model_id");  // names the model's folder
     a.category = requireKey(m, "category", w).get<std::string>();
     a.classes = requireKey(m, "classes", w).get<std::map<std::string, std::string>>();
     a.centre = requireVec3(requireKey(m, "centre", w), w + ".centre");

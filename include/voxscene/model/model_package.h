@@ -46,6 +46,15 @@ struct ModelPackageInfo {
 };
 ModelPackageInfo readModelPackage(const std::filesystem::path& dir);
 
+// Checks a package before its weights are trusted (resolveModelFiles calls it):
+// model.json has exactly the known keys with the right types (format voxscene-model,
+// version 1, known room types, files that are plain names in the folder); each file
+// listed under "sha256" has that SHA-256 (a package without the list is accepted with a
+// warning); config.json is a valid config equal to the one stored with the LDM's weights;
+// class_names, block_size and voxel_size agree with the LDM checkpoint. Throws
+// FormatError naming the file and field.
+void verifyModelPackage(const std::filesystem::path& dir);
+
 struct ExportModelOptions {
   std::filesystem::path ldm_run;    // run folder of train-ldm
   std::filesystem::path vqvae_run;  // empty: the VQ-VAE run recorded in the LDM checkpoint
