@@ -7,6 +7,7 @@
 #include "cli/command.h"
 #include "voxscene/assets/sh3d_import.h"
 #include "voxscene/error.h"
+#include "voxscene/io/atomic_file.h"
 #include "voxscene/io/future_db.h"
 #include "voxscene/retrieve/asset_index.h"
 
@@ -56,8 +57,12 @@ Action setupAssets(CLI::App& sub, const CommonOptions& common) {
   idx->add_option("--future", *index_future, "3D-FUTURE-format CAD folder")->required();
   idx->add_option("--out", *index_out, "Index file to write")->required();
   return [flags, imp, idx, index_future, index_out, &common] {
-    if (imp->parsed()) runImportSh3d(*flags);
+    if (imp->parsed()) {
+      prepareOutputFolder(flags->out, "--out");
+      runImportSh3d(*flags);
+    }
     if (idx->parsed()) {
+      prepareOutputFile(*index_out, "--out");
       const ProjectConfig cfg = resolveConfig(common);
       const FutureDatabase db = FutureDatabase::open(*index_future);
       AssetIndexBuildReport rep;

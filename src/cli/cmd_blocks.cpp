@@ -5,6 +5,7 @@
 #include "cli/command.h"
 #include "voxscene/blocks/blocks_job.h"
 #include "voxscene/config.h"
+#include "voxscene/io/atomic_file.h"
 
 namespace voxscene::cli {
 
@@ -16,8 +17,10 @@ Action setupBlocks(CLI::App& sub, const CommonOptions& common) {
                  "splits.json of `voxscene synth` (train/val/test scene ids); repeat it for rooms of several "
                  "`synth` runs");
   sub.add_option("--blocks-per-shard", opt->blocks_per_shard, "Blocks per shard (a shard closes at the room "
-                                                              "that reaches it)");
+                                                              "that reaches it)")
+      ->check(CLI::Range(1, 100000000));
   return [opt, &common] {
+    prepareOutputFolder(opt->out, "--out");
     opt->config = resolveConfig(common);
     spdlog::info("config: {}", configToJson(opt->config).dump());
     const BlocksJobResult r = runBlocksJob(*opt);

@@ -4,6 +4,7 @@
 
 #include "cli/command.h"
 #include "voxscene/demo/demo.h"
+#include "voxscene/io/atomic_file.h"
 
 namespace voxscene::cli {
 
@@ -15,6 +16,7 @@ Action setupDemo(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--cad", opt->cad, "CAD folder (default data/cad, imported from the installed catalogs if missing)");
   sub.add_option("--only", opt->only, "Only these examples (file stems: bedroom, shelf, ...)");
   return [opt, &common] {
+    prepareOutputFolder(opt->out, "--out");
     opt->seed = common.seed;
     opt->threads = common.threads;
     opt->device = common.device;

@@ -14,10 +14,13 @@ Action setupEvalLdm(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--profile", opt->profile, "Anchor noise: exact, or a profile of --noise-profiles (jitter, heavy, crowd)");
   sub.add_option("--noise-profiles", opt->noise_profiles, "Noise profile file");
   sub.add_option("--split", opt->split, "Split to evaluate (train | val | test)");
-  sub.add_option("--max-blocks", opt->max_blocks, "Evaluate at most this many objects (0: all)");
+  sub.add_option("--max-blocks", opt->max_blocks, "Evaluate at most this many objects (0: all)")
+      ->check(CLI::Range(0, 1000000000));
   sub.add_option("--sampler", opt->sampler, "ddim | ddpm (default: ldm.sampler of the run)");
-  sub.add_option("--steps", opt->steps, "DDIM steps (default: ldm.sample_steps of the run)");
-  sub.add_option("--batch", opt->batch, "Objects sampled together");
+  sub.add_option("--steps", opt->steps, "DDIM steps (default: ldm.sample_steps of the run)")
+      ->check(CLI::Range(1, 100000));
+  sub.add_option("--batch", opt->batch, "Objects sampled together")
+      ->check(CLI::Range(1, 4096));
   return [opt, &common] {
     opt->device = common.device;
     opt->seed = common.seed;

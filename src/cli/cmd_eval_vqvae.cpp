@@ -16,8 +16,10 @@ Action setupEvalVqvae(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--model", opt->model, "Run folder of `voxscene train-vqvae` (checkpoint.pt)")->required();
   sub.add_option("--data", opt->data, "Block folder (output of `voxscene blocks`)")->required();
   sub.add_option("--split", opt->split, "Split to evaluate (train | val | test)");
-  sub.add_option("--batch", opt->batch, "Blocks per forward pass");
-  sub.add_option("--max-blocks", opt->max_blocks, "Evaluate at most this many blocks (0: all)");
+  sub.add_option("--batch", opt->batch, "Blocks per forward pass")
+      ->check(CLI::Range(1, 4096));
+  sub.add_option("--max-blocks", opt->max_blocks, "Evaluate at most this many blocks (0: all)")
+      ->check(CLI::Range(0, 1000000000));
   return [opt, &common] {
     const VqvaeEvalResult r = evalVqvae(opt->model, opt->data, opt->split, common.device, opt->batch, opt->max_blocks);
     std::cout << nlohmann::json{{"split", opt->split},

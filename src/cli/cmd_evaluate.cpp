@@ -4,6 +4,7 @@
 #include "cli/command.h"
 #include "voxscene/error.h"
 #include "voxscene/eval/evaluate.h"
+#include "voxscene/io/atomic_file.h"
 #include "voxscene/io/json_io.h"
 
 namespace voxscene::cli {
@@ -12,8 +13,10 @@ Action setupEvaluate(CLI::App& sub, const CommonOptions& common) {
   auto opt = std::make_shared<EvaluateOptions>();
   auto out = std::make_shared<std::string>();
   sub.add_option("--results", opt->results, "A result folder, or a folder of them")->required();
-  sub.add_option("--pitch", opt->pitch, "Evaluation voxel pitch s_e in metres (default 0.02 rooms, 0.012 shelves)");
-  sub.add_option("--eta", opt->eta, "Floor-plan tolerance in metres");
+  sub.add_option("--pitch", opt->pitch, "Evaluation voxel pitch s_e in metres (default 0.02 rooms, 0.012 shelves)")
+      ->check(positive(1.0));
+  sub.add_option("--eta", opt->eta, "Floor-plan tolerance in metres")
+      ->check(finiteIn(0, 10));
   sub.add_option("--gt", opt->gt,
                  "Ground-truth result folder(s) (voxscene gt-result), matched by scene_id: gt_iou, gt_top1, "
                  "gt_centre_error, gt_size_error")
@@ -35,6 +38,7 @@ Action setupEvaluate(CLI::App& sub, const CommonOptions& common) {
       ->check(CLI::ExistingDirectory);
   sub.add_option("--out", *out, "metrics.json to write")->required();
   return [opt, out, &common] {
+    prepareOutputFile(*out, "--out");
     if (!opt->future.empty() && opt->gt.empty()) throw ConfigError("evaluate: --future needs --gt");
     opt->threads = common.threads;
     opt->distribution.threads = common.threads;
@@ -46,6 +50,12 @@ Action setupEvaluate(CLI::App& sub, const CommonOptions& common) {
     const EvaluateResult r = evaluateResults(*opt);
     writeJsonFileAtomic(*out, r.toJson());
     std::cout << r.summary.dump() << "\n";
+    if (r.scenes.empty())
+      throw Error("evaluate: no scene of " + opt->results.string() + " could be scored (" +
+                  std::to_string(r.failures.size()) + " failed; reasons in " + *out + ")");
+    if (!r.failures.empty())
+      throw Error("evaluate: " + std::to_string(r.failures.size()) + " failures (scenes or stages); the means are over " +
+                  std::to_string(r.scenes.size()) + " scored scenes; the failures are listed in " + *out);
   };
 }
 

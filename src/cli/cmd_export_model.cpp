@@ -1,6 +1,7 @@
 #include <iostream>
 
 #include "cli/command.h"
+#include "voxscene/io/atomic_file.h"
 #include "voxscene/model/model_package.h"
 
 namespace voxscene::cli {
@@ -17,6 +18,7 @@ Action setupExportModel(CLI::App& sub, const CommonOptions& /*common*/) {
   sub.add_option("--validation", opt->validation, "JSON output of eval-ldm / eval-vqvae to keep in model.json "
                                                   "(repeatable; keyed by file stem)");
   return [opt] {
+    prepareOutputFolder(opt->out.has_parent_path() ? opt->out.parent_path() : ".", "--out");
     const Json info = exportModelPackage(*opt);
     std::cout << Json{{"out", opt->out.string()},
                       {"name", info.at("name")},

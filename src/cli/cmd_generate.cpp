@@ -8,6 +8,7 @@
 #include "cli/command.h"
 #include "voxscene/generate/generate_job.h"
 #include "voxscene/io/anchors.h"
+#include "voxscene/io/atomic_file.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/upstream_anchors.h"
 
@@ -35,22 +36,29 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--room-type", o->upstream.room_type, "Room type of upstream files that name none");
   sub.add_option("--room-size", o->room_size, "W D: a W x D m rectangular floor centred at the origin, "
                                                "for upstream scenes without a floor")
-      ->expected(2);
-  sub.add_option("--height", o->upstream.height, "Room height (m) for upstream scenes without one");
-  sub.add_option("--px-per-metre", o->upstream.px_per_metre, "LayoutGPT: pixels per metre");
+      ->expected(2)
+      ->check(positive(1e5));
+  sub.add_option("--height", o->upstream.height, "Room height (m) for upstream scenes without one")
+      ->check(positive(1e5));
+  sub.add_option("--px-per-metre", o->upstream.px_per_metre, "LayoutGPT: pixels per metre")
+      ->check(positive(1e7));
   sub.add_option("--vqvae", o->job.vqvae, "VQ-VAE run (default: the one the LDM was trained with)");
   sub.add_option("--order", o->order,
                  "Anchor order: largest (default: big objects first, small ones fill around them), given, random");
-  sub.add_option("--attempts", o->job.generate.attempts, "Draws per object before it is marked empty/rejected");
+  sub.add_option("--attempts", o->job.generate.attempts, "Draws per object before it is marked empty/rejected")
+      ->check(CLI::Range(1, 1000));
   sub.add_option("--min-inside", o->job.generate.min_inside,
-                 "Share of an object's voxels that must lie in its anchor box grown by 2E");
+                 "Share of an object's voxels that must lie in its anchor box grown by 2E")
+      ->check(finiteIn(0, 1));
   sub.add_option("--sampler", o->job.sampler, "ddim | ddpm (default: the run's ldm.sampler)");
-  sub.add_option("--steps", o->job.steps, "DDIM steps (default: the run's ldm.sample_steps)");
+  sub.add_option("--steps", o->job.steps, "DDIM steps (default: the run's ldm.sample_steps)")
+      ->check(CLI::Range(1, 100000));
   sub.add_option("--shard", o->shard, "i/n: generate only every n-th scene starting at i (cluster array jobs)");
   sub.add_option("--retrieve", o->job.retrieve_index, "Asset index (`voxscene assets index`): retrieve too");
   sub.add_option("--split-file", o->split_file, "splits.json of `voxscene synth`: generate only the scenes of --split");
   sub.add_option("--split", o->split, "Split of --split-file (train | val | test)");
-  sub.add_option("--jobs", o->job.jobs, "Scenes generated at once (one model copy each; split --threads between them)");
+  sub.add_option("--jobs", o->job.jobs, "Scenes generated at once (one model copy each; split --threads between them)")
+      ->check(CLI::Range(1, 1024));
   sub.add_flag("--no-fit", [o](std::int64_t) { o->job.retrieve.fit_to_voxels = false; },
                "With --retrieve: stretch each model to its voxels' bounding box (the paper) instead of fitting it");
   sub.add_flag("--no-anchor-fallback", [o](std::int64_t) { o->job.generate.anchor_fallback = false; },
@@ -60,11 +68,14 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
   sub.add_flag("--no-settle", [o](std::int64_t) { o->job.retrieve.settle = false; },
                "With --retrieve: no final settle of the placed models (the paper's pipeline)");
   sub.add_option("--settle-move", o->job.retrieve.settle_max_move,
-                 "Settle: the largest translation of an object, metres (default: one layout voxel)");
+                 "Settle: the largest translation of an object, metres (default: one layout voxel)")
+      ->check(finiteIn(0, 1));
   sub.add_option("--settle-shrink", o->job.retrieve.settle_max_shrink,
-                 "Settle: the largest shrink per axis, a share of the extent (default 0.05)");
+                 "Settle: the largest shrink per axis, a share of the extent (default 0.05)")
+      ->check(finiteIn(0, 0.5));
   sub.add_flag("--overwrite", o->job.overwrite, "Redo scenes that already have a result folder");
   return [o, &common] {
+    prepareOutputFolder(o->job.out, "--out");
     if (o->room_size.size() == 2) {
       const float w = o->room_size[0] / 2, d = o->room_size[1] / 2;
       if (!(w > 0 && d > 0)) throw ConfigError("--room-size: both extents must be positive");

@@ -7,6 +7,7 @@
 
 #include "cli/command.h"
 #include "voxscene/error.h"
+#include "voxscene/io/atomic_file.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/render/render_input.h"
 #include "voxscene/render/renderer.h"
@@ -26,8 +27,10 @@ Action setupRender(CLI::App& sub, const CommonOptions& common) {
       ->required();
   sub.add_option("--view", a->view, "top | front | persp")->check(CLI::IsMember({"top", "front", "persp"}));
   sub.add_option("--out", a->out, "Output PNG (several scenes: <stem>_<scene_id>.png)")->required();
-  sub.add_option("--size", a->size, "Image size in pixels (default 256; persp 512)");
-  sub.add_option("--margin", a->margin, "Margin as a fraction of the view extent (default 0.05)");
+  sub.add_option("--size", a->size, "Image size in pixels (default 256; persp 512)")
+      ->check(CLI::Range(16, 16384));
+  sub.add_option("--margin", a->margin, "Margin as a fraction of the view extent (default 0.05)")
+      ->check(finiteIn(0, 10));
   sub.add_option("--room-type", a->input.room_type, "3D-FRONT input: bedroom|livingroom|diningroom|library|shelf")
       ->check(CLI::IsMember({"bedroom", "livingroom", "diningroom", "library", "shelf"}));
   sub.add_option("--future", a->input.future, "3D-FRONT input: the 3D-FUTURE-format model folder");
@@ -37,6 +40,7 @@ Action setupRender(CLI::App& sub, const CommonOptions& common) {
   sub.add_flag("--structure", a->structure, "Voxel grids: draw the room structure voxels too");
   sub.add_flag("--no-boxes", a->no_boxes, "Result folders: skip objects without an asset (default: draw their box)");
   return [a, &common] {
+    prepareOutputFile(a->out, "--out");
     const RenderView view = parseRenderView(a->view);
     RenderOptions ro;
     ro.palette = a->palette.empty() ? Palette::load() : Palette::load(a->palette);

@@ -7,6 +7,7 @@
 
 #include "cli/command.h"
 #include "voxscene/error.h"
+#include "voxscene/io/atomic_file.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/retrieve/asset_index.h"
 #include "voxscene/retrieve/result_retrieval.h"
@@ -57,9 +58,11 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
   sub.add_flag("--no-settle", a->no_settle, "No final settle of the placed models (the paper's pipeline)");
   sub.add_flag("--settle", a->settle, "Settle the size method's placements too (off by default: the baseline)");
   sub.add_option("--settle-move", a->settle_move,
-                 "Settle: the largest translation of an object, metres (default: one layout voxel)");
+                 "Settle: the largest translation of an object, metres (default: one layout voxel)")
+      ->check(finiteIn(0, 1));
   sub.add_option("--settle-shrink", a->settle_shrink,
-                 "Settle: the largest shrink per axis, a share of the extent (default 0.05)");
+                 "Settle: the largest shrink per axis, a share of the extent (default 0.05)")
+      ->check(finiteIn(0, 0.5));
   return [a, &common] {
     const ProjectConfig cfg = resolveConfig(common);
     const auto t0 = std::chrono::steady_clock::now();
@@ -81,7 +84,17 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
     opt.settle_max_shrink = a->settle_shrink;
     ResultRetrievalStats total;
     const auto dirs = foldersWith(a->result, "objects.json");
-    for (const auto& d : dirs) total += retrieveResultFolder(d, index, cfg, opt);
+    // A bad folder does not stop the batch: every good one is done, the bad ones are
+    // listed at the end (exit 1). Each folder is rewritten atomically or not at all.
+    std::vector<std::string> failed;
+    for (const auto& d : dirs) {
+      try {
+        total += retrieveResultFolder(d, index, cfg, opt);
+      } catch (const Error& e) {
+        spdlog::error("retrieve: {}", e.what());
+        failed.push_back(d.string());
+      }
+    }
     const double per =
         total.placed ? (total.ms_query + total.ms_retrieve + total.ms_fit + total.ms_settle) / total.placed : 0.0;
     nlohmann::json j = {{"folders", dirs.size()},
@@ -105,7 +118,12 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
       j["gt_top1"] = total.gt_top1;
       j["gt_top1_rate"] = static_cast<double>(total.gt_top1) / total.gt_known;
     }
+    j["failed"] = failed;
     std::cout << j.dump() << "\n";
+    if (!failed.empty())
+      throw Error("retrieve: " + std::to_string(failed.size()) + " of " + std::to_string(dirs.size()) +
+                  " result folders failed and were left as they were: " + failed.front() +
+                  (failed.size() > 1 ? " and " + std::to_string(failed.size() - 1) + " more (listed above)" : ""));
   };
 }
 
@@ -120,6 +138,7 @@ Action setupGtResult(CLI::App& sub, const CommonOptions&) {
                  "Anchors file (e.g. synth's anchors/jitter.json): noisy anchors instead of the GT boxes")
       ->check(CLI::ExistingFile);
   return [a] {
+    prepareOutputFolder(a->out, "--out");
     const auto rooms = foldersWith(a->grid, "grid.vdb");
     std::map<std::string, AnchorScene> anchors;
     if (!a->anchors.empty())

@@ -8,6 +8,7 @@
 #include "voxscene/error.h"
 #include "voxscene/generate/box_solver.h"
 #include "voxscene/io/anchors.h"
+#include "voxscene/io/atomic_file.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/upstream_anchors.h"
 
@@ -30,13 +31,19 @@ Action setupSolveBoxes(CLI::App& sub, const CommonOptions&) {
   sub.add_option("--room-type", o->upstream.room_type, "Room type of upstream files that name none");
   sub.add_option("--room-size", o->room_size, "W D: a W x D m rectangular floor centred at the origin, "
                                                "for upstream scenes without a floor")
-      ->expected(2);
-  sub.add_option("--height", o->upstream.height, "Room height (m) for upstream scenes without one");
-  sub.add_option("--px-per-metre", o->upstream.px_per_metre, "LayoutGPT: pixels per metre");
+      ->expected(2)
+      ->check(positive(1e5));
+  sub.add_option("--height", o->upstream.height, "Room height (m) for upstream scenes without one")
+      ->check(positive(1e5));
+  sub.add_option("--px-per-metre", o->upstream.px_per_metre, "LayoutGPT: pixels per metre")
+      ->check(positive(1e7));
   sub.add_option("--iterations", o->solver.iterations,
-                 "Passes at most (pairs pushed apart, then boxes pulled inside; default 50)");
-  sub.add_option("--gap", o->solver.gap, "Metres left between separated boxes and inside the floor (default 0.001)");
+                 "Passes at most (pairs pushed apart, then boxes pulled inside; default 50)")
+      ->check(CLI::Range(1, 10000000));
+  sub.add_option("--gap", o->solver.gap, "Metres left between separated boxes and inside the floor (default 0.001)")
+      ->check(finiteIn(0, 1));
   return [o] {
+    prepareOutputFile(o->out, "--out");
     if (o->solver.iterations < 1)
       throw ConfigError("--iterations: must be at least 1 (got " + std::to_string(o->solver.iterations) + ")");
     if (!(o->solver.gap >= 0) || !std::isfinite(o->solver.gap))

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include "cli/command.h"
+#include "voxscene/io/atomic_file.h"
 #include "voxscene/synth/synth.h"
 #include "voxscene/voxel/room_voxelizer.h"
 
@@ -20,9 +21,11 @@ Action setupSynth(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--out", opt->out, "Output folder (houses/, future/, anchors/, splits.json)")->required();
   sub.add_option("--noise-profiles", opt->noise_profiles, "Noise profiles (default configs/noise_profiles.json)");
   sub.add_option("--holdout", opt->holdout_share, "Share of each class's models seen only in test scenes")
-      ->check(CLI::Range(0.0, 0.99));
-  sub.add_option("--ascii", opt->ascii_views, "Print ASCII top views of the first N scenes");
+      ->check(finiteIn(0, 0.99));
+  sub.add_option("--ascii", opt->ascii_views, "Print ASCII top views of the first N scenes")
+      ->check(CLI::Range(0, 1000000));
   return [opt, &common] {
+    prepareOutputFolder(opt->out, "--out");
     opt->seed = common.seed;
     opt->threads = common.threads;
     // The collision check runs at the voxel size the scenes will be voxelised at: the

@@ -2,6 +2,7 @@
 
 #include "cli/command.h"
 #include "cli/sigint.h"
+#include "voxscene/io/atomic_file.h"
 #include "voxscene/model/ldm_trainer.h"
 
 namespace voxscene::cli {
@@ -13,12 +14,15 @@ Action setupTrainLdm(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--data", opt->data, "Block folder (output of `voxscene blocks`)")->required();
   sub.add_option("--vqvae", opt->vqvae, "Run folder of `voxscene train-vqvae` (its latents are z_0)")->required();
   sub.add_option("--out", opt->out, "Run folder (checkpoint.pt, config.json, log.jsonl)")->required();
-  sub.add_option("--steps", opt->steps, "Total optimiser steps to reach (default: ldm.steps)");
-  sub.add_option("--batch", opt->batch, "Blocks per step (default: ldm.batch_size)");
+  sub.add_option("--steps", opt->steps, "Total optimiser steps to reach (default: ldm.steps)")
+      ->check(CLI::Range(1, 1000000000));
+  sub.add_option("--batch", opt->batch, "Blocks per step (default: ldm.batch_size)")
+      ->check(CLI::Range(1, 4096));
   sub.add_flag("--resume", opt->resume, "Continue from RUN/checkpoint.pt");
   sub.add_flag("--no-anchor-shift", *no_shift, "Train without the anchor shift δ and block shift δ_l (ablation)");
   sub.add_flag("--no-pending", *no_pending, "Train without the pending-anchor condition c_p (ablation)");
   return [opt, no_shift, no_pending, &common] {
+    prepareOutputFolder(opt->out, "--out");
     opt->config = resolveConfig(common);
     if (*no_shift) opt->config.ldm.anchor_shift = false;
     if (*no_pending) opt->config.ldm.pending = false;

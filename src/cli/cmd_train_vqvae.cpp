@@ -4,6 +4,7 @@
 
 #include "cli/command.h"
 #include "cli/sigint.h"
+#include "voxscene/io/atomic_file.h"
 #include "voxscene/model/vqvae_trainer.h"
 
 namespace voxscene::cli {
@@ -13,11 +14,14 @@ Action setupTrainVqvae(CLI::App& sub, const CommonOptions& common) {
   auto no_sdf = std::make_shared<bool>(false);
   sub.add_option("--data", opt->data, "Block folder (output of `voxscene blocks`)")->required();
   sub.add_option("--out", opt->out, "Run folder (checkpoint.pt, config.json, log.jsonl)")->required();
-  sub.add_option("--steps", opt->steps, "Total optimiser steps to reach (default: vqvae.steps)");
-  sub.add_option("--batch", opt->batch, "Blocks per step (default: vqvae.batch_size)");
+  sub.add_option("--steps", opt->steps, "Total optimiser steps to reach (default: vqvae.steps)")
+      ->check(CLI::Range(1, 1000000000));
+  sub.add_option("--batch", opt->batch, "Blocks per step (default: vqvae.batch_size)")
+      ->check(CLI::Range(1, 4096));
   sub.add_flag("--resume", opt->resume, "Continue from RUN/checkpoint.pt");
   sub.add_flag("--no-sdf-head", *no_sdf, "Train without the auxiliary SDF head (ablation)");
   return [opt, no_sdf, &common] {
+    prepareOutputFolder(opt->out, "--out");
     opt->config = resolveConfig(common);
     if (*no_sdf) opt->config.vqvae.sdf_head = false;
     opt->device = common.device;

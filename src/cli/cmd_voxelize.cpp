@@ -5,7 +5,9 @@
 #include "cli/command.h"
 #include "voxscene/config.h"
 #include "voxscene/error.h"
+#include "voxscene/io/atomic_file.h"
 #include "voxscene/io/obj_io.h"
+#include "voxscene/util/limits.h"
 #include "voxscene/voxel/room_voxelizer.h"
 #include "voxscene/voxel/vdb_io.h"
 #include "voxscene/voxel/voxelize_job.h"
@@ -26,6 +28,7 @@ Action setupVoxelize(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--out", opt->out, "Output folder (one sub-folder per room)")->required();
   sub.add_flag("--overwrite", opt->overwrite, "Redo rooms whose output exists (default: skip them)");
   return [opt, &common] {
+    prepareOutputFolder(opt->out, "--out");
     opt->config = resolveConfig(common);
     opt->threads = common.threads;
     spdlog::info("config: {}", configToJson(opt->config).dump());
@@ -47,13 +50,17 @@ Action setupVoxelizeMesh(CLI::App& sub, const CommonOptions& common) {
   };
   auto a = std::make_shared<Args>();
   sub.add_option("mesh", a->mesh, "Mesh file (.obj)")->required();
-  sub.add_option("--voxel-size", a->voxel_size, "Voxel size in mesh units (default: from --config)");
-  sub.add_option("--resolution", a->resolution, "Voxels on the largest extent (instead of --voxel-size)");
-  sub.add_option("--band", a->band, "Surface band in voxels (default: from --config)");
+  sub.add_option("--voxel-size", a->voxel_size, "Voxel size in mesh units (default: from --config)")
+      ->check(positive(1e6));
+  sub.add_option("--resolution", a->resolution, "Voxels on the largest extent (instead of --voxel-size)")
+      ->check(CLI::Range(1, 100000));
+  sub.add_option("--band", a->band, "Surface band in voxels (default: from --config)")
+      ->check(finiteIn(0, 100));
   sub.add_flag("--no-parity", a->no_parity, "Disable Embree ray parity");
   sub.add_flag("--no-hole-fill", a->no_hole_fill, "Disable the exterior flood fill");
   sub.add_option("--out", a->out, "Output .vdb")->required();
   return [a, &common] {
+    prepareOutputFile(a->out, "--out");
     const ProjectConfig cfg = resolveConfig(common);
     ObjReadReport rep;
     const Mesh mesh = readObj(a->mesh, &rep);
@@ -73,7 +80,12 @@ Action setupVoxelizeMesh(CLI::App& sub, const CommonOptions& common) {
     if (a->no_parity) vo.parity = false;
     if (a->no_hole_fill) vo.hole_fill = false;
     VoxelizeStats st;
-    const OccupancyGrid occ = voxelizeMesh(mesh, lat, vo, &st);
+    OccupancyGrid occ;
+    try {
+      occ = voxelizeMesh(mesh, lat, vo, &st);
+    } catch (const LimitError& e) {
+      throw LimitError(a->mesh + ": " + e.what() + "; a larger --voxel-size or a smaller --resolution needs less");
+    }
     writeOccupancyVdb(a->out, occ, lat);
     std::cout << nlohmann::json{{"mesh", a->mesh},
                                 {"out", a->out},

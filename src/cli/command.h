@@ -39,6 +39,12 @@ ProjectConfig resolveConfig(const CommonOptions& common);
 // (every start and resume), and export-model copies it into the package.
 void recordCommandLine(const std::filesystem::path& run, const CommonOptions& common);
 
+// Checks for numeric flags. CLI11's Range lets NaN through (every comparison with it is
+// false), so float flags use these: a finite number with lo <= v <= hi.
+CLI::Validator finiteIn(double lo, double hi);
+// A finite number > 0 (and at most `hi`).
+CLI::Validator positive(double hi = 1e9);
+
 // Every subcommand, in the order `--help` lists them.
 const std::vector<Command>& commandTable();
 

@@ -1,6 +1,9 @@
 #include "cli/command.h"
 
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
+#include <sstream>
 
 #include "voxscene/error.h"
 
@@ -11,6 +14,28 @@ void recordCommandLine(const std::filesystem::path& run, const CommonOptions& co
   std::ofstream out(run / "commands.txt", std::ios::app);
   if (!(out << common.command_line << "\n")) throw IoError((run / "commands.txt").string() + ": cannot append");
 }
+
+namespace {
+
+CLI::Validator numberCheck(double lo, double hi, bool open_lo) {
+  std::ostringstream text;
+  text << (open_lo ? "(" : "[") << lo << ", " << hi << "]";
+  const std::string desc = text.str();
+  return CLI::Validator(
+      [=](std::string& value) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(value.c_str(), &end);
+        const bool ok = end != value.c_str() && *end == '\0' && std::isfinite(v) && (open_lo ? v > lo : v >= lo) &&
+                        v <= hi;
+        return ok ? std::string() : "'" + value + "' is not a finite number in " + desc;
+      },
+      "NUMBER in " + desc);
+}
+
+}  // namespace
+
+CLI::Validator finiteIn(double lo, double hi) { return numberCheck(lo, hi, false); }
+CLI::Validator positive(double hi) { return numberCheck(0, hi, true); }
 
 const std::vector<Command>& commandTable() {
   static const std::vector<Command> table = {

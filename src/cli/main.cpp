@@ -1,13 +1,17 @@
 // voxscene: one binary, subcommands from one table, errors caught once here.
 #include <cstdlib>
-#include <unistd.h>
+#include <filesystem>
 #include <iostream>
+#include <new>
+
+#include <unistd.h>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include "cli/command.h"
 #include "voxscene/error.h"
+#include "voxscene/util/limits.h"
 #include "voxscene/util/runtime.h"
 
 namespace {
@@ -47,13 +51,24 @@ int main(int argc, char** argv) {
     const bool plain = !a.empty() && a.find_first_of(" \t'\"$\\") == std::string::npos;
     common.command_line += (i ? " " : "") + (plain ? a : "'" + a + "'");
   }
-  app.add_option("--threads", common.threads, "Worker threads (0 = one per hardware thread)");
+  app.add_option("--threads", common.threads, "Worker threads (0 = one per hardware thread)")
+      ->check(CLI::Range(0, 1024));
   app.add_option("--seed", common.seed, "Random seed");
   app.add_option("--device", common.device, "cpu or cuda")->check(CLI::IsMember({"cpu", "cuda"}));
   app.add_option("--config", common.config, "Config file (configs/*.json)");
   app.add_option("--log-level", common.log_level, "trace|debug|info|warn|error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   app.add_flag("--quiet,-q", common.quiet, "Only warnings and errors");
+  ResourceLimits& limits = resourceLimits();
+  app.add_option("--max-memory-gb", limits.max_memory_gb,
+                 "Refuse any single grid, image or tensor larger than this (GB)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.001, 1e6));
+  app.add_option("--max-extent", limits.max_extent,
+                 "Refuse rooms, objects and meshes larger (or objects farther from their room's centre) than this "
+                 "(metres)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01f, 1e5f));
 
   std::vector<std::pair<CLI::App*, cli::Action>> actions;
   for (const auto& cmd : cli::commandTable()) {
@@ -65,12 +80,24 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
     spdlog::set_level(common.quiet ? spdlog::level::warn : spdlog::level::from_str(common.log_level));
     applyRuntimeSettings(common.threads);
+    // A given --config is checked in every command, also those that take their config
+    // from a model package or a result folder: a typo must not pass unnoticed.
+    if (!common.config.empty()) (void)cli::resolveConfig(common);
     for (auto& [sub, action] : actions)
       if (sub->parsed()) action();
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // CLI11 prints the message; a bad flag is a user error like any other: exit 1.
+    return app.exit(e) == 0 ? 0 : 1;
   } catch (const Error& e) {
     spdlog::error("{}", e.what());
+    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // Paths, permissions, a full disk: the user's environment, not a bug.
+    const std::string p1 = e.path1().string(), p2 = e.path2().string();
+    spdlog::error("{}{}{}: {}", p1, p2.empty() ? "" : " -> ", p2, e.code().message());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    spdlog::error("out of memory (a smaller input, or a lower --max-memory-gb to be refused earlier)");
     return 1;
   } catch (const std::exception& e) {
     spdlog::critical("internal error: {}", e.what());

@@ -1,7 +1,10 @@
 #include "voxscene/io/atomic_file.h"
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <random>
+#include <set>
 #include <sstream>
 #include <system_error>
 
@@ -35,6 +38,25 @@ void replaceFolder(const fs::path& staged, const fs::path& dest) {
   if (!old.empty()) fs::remove_all(old, ec);
 }
 
+std::size_t removeStaleTemporaries(const fs::path& dir, const std::vector<std::string>& names) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return 0;
+  std::set<std::string> prefixes;
+  for (const auto& n : names) prefixes.insert("." + n + ".tmp");
+  std::size_t removed = 0;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string f = e.path().filename().string();
+    const auto dot = f.rfind(".tmp");
+    if (f.empty() || f[0] != '.' || dot == std::string::npos) continue;
+    const std::string hex = f.substr(dot + 4);
+    if (hex.empty() || hex.find_first_not_of("0123456789abcdef") != std::string::npos) continue;
+    if (!prefixes.count(f.substr(0, dot + 4))) continue;
+    fs::remove_all(e.path(), ec);
+    if (!ec) ++removed;
+  }
+  return removed;
+}
+
 void writeAtomically(const fs::path& dest, const std::function<void(const fs::path&)>& write) {
   if (dest.has_parent_path()) {
     std::error_code ec;
@@ -52,24 +74,59 @@ void writeAtomically(const fs::path& dest, const std::function<void(const fs::pa
   std::error_code ec;
   fs::rename(tmp, dest, ec);
   if (ec) {
+    const std::string why = ec.message();  // before remove() overwrites ec
     fs::remove(tmp, ec);
-    throw IoError("cannot rename into " + dest.string() + ": " + ec.message());
+    throw IoError("cannot write " + dest.string() + ": " + why);
   }
 }
 
 void writeFileAtomic(const fs::path& dest, const std::string& bytes) {
   writeAtomically(dest, [&](const fs::path& tmp) {
+    errno = 0;
     std::ofstream f(tmp, std::ios::binary);
-    if (!f) throw IoError("cannot write " + tmp.string());
+    if (!f) throw IoError("cannot write " + dest.string() + ": " + std::strerror(errno ? errno : EIO));
     f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     f.close();
-    if (!f) throw IoError("write failed: " + tmp.string());
+    if (!f) throw IoError("cannot write " + dest.string() + ": " + std::strerror(errno ? errno : EIO));
   });
 }
 
+void prepareOutputFolder(const fs::path& dir, const std::string& what) {
+  const std::string where = what + " " + dir.string();
+  std::error_code ec;
+  // The nearest existing ancestor must be a folder (create_directories says only "File exists").
+  for (fs::path p = dir; !p.empty(); p = p.parent_path()) {
+    if (fs::exists(p, ec)) {
+      if (!fs::is_directory(p, ec))
+        throw IoError(where + ": " + (p == dir ? std::string("is a file, not a folder")
+                                                : p.string() + " is a file, not a folder"));
+      break;
+    }
+    if (p == p.parent_path()) break;
+  }
+  fs::create_directories(dir, ec);
+  if (ec) throw IoError(where + ": cannot create the folder: " + ec.message());
+  const fs::path probe = temporaryPathFor(dir / ".write-probe");
+  {
+    errno = 0;
+    std::ofstream f(probe, std::ios::binary);
+    if (!f) throw IoError(where + ": cannot write there: " + std::strerror(errno ? errno : EACCES));
+  }
+  fs::remove(probe, ec);
+}
+
+void prepareOutputFile(const fs::path& file, const std::string& what) {
+  std::error_code ec;
+  if (fs::is_directory(file, ec)) throw IoError(what + " " + file.string() + ": is a folder, expected a file name");
+  prepareOutputFolder(file.has_parent_path() ? file.parent_path() : fs::path("."), what);
+}
+
 std::string readFileBytes(const fs::path& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw IoError(path.string() + ": is a folder, expected a file");
+  errno = 0;
   std::ifstream f(path, std::ios::binary);
-  if (!f) throw IoError("cannot read " + path.string());
+  if (!f) throw IoError("cannot read " + path.string() + ": " + std::strerror(errno ? errno : ENOENT));
   std::ostringstream ss;
   ss << f.rdbuf();
   return ss.str();

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace voxscene {
 
@@ -20,8 +21,19 @@ void writeAtomically(const std::filesystem::path& dest,
 // temporaryPathFor); the old `dest` is removed only once the new one is in place.
 void replaceFolder(const std::filesystem::path& staged, const std::filesystem::path& dest);
 
+// Removes what an interrupted run left in `dir`: the temporaries temporaryPathFor made
+// for `dir / name`, for each of `names` (nothing else is touched). Returns how many.
+std::size_t removeStaleTemporaries(const std::filesystem::path& dir, const std::vector<std::string>& names);
+
 // Convenience: writes bytes atomically.
 void writeFileAtomic(const std::filesystem::path& dest, const std::string& bytes);
+
+// Checks an output folder before a long job starts rather than after it: creates `dir`
+// (and its parents) if needed and writes and removes a probe file there. Throws IoError
+// "<what> <dir>: <reason>" (a file in the way, no permission, read-only disk).
+void prepareOutputFolder(const std::filesystem::path& dir, const std::string& what);
+// The same for an output file: its folder is prepared, and `file` must not be a folder.
+void prepareOutputFile(const std::filesystem::path& file, const std::string& what);
 
 // Reads a whole file; throws IoError naming it.
 std::string readFileBytes(const std::filesystem::path& path);
