@@ -82,7 +82,8 @@ TEST_CASE("configs: unknown keys and bad values are rejected with file and key",
   CHECK_THAT(r.output, Catch::Contains("typo.json.voxel") && Catch::Contains("unknown key 'voxel_sise'"));
   std::ofstream(dir / "neg.json") << R"({"block": {"size": 30}})";
   r = runVoxscene("doctor --config " + (dir / "neg.json").string());
-  CHECK(r.code == 0);  // doctor does not read the config
+  CHECK(r.code == 1);  // a given config is checked by every command, also one that does not use it
+  CHECK_THAT(r.output, Catch::Contains("block.size"));
   r = runVoxscene("voxelize-mesh " + kData + "/front_tiny/future/bed-0001/raw_model.obj --config " +
           (dir / "neg.json").string() + " --out " + (dir / "x.vdb").string());
   CHECK(r.code == 1);

@@ -11,6 +11,7 @@
 #include "test_meshes.h"
 #include "test_scratch.h"
 #include "voxscene/error.h"
+#include "voxscene/io/atomic_file.h"
 #include "voxscene/io/future_db.h"
 #include "voxscene/io/obj_io.h"
 #include "voxscene/retrieve/asset_index.h"
@@ -417,4 +418,66 @@ TEST_CASE("voxelize -> gt-result -> assets index -> retrieve on the tiny 3D-FRON
       CHECK(glm::length(requireVec3(o["settle"]["translation"], "")) <= s + 1e-4f);
     }
   }
+}
+
+TEST_CASE("a class without models takes a related class's model; none related: rejected, never placed bare",
+          "[retrieve][hardening]") {
+  const AssetIndex index =
+      AssetIndex::fromAssets({makeAsset("chair-1", chairMesh(), "chair"), makeAsset("table-1", tableMesh(), "table")}, kK);
+  const Retriever r(index, "bedroom", testConfig());
+  CHECK(r.substituteClass("dressing_chair", glm::vec3(0.25f, 0.45f, 0.25f)) == "chair");
+  CHECK(r.substituteClass("wardrobe", glm::vec3(0.5f)).empty());
+  RetrievalObject chair, wardrobe;
+  chair.category = "dressing_chair";
+  chair.box.size = glm::vec3(0.25f, 0.45f, 0.25f);
+  wardrobe.category = "wardrobe";
+  wardrobe.box.size = glm::vec3(0.5f, 1.f, 0.3f);
+  RetrieveOptions opt;
+  opt.method = RetrievalMethod::kSize;
+  const std::vector<Placement> p = r.retrieve({chair, wardrobe}, opt);
+  REQUIRE(p.size() == 2);
+  CHECK(p[0].asset == 0);
+  CHECK(p[0].model_class == "chair");
+  CHECK(p[1].asset == -1);
+}
+
+TEST_CASE("retrieve over many folders finishes the good ones and reports the bad ones, which stay as they were",
+          "[retrieve][cli][hardening]") {
+  ScratchDir tmp("retrieve_batch");
+  const std::string data = VOXSCENE_TEST_DATA;
+  VoxelizeJobOptions vj;
+  vj.front = data + "/front_tiny/house.json";
+  vj.future = data + "/front_tiny/future";
+  vj.out = tmp.path / "rooms";
+  vj.threads = 1;
+  REQUIRE(runVoxelizeJob(vj).rooms_written == 1);
+  std::string out;
+  const std::string cfg = std::string(VOXSCENE_SOURCE_DIR) + "/configs/room_cpu.json";
+  REQUIRE(runCli("gt-result --grid " + vj.out.string() + " --out " + (tmp.path / "res").string(), &out) == 0);
+  const fs::path index = tmp.path / "tiny.vsidx";
+  REQUIRE(runCli("--config " + cfg + " assets index --future " + vj.future.string() + " --out " + index.string(),
+                 &out) == 0);
+  // Two copies of the room: "a" broken (it sorts first), "b" good.
+  const fs::path room = fs::directory_iterator(tmp.path / "res")->path();
+  const fs::path batch = tmp.path / "batch";
+  fs::create_directories(batch);
+  fs::copy(room, batch / "a", fs::copy_options::recursive);
+  fs::copy(room, batch / "b", fs::copy_options::recursive);
+  std::ofstream(batch / "a" / "objects.json", std::ios::app) << "}";
+  const std::string a_before = readFileBytes(batch / "a" / "objects.json");
+  const int code = runCli("--config " + cfg + " retrieve --result " + batch.string() + " --index " + index.string(), &out);
+  INFO(out);
+  CHECK(code == 1);
+  CHECK(out.find((batch / "a").string()) != std::string::npos);
+  CHECK(readFileBytes(batch / "a" / "objects.json") == a_before);
+  const Json b = readJsonFile(batch / "b" / "objects.json");
+  int with_asset = 0;
+  for (const auto& o : b["objects"]) with_asset += o.contains("asset");
+  CHECK(with_asset >= 2);
+
+  // The index carries a checksum: flipped bytes are refused, naming the file.
+  std::string bytes = readFileBytes(index);
+  for (std::size_t i = bytes.size() / 2; i < bytes.size() / 2 + 4096 && i < bytes.size(); ++i) bytes[i] ^= 0x21;
+  std::ofstream(index, std::ios::binary | std::ios::trunc) << bytes;
+  CHECK_THROWS_WITH(AssetIndex::load(index, loadConfig(cfg)), Catch::Contains("tiny.vsidx") && Catch::Contains("SHA-256"));
 }

@@ -200,6 +200,7 @@ TEST_CASE("upstream anchors: PhyScene batch JSON, objectness < 0 marks a slot", 
   writeText(dir.path / "physcene.json", Json::array({scene, batch}).dump());
   UpstreamOptions opt;
   opt.room_type = "bedroom";
+  opt.floor = square(2.f);  // PhyScene files name no floor: a room needs one (the user's)
   const auto scenes = readUpstreamAnchors(dir.path / "physcene.json", AnchorFormat::kPhyScene, opt);
   REQUIRE(scenes.size() == 3);
   REQUIRE(scenes[0].objects.size() == 2);  // the empty slot (sizes 0) is never read

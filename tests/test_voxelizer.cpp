@@ -118,6 +118,6 @@ TEST_CASE("OBJ with a NaN vertex is a FormatError naming the line", "[voxel][io]
     std::ofstream f(path);
     f << "v 0 0 0\nv 1 0 0\nv 0 nan 1\nf 1 2 3\n";
   }
-  CHECK_THROWS_WITH(readObj(path), Catch::Contains("line 3") && Catch::Contains("NaN"));
+  CHECK_THROWS_WITH(readObj(path), Catch::Contains("line 3") && Catch::Contains("'nan' is not a finite number"));
   std::filesystem::remove(path);
 }

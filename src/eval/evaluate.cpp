@@ -109,7 +109,9 @@ Json EvaluateResult::toJson() const {
     if (!s.llm_bundle.empty()) j["llm_bundle"] = s.llm_bundle;
     sc.push_back(j);
   }
-  return {{"scenes", sc}, {"summary", summary}};
+  Json fails = Json::array();
+  for (const auto& f : failures) fails.push_back({{"folder", f.folder}, {"stage", f.stage}, {"error", f.error}});
+  return {{"scenes", sc}, {"failures", fails}, {"summary", summary}};
 }
 
 EvaluateResult evaluateResults(const EvaluateOptions& opt) {
@@ -157,6 +159,10 @@ EvaluateResult evaluateResults(const EvaluateOptions& opt) {
         ++instances_per_class[o.category];
       }
       m.evaluated = static_cast<int>(placed.size());
+      if (m.evaluated == 0)
+        throw Error(m.placed ? "nothing to score: none of its " + std::to_string(m.placed) +
+                                   " placed objects has a retrieved model (run `voxscene retrieve`)"
+                             : "nothing to score: no object of " + std::to_string(m.objects) + " was placed");
       if (m.evaluated < m.placed)
         spdlog::warn("{}: {} placed objects have no retrieved asset and are not evaluated", scene.scene_id,
                      m.placed - m.evaluated);
@@ -198,6 +204,7 @@ EvaluateResult evaluateResults(const EvaluateOptions& opt) {
             gt_total += *m.gt;
           } catch (const Error& e) {
             spdlog::error("{}: ground truth: {}", folder.string(), e.what());
+            res.failures.push_back({folder.string(), "ground truth", e.what()});
             ++gt_failed;
           }
         }
@@ -209,6 +216,7 @@ EvaluateResult evaluateResults(const EvaluateOptions& opt) {
           bundles.push_back(scene.scene_id);
         } catch (const Error& e) {
           spdlog::error("{}: LLM bundle: {}", folder.string(), e.what());
+          res.failures.push_back({folder.string(), "llm bundle", e.what()});
           ++bundle_failed;
         }
       }
@@ -217,6 +225,7 @@ EvaluateResult evaluateResults(const EvaluateOptions& opt) {
       if (gt_it != gt_folders.end()) matched_gt.push_back(gt_it->second.parent_path());  // its objects.json's folder
     } catch (const Error& e) {
       spdlog::error("{}: {}", folder.string(), e.what());
+      res.failures.push_back({folder.string(), "scene", e.what()});
       ++failed;
     }
   }
@@ -240,15 +249,24 @@ EvaluateResult evaluateResults(const EvaluateOptions& opt) {
   std::size_t unique = 0, total = 0;
   for (const auto& [cls, models] : models_per_class) unique += models.size();
   for (const auto& [cls, n] : instances_per_class) total += static_cast<std::size_t>(n);
+  // A mean over nothing is not a number: null, never the 0 of a perfect scene.
+  auto meanOrNull = [](const std::vector<double>& v) { return v.empty() ? Json(nullptr) : Json(mean(v)); };
+  int objects = 0, placed_objects = 0, evaluated_objects = 0;
+  for (const auto& sm : res.scenes) objects += sm.objects, placed_objects += sm.placed, evaluated_objects += sm.evaluated;
   res.summary = {{"scenes", res.scenes.size()},
+                 {"scenes_found", folders.size()},
                  {"failed", failed},
-                 {"I_p", mean(ip)},
-                 {"OR", mean(orr)},
-                 {"R_o", mean(ro)},
-                 {"CD", total ? static_cast<double>(unique) / static_cast<double>(total) : 0.0},
+                 {"objects", objects},
+                 {"objects_placed", placed_objects},
+                 {"objects_evaluated", evaluated_objects},
+                 {"I_p", meanOrNull(ip)},
+                 {"OR", meanOrNull(orr)},
+                 {"R_o", meanOrNull(ro)},
+                 {"CD", total ? Json(static_cast<double>(unique) / static_cast<double>(total)) : Json(nullptr)},
                  {"units",
-                  "I_p and OR x 10^3 (shelves: over contained objects), R_o, R_vo, R_s, R_f fractions; all means "
-                  "over scenes"}};
+                  "I_p and OR x 10^3 (shelves: over contained objects), R_o, R_vo, R_s, R_f fractions; means over "
+                  "the `scenes` scored scenes (failed ones are listed in `failures` and left out), their "
+                  "`objects_evaluated` placed objects with a model"}};
   if (!rvo.empty()) res.summary["R_vo"] = mean(rvo);
   if (!rs.empty()) {
     res.summary["R_s"] = mean(rs);

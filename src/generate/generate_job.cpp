@@ -12,6 +12,8 @@
 #include <spdlog/spdlog.h>
 
 #include "voxscene/error.h"
+#include "voxscene/io/atomic_file.h"
+#include "voxscene/io/result_folder.h"
 #include "voxscene/model/model_package.h"
 #include "voxscene/retrieve/asset_index.h"
 #include "voxscene/retrieve/result_retrieval.h"
@@ -101,12 +103,25 @@ GenerateJobResult runGenerateJob(const std::vector<AnchorScene>& scenes, const G
   const std::vector<std::size_t> mine = shardScenes(scenes.size(), opt.shard_index, opt.shard_count);
   GenerateJobResult res;
   res.scenes = mine.size();
+  // Resume: what an interrupted run left is cleaned; a complete result folder is kept,
+  // a broken one redone; a folder that is not a result folder is never replaced.
+  std::vector<std::string> mine_ids;
+  for (std::size_t i : mine) mine_ids.push_back(scenes[i].scene_id);
+  if (const std::size_t stale = removeStaleTemporaries(opt.out, mine_ids))
+    spdlog::info("generate: removed {} temporaries of an interrupted run in {}", stale, opt.out.string());
   std::vector<std::size_t> todo;
   for (std::size_t i : mine) {
-    if (!opt.overwrite && fs::exists(opt.out / scenes[i].scene_id / "objects.json")) {
+    const fs::path dir = opt.out / scenes[i].scene_id;
+    const ResultFolderCheck found = inspectResultFolder(dir, scenes[i].scene_id);
+    if (found.state == ResultFolderState::kForeign)
+      throw IoError(dir.string() + " " + found.detail + "; move it away" +
+                    (opt.overwrite ? "" : " or pass --overwrite"));
+    if (!opt.overwrite && found.state == ResultFolderState::kComplete) {
       ++res.skipped;
       continue;
     }
+    if (!opt.overwrite && found.state == ResultFolderState::kBroken)
+      spdlog::warn("{}: an incomplete result ({}); generating it again", dir.string(), found.detail);
     todo.push_back(i);
   }
   if (res.skipped) spdlog::info("generate: {} scenes already done in {} (--overwrite redoes them)", res.skipped,

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "voxscene/error.h"
+#include "voxscene/io/safe_name.h"
 
 namespace voxscene {
 namespace fs = std::filesystem;
@@ -151,6 +152,7 @@ ResultScene resultSceneFromJson(const Json& j, const std::string& origin) {
 
   ResultScene s;
   s.scene_id = requireString(j, "scene_id", origin);
+  requireSafeName(s.scene_id, origin + ": scene_id");  // later stages name files by it
   s.room_type = requireString(j, "room_type", origin);
   if (!kRoomTypes.count(s.room_type)) throw FormatError(o + "room_type: unknown room type '" + s.room_type + "'");
   s.voxel_size = requireFloatKey(j, "voxel_size", origin);
@@ -273,6 +275,25 @@ glm::mat4 boxFitMatrix(const Aabb& raw, const Box& box) {
   const glm::vec3 t = box.position - glm::mat3(m) * centre;
   m[3] = glm::vec4(t, 1.f);
   return m;
+}
+
+ResultFolderCheck inspectResultFolder(const fs::path& dir, const std::string& scene_id) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return {};
+  if (!fs::is_directory(dir, ec)) return {ResultFolderState::kForeign, "is a file, not a result folder"};
+  const bool has_json = fs::exists(dir / "objects.json", ec), has_vdb = fs::exists(dir / "layout.vdb", ec);
+  if (!has_json && !has_vdb)
+    return {ResultFolderState::kForeign, "is a folder that holds no objects.json or layout.vdb (not a result folder)"};
+  if (!has_vdb || !fs::is_regular_file(dir / "layout.vdb", ec) || fs::file_size(dir / "layout.vdb", ec) == 0)
+    return {ResultFolderState::kBroken, "layout.vdb is missing or empty"};
+  try {
+    const ResultScene r = readResultObjects(dir / "objects.json");
+    if (r.scene_id != scene_id)
+      return {ResultFolderState::kBroken, "objects.json is of scene '" + r.scene_id + "', not '" + scene_id + "'"};
+  } catch (const Error& e) {
+    return {ResultFolderState::kBroken, e.what()};
+  }
+  return {ResultFolderState::kComplete, ""};
 }
 
 }  // namespace voxscene

@@ -205,9 +205,15 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     Json& o = objs[which[n]];
     const Placement& p = placed[n];
     if (p.asset < 0) {
+      // A placed object must have a mesh downstream: without one it is rejected.
       ++st.no_model;
       o.erase("asset");
       o.erase("matrix");
+      o.erase("fit");
+      o.erase("settle");
+      o["status"] = "rejected";
+      o["reason"] = "retrieve: the index has no model of class '" + o["category"].get<std::string>() +
+                    "' or of a related class for room type " + room_type;
       continue;
     }
     const IndexedAsset& a = index.assets()[p.asset];
@@ -217,6 +223,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     st.fallbacks += p.fallback;
     st.clustered += (!p.top.empty() && p.top[0].asset != p.asset);
     o["asset"] = {{"model_id", a.model_id}, {"path", a.obj_path.string()}, {"score", p.score}};
+    if (!p.model_class.empty()) o["asset"]["category"] = p.model_class;  // a model of a related class
     o["matrix"] = matrixJson(p.matrix);
     if (fits[n])
       o["fit"] = {{"iou", fits[n]->iou},
@@ -308,8 +315,7 @@ int gtResultFromRoomFolder(const fs::path& room_dir, const fs::path& out, const 
     fs::create_directories(tmp);
     fs::copy_file(grid, tmp / "layout.vdb");
     writeJsonFileAtomic(tmp / "objects.json", result);
-    if (fs::exists(out)) fs::remove_all(out);
-    fs::rename(tmp, out);
+    replaceFolder(tmp, out);  // the old folder goes only once the new one is in place
   } catch (...) {
     std::error_code ec;
     fs::remove_all(tmp, ec);

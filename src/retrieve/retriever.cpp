@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <set>
 
 #include <spdlog/spdlog.h>
 
@@ -77,6 +78,38 @@ const std::vector<int>& Retriever::candidates(const std::string& cls) const {
   static const std::vector<int> none;
   auto it = by_class_.find(cls);
   return it == by_class_.end() ? none : it->second;
+}
+
+std::string Retriever::substituteClass(const std::string& cls, const glm::vec3& box_half) const {
+  auto words = [](const std::string& s) {
+    std::set<std::string> w;
+    std::size_t a = 0;
+    while (a <= s.size()) {
+      const std::size_t b = std::min(s.find('_', a), s.size());
+      if (b > a) w.insert(s.substr(a, b - a));
+      a = b + 1;
+    }
+    return w;
+  };
+  const std::set<std::string> mine = words(cls);
+  std::string best;
+  std::size_t best_shared = 0;
+  float best_dist = 0.f;
+  for (const auto& [other, ids] : by_class_) {
+    if (ids.empty() || other == cls) continue;
+    std::size_t shared = 0;
+    for (const auto& w : words(other)) shared += mine.count(w);
+    if (shared == 0) continue;
+    glm::vec3 mean(0.f);
+    for (int i : ids) mean += index_.assets()[i].half_size / static_cast<float>(ids.size());
+    const float dist = glm::length(mean - box_half);
+    if (shared > best_shared || (shared == best_shared && dist < best_dist)) {
+      best = other;
+      best_shared = shared;
+      best_dist = dist;
+    }
+  }
+  return best;
 }
 
 namespace {
@@ -171,17 +204,25 @@ std::vector<Placement> Retriever::retrieve(const std::vector<RetrievalObject>& o
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const RetrievalObject& o = objects[i];
     Placement& p = out[i];
-    if (candidates(o.category).empty()) {
-      spdlog::warn("retrieve: object {} ({}): the index has no model of this class for room type {}", i, o.category,
-                   room_type_);
-      continue;
+    std::string cls = o.category;
+    if (candidates(cls).empty()) {
+      cls = substituteClass(o.category, o.box.size);
+      if (cls.empty()) {
+        spdlog::warn("retrieve: object {} ({}): the index has no model of this class or of a related one for room "
+                     "type {}",
+                     i, o.category, room_type_);
+        continue;
+      }
+      spdlog::warn("retrieve: object {} ({}): the index has no model of this class; using a {} model", i, o.category,
+                   cls);
+      p.model_class = cls;
     }
     if (opt.method == RetrievalMethod::kSize || o.shape.empty()) {
       if (opt.method == RetrievalMethod::kChamfer)
         spdlog::warn("retrieve: object {} ({}): no voxel inside its box; chosen by size", i, o.category);
-      p.top = rankBySize(o.category, o.box.size);
+      p.top = rankBySize(cls, o.box.size);
     } else {
-      p.top = rank(o.shape, o.category, o.box.size, opt.backend, &p.fallback);
+      p.top = rank(o.shape, cls, o.box.size, opt.backend, &p.fallback);
       if (p.fallback)
         spdlog::warn("retrieve: object {} ({}): no model within anisotropy threshold {}; using the least distorted "
                      "({}, distortion {:.2f})",

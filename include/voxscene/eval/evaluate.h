@@ -65,17 +65,26 @@ struct SceneMetrics {
   std::string llm_bundle;                      // the scene's bundle folder, where written
 };
 
-struct EvaluateResult {
-  std::vector<SceneMetrics> scenes;
-  Json summary;
-  Json toJson() const;  // {"scenes": [...], "summary": {...}}
+// A scene, or one stage of it, that could not be scored.
+struct EvaluateFailure {
+  std::string folder;
+  std::string stage;  // "scene" (left out of every mean), "ground truth", "llm bundle"
+  std::string error;
 };
 
-// Throws IoError when `results` (or `gt`) holds no objects.json; a scene that cannot be
-// read or evaluated is logged and left out (counted in summary.failed); a scene without
-// ground truth, or whose ground truth cannot be read, is logged, kept without GT metrics
-// and counted in summary.gt_missing / gt_failed; a bundle that cannot be written, in
-// summary.llm_bundle_failed.
+struct EvaluateResult {
+  std::vector<SceneMetrics> scenes;      // the scored scenes
+  std::vector<EvaluateFailure> failures;
+  Json summary;
+  Json toJson() const;  // {"scenes": [...], "failures": [...], "summary": {...}}
+};
+
+// Throws IoError when `results` (or `gt`) holds no objects.json. A scene that cannot be
+// read, or has nothing to score (no placed object with a retrieved model), is logged,
+// listed in `failures` and left out of the means; a scene without ground truth is
+// counted in summary.gt_missing; one whose ground truth or bundle fails is kept and
+// listed too. The summary says over how many scenes and objects it averages; its means
+// are null when no scene was scored (never the 0 of a perfect scene).
 EvaluateResult evaluateResults(const EvaluateOptions& opt);
 
 }  // namespace voxscene

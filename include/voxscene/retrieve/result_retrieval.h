@@ -21,7 +21,7 @@ struct ResultRetrievalStats {
   int placed = 0;      // status "placed": the ones retrieval fills in
   int retrieved = 0;   // given an asset
   int fallbacks = 0;   // no candidate within t_a: least distorted model
-  int no_model = 0;    // class without any model in the index (left without asset)
+  int no_model = 0;    // no model of the class or a related one in the index: marked rejected
   int clustered = 0;   // took another member's model through style clustering
   int gt_known = 0;    // objects with "gt_model_id"
   int gt_top1 = 0;     // ... whose retrieved model is that one

@@ -58,7 +58,8 @@ struct RankedCandidate {
 };
 
 struct Placement {
-  int asset = -1;                    // -1: the class has no model in the index
+  int asset = -1;                    // -1: no model of the class or of a related one
+  std::string model_class;           // set when the model is of another class (substituteClass)
   double score = 0.0;                // S of this object against the chosen model
   bool fallback = false;             // no candidate passed t_a: least distorted one
   int cluster = -1;                  // style cluster (index of its representative), or -1
@@ -107,6 +108,11 @@ class Retriever {
   std::vector<RankedCandidate> rank(const UnitShape& query, const std::string& cls, const glm::vec3& box_half,
                                     DistanceBackend backend = DistanceBackend::kDistanceTransform,
                                     bool* fallback = nullptr) const;
+  // For a class with no model here (a planner's "dressing_chair"): the class with models
+  // that shares the most '_'-separated words with it ("dining_chair"), ties broken by the
+  // mean half size of its models nearest to `box_half`; empty when no word is shared.
+  std::string substituteClass(const std::string& cls, const glm::vec3& box_half) const;
+
   // The baseline: the candidate whose half size is nearest to `box_half` in L2.
   std::vector<RankedCandidate> rankBySize(const std::string& cls, const glm::vec3& box_half) const;
 
