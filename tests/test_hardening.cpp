@@ -330,6 +330,7 @@ TEST_CASE("10. degenerate floors are refused when the anchors are read", "[harde
   checkRefused("generate --anchors " + q(none) + " --model " + q(kSource + "/data/models/bedroom") + " --out " +
                    q(tmp.path / "out"),
                "none.json");
+  CHECK_FALSE(fs::exists(tmp.path / "out"));  // a refused run leaves nothing behind
 }
 
 TEST_CASE("13. a folder where a file is expected says so", "[hardening]") {

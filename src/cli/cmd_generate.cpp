@@ -75,7 +75,6 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
       ->check(finiteIn(0, 0.5));
   sub.add_flag("--overwrite", o->job.overwrite, "Redo scenes that already have a result folder");
   return [o, &common] {
-    prepareOutputFolder(o->job.out, "--out");
     if (o->room_size.size() == 2) {
       const float w = o->room_size[0] / 2, d = o->room_size[1] / 2;
       if (!(w > 0 && d > 0)) throw ConfigError("--room-size: both extents must be positive");
@@ -96,6 +95,7 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
       scenes = std::move(kept);
     }
     std::tie(o->job.shard_index, o->job.shard_count) = parseShard(o->shard);
+    prepareOutputFolder(o->job.out, "--out");  // after the inputs are read, before the long work
     o->job.generate.order = parseAnchorOrder(o->order);
     o->job.generate.seed = common.seed;
     o->job.device = common.device;

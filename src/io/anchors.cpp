@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "voxscene/error.h"
@@ -15,6 +16,13 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::vector<std::string> kAnchorRoomTypes = {"bedroom", "livingroom", "diningroom", "library", "shelf"};
+
+// Numbers in messages: 2e+06, 0.25, 1e-30 (std::to_string prints 2000000.000000).
+std::string shown(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
 
 double round6(float v) { return std::round(static_cast<double>(v) * 1e6) / 1e6; }
 
@@ -66,7 +74,7 @@ void checkBox(const Box& b, const std::string& where) {
       throw FormatError(where + ": position[" + std::to_string(i) + "] is not finite");
     if (!std::isfinite(b.size[i]) || !(b.size[i] > 0.f))
       throw FormatError(where + ": size[" + std::to_string(i) + "] must be a positive half extent, got " +
-                        std::to_string(b.size[i]));
+                        shown(b.size[i]));
   }
   if (!std::isfinite(b.angle)) throw FormatError(where + ": angle is not finite");
 }
@@ -86,13 +94,13 @@ void validateAnchorScene(const AnchorScene& s, const std::vector<std::string>* v
   requireSafeName(s.scene_id, origin + ": scene_id");  // it names the scene's result folder
   const float max_extent = resourceLimits().max_extent;
   auto tooFar = [&](float v) { return !(std::abs(v) <= max_extent); };
-  const std::string limit_hint = " (more than --max-extent " + std::to_string(static_cast<int>(max_extent)) + " m)";
+  const std::string limit_hint = " (more than --max-extent " + shown(max_extent) + " m)";
   if (std::find(kAnchorRoomTypes.begin(), kAnchorRoomTypes.end(), s.room_type) == kAnchorRoomTypes.end())
     throw FormatError(where + ": room_type '" + s.room_type +
                       "' is not one of bedroom, livingroom, diningroom, library, shelf");
   if (!std::isfinite(s.height) || !(s.height > 0.f))
-    throw FormatError(where + ": height must be positive, got " + std::to_string(s.height));
-  if (tooFar(s.height)) throw LimitError(where + ": height " + std::to_string(s.height) + " m is implausible" + limit_hint);
+    throw FormatError(where + ": height must be positive, got " + shown(s.height));
+  if (tooFar(s.height)) throw LimitError(where + ": height " + shown(s.height) + " m is implausible" + limit_hint);
   for (std::size_t i = 0; i < s.floor.size(); ++i)
     if (!std::isfinite(s.floor[i].x) || !std::isfinite(s.floor[i].y))
       throw FormatError(where + ": floor[" + std::to_string(i) + "] is not finite");
@@ -110,22 +118,22 @@ void validateAnchorScene(const AnchorScene& s, const std::vector<std::string>* v
     glm::vec2 lo(s.floor[0]), hi(s.floor[0]);
     for (const auto& p : s.floor) lo = glm::min(lo, p), hi = glm::max(hi, p);
     if (tooFar(hi.x - lo.x) || tooFar(hi.y - lo.y))
-      throw LimitError(where + ": floor spans " + std::to_string(hi.x - lo.x) + " x " + std::to_string(hi.y - lo.y) +
+      throw LimitError(where + ": floor spans " + shown(hi.x - lo.x) + " x " + shown(hi.y - lo.y) +
                        " m, an implausible room" + limit_hint);
     centre = 0.5f * (lo + hi);
   }
   auto checkPlausible = [&](const Box& b, const std::string& w) {
     for (int k = 0; k < 3; ++k) {
       if (tooFar(2.f * b.size[k]))
-        throw LimitError(w + ": size[" + std::to_string(k) + "] = " + std::to_string(b.size[k]) +
+        throw LimitError(w + ": size[" + std::to_string(k) + "] = " + shown(b.size[k]) +
                          " m (half extent) is implausible" + limit_hint);
       if (!(b.size[k] >= 1e-4f))
-        throw FormatError(w + ": size[" + std::to_string(k) + "] = " + std::to_string(b.size[k]) +
+        throw FormatError(w + ": size[" + std::to_string(k) + "] = " + shown(b.size[k]) +
                           " m (half extent) is below 0.1 mm: wrong units?");
     }
     const glm::vec2 d = glm::vec2(b.position.x, b.position.z) - centre;
     if (tooFar(d.x) || tooFar(d.y) || tooFar(b.position.y))
-      throw LimitError(w + ": position is " + std::to_string(glm::length(glm::vec3(d.x, b.position.y, d.y))) +
+      throw LimitError(w + ": position is " + shown(glm::length(glm::vec3(d.x, b.position.y, d.y))) +
                        " m from the room's centre" + limit_hint);
   };
   auto known = [&](const std::string& cls) {

@@ -94,23 +94,21 @@ void writeFileAtomic(const fs::path& dest, const std::string& bytes) {
 void prepareOutputFolder(const fs::path& dir, const std::string& what) {
   const std::string where = what + " " + dir.string();
   std::error_code ec;
-  // The nearest existing ancestor must be a folder (create_directories says only "File exists").
-  for (fs::path p = dir; !p.empty(); p = p.parent_path()) {
-    if (fs::exists(p, ec)) {
-      if (!fs::is_directory(p, ec))
-        throw IoError(where + ": " + (p == dir ? std::string("is a file, not a folder")
-                                                : p.string() + " is a file, not a folder"));
-      break;
-    }
-    if (p == p.parent_path()) break;
+  // Nothing is created here (a refused run leaves nothing behind): the nearest existing
+  // folder on the way must be a folder one can write in.
+  fs::path p = dir.empty() ? fs::path(".") : dir;
+  while (!fs::exists(p, ec)) {
+    const fs::path up = p.has_parent_path() ? p.parent_path() : fs::path(".");
+    if (up == p) break;
+    p = up;
   }
-  fs::create_directories(dir, ec);
-  if (ec) throw IoError(where + ": cannot create the folder: " + ec.message());
-  const fs::path probe = temporaryPathFor(dir / ".write-probe");
+  if (!fs::is_directory(p, ec))
+    throw IoError(where + ": " + (p == dir ? std::string("is a file, not a folder") : p.string() + " is a file, not a folder"));
+  const fs::path probe = temporaryPathFor(p / ".write-probe");
   {
     errno = 0;
     std::ofstream f(probe, std::ios::binary);
-    if (!f) throw IoError(where + ": cannot write there: " + std::strerror(errno ? errno : EACCES));
+    if (!f) throw IoError(where + ": cannot write in " + p.string() + ": " + std::strerror(errno ? errno : EACCES));
   }
   fs::remove(probe, ec);
 }

@@ -28,8 +28,9 @@ std::size_t removeStaleTemporaries(const std::filesystem::path& dir, const std::
 // Convenience: writes bytes atomically.
 void writeFileAtomic(const std::filesystem::path& dest, const std::string& bytes);
 
-// Checks an output folder before a long job starts rather than after it: creates `dir`
-// (and its parents) if needed and writes and removes a probe file there. Throws IoError
+// Checks an output folder before a long job starts rather than after it, creating
+// nothing: the nearest existing folder on the way to `dir` (itself, if it exists) must
+// be a folder where a probe file can be written and removed. Throws IoError
 // "<what> <dir>: <reason>" (a file in the way, no permission, read-only disk).
 void prepareOutputFolder(const std::filesystem::path& dir, const std::string& what);
 // The same for an output file: its folder is prepared, and `file` must not be a folder.
