@@ -30,7 +30,7 @@ def raw_centre(obj_path, cache={}):
 
 
 def matrix(box, centre):
-    # Rotation about +Y by the yaw: x' = c x + s z, z' = -s x + c z (FORMATS.md §1).
+    # Rotation about +Y by the yaw: x' = c x + s z, z' = -s x + c z (docs/formats.md §1).
     c, s = math.cos(box["angle"]), math.sin(box["angle"])
     rot = [[c, 0, s], [0, 1, 0], [-s, 0, c]]
     rc = [sum(rot[r][k] * centre[k] for k in range(3)) for r in range(3)]

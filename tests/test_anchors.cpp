@@ -1,4 +1,4 @@
-// The native anchors format (FORMATS.md §4): round trip and validation errors.
+// The native anchors format (docs/formats.md §4): round trip and validation errors.
 #include <catch2/catch.hpp>
 #include <unistd.h>
 

@@ -1,4 +1,4 @@
-// objects.json of result folders (FORMATS.md §5): round trips and validation.
+// objects.json of result folders (docs/formats.md §5): round trips and validation.
 #include <catch2/catch.hpp>
 
 #include <filesystem>

@@ -1,4 +1,4 @@
-// Upstream anchor adapters (FORMATS.md §4, `generate --anchor-format`): tiny inline samples
+// Upstream anchor adapters (docs/formats.md §4, `generate --anchor-format`): tiny inline samples
 // of each format, written at run time (the .npz with libzip and hand-made .npy bytes).
 #include <unistd.h>
 #include <zip.h>

@@ -66,7 +66,7 @@ bool isAttributionLicence(const std::string& licence) {
 Json readExistingModelInfo(const fs::path& path) {
   if (!fs::exists(path)) return Json::array();
   Json j = readJsonFile(path);
-  if (!j.is_array()) throw FormatError(path.string() + ": expected a JSON list (FORMATS.md §3)");
+  if (!j.is_array()) throw FormatError(path.string() + ": expected a JSON list (docs/formats.md §3)");
   return j;
 }
 

@@ -1,5 +1,5 @@
 // `voxscene generate`: anchors (native or an upstream planner's format) -> one result
-// folder per scene (FORMATS.md §5), sequential anchor-conditioned sampling.
+// folder per scene (docs/formats.md §5), sequential anchor-conditioned sampling.
 #include <iostream>
 #include <set>
 
@@ -25,7 +25,7 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
     GenerateJobOptions job;
   };
   auto o = std::make_shared<Opt>();
-  sub.add_option("--anchors", o->anchors, "Anchors file (FORMATS.md §4; other formats with --anchor-format)")
+  sub.add_option("--anchors", o->anchors, "Anchors file (docs/formats.md §4; other formats with --anchor-format)")
       ->required();
   sub.add_option("--model", o->job.model,
                  "Run folder of `voxscene train-ldm` or a model package (default: the shipped model of each "

@@ -23,7 +23,7 @@ Action setupSolveBoxes(CLI::App& sub, const CommonOptions&) {
     BoxSolverOptions solver;
   };
   auto o = std::make_shared<Opt>();
-  sub.add_option("--anchors", o->anchors, "Anchors file (FORMATS.md §4; other formats with --anchor-format)")
+  sub.add_option("--anchors", o->anchors, "Anchors file (docs/formats.md §4; other formats with --anchor-format)")
       ->required();
   sub.add_option("--out", o->out, "Native anchors file: the same scenes with the boxes moved")->required();
   sub.add_option("--anchor-format", o->format,

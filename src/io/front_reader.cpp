@@ -330,7 +330,7 @@ std::vector<glm::dvec2> floorOutline(const std::vector<const ArchMesh*>& floors)
 
 const std::vector<std::string> kRoomTypes = {"bedroom", "livingroom", "diningroom", "library", "shelf"};
 
-// In shelf scenes the shelf body is fixed geometry (FORMATS.md §3: largeshelf is structure).
+// In shelf scenes the shelf body is fixed geometry (docs/formats.md §3: largeshelf is structure).
 bool isStructureClass(const std::string& room_type, const std::string& cls) {
   return room_type == "shelf" && cls == "largeshelf";
 }

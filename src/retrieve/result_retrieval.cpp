@@ -75,7 +75,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
   if (!fs::exists(objects_path)) throw IoError(objects_path.string() + ": no such file (not a result folder?)");
   Json j = readJsonFile(objects_path);
   const std::string w = objects_path.string();
-  resultSceneFromJson(j, w);  // validation (FORMATS.md §5); the JSON itself is edited below
+  resultSceneFromJson(j, w);  // validation (docs/formats.md §5); the JSON itself is edited below
   if (requireString(j, "format", w) != "voxscene-result")
     throw FormatError(w + ": format is '" + j["format"].get<std::string>() + "', expected voxscene-result");
   const std::string room_type = requireString(j, "room_type", w);

@@ -246,7 +246,7 @@ Json archMesh(const std::string& uid, const std::string& type, const std::vector
 
 Json vec3(const glm::vec3& v) { return Json::array({r6(v.x), r6(v.y), r6(v.z)}); }
 
-// The 3D-FRONT house of one plan (FORMATS.md §2): one room, house frame = room frame +
+// The 3D-FRONT house of one plan (docs/formats.md §2): one room, house frame = room frame +
 // house_offset.
 Json houseJson(const Plan& plan) {
   const glm::vec3 off = plan.house_offset;

@@ -61,7 +61,7 @@ class ModelPool {
   }
 };
 
-// Quarter turns about +Y: k = 0..3 is yaw 0, pi/2, -pi, -pi/2 (FORMATS.md §1).
+// Quarter turns about +Y: k = 0..3 is yaw 0, pi/2, -pi, -pi/2 (docs/formats.md §1).
 float quarterAngle(int k);
 glm::vec2 rotateQuarter(int k, glm::vec2 xz);
 glm::mat4 quarterMatrix(int k);

@@ -1,5 +1,5 @@
 // Converts Sweet Home 3D furniture catalogs (assets/sh3d_catalog.h) into a CAD folder in
-// the 3D-FUTURE layout (FORMATS.md §3), so that retrieval treats them like 3D-FUTURE:
+// the 3D-FUTURE layout (docs/formats.md §3), so that retrieval treats them like 3D-FUTURE:
 //   <out>/model_info.json          JSON list {model_id, super-category, category, style,
 //                                  theme, material, name, creator, license, catalog, source_id}
 //   <out>/<model_id>/raw_model.obj metres, canonical frame (width X, height Y, depth Z,

@@ -1,5 +1,5 @@
 // `voxscene evaluate` as a library call: the paper's geometric metrics over result
-// folders (FORMATS.md §5) whose objects carry a retrieved asset and matrix.
+// folders (docs/formats.md §5) whose objects carry a retrieved asset and matrix.
 //
 // Per scene: the placed objects' CAD meshes (asset.path through matrix, room frame)
 // voxelised as solids at pitch s_e (0.02 m rooms, 0.012 shelves), then

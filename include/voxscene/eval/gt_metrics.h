@@ -1,5 +1,5 @@
 // Metrics against ground truth: each generated object of a result folder is compared
-// with the true object of the same anchor in a ground-truth result folder (FORMATS.md
+// with the true object of the same anchor in a ground-truth result folder (docs/formats.md
 // §5; `voxscene gt-result` makes them), matched by scene_id and then by `index`, the
 // position in the anchor list, which both folders share. A pair whose categories differ
 // is not compared (counted as a mismatch). The paper reports none of these; they are
@@ -51,7 +51,7 @@ namespace voxscene {
 
 // One object as the comparison sees it. Room frame, metres.
 struct ComparedObject {
-  int index = 0;                        // FORMATS.md §5 `index`: position in the anchor list
+  int index = 0;                        // docs/formats.md §5 `index`: position in the anchor list
   std::string category;
   bool placed = true;                   // status "placed"
   std::optional<std::string> model_id;  // generated: the retrieved asset; true: the true model

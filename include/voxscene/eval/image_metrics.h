@@ -1,5 +1,5 @@
 // The statistical metrics of `voxscene evaluate`: Inception features of the top-down
-// semantic renders (FORMATS.md `topdown.png`), FID and KID between two feature sets
+// semantic renders (docs/formats.md `topdown.png`), FID and KID between two feature sets
 // (clean-fid's definitions), and the category KL of ATISS / DiffuScene.
 //
 //   FID = ‖μ_a − μ_b‖² + Tr(Σ_a + Σ_b − 2 (Σ_a Σ_b)^{1/2})          (paper, Appendix)

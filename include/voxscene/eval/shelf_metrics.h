@@ -3,7 +3,7 @@
 // N evaluated objects of a shelf scene and the shelf (largeshelf) structure.
 //
 // Frame: the shelf frame of shelfFrameMatrix(): yaw removed, so the shelf box is
-// axis-aligned, its opening face is z_max (FORMATS.md §1: front faces +Z; synth's shelves
+// axis-aligned, its opening face is z_max (docs/formats.md §1: front faces +Z; synth's shelves
 // are open at +Z), origin below the box centre on y = 0. Heights stay room heights.
 // The box Ω_S spans [−hx, hx] × [cy − hy, cy + hy] × [−hz, hz] there.
 //

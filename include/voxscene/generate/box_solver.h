@@ -3,7 +3,7 @@
 // path as the planners' baseline (`gt-result --anchors`, `retrieve --method size`,
 // `evaluate`), so the two rows differ only by the solver.
 //
-// Units and frames: the room frame of FORMATS.md §1 (metres, +Y up, Box::position the
+// Units and frames: the room frame of docs/formats.md §1 (metres, +Y up, Box::position the
 // centre, Box::size half extents, Box::angle the yaw about +Y). A box's footprint is
 // its oriented rectangle in x/z (half extents size.x, size.z, axes the images of +X and
 // +Z under yawMatrix(angle)); its y range is position.y ± size.y.

@@ -1,5 +1,5 @@
 // `voxscene generate` over an anchors file: many scenes, resume, shards, one result
-// folder per scene (FORMATS.md §5), optionally retrieval in the same run.
+// folder per scene (docs/formats.md §5), optionally retrieval in the same run.
 #pragma once
 
 #include <cstdint>

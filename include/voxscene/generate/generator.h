@@ -89,7 +89,7 @@ class LdmGenerator : public ObjectGenerator {
 // vocabulary, ConfigError when the scene's room type has another vocabulary.
 GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& model, const GenerateOptions& opt);
 
-// Writes objects.json, layout.vdb and topdown.png into `dir` (FORMATS.md §5), through a
+// Writes objects.json, layout.vdb and topdown.png into `dir` (docs/formats.md §5), through a
 // temporary sibling folder renamed into place: a reader never sees half a result, and
 // an existing `dir` is replaced only once the new one is complete.
 void writeGeneratedScene(const GeneratedScene& g, const std::filesystem::path& dir);

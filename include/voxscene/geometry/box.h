@@ -1,4 +1,4 @@
-// Oriented box in the ATISS/DiffuScene convention (FORMATS.md §1): centre, half extents
+// Oriented box in the ATISS/DiffuScene convention (docs/formats.md §1): centre, half extents
 // in the object's canonical axes (width X, height Y, depth Z, front +Z), yaw about +Y.
 // Anchors, ground-truth boxes and generated boxes are all Boxes in the room frame.
 #pragma once
@@ -24,7 +24,7 @@ struct Box {
   float volume() const { return 8.f * size.x * size.y * size.z; }
 };
 
-// Yaw rotation of FORMATS.md §1: x' = cos·x + sin·z, z' = −sin·x + cos·z.
+// Yaw rotation of docs/formats.md §1: x' = cos·x + sin·z, z' = −sin·x + cos·z.
 glm::mat3 yawMatrix(float angle);
 // Wraps to [-pi, pi).
 float wrapAngle(float angle);

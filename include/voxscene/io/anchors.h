@@ -1,6 +1,6 @@
-// The native anchors format (FORMATS.md §4): one JSON file holding one or more scenes,
+// The native anchors format (docs/formats.md §4): one JSON file holding one or more scenes,
 // each with its floor, height, fixed structure and the anchors a_i = {p_i, r_i, s_i, y_i}
-// that `generate` turns into geometry. Everything in the room frame (FORMATS.md §1):
+// that `generate` turns into geometry. Everything in the room frame (docs/formats.md §1):
 // metres, +Y up, box position = centre, size = half extents, angle = yaw in radians.
 #pragma once
 

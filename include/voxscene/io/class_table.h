@@ -1,5 +1,5 @@
 // Per-room-type class vocabularies and the 3D-FUTURE category -> class tables
-// (ATISS, FORMATS.md §3). One JSON file a room type in `configsDir()/classes/`:
+// (ATISS, docs/formats.md §3). One JSON file a room type in `configsDir()/classes/`:
 //   {"room_type": "bedroom", "classes": [ordered vocabulary],
 //    "categories": {"<lower-cased 3D-FUTURE category>": "<class>", ...}}
 #pragma once
@@ -20,7 +20,7 @@ std::filesystem::path configsDir();
 // ("Lounge Chair / Cafe Chair / Office Chair" -> "lounge chair/cafe chair/office chair").
 std::string normaliseCategory(const std::string& category);
 
-// Room-type selection by substring of the lower-cased dataset type (FORMATS.md §2):
+// Room-type selection by substring of the lower-cased dataset type (docs/formats.md §2):
 // bedroom <- "bed", livingroom <- "living", diningroom <- "dining", library <- "library",
 // shelf <- "shelf". "LivingDiningRoom" matches both livingroom and diningroom. Any other
 // `room_type` matches nothing.

@@ -1,4 +1,4 @@
-// 3D-FRONT houses (FORMATS.md §2) -> RoomScenes in the room frame (FORMATS.md §1),
+// 3D-FRONT houses (docs/formats.md §2) -> RoomScenes in the room frame (docs/formats.md §1),
 // with classes from the 3D-FUTURE category through a ClassTable.
 #pragma once
 

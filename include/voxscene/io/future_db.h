@@ -1,4 +1,4 @@
-// A 3D-FUTURE-format CAD folder (FORMATS.md §3): `<root>/model_info.json`, a JSON list
+// A 3D-FUTURE-format CAD folder (docs/formats.md §3): `<root>/model_info.json`, a JSON list
 // of {model_id, super-category, category, style, theme, material} (any value may be
 // null; extra keys such as name, creator, licence are allowed), and one
 // `<root>/<model_id>/raw_model.obj` a model (metres, Y-up, canonical frame).

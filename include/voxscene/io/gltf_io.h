@@ -1,4 +1,4 @@
-// glTF 2.0 scenes: writing binary .glb (scene.glb of FORMATS.md §5) and reading .gltf /
+// glTF 2.0 scenes: writing binary .glb (scene.glb of docs/formats.md §5) and reading .gltf /
 // .glb assets. tinygltf stays inside gltf_io.cpp.
 #pragma once
 

@@ -1,4 +1,4 @@
-// `objects.json` of a result folder (FORMATS.md §5), the output of `generate` and
+// `objects.json` of a result folder (docs/formats.md §5), the output of `generate` and
 // `retrieve`: read with validation, written exactly as the format says. Room frame,
 // metres, +Y up; boxes in the ATISS convention (centre, half extents, yaw).
 #pragma once
@@ -49,7 +49,7 @@ struct ResultObject {
   std::optional<glm::mat4> matrix;    // raw_model.obj vertices -> room frame
 };
 
-// Fixed geometry copied from the anchors (FORMATS.md §4 `structure`): the mesh is
+// Fixed geometry copied from the anchors (docs/formats.md §4 `structure`): the mesh is
 // scaled so that its bounding box has half extents `box.size`, rotated by `box.angle`,
 // centred at `box.position`. `box.category` is the class (e.g. "largeshelf").
 struct ResultStructure {
@@ -76,7 +76,7 @@ struct ResultScene {
 // 4 rows of 4 with last row [0,0,0,1], an asset without a matrix or a matrix without
 // an asset. Unknown keys are ignored (later stages may add their own).
 ResultScene resultSceneFromJson(const Json& j, const std::string& origin);
-// The JSON of FORMATS.md §5 (optional fields written only where present).
+// The JSON of docs/formats.md §5 (optional fields written only where present).
 Json resultSceneToJson(const ResultScene& scene);
 
 // `<folder>/objects.json`, or the file itself when `path` names a .json file.
@@ -103,7 +103,7 @@ ResultFolderCheck inspectResultFolder(const std::filesystem::path& dir, const st
 // An asset or structure mesh path resolved against the folder of objects.json.
 std::filesystem::path resolveResultPath(const std::filesystem::path& objects_json, const std::string& p);
 
-// The matrix that places a raw mesh with bounds `raw` into `box` (FORMATS.md §4):
+// The matrix that places a raw mesh with bounds `raw` into `box` (docs/formats.md §4):
 // translate(position) * yaw(angle) * scale(size / half extent of raw) * translate(-centre of raw).
 // Axes where `raw` is flat keep scale 1.
 glm::mat4 boxFitMatrix(const Aabb& raw, const Box& box);

@@ -1,4 +1,4 @@
-// `scene.glb` of a result folder (FORMATS.md §5): every placed object with a retrieved
+// `scene.glb` of a result folder (docs/formats.md §5): every placed object with a retrieved
 // asset as one node named "<index>_<category>" whose mesh is already in the room frame
 // (identity node transform, MTL colours as base colours), each structure mesh as
 // "structure_<i>", and the floor polygon as "floor" (at y = 0).

@@ -1,5 +1,5 @@
-// Adapters from the anchor shapes upstream layout generators write (FORMATS.md §4,
-// `voxscene generate --anchor-format`) to AnchorScenes in the room frame of FORMATS.md §1
+// Adapters from the anchor shapes upstream layout generators write (docs/formats.md §4,
+// `voxscene generate --anchor-format`) to AnchorScenes in the room frame of docs/formats.md §1
 // (metres, +Y up, box position = centre, size = half extents, angle = yaw in radians).
 //
 // Accepted shapes, by format:

@@ -1,7 +1,7 @@
 // What `voxscene render SCENE` accepts, as RenderScenes:
 //  - a 3D-FRONT house JSON (needs `future` and `room_type`): one scene a room of that type;
-//  - a result folder (FORMATS.md §5) or its objects.json ("format": "voxscene-result");
-//  - an anchors file (FORMATS.md §4, "format": "voxscene-anchors"): one scene each, the
+//  - a result folder (docs/formats.md §5) or its objects.json ("format": "voxscene-result");
+//  - an anchors file (docs/formats.md §4, "format": "voxscene-anchors"): one scene each, the
 //    anchors drawn as their boxes, structure meshes fitted to their boxes;
 //  - a voxel grid: a .vdb of voxel/vdb_io.h (grid.vdb of `voxelize`, layout.vdb of a
 //    result), or a `voxelize` room folder (grid.vdb + objects.json "voxscene-room-grid").

@@ -1,7 +1,7 @@
 // What the renderer draws: triangles in the room frame (metres, +Y up) with a class
 // and a diffuse colour each, plus the floor polygon (drawn by the renderer itself, not
 // as triangles). Builders from a RoomScene (3D-FRONT reader, synth), a result folder
-// (FORMATS.md §5) and an instance grid (voxel cubes).
+// (docs/formats.md §5) and an instance grid (voxel cubes).
 #pragma once
 
 #include <cstdint>

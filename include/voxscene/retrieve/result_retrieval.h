@@ -1,5 +1,5 @@
 // `voxscene retrieve` and `voxscene gt-result` as library calls over result folders
-// (FORMATS.md §5: objects.json + layout.vdb).
+// (docs/formats.md §5: objects.json + layout.vdb).
 //
 // objects.json is validated with io/result_folder.h (before and after) but edited as
 // JSON, not re-serialised from ResultScene, so that keys of other stages (and

@@ -1,5 +1,5 @@
 // One room (or one shelf) as every stage sees it: what `synth` writes and the 3D-FRONT
-// reader returns. Everything is in the room frame (FORMATS.md §1), metres, +Y up.
+// reader returns. Everything is in the room frame (docs/formats.md §1), metres, +Y up.
 #pragma once
 
 #include <memory>

@@ -1,4 +1,4 @@
-// OpenVDB files of the project (FORMATS.md §5 `layout.vdb`, and `voxelize` outputs).
+// OpenVDB files of the project (docs/formats.md §5 `layout.vdb`, and `voxelize` outputs).
 //
 // An instance grid is written as two grids over the lattice indices:
 //  - "instance": Int32, background 0; active where not free (i+1 objects, -1 structure);
