@@ -8,6 +8,7 @@
 #include "cli/command.h"
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/io/class_table.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/render/render_input.h"
 #include "voxscene/render/renderer.h"
@@ -32,7 +33,7 @@ Action setupRender(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--margin", a->margin, "Margin as a fraction of the view extent (default 0.05)")
       ->check(finiteIn(0, 10));
   sub.add_option("--room-type", a->input.room_type, "3D-FRONT input: bedroom|livingroom|diningroom|library|shelf")
-      ->check(CLI::IsMember({"bedroom", "livingroom", "diningroom", "library", "shelf"}));
+      ->check(CLI::IsMember(roomTypes()));
   sub.add_option("--future", a->input.future, "3D-FRONT input: the 3D-FUTURE-format model folder");
   sub.add_option("--room", a->input.room, "3D-FRONT / anchors input: only the room (scene) of this index (default: all)");
   sub.add_option("--palette", a->palette, "Palette JSON (default configs/palette.json)");

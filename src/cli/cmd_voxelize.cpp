@@ -6,6 +6,7 @@
 #include "voxscene/config.h"
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/io/class_table.h"
 #include "voxscene/io/obj_io.h"
 #include "voxscene/util/limits.h"
 #include "voxscene/voxel/room_voxelizer.h"
@@ -24,7 +25,7 @@ Action setupVoxelize(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--front", opt->front, "3D-FRONT house JSON, or a folder of them")->required();
   sub.add_option("--future", opt->future, "3D-FUTURE-format model folder")->required();
   sub.add_option("--room-type", opt->room_type, "bedroom|livingroom|diningroom|library|shelf")
-      ->check(CLI::IsMember({"bedroom", "livingroom", "diningroom", "library", "shelf"}));
+      ->check(CLI::IsMember(roomTypes()));
   sub.add_option("--out", opt->out, "Output folder (one sub-folder per room)")->required();
   sub.add_flag("--overwrite", opt->overwrite, "Redo rooms whose output exists (default: skip them)");
   return [opt, &common] {

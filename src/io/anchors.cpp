@@ -15,8 +15,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kAnchorRoomTypes = {"bedroom", "livingroom", "diningroom", "library", "shelf"};
-
 // Numbers in messages: 2e+06, 0.25, 1e-30 (std::to_string prints 2000000.000000).
 std::string shown(double v) {
   char buf[32];
@@ -95,7 +93,7 @@ void validateAnchorScene(const AnchorScene& s, const std::vector<std::string>* v
   const float max_extent = resourceLimits().max_extent;
   auto tooFar = [&](float v) { return !(std::abs(v) <= max_extent); };
   const std::string limit_hint = " (more than --max-extent " + shown(max_extent) + " m)";
-  if (std::find(kAnchorRoomTypes.begin(), kAnchorRoomTypes.end(), s.room_type) == kAnchorRoomTypes.end())
+  if (!isRoomType(s.room_type))
     throw FormatError(where + ": room_type '" + s.room_type +
                       "' is not one of bedroom, livingroom, diningroom, library, shelf");
   if (!std::isfinite(s.height) || !(s.height > 0.f))
@@ -210,7 +208,7 @@ std::vector<AnchorScene> anchorsFromJson(const Json& j, const std::string& origi
     }
     const std::vector<std::string>* vocab = nullptr;
     if (opt.check_categories &&
-        std::find(kAnchorRoomTypes.begin(), kAnchorRoomTypes.end(), s.room_type) != kAnchorRoomTypes.end()) {
+        isRoomType(s.room_type)) {
       auto it = vocabularies.find(s.room_type);
       if (it == vocabularies.end())
         it = vocabularies.emplace(s.room_type, ClassTable::load(s.room_type).classes()).first;

@@ -8,6 +8,21 @@
 #include "voxscene/io/json_io.h"
 
 namespace voxscene {
+
+const std::vector<std::string>& roomTypes() {
+  static const std::vector<std::string> types = {"bedroom", "livingroom", "diningroom", "library", "shelf"};
+  return types;
+}
+
+bool isRoomType(const std::string& room_type) {
+  return std::find(roomTypes().begin(), roomTypes().end(), room_type) != roomTypes().end();
+}
+
+std::string roomTypeList() {
+  std::string out;
+  for (const auto& t : roomTypes()) out += (out.empty() ? "" : ", ") + t;
+  return out;
+}
 namespace fs = std::filesystem;
 
 fs::path configsDir() {

@@ -15,6 +15,7 @@
 #include "voxscene/error.h"
 #include "voxscene/geometry/box.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/io/class_table.h"
 #include "voxscene/io/json_io.h"
 
 namespace voxscene {
@@ -328,8 +329,6 @@ std::vector<glm::dvec2> floorOutline(const std::vector<const ArchMesh*>& floors)
 
 // ---------------------------------------------------------------------------------
 
-const std::vector<std::string> kRoomTypes = {"bedroom", "livingroom", "diningroom", "library", "shelf"};
-
 // In shelf scenes the shelf body is fixed geometry (docs/formats.md §3: largeshelf is structure).
 bool isStructureClass(const std::string& room_type, const std::string& cls) {
   return room_type == "shelf" && cls == "largeshelf";
@@ -523,7 +522,7 @@ std::vector<RoomScene> readHouse(const fs::path& path, const Json& j, const Futu
 std::vector<RoomScene> readFrontHouse(const fs::path& house_json, const FutureDatabase& db,
                                       const ClassTable& table, const FrontReadOptions& opt,
                                       FrontReadReport* report) {
-  if (std::find(kRoomTypes.begin(), kRoomTypes.end(), opt.room_type) == kRoomTypes.end())
+  if (!isRoomType(opt.room_type))
     throw ConfigError("3D-FRONT reader: room type '" + opt.room_type +
                       "' is not one of bedroom, livingroom, diningroom, library, shelf");
   if (table.roomType() != opt.room_type)

@@ -4,13 +4,13 @@
 #include <set>
 
 #include "voxscene/error.h"
+#include "voxscene/io/class_table.h"
 #include "voxscene/io/safe_name.h"
 
 namespace voxscene {
 namespace fs = std::filesystem;
 namespace {
 
-const std::set<std::string> kRoomTypes = {"bedroom", "livingroom", "diningroom", "library", "shelf"};
 
 std::string requireString(const Json& obj, const std::string& key, const std::string& where) {
   const Json& v = requireKey(obj, key, where);
@@ -89,7 +89,7 @@ void validateBox(const Box& b, const std::string& where) {
 
 // The checks of reading, applied to an in-memory scene before writing it.
 void validateScene(const ResultScene& s, const std::string& origin) {
-  if (!kRoomTypes.count(s.room_type)) throw FormatError(origin + ": room_type: unknown room type '" + s.room_type + "'");
+  if (!isRoomType(s.room_type)) throw FormatError(origin + ": room_type: unknown room type '" + s.room_type + "'");
   if (!(s.voxel_size > 0.f) || !std::isfinite(s.voxel_size))
     throw FormatError(origin + ": voxel_size: must be a positive number");
   if (!(s.height > 0.f) || !std::isfinite(s.height)) throw FormatError(origin + ": height: must be a positive number");
@@ -154,7 +154,7 @@ ResultScene resultSceneFromJson(const Json& j, const std::string& origin) {
   s.scene_id = requireString(j, "scene_id", origin);
   requireSafeName(s.scene_id, origin + ": scene_id");  // later stages name files by it
   s.room_type = requireString(j, "room_type", origin);
-  if (!kRoomTypes.count(s.room_type)) throw FormatError(o + "room_type: unknown room type '" + s.room_type + "'");
+  if (!isRoomType(s.room_type)) throw FormatError(o + "room_type: unknown room type '" + s.room_type + "'");
   s.voxel_size = requireFloatKey(j, "voxel_size", origin);
   s.height = requireFloatKey(j, "height", origin);
   s.floor = floorFromJson(requireKey(j, "floor", origin), o + "floor");

@@ -25,7 +25,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kRoomTypes = {"bedroom", "livingroom", "diningroom", "library", "shelf"};
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -450,9 +449,9 @@ std::string resolveRoomType(const Fields& f, const UpstreamOptions& opt, const s
     const std::optional<std::string> name = textField(f, key, where);
     if (!name) continue;
     const std::string r = lower(*name);
-    if (std::find(kRoomTypes.begin(), kRoomTypes.end(), r) != kRoomTypes.end()) return r;
+    if (isRoomType(r)) return r;
     std::vector<std::string> hits;
-    for (const auto& t : kRoomTypes)
+    for (const auto& t : roomTypes())
       if (roomTypeMatches(*name, t)) hits.push_back(t);
     if (hits.size() == 1) return hits[0];
     throw ConfigError(where + ": " + key + " '" + *name + "' names " +

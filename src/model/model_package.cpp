@@ -12,6 +12,7 @@
 #include "voxscene/blocks/block_shard.h"
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/io/class_table.h"
 #include "voxscene/io/safe_name.h"
 #include "voxscene/model/ldm.h"
 #include "voxscene/model/ldm_sampling.h"
@@ -109,9 +110,8 @@ void verifyModelPackage(const fs::path& dir) {
   if (!ver.is_number_integer() || ver.get<int>() != 1) throw FormatError(where + ": version: expected 1, got " + ver.dump());
   str(requireKey(j, "name", where), "name");
   const ModelPackageInfo info = readModelPackage(dir);
-  static const std::set<std::string> room_types = {"bedroom", "livingroom", "diningroom", "library", "shelf"};
   for (const auto& r : info.room_types)
-    if (!room_types.count(r)) throw FormatError(where + ": room_types: unknown room type '" + r + "'");
+    if (!isRoomType(r)) throw FormatError(where + ": room_types: unknown room type '" + r + "'");
   const Json& names = requireKey(j, "class_names", where);
   if (!names.is_array() || names.empty()) throw FormatError(where + ": class_names: expected a non-empty array");
   std::vector<std::string> class_names;

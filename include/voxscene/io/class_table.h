@@ -16,6 +16,13 @@ namespace voxscene {
 // source tree's `configs/` (VOXSCENE_SOURCE_DIR, defined by CMake).
 std::filesystem::path configsDir();
 
+// Every room type the readers and commands know (docs/formats.md §4), in this order:
+// bedroom, livingroom, diningroom, library, shelf.
+const std::vector<std::string>& roomTypes();
+bool isRoomType(const std::string& room_type);
+// "bedroom, livingroom, diningroom, library, shelf", for messages.
+std::string roomTypeList();
+
 // The form a 3D-FUTURE category is looked up in: trimmed, lower-cased, " / " -> "/"
 // ("Lounge Chair / Cafe Chair / Office Chair" -> "lounge chair/cafe chair/office chair").
 std::string normaliseCategory(const std::string& category);
