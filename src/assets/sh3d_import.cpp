@@ -250,17 +250,10 @@ std::string importPiece(ImportContext& ctx, const Sh3dArchive& archive, const st
 
   // Stage the folder, then rename it into place.
   const fs::path dest = ctx.options.out_dir / model_id;
-  const fs::path staged = temporaryPathFor(dest);
-  fs::create_directories(staged);
-  try {
+  writeFolderAtomically(dest, [&](const fs::path& staged) {
     writeObj(staged / "model.obj", mesh);  // model.obj + model.mtl (mtllib model.mtl)
     fs::rename(staged / "model.obj", staged / "raw_model.obj");
-    replaceFolder(staged, dest);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(staged, ec);
-    throw;
-  }
+  });
 
   Json e;
   e["model_id"] = model_id;

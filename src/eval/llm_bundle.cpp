@@ -236,24 +236,17 @@ fs::path writeLlmBundle(const fs::path& objects_json_or_folder, const fs::path& 
   blocks.camera = cameraBlock(rs, ro);
 
   const fs::path dest = out_root / scene.scene_id;
-  const fs::path staged = temporaryPathFor(dest);
   try {
-    fs::create_directories(staged);
-    writePng(staged / kImageName, img);
-    writeJsonFileAtomic(staged / "shelf.json", blocks.shelf);
-    writeJsonFileAtomic(staged / "contained_objects.json", blocks.objects);
-    writeJsonFileAtomic(staged / "semantic_colors.json", blocks.colors);
-    writeJsonFileAtomic(staged / "camera.json", blocks.camera);
-    writeFileAtomic(staged / "prompt.txt", llmEvaluationPrompt(blocks));
-    replaceFolder(staged, dest);
+    writeFolderAtomically(dest, [&](const fs::path& staged) {
+      writePng(staged / kImageName, img);
+      writeJsonFileAtomic(staged / "shelf.json", blocks.shelf);
+      writeJsonFileAtomic(staged / "contained_objects.json", blocks.objects);
+      writeJsonFileAtomic(staged / "semantic_colors.json", blocks.colors);
+      writeJsonFileAtomic(staged / "camera.json", blocks.camera);
+      writeFileAtomic(staged / "prompt.txt", llmEvaluationPrompt(blocks));
+    });
   } catch (const fs::filesystem_error& e) {
-    std::error_code ec;
-    fs::remove_all(staged, ec);
     throw IoError(dest.string() + ": cannot write the LLM bundle: " + e.what());
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(staged, ec);
-    throw;
   }
   return dest;
 }

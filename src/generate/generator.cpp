@@ -370,22 +370,13 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
 }
 
 void writeGeneratedScene(const GeneratedScene& gs, const fs::path& dir) {
-  const fs::path parent = dir.parent_path().empty() ? fs::path(".") : dir.parent_path();
-  fs::create_directories(parent);
-  const fs::path tmp = temporaryPathFor(dir);
-  fs::create_directories(tmp);
-  try {
+  writeFolderAtomically(dir, [&](const fs::path& tmp) {
     writeResultObjects(tmp / "objects.json", gs.result);
     writeInstanceGridVdb(tmp / "layout.vdb", gs.grid,
                          {{"scene_id", gs.result.scene_id}, {"room_type", gs.result.room_type}});
     RenderOptions ro = defaultRenderOptions();
     writePng(tmp / "topdown.png", renderTop(renderSceneFromGrid(gs.grid), ro));
-    replaceFolder(tmp, dir);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    throw;
-  }
+  });
 }
 
 }  // namespace voxscene

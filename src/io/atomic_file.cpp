@@ -80,6 +80,22 @@ void writeAtomically(const fs::path& dest, const std::function<void(const fs::pa
   }
 }
 
+void writeFolderAtomically(const fs::path& dest, const std::function<void(const fs::path&)>& write) {
+  std::error_code ec;
+  const fs::path parent = dest.has_parent_path() ? dest.parent_path() : fs::path(".");
+  fs::create_directories(parent, ec);
+  if (ec) throw IoError("cannot create directory " + parent.string() + ": " + ec.message());
+  const fs::path staged = temporaryPathFor(dest);
+  try {
+    fs::create_directories(staged);
+    write(staged);
+    replaceFolder(staged, dest);
+  } catch (...) {
+    fs::remove_all(staged, ec);
+    throw;
+  }
+}
+
 void writeFileAtomic(const fs::path& dest, const std::string& bytes) {
   writeAtomically(dest, [&](const fs::path& tmp) {
     errno = 0;

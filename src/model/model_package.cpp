@@ -247,11 +247,8 @@ Json exportModelPackage(const ExportModelOptions& opt) {
   LdmModel ldm(cfg.ldm, LdmShape{bc.size, vq.config().code_dim, objectClassCount(class_names)}, "cpu", 0);
   ldm.load(ldm_ckpt);
 
-  fs::create_directories(opt.out.parent_path().empty() ? fs::path(".") : opt.out.parent_path());
-  const fs::path staged = temporaryPathFor(opt.out);
-  fs::create_directories(staged);
   Json info;
-  try {
+  writeFolderAtomically(opt.out, [&](const fs::path& staged) {
     Json ldm_extra_out = ldm_extra;
     ldm_extra_out["vqvae"] = kPackageVqvae;  // relative to the package
     ldm.saveWeights(staged / kPackageLdm, ldm_extra_out.dump());
@@ -286,12 +283,7 @@ Json exportModelPackage(const ExportModelOptions& opt) {
     info["sha256"] = Json::object();
     for (const char* name : {kPackageLdm, kPackageVqvae, "config.json"}) info["sha256"][name] = sha256File(staged / name);
     writeJsonFileAtomic(staged / kPackageJson, info);
-    replaceFolder(staged, opt.out);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(staged, ec);
-    throw;
-  }
+  });
   return info;
 }
 

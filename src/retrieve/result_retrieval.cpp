@@ -309,18 +309,10 @@ int gtResultFromRoomFolder(const fs::path& room_dir, const fs::path& out, const 
                        {"height", requireKey(s, "height", w)},
                        {"structure", structure},
                        {"objects", objects}};
-  if (!out.parent_path().empty()) fs::create_directories(out.parent_path());
-  const fs::path tmp = temporaryPathFor(out);
-  try {
-    fs::create_directories(tmp);
+  writeFolderAtomically(out, [&](const fs::path& tmp) {
     fs::copy_file(grid, tmp / "layout.vdb");
     writeJsonFileAtomic(tmp / "objects.json", result);
-    replaceFolder(tmp, out);  // the old folder goes only once the new one is in place
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    throw;
-  }
+  });
   return static_cast<int>(objects.size());
 }
 

@@ -53,19 +53,11 @@ Json sidecarJson(const RoomScene& scene, const RoomGrid& rg) {
 
 // Writes the room folder under a temporary name, then renames it into place.
 void writeRoomFolder(const fs::path& dest, const RoomScene& scene, const RoomGrid& rg, const ProjectConfig& cfg) {
-  fs::create_directories(dest.parent_path());
-  const fs::path tmp = temporaryPathFor(dest);
-  try {
-    fs::create_directories(tmp);
+  writeFolderAtomically(dest, [&](const fs::path& tmp) {
     writeInstanceGridVdb(tmp / "grid.vdb", rg.grid, {{"scene_id", scene.scene_id}, {"room_type", scene.room_type}});
     writeJsonFileAtomic(tmp / "objects.json", sidecarJson(scene, rg));
     saveResolvedConfig(cfg, tmp);
-    replaceFolder(tmp, dest);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    throw;
-  }
+  });
 }
 
 }  // namespace

@@ -25,6 +25,12 @@ void replaceFolder(const std::filesystem::path& staged, const std::filesystem::p
 // for `dir / name`, for each of `names` (nothing else is touched). Returns how many.
 std::size_t removeStaleTemporaries(const std::filesystem::path& dir, const std::vector<std::string>& names);
 
+// A whole folder, atomically: `write(staged)` fills a fresh folder beside `dest` (its
+// parents are created), which then replaces `dest` (replaceFolder); the staged folder is
+// removed if `write` throws, and `dest` is then as it was.
+void writeFolderAtomically(const std::filesystem::path& dest,
+                           const std::function<void(const std::filesystem::path& staged)>& write);
+
 // Convenience: writes bytes atomically.
 void writeFileAtomic(const std::filesystem::path& dest, const std::string& bytes);
 
