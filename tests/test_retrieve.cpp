@@ -330,23 +330,40 @@ int runCli(const std::string& args, std::string* output) {
   *output = std::move(r.output);
   return r.code;
 }
+// The tiny 3D-FRONT fixture voxelized into `dir`/rooms, turned into ground-truth result
+// folders in `dir`/res, and its CAD folder indexed into `dir`/tiny.vsidx.
+struct TinyResults {
+  VoxelizeJobOptions vj;
+  fs::path results, index;
+  std::string config = std::string(VOXSCENE_SOURCE_DIR) + "/configs/room_cpu.json";
+};
+
+TinyResults tinyResults(const fs::path& dir) {
+  TinyResults t;
+  const std::string data = VOXSCENE_TEST_DATA;
+  t.vj.front = data + "/front_tiny/house.json";
+  t.vj.future = data + "/front_tiny/future";
+  t.vj.out = dir / "rooms";
+  t.vj.threads = 1;
+  REQUIRE(runVoxelizeJob(t.vj).rooms_written == 1);
+  t.results = dir / "res";
+  t.index = dir / "tiny.vsidx";
+  std::string out;
+  REQUIRE(runCli("gt-result --grid " + t.vj.out.string() + " --out " + t.results.string(), &out) == 0);
+  REQUIRE(runCli("--config " + t.config + " assets index --future " + t.vj.future.string() + " --out " +
+                     t.index.string(),
+                 &out) == 0);
+  return t;
+}
 }  // namespace
 
 TEST_CASE("voxelize -> gt-result -> assets index -> retrieve on the tiny 3D-FRONT fixture", "[retrieve][cli]") {
   ScratchDir tmp("retrieve_cli");
-  const std::string data = VOXSCENE_TEST_DATA;
-  VoxelizeJobOptions vj;
-  vj.front = data + "/front_tiny/house.json";
-  vj.future = data + "/front_tiny/future";
-  vj.out = tmp.path / "rooms";
-  vj.threads = 1;
-  REQUIRE(runVoxelizeJob(vj).rooms_written == 1);
+  const TinyResults tiny = tinyResults(tmp.path);
+  const VoxelizeJobOptions& vj = tiny.vj;
+  const std::string& cfg = tiny.config;
+  const fs::path& index = tiny.index;
   std::string out;
-  const std::string cfg = std::string(VOXSCENE_SOURCE_DIR) + "/configs/room_cpu.json";
-  REQUIRE(runCli("gt-result --grid " + vj.out.string() + " --out " + (tmp.path / "res").string(), &out) == 0);
-  const fs::path index = tmp.path / "tiny.vsidx";
-  REQUIRE(runCli("--config " + cfg + " assets index --future " + vj.future.string() + " --out " + index.string(),
-                 &out) == 0);
   // A missing index: a clear error naming the file, non-zero exit.
   CHECK(runCli("retrieve --result " + (tmp.path / "res").string() + " --index " + (tmp.path / "nope.vsidx").string(),
                &out) != 0);
@@ -444,19 +461,10 @@ TEST_CASE("a class without models takes a related class's model; none related: r
 TEST_CASE("retrieve over many folders finishes the good ones and reports the bad ones, which stay as they were",
           "[retrieve][cli][hardening]") {
   ScratchDir tmp("retrieve_batch");
-  const std::string data = VOXSCENE_TEST_DATA;
-  VoxelizeJobOptions vj;
-  vj.front = data + "/front_tiny/house.json";
-  vj.future = data + "/front_tiny/future";
-  vj.out = tmp.path / "rooms";
-  vj.threads = 1;
-  REQUIRE(runVoxelizeJob(vj).rooms_written == 1);
+  const TinyResults tiny = tinyResults(tmp.path);
+  const std::string& cfg = tiny.config;
+  const fs::path& index = tiny.index;
   std::string out;
-  const std::string cfg = std::string(VOXSCENE_SOURCE_DIR) + "/configs/room_cpu.json";
-  REQUIRE(runCli("gt-result --grid " + vj.out.string() + " --out " + (tmp.path / "res").string(), &out) == 0);
-  const fs::path index = tmp.path / "tiny.vsidx";
-  REQUIRE(runCli("--config " + cfg + " assets index --future " + vj.future.string() + " --out " + index.string(),
-                 &out) == 0);
   // Two copies of the room: "a" broken (it sorts first), "b" good.
   const fs::path room = fs::directory_iterator(tmp.path / "res")->path();
   const fs::path batch = tmp.path / "batch";
