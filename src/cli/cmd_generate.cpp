@@ -5,6 +5,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "cli/anchor_input.h"
 #include "cli/command.h"
 #include "voxscene/generate/generate_job.h"
 #include "voxscene/io/anchors.h"
@@ -16,32 +17,18 @@ namespace voxscene::cli {
 
 Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
   struct Opt {
-    std::filesystem::path anchors;
-    std::string format = "native", order = "largest", shard = "0/1";
-    std::vector<float> room_size;
+    AnchorInputFlags input;
+    std::string order = "largest", shard = "0/1";
     std::filesystem::path split_file;
     std::string split = "test";
-    UpstreamOptions upstream;
     GenerateJobOptions job;
   };
   auto o = std::make_shared<Opt>();
-  sub.add_option("--anchors", o->anchors, "Anchors file (docs/formats.md §4; other formats with --anchor-format)")
-      ->required();
+  addAnchorInputFlags(sub, o->input);
   sub.add_option("--model", o->job.model,
                  "Run folder of `voxscene train-ldm` or a model package (default: the shipped model of each "
                  "scene's room type, data/models)");
   sub.add_option("--out", o->job.out, "Output folder: one result folder per scene")->required();
-  sub.add_option("--anchor-format", o->format,
-                 "native | atiss (= diffuscene: boxes.npz or JSON) | physcene | layoutgpt | m3dlayout");
-  sub.add_option("--room-type", o->upstream.room_type, "Room type of upstream files that name none");
-  sub.add_option("--room-size", o->room_size, "W D: a W x D m rectangular floor centred at the origin, "
-                                               "for upstream scenes without a floor")
-      ->expected(2)
-      ->check(positive(1e5));
-  sub.add_option("--height", o->upstream.height, "Room height (m) for upstream scenes without one")
-      ->check(positive(1e5));
-  sub.add_option("--px-per-metre", o->upstream.px_per_metre, "LayoutGPT: pixels per metre")
-      ->check(positive(1e7));
   sub.add_option("--vqvae", o->job.vqvae, "VQ-VAE run (default: the one the LDM was trained with)");
   sub.add_option("--order", o->order,
                  "Anchor order: largest (default: big objects first, small ones fill around them), given, random");
@@ -75,18 +62,16 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
       ->check(finiteIn(0, 0.5));
   sub.add_flag("--overwrite", o->job.overwrite, "Redo scenes that already have a result folder");
   return [o, &common] {
-    if (o->room_size.size() == 2) {
-      const float w = o->room_size[0] / 2, d = o->room_size[1] / 2;
-      if (!(w > 0 && d > 0)) throw ConfigError("--room-size: both extents must be positive");
-      o->upstream.floor = {{-w, -d}, {w, -d}, {w, d}, {-w, d}};
-    }
-    std::vector<AnchorScene> scenes = readUpstreamAnchors(o->anchors, parseAnchorFormat(o->format), o->upstream);
+    std::vector<AnchorScene> scenes = readAnchorInput(o->input);
     if (!o->split_file.empty()) {
       const nlohmann::json sj = readJsonFile(o->split_file);
       if (!sj.contains(o->split) || !sj[o->split].is_array())
         throw FormatError(o->split_file.string() + ": no split '" + o->split + "' (an array of scene ids)");
       std::set<std::string> keep;
-      for (const auto& id : sj[o->split]) keep.insert(id.get<std::string>());
+      for (const auto& id : sj[o->split]) {
+        if (!id.is_string()) throw FormatError(o->split_file.string() + ": " + o->split + ": expected scene id strings");
+        keep.insert(id.get<std::string>());
+      }
       std::vector<AnchorScene> kept;
       for (auto& s : scenes)
         if (keep.count(s.scene_id)) kept.push_back(std::move(s));

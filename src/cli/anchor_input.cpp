@@ -1,0 +1,30 @@
+#include "cli/anchor_input.h"
+
+#include "cli/command.h"
+
+namespace voxscene::cli {
+
+void addAnchorInputFlags(CLI::App& sub, AnchorInputFlags& f) {
+  sub.add_option("--anchors", f.anchors, "Anchors file (docs/formats.md §4; other formats with --anchor-format)")
+      ->required();
+  sub.add_option("--anchor-format", f.format,
+                 "native | atiss (= diffuscene: boxes.npz or JSON) | physcene | layoutgpt | m3dlayout");
+  sub.add_option("--room-type", f.upstream.room_type, "Room type of upstream files that name none");
+  sub.add_option("--room-size", f.room_size, "W D: a W x D m rectangular floor centred at the origin, "
+                                              "for upstream scenes without a floor")
+      ->expected(2)
+      ->check(positive(1e5));
+  sub.add_option("--height", f.upstream.height, "Room height (m) for upstream scenes without one")
+      ->check(positive(1e5));
+  sub.add_option("--px-per-metre", f.upstream.px_per_metre, "LayoutGPT: pixels per metre")->check(positive(1e7));
+}
+
+std::vector<AnchorScene> readAnchorInput(AnchorInputFlags& f) {
+  if (f.room_size.size() == 2) {
+    const float w = f.room_size[0] / 2, d = f.room_size[1] / 2;
+    f.upstream.floor = {{-w, -d}, {w, -d}, {w, d}, {-w, d}};
+  }
+  return readUpstreamAnchors(f.anchors, parseAnchorFormat(f.format), f.upstream);
+}
+
+}  // namespace voxscene::cli

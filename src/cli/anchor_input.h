@@ -1,0 +1,29 @@
+// The flags of an anchors input in any planner's format, shared by the commands that
+// read one (generate, solve-boxes): --anchors, --anchor-format, and the room a file may
+// leave out (--room-type, --room-size, --height, --px-per-metre).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "voxscene/io/anchors.h"
+#include "voxscene/io/upstream_anchors.h"
+
+namespace voxscene::cli {
+
+struct AnchorInputFlags {
+  std::filesystem::path anchors;
+  std::string format = "native";
+  std::vector<float> room_size;  // W D, metres
+  UpstreamOptions upstream;
+};
+
+void addAnchorInputFlags(CLI::App& sub, AnchorInputFlags& flags);
+
+// The scenes of --anchors, validated (io/upstream_anchors.h).
+std::vector<AnchorScene> readAnchorInput(AnchorInputFlags& flags);
+
+}  // namespace voxscene::cli
