@@ -13,6 +13,13 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
+# The fuzz build (fuzz/, scripts/fuzz.sh) is a separate clang build of the readers only.
+option(VOXSCENE_FUZZ "Build only the libFuzzer targets of the readers (clang; fuzz/)" OFF)
+if(VOXSCENE_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
 # Order matters: TBB before OpenVDB; OpenVDB ships only a Find module.
 find_package(Torch REQUIRED)
 find_package(TBB CONFIG REQUIRED COMPONENTS tbb)
