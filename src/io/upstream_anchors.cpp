@@ -309,6 +309,24 @@ Array parseNpy(const std::string& bytes, const std::string& where) {
   return a;
 }
 
+// An entry's sizes are the zip directory's word, and a damaged one can claim gigabytes
+// from a few bytes: refuse a size the archive cannot hold before allocating it. numpy
+// writes entries stored (np.savez: size = compressed size) or deflated
+// (np.savez_compressed: at most 1032:1).
+void checkEntrySize(const zip_stat_t& st, std::uintmax_t archive_bytes, const std::string& where) {
+  if (!(st.valid & ZIP_STAT_COMP_SIZE) || !(st.valid & ZIP_STAT_COMP_METHOD))
+    throw FormatError(where + ": the zip directory gives no compressed size or method");
+  if (st.comp_method != ZIP_CM_STORE && st.comp_method != ZIP_CM_DEFLATE)
+    throw FormatError(where + ": compression method " + std::to_string(st.comp_method) +
+                      " is not supported (numpy writes entries stored or deflated)");
+  const zip_uint64_t most = st.comp_method == ZIP_CM_STORE ? st.comp_size : st.comp_size * 1032 + 1032;
+  if (st.comp_size > archive_bytes || st.size > most)
+    throw FormatError(where + ": corrupt zip: the directory claims " + std::to_string(st.size) + " bytes from " +
+                      std::to_string(st.comp_size) + " compressed (" +
+                      (st.comp_method == ZIP_CM_STORE ? "stored" : "deflated") + ") in a " +
+                      std::to_string(archive_bytes) + "-byte file");
+}
+
 // The scene keys of a .npz (a zip of "<key>.npy" entries).
 Fields readNpz(const fs::path& path) {
   const std::string origin = path.string();
@@ -326,6 +344,9 @@ Fields readNpz(const fs::path& path) {
     ~Closer() { zip_discard(z); }
   } closer{z};
 
+  std::error_code ec;
+  const std::uintmax_t archive_bytes = fs::file_size(path, ec);
+  if (ec) throw IoError(origin + ": cannot read: " + ec.message());
   Fields f;
   for (const std::string& key : kSceneKeys) {
     const std::string entry = key + ".npy";
@@ -337,6 +358,7 @@ Fields readNpz(const fs::path& path) {
     if (zip_stat_index(z, static_cast<zip_uint64_t>(index), 0, &st) != 0 || !(st.valid & ZIP_STAT_SIZE))
       throw FormatError(where + ": cannot stat the zip entry: " + zip_strerror(z));
     if (st.size > (zip_uint64_t(1) << 32)) throw FormatError(where + ": entry too large");
+    checkEntrySize(st, archive_bytes, where);
     zip_file_t* zf = zip_fopen_index(z, static_cast<zip_uint64_t>(index), 0);
     if (!zf) throw FormatError(where + ": cannot open the zip entry: " + zip_strerror(z));
     std::string bytes(static_cast<std::size_t>(st.size), '\0');
