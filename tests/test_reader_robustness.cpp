@@ -13,6 +13,9 @@
 #include "test_scratch.h"
 #include "test_zip.h"
 #include "voxscene/error.h"
+#include "voxscene/io/anchors.h"
+#include "voxscene/io/json_io.h"
+#include "voxscene/io/result_folder.h"
 #include "voxscene/io/upstream_anchors.h"
 
 using namespace voxscene;
@@ -55,4 +58,31 @@ TEST_CASE("fuzz: an .npz entry claiming 1.5 GB in a tiny file is refused before 
   CHECK_THROWS_AS(readUpstreamAnchors(npz, AnchorFormat::kAtiss), FormatError);
   CHECK_THROWS_WITH(readUpstreamAnchors(npz, AnchorFormat::kAtiss),
                     Catch::Contains("boxes.npz:translations.npy") && Catch::Contains("claims 1500000000 bytes"));
+}
+
+TEST_CASE("fuzz: JSON nested 200000 levels deep is refused, not a stack overflow", "[anchors][result][io]") {
+  // Crafted for fuzz_anchors / fuzz_result (inputs past libFuzzer's 4 KB): a 400 KB list
+  // of lists overflowed the stack in the array reader and in nlohmann's dump of the
+  // value for the error message.
+  ScratchDir dir("robust_json_depth");
+  const std::string deep = std::string(200000, '[') + std::string(200000, ']');
+  const fs::path upstream = dir.path / "atiss.json";
+  writeBytes(upstream, R"({"room_type": "bedroom", "translations": )" + deep + "}");
+  CHECK_THROWS_WITH(readUpstreamAnchors(upstream, AnchorFormat::kAtiss),
+                    Catch::Contains("atiss.json") && Catch::Contains("nested deeper than 64 levels"));
+  const fs::path native = dir.path / "anchors.json";
+  writeBytes(native, R"({"format": "voxscene-anchors", "version": 1, "scenes": [{"scene_id": "a", "room_type": )"
+                     R"("bedroom", "objects": [{"category": "double_bed", "position": )" + deep + "}]}]}");
+  CHECK_THROWS_AS(readAnchors(native), FormatError);
+  CHECK_THROWS_WITH(readAnchors(native), Catch::Contains("anchors.json") && Catch::Contains("nested deeper"));
+  fs::create_directories(dir.path / "scene");
+  writeBytes(dir.path / "scene" / "objects.json", R"({"format": "voxscene-result", "floor": )" + deep + "}");
+  CHECK_THROWS_WITH(readResultObjects(dir.path / "scene"),
+                    Catch::Contains("objects.json") && Catch::Contains("nested deeper"));
+}
+
+TEST_CASE("fuzz: JSON as deep as the formats need still parses", "[io]") {
+  const std::string ok = std::string(64, '[') + std::string(64, ']');
+  CHECK(parseJson(ok, "ok.json").is_array());
+  CHECK_THROWS_AS(parseJson("[" + ok + "]", "deep.json"), FormatError);
 }

@@ -23,9 +23,18 @@ std::string positionOf(const std::string& text, std::size_t byte) {
 }
 }  // namespace
 
+// No voxscene file nests lists or objects more than a few levels; far deeper input
+// (a few hundred KB of '[') overflows the stack in anything that recurses over it
+// (nlohmann's dump for error messages, the array readers), so it is refused here.
+constexpr int kMaxJsonDepth = 64;
+
 Json parseJson(const std::string& text, const std::string& origin) {
   try {
-    return Json::parse(text);
+    return Json::parse(text, [&](int depth, Json::parse_event_t, Json&) {
+      if (depth >= kMaxJsonDepth)  // depth counts from 0 at the outermost value
+        throw FormatError(origin + ": JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+      return true;
+    });
   } catch (const Json::parse_error& e) {
     throw FormatError(origin + ": malformed JSON at " + positionOf(text, e.byte ? e.byte - 1 : 0) +
                       " (byte " + std::to_string(e.byte) + "): " + e.what());
