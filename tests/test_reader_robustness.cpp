@@ -10,6 +10,7 @@
 #include <fstream>
 #include <string>
 
+#include "test_npy.h"
 #include "test_scratch.h"
 #include "test_zip.h"
 #include "voxscene/error.h"
@@ -85,4 +86,22 @@ TEST_CASE("fuzz: JSON as deep as the formats need still parses", "[io]") {
   const std::string ok = std::string(64, '[') + std::string(64, ']');
   CHECK(parseJson(ok, "ok.json").is_array());
   CHECK_THROWS_AS(parseJson("[" + ok + "]", "deep.json"), FormatError);
+}
+
+TEST_CASE("fuzz: .npy shapes whose product overflows, or an empty batch of 2^40 scenes, are refused", "[anchors][io]") {
+  // Crafted for fuzz_npy: shape (2^40, 2^40, 2^24) multiplied to 0 elements, passed the
+  // data-length check, and its batch of 2^40 scenes was allocated (48 TiB). An honest
+  // empty (2^40, 0, 3) takes a few bytes too.
+  ScratchDir dir("robust_npy_shape");
+  const std::vector<double> none;
+  const fs::path wrap = dir.path / "wrap.npz";
+  testzip::writeZip(wrap, {{"translations.npy", testnpy::npy("<f8", {1ull << 40, 1ull << 40, 1ull << 24}, none)}});
+  CHECK_THROWS_WITH(readUpstreamAnchors(wrap, AnchorFormat::kAtiss),
+                    Catch::Contains("wrap.npz:translations.npy") && Catch::Contains("shorter than its header's shape"));
+  const fs::path empty = dir.path / "empty_batch.npz";
+  testzip::writeZip(empty, {{"translations.npy", testnpy::npy("<f8", {1ull << 40, 0, 3}, none)},
+                            {"sizes.npy", testnpy::npy("<f8", {1ull << 40, 0, 3}, none)}});
+  CHECK_THROWS_WITH(readUpstreamAnchors(empty, AnchorFormat::kAtiss),
+                    Catch::Contains("empty_batch.npz") && Catch::Contains("translations has shape [1099511627776,0,3]") &&
+                        Catch::Contains("without a single slot"));
 }

@@ -266,10 +266,15 @@ Array parseNpy(const std::string& bytes, const std::string& where) {
 
   Array a;
   a.shape = h.shape;
-  std::size_t n = 1;
-  for (std::size_t s : h.shape) n *= s;
+  // The element count, checked against the items the data holds as it is multiplied:
+  // dimensions of up to 2^40 each overflow a plain product (to 0, passing the check).
   const std::size_t item_bytes = kind == 'U' ? 4 * item : item;
-  if (bytes.size() - data_start < n * item_bytes)
+  const std::size_t capacity = (bytes.size() - data_start) / item_bytes;
+  const bool has_zero = std::find(h.shape.begin(), h.shape.end(), std::size_t(0)) != h.shape.end();
+  std::size_t n = has_zero ? 0 : 1;
+  for (std::size_t s : h.shape)
+    if (!has_zero) n = n > capacity / s ? capacity + 1 : n * s;  // capacity + 1: more than the data holds
+  if (n > capacity)
     throw FormatError(where + ": .npy data is shorter than its header's shape " + a.shapeString() + " of " + d);
   const unsigned char* p = b + data_start;
   if (kind == 'U') {
@@ -847,6 +852,11 @@ std::vector<Fields> splitBatch(const Fields& f, const std::string& where) {
   auto t = f.find("translations");
   if (t == f.end() || t->second.rank() != 3) return {f};
   const std::size_t b = t->second.shape[0];
+  // A batch costs a scene per row: bound it by the data. An empty [B,0,3] (a few bytes
+  // in a .npy, whatever B) would otherwise make B scenes of nothing.
+  if (b > 0 && t->second.count() == 0)
+    throw FormatError(where + ": translations has shape " + t->second.shapeString() +
+                      ": a batch of scenes without a single slot");
   std::vector<Fields> out(b);
   for (const auto& [key, a] : f) {
     if (!kSlotKeys.count(key)) {
