@@ -105,3 +105,15 @@ TEST_CASE("fuzz: .npy shapes whose product overflows, or an empty batch of 2^40 
                     Catch::Contains("empty_batch.npz") && Catch::Contains("translations has shape [1099511627776,0,3]") &&
                         Catch::Contains("without a single slot"));
 }
+
+TEST_CASE("fuzz: a .npy dtype with a 20-digit item size is an unsupported dtype", "[anchors][io]") {
+  // Crafted for fuzz_npy: '<U99999999999999999999' made std::stoul throw out_of_range,
+  // which reached main as an internal error.
+  ScratchDir dir("robust_npy_dtype");
+  const fs::path npz = dir.path / "dtype.npz";
+  const std::vector<std::uint32_t> text = {'a', 0};
+  testzip::writeZip(npz, {{"translations.npy", testnpy::npy("<U99999999999999999999", {1}, text)}});
+  CHECK_THROWS_AS(readUpstreamAnchors(npz, AnchorFormat::kAtiss), FormatError);
+  CHECK_THROWS_WITH(readUpstreamAnchors(npz, AnchorFormat::kAtiss),
+                    Catch::Contains("dtype.npz:translations.npy") && Catch::Contains("unsupported dtype '<U99999999999999999999'"));
+}

@@ -258,6 +258,9 @@ Array parseNpy(const std::string& bytes, const std::string& where) {
   if (size_text.empty() || !std::all_of(size_text.begin(), size_text.end(),
                                         [](char c) { return std::isdigit(static_cast<unsigned char>(c)); }))
     throw FormatError(where + ": unsupported dtype '" + d + "'");
+  // Six digits: a string of a million characters is already no class name (and stoul
+  // would throw out_of_range past 20).
+  if (size_text.size() > 6) throw FormatError(where + ": unsupported dtype '" + d + "' (item size too large)");
   const std::size_t item = static_cast<std::size_t>(std::stoul(size_text));
   const bool known = (kind == 'f' && (item == 2 || item == 4 || item == 8)) ||
                      ((kind == 'i' || kind == 'u') && (item == 1 || item == 2 || item == 4 || item == 8)) ||
