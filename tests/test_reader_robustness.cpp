@@ -8,16 +8,20 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 
 #include "test_npy.h"
 #include "test_scratch.h"
 #include "test_zip.h"
 #include "voxscene/error.h"
+#include "voxscene/config.h"
 #include "voxscene/io/anchors.h"
+#include "voxscene/io/future_db.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/result_folder.h"
 #include "voxscene/io/upstream_anchors.h"
+#include "voxscene/retrieve/asset_index.h"
 
 using namespace voxscene;
 namespace fs = std::filesystem;
@@ -44,6 +48,20 @@ void patchCentralDirectorySize(std::string& zip, const std::string& entry, std::
     }
   }
   FAIL("no central directory record for " << entry);
+}
+
+// Rewrites the JSON header of a saved asset index (magic, uint64 length, header, grids).
+void editIndexHeader(const fs::path& file, const std::function<void(Json&)>& edit) {
+  const std::string bytes = readBytes(file);
+  std::uint64_t n = 0;
+  std::memcpy(&n, bytes.data() + 8, 8);
+  Json h = Json::parse(bytes.substr(16, n));
+  edit(h);
+  const std::string text = h.dump();
+  const std::uint64_t len = text.size();
+  std::string out = bytes.substr(0, 8);
+  out.append(reinterpret_cast<const char*>(&len), 8);
+  writeBytes(file, out + text + bytes.substr(16 + n));
 }
 
 }  // namespace
@@ -116,4 +134,29 @@ TEST_CASE("fuzz: a .npy dtype with a 20-digit item size is an unsupported dtype"
   CHECK_THROWS_AS(readUpstreamAnchors(npz, AnchorFormat::kAtiss), FormatError);
   CHECK_THROWS_WITH(readUpstreamAnchors(npz, AnchorFormat::kAtiss),
                     Catch::Contains("dtype.npz:translations.npy") && Catch::Contains("unsupported dtype '<U99999999999999999999'"));
+}
+
+TEST_CASE("fuzz: asset index header fields of the wrong type are refused naming the field", "[retrieve][io]") {
+  // Crafted for fuzz_asset_index: a string resolution, a numeric model_id or class, and
+  // a models value that is no list threw nlohmann type_errors (internal errors naming
+  // neither the file nor the field); a resolution of 1e300 was undefined behaviour.
+  ScratchDir dir("robust_index_header");
+  ProjectConfig cfg;
+  cfg.retrieve.asset_resolution = 4;
+  const AssetIndex built = AssetIndex::build(FutureDatabase::open(fs::path(VOXSCENE_TEST_DATA) / "front_tiny" / "future"), cfg, 1);
+  REQUIRE(!built.assets().empty());
+  const fs::path file = dir.path / "assets.vsidx";
+  const auto refused = [&](const std::function<void(Json&)>& edit, const std::string& field) {
+    built.save(file);
+    REQUIRE_NOTHROW(AssetIndex::load(file, cfg));
+    editIndexHeader(file, edit);
+    CHECK_THROWS_AS(AssetIndex::load(file, cfg), FormatError);
+    CHECK_THROWS_WITH(AssetIndex::load(file, cfg), Catch::Contains("assets.vsidx") && Catch::Contains(field));
+  };
+  refused([](Json& h) { h["resolution"] = "4"; }, "'resolution' must be an integer");
+  refused([](Json& h) { h["resolution"] = 1e300; }, "'resolution' must be an integer");
+  refused([](Json& h) { h["models"] = "abc"; }, "'models' must be a list");
+  refused([](Json& h) { h["models"][0]["model_id"] = 5; }, "models[0]: 'model_id' must be a string");
+  refused([](Json& h) { h["models"][0]["classes"] = Json{{"bedroom", 1}}; }, "models[0].classes.bedroom");
+  refused([](Json& h) { h["models"][0]["classes"] = Json::array(); }, "models[0].classes: expected {room_type: class}");
 }

@@ -199,17 +199,23 @@ AssetIndex AssetIndex::load(const fs::path& path, const ProjectConfig& cfg) {
   std::memcpy(&n, bytes.data() + 8, 8);
   if (n > bytes.size() - 16) throw FormatError(where + ": truncated header");
   const Json h = parseJson(bytes.substr(16, n), where);
-  const auto str = [&](const char* key) {
-    const Json& v = requireKey(h, key, where);
-    if (!v.is_string()) throw FormatError(where + ": '" + key + "' must be a string");
+  // Typed reads: nlohmann's get<> on a value of another type throws its own type_error,
+  // which names neither the file nor the field.
+  const auto str = [](const Json& obj, const char* key, const std::string& w) {
+    const Json& v = requireKey(obj, key, w);
+    if (!v.is_string()) throw FormatError(w + ": '" + key + "' must be a string, got " + v.dump());
     return v.get<std::string>();
   };
-  if (str("format") != "voxscene-asset-index") throw FormatError(where + ": format is not voxscene-asset-index");
+  if (str(h, "format", where) != "voxscene-asset-index")
+    throw FormatError(where + ": format is not voxscene-asset-index");
   AssetIndex idx;
-  idx.resolution_ = requireKey(h, "resolution", where).get<int>();
-  idx.key_ = str("key");
-  idx.future_root_ = str("future_root");
-  idx.model_info_hash_ = str("model_info_hash");
+  const Json& res = requireKey(h, "resolution", where);
+  if (!res.is_number_integer() || res.get<long long>() < 1 || res.get<long long>() > 147)
+    throw FormatError(where + ": 'resolution' must be an integer in [1, 147], got " + res.dump());
+  idx.resolution_ = res.get<int>();
+  idx.key_ = str(h, "key", where);
+  idx.future_root_ = str(h, "future_root", where);
+  idx.model_info_hash_ = str(h, "model_info_hash", where);
 
   // Staleness: config, then the CAD folder.
   if (idx.key_ != assetIndexKey(cfg) || idx.resolution_ != cfg.retrieve.asset_resolution)
@@ -224,6 +230,7 @@ AssetIndex AssetIndex::load(const fs::path& path, const ProjectConfig& cfg) {
     throw ConfigError(where + ": stale, " + info.string() + " changed since the index was built; rebuild it");
 
   const Json& models = requireKey(h, "models", where);
+  if (!models.is_array()) throw FormatError(where + ": 'models' must be a list");
   const std::size_t cells = static_cast<std::size_t>(idx.resolution_) * idx.resolution_ * idx.resolution_;
   if (bytes.size() != 16 + n + models.size() * cells * 2)
     throw FormatError(where + ": truncated (" + std::to_string(bytes.size()) + " bytes, expected " +
@@ -234,9 +241,15 @@ AssetIndex AssetIndex::load(const fs::path& path, const ProjectConfig& cfg) {
     const Json& m = models[i];
     const std::string w = where + ": models[" + std::to_string(i) + "]";
     IndexedAsset a;
-    a.model_id = requireKey(m, "model_id", w).get<std::string>();
-    a.category = requireKey(m, "category", w).get<std::string>();
-    a.classes = requireKey(m, "classes", w).get<std::map<std::string, std::string>>();
+    a.model_id = str(m, "model_id", w);
+    a.category = str(m, "category", w);
+    const Json& classes = requireKey(m, "classes", w);
+    if (!classes.is_object()) throw FormatError(w + ".classes: expected {room_type: class}, got " + classes.dump());
+    for (auto c = classes.begin(); c != classes.end(); ++c) {
+      if (!c.value().is_string())
+        throw FormatError(w + ".classes." + c.key() + ": expected a class name, got " + c.value().dump());
+      a.classes[c.key()] = c.value().get<std::string>();
+    }
     a.centre = requireVec3(requireKey(m, "centre", w), w + ".centre");
     a.half_size = requireVec3(requireKey(m, "half_size", w), w + ".half_size");
     a.obj_path = idx.future_root_ / a.model_id / "raw_model.obj";
