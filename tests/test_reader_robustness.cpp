@@ -19,6 +19,7 @@
 #include "voxscene/io/anchors.h"
 #include "voxscene/io/future_db.h"
 #include "voxscene/io/json_io.h"
+#include "voxscene/io/obj_io.h"
 #include "voxscene/io/result_folder.h"
 #include "voxscene/io/upstream_anchors.h"
 #include "voxscene/retrieve/asset_index.h"
@@ -159,4 +160,23 @@ TEST_CASE("fuzz: asset index header fields of the wrong type are refused naming 
   refused([](Json& h) { h["models"][0]["model_id"] = 5; }, "models[0]: 'model_id' must be a string");
   refused([](Json& h) { h["models"][0]["classes"] = Json{{"bedroom", 1}}; }, "models[0].classes.bedroom");
   refused([](Json& h) { h["models"][0]["classes"] = Json::array(); }, "models[0].classes: expected {room_type: class}");
+}
+
+TEST_CASE("fuzz: an OBJ whose mtllib names a device is refused, not read forever", "[io]") {
+  // Crafted for fuzz_obj: tinyobjloader joined "../../dev/zero" to the OBJ's folder and
+  // read /dev/zero to the end (a hang, memory without bound).
+  ScratchDir dir("robust_obj_mtllib");
+  const std::string up = [&] {
+    std::string u;
+    for (auto p = dir.path; p != p.root_path(); p = p.parent_path()) u += "../";
+    return u;
+  }();
+  const fs::path obj = dir.path / "raw_model.obj";
+  writeBytes(obj, "mtllib model.mtl " + up + "dev/zero\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  CHECK_THROWS_AS(readObj(obj), FormatError);
+  CHECK_THROWS_WITH(readObj(obj), Catch::Contains("raw_model.obj: line 1: mtllib '" + up + "dev/zero'") &&
+                                      Catch::Contains("not a regular file"));
+  // A missing MTL stays a warning, as before.
+  writeBytes(obj, "mtllib model.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  CHECK(readObj(obj).triangles.size() == 1);
 }

@@ -16,8 +16,7 @@ namespace fs = std::filesystem;
 
 namespace {
 // tinyobjloader reads a "nan" coordinate as 0, silently: find such vertex lines first.
-void rejectNanVertices(const fs::path& path) {
-  const std::string text = readFileBytes(path);
+void rejectNanVertices(const fs::path& path, const std::string& text) {
   std::size_t line = 1;
   for (std::size_t i = 0; i < text.size(); ++i) {
     if (text[i] == '\n') {
@@ -34,11 +33,33 @@ void rejectNanVertices(const fs::path& path) {
     }
   }
 }
+// tinyobjloader opens every file an `mtllib` line names, joined to the OBJ's folder,
+// and reads it to the end: "mtllib ../../../dev/zero" (or a FIFO) never ends. Only a
+// regular file (or none: a missing MTL is a warning) may be named.
+void rejectSpecialMaterialFiles(const fs::path& path, const std::string& text) {
+  std::istringstream lines(text);
+  std::string l;
+  for (std::size_t line = 1; std::getline(lines, l); ++line) {
+    std::istringstream words(l);
+    std::string word;
+    if (!(words >> word) || word != "mtllib") continue;
+    while (words >> word) {
+      const fs::path mtl = path.parent_path() / word;
+      std::error_code ec;
+      const fs::file_status st = fs::status(mtl, ec);
+      if (!ec && fs::exists(st) && !fs::is_regular_file(st))
+        throw FormatError(path.string() + ": line " + std::to_string(line) + ": mtllib '" + word +
+                          "' is not a regular file");
+    }
+  }
+}
 }  // namespace
 
 Mesh readObj(const fs::path& path, ObjReadReport* report) {
   if (!fs::is_regular_file(path)) throw IoError("mesh not found: " + path.string());
-  rejectNanVertices(path);
+  const std::string text = readFileBytes(path);
+  rejectNanVertices(path, text);
+  rejectSpecialMaterialFiles(path, text);
   tinyobj::ObjReaderConfig cfg;
   cfg.triangulate = true;
   cfg.vertex_color = false;
