@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian package voxscene needs, then configures and builds it in
 # build/ (Release, ccache, Ninja). Idempotent: a second run only rebuilds what changed.
+# clang-14, its sanitizer runtimes and llvm-14 (llvm-symbolizer, for readable reports)
+# are for the reader fuzzers, scripts/fuzz.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -13,6 +15,7 @@ PACKAGES=(
   libopenimageio-dev openimageio-tools libopencv-core-dev
   nlohmann-json3-dev catch2 libcli11-dev libspdlog-dev libzip-dev
   sweethome3d-furniture
+  clang-14 libclang-rt-14-dev llvm-14
 )
 
 missing=()
