@@ -4,6 +4,7 @@
 // fail; each reader must refuse them with a voxscene::Error naming the file and field.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -14,8 +15,9 @@
 #include "test_npy.h"
 #include "test_scratch.h"
 #include "test_zip.h"
-#include "voxscene/error.h"
 #include "voxscene/config.h"
+#include "voxscene/error.h"
+#include "voxscene/geometry/polygon.h"
 #include "voxscene/io/anchors.h"
 #include "voxscene/io/future_db.h"
 #include "voxscene/io/json_io.h"
@@ -179,4 +181,32 @@ TEST_CASE("fuzz: an OBJ whose mtllib names a device is refused, not read forever
   // A missing MTL stays a warning, as before.
   writeBytes(obj, "mtllib model.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   CHECK(readObj(obj).triangles.size() == 1);
+}
+
+TEST_CASE("fuzz: a floor of more than 10000 vertices is refused before the O(n^2) simplicity test", "[anchors][result][io]") {
+  // Crafted for fuzz_anchors: a 2 MB file with a 50 000-vertex floor kept the reader busy
+  // for minutes in isSimplePolygon.
+  ScratchDir dir("robust_floor_size");
+  Json floor = Json::array();
+  const std::size_t n = kMaxFloorVertices + 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = 2.0 * M_PI * static_cast<double>(i) / static_cast<double>(n);
+    floor.push_back({3.0 * std::cos(a), 3.0 * std::sin(a)});
+  }
+  const fs::path anchors = dir.path / "anchors.json";
+  writeBytes(anchors, Json{{"format", "voxscene-anchors"},
+                           {"version", 1},
+                           {"scenes", {{{"scene_id", "round"}, {"room_type", "bedroom"}, {"floor", floor}}}}}
+                          .dump());
+  CHECK_THROWS_AS(readAnchors(anchors), FormatError);
+  CHECK_THROWS_WITH(readAnchors(anchors), Catch::Contains("anchors.json: scene 'round'") &&
+                                              Catch::Contains("floor has 10001 vertices, more than the 10000"));
+  fs::create_directories(dir.path / "round");
+  writeBytes(dir.path / "round" / "objects.json",
+             Json{{"format", "voxscene-result"}, {"version", 1}, {"scene_id", "round"}, {"room_type", "bedroom"},
+                  {"voxel_size", 0.075}, {"height", 2.6}, {"floor", floor}, {"structure", Json::array()},
+                  {"objects", Json::array()}}
+                 .dump());
+  CHECK_THROWS_WITH(readResultObjects(dir.path / "round"),
+                    Catch::Contains("objects.json: floor: 10001 vertices, more than the 10000"));
 }

@@ -89,6 +89,9 @@ void validateAnchorScene(const AnchorScene& s, const std::vector<std::string>* v
   for (std::size_t i = 0; i < s.floor.size(); ++i)
     if (!std::isfinite(s.floor[i].x) || !std::isfinite(s.floor[i].y))
       throw FormatError(where + ": floor[" + std::to_string(i) + "] is not finite");
+  if (s.floor.size() > kMaxFloorVertices)
+    throw FormatError(where + ": floor has " + std::to_string(s.floor.size()) + " vertices, more than the " +
+                      std::to_string(kMaxFloorVertices) + " a room floor may have");
   if (!s.floor.empty() && (s.floor.size() < 3 || !isSimplePolygon(s.floor)))
     throw FormatError(where + ": floor is not a simple polygon (" + std::to_string(s.floor.size()) + " vertices)");
   auto known = [&](const std::string& cls) {

@@ -74,6 +74,9 @@ void validateFloor(const Polygon2& floor, const std::string& room_type, const st
   if (floor.empty() && room_type == "shelf") return;
   if (floor.size() < 3)
     throw FormatError(where + ": a floor needs at least 3 vertices, got " + std::to_string(floor.size()));
+  if (floor.size() > kMaxFloorVertices)
+    throw FormatError(where + ": " + std::to_string(floor.size()) + " vertices, more than the " +
+                      std::to_string(kMaxFloorVertices) + " a room floor may have");
   if (!isSimplePolygon(floor)) throw FormatError(where + ": the floor polygon is not simple");
 }
 

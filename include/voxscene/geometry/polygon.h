@@ -1,6 +1,7 @@
 // Simple polygons in the floor plane, as [x, z] pairs (room frame, metres).
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -19,6 +20,10 @@ bool pointInPolygon(const Polygon2& poly, const glm::vec2& p);
 float distanceToPolygonBoundary(const Polygon2& poly, const glm::vec2& p);
 // True when no two non-adjacent edges intersect.
 bool isSimplePolygon(const Polygon2& poly);
+// isSimplePolygon tests every pair of edges, O(n^2): 50 000 vertices (a 2 MB file) took
+// minutes. Readers refuse floors with more vertices than this before testing them
+// (room floors have tens).
+inline constexpr std::size_t kMaxFloorVertices = 10000;
 // Ear-clipping triangulation of a simple polygon (either orientation): [N-2] index
 // triples into `poly`, counter-clockwise in the x–z plane. Empty for fewer than 3 points.
 std::vector<glm::ivec3> triangulatePolygon(const Polygon2& poly);
