@@ -20,6 +20,24 @@ if(VOXSCENE_FUZZ)
   return()
 endif()
 
+# ASan + UBSan for the whole build (scripts/test_sanitized.sh, build folder build-asan).
+# Only our code is instrumented; libtorch, OpenVDB and the other Debian libraries are not.
+option(VOXSCENE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(VOXSCENE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The sanitized reader tests (scripts/test_sanitized.sh): the reader library of
+# cmake/readers.cmake and the reader/IO/geometry tests, without libtorch.
+option(VOXSCENE_READER_TESTS_ONLY "Build only the readers and their Catch2 tests (no libtorch)" OFF)
+if(VOXSCENE_READER_TESTS_ONLY)
+  include(cmake/readers.cmake)
+  enable_testing()
+  add_subdirectory(tests)
+  return()
+endif()
+
 # Order matters: TBB before OpenVDB; OpenVDB ships only a Find module.
 find_package(Torch REQUIRED)
 find_package(TBB CONFIG REQUIRED COMPONENTS tbb)

@@ -1,6 +1,23 @@
 find_package(Catch2 REQUIRED)
 include(Catch)
 
+# The reader/IO/geometry tests alone, over the reader library (VOXSCENE_READER_TESTS_ONLY,
+# the sanitized build of scripts/test_sanitized.sh).
+if(VOXSCENE_READER_TESTS_ONLY)
+  find_package(tinyobjloader REQUIRED)
+  voxscene_add_reader_library(voxscene_readers)
+  target_link_libraries(voxscene_readers PRIVATE tinyobjloader::tinyobjloader)
+  set(VOXSCENE_READER_TEST_SOURCES test_anchors.cpp test_upstream_anchors.cpp test_result_folder.cpp
+      test_geometry.cpp test_front_reader.cpp test_voxelizer.cpp test_reader_robustness.cpp)
+  add_executable(voxscene_reader_tests ${VOXSCENE_READER_TEST_SOURCES})
+  target_link_libraries(voxscene_reader_tests PRIVATE voxscene_readers Catch2::Catch2WithMain)
+  target_compile_definitions(voxscene_reader_tests PRIVATE VOXSCENE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  add_test(NAME voxscene_reader_tests COMMAND voxscene_reader_tests --order lex)
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
+  set_tests_properties(voxscene_reader_tests PROPERTIES ENVIRONMENT "TMPDIR=${CMAKE_BINARY_DIR}/test-tmp")
+  return()
+endif()
+
 # One test binary: every process linked to libtorch pays ~0.7 s before main.
 file(GLOB VOXSCENE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(voxscene_tests ${VOXSCENE_TEST_SOURCES})
