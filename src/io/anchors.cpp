@@ -106,6 +106,9 @@ void validateAnchorScene(const AnchorScene& s, const std::vector<std::string>* v
     throw FormatError(where + ": floor is empty (a " + s.room_type +
                       " needs a floor polygon of at least 3 points; for a planner's file that has none, give the "
                       "room's size)");
+  if (s.floor.size() > kMaxFloorVertices)
+    throw FormatError(where + ": floor has " + std::to_string(s.floor.size()) + " vertices, more than the " +
+                      std::to_string(kMaxFloorVertices) + " a room floor may have");
   if (!s.floor.empty() && (s.floor.size() < 3 || !isSimplePolygon(s.floor)))
     throw FormatError(where + ": floor is not a simple polygon (" + std::to_string(s.floor.size()) + " vertices)");
   glm::vec2 centre(0.f);  // objects may stand outside the floor (planners err), not arbitrarily far

@@ -19,8 +19,7 @@ namespace {
 // tinyobjloader reads a coordinate it cannot parse ("nan", "a") as 0, silently: check
 // every vertex line first. Each needs 3 coordinates (an optional w or r g b may follow),
 // all finite numbers.
-void checkVertexLines(const fs::path& path) {
-  const std::string text = readFileBytes(path);
+void checkVertexLines(const fs::path& path, const std::string& text) {
   std::size_t line = 0;
   for (std::size_t i = 0; i < text.size();) {
     const std::size_t end = std::min(text.find('\n', i), text.size());
@@ -45,11 +44,34 @@ void checkVertexLines(const fs::path& path) {
     i = end + 1;
   }
 }
+
+// tinyobjloader opens every file an `mtllib` line names, joined to the OBJ's folder,
+// and reads it to the end: "mtllib ../../../dev/zero" (or a FIFO) never ends. Only a
+// regular file (or none: a missing MTL is a warning) may be named.
+void rejectSpecialMaterialFiles(const fs::path& path, const std::string& text) {
+  std::istringstream lines(text);
+  std::string l;
+  for (std::size_t line = 1; std::getline(lines, l); ++line) {
+    std::istringstream words(l);
+    std::string word;
+    if (!(words >> word) || word != "mtllib") continue;
+    while (words >> word) {
+      const fs::path mtl = path.parent_path() / word;
+      std::error_code ec;
+      const fs::file_status st = fs::status(mtl, ec);
+      if (!ec && fs::exists(st) && !fs::is_regular_file(st))
+        throw FormatError(path.string() + ": line " + std::to_string(line) + ": mtllib '" + word +
+                          "' is not a regular file");
+    }
+  }
+}
 }  // namespace
 
 Mesh readObj(const fs::path& path, ObjReadReport* report) {
   if (!fs::is_regular_file(path)) throw IoError("mesh not found: " + path.string());
-  checkVertexLines(path);
+  const std::string text = readFileBytes(path);
+  checkVertexLines(path, text);
+  rejectSpecialMaterialFiles(path, text);
   tinyobj::ObjReaderConfig cfg;
   cfg.triangulate = true;
   cfg.vertex_color = false;

@@ -258,6 +258,9 @@ Array parseNpy(const std::string& bytes, const std::string& where) {
   if (size_text.empty() || !std::all_of(size_text.begin(), size_text.end(),
                                         [](char c) { return std::isdigit(static_cast<unsigned char>(c)); }))
     throw FormatError(where + ": unsupported dtype '" + d + "'");
+  // Six digits: a string of a million characters is already no class name (and stoul
+  // would throw out_of_range past 20).
+  if (size_text.size() > 6) throw FormatError(where + ": unsupported dtype '" + d + "' (item size too large)");
   const std::size_t item = static_cast<std::size_t>(std::stoul(size_text));
   const bool known = (kind == 'f' && (item == 2 || item == 4 || item == 8)) ||
                      ((kind == 'i' || kind == 'u') && (item == 1 || item == 2 || item == 4 || item == 8)) ||
@@ -266,10 +269,15 @@ Array parseNpy(const std::string& bytes, const std::string& where) {
 
   Array a;
   a.shape = h.shape;
-  std::size_t n = 1;
-  for (std::size_t s : h.shape) n *= s;
+  // The element count, checked against the items the data holds as it is multiplied:
+  // dimensions of up to 2^40 each overflow a plain product (to 0, passing the check).
   const std::size_t item_bytes = kind == 'U' ? 4 * item : item;
-  if (bytes.size() - data_start < n * item_bytes)
+  const std::size_t capacity = (bytes.size() - data_start) / item_bytes;
+  const bool has_zero = std::find(h.shape.begin(), h.shape.end(), std::size_t(0)) != h.shape.end();
+  std::size_t n = has_zero ? 0 : 1;
+  for (std::size_t s : h.shape)
+    if (!has_zero) n = n > capacity / s ? capacity + 1 : n * s;  // capacity + 1: more than the data holds
+  if (n > capacity)
     throw FormatError(where + ": .npy data is shorter than its header's shape " + a.shapeString() + " of " + d);
   const unsigned char* p = b + data_start;
   if (kind == 'U') {
@@ -309,6 +317,24 @@ Array parseNpy(const std::string& bytes, const std::string& where) {
   return a;
 }
 
+// An entry's sizes are the zip directory's word, and a damaged one can claim gigabytes
+// from a few bytes: refuse a size the archive cannot hold before allocating it. numpy
+// writes entries stored (np.savez: size = compressed size) or deflated
+// (np.savez_compressed: at most 1032:1).
+void checkEntrySize(const zip_stat_t& st, std::uintmax_t archive_bytes, const std::string& where) {
+  if (!(st.valid & ZIP_STAT_COMP_SIZE) || !(st.valid & ZIP_STAT_COMP_METHOD))
+    throw FormatError(where + ": the zip directory gives no compressed size or method");
+  if (st.comp_method != ZIP_CM_STORE && st.comp_method != ZIP_CM_DEFLATE)
+    throw FormatError(where + ": compression method " + std::to_string(st.comp_method) +
+                      " is not supported (numpy writes entries stored or deflated)");
+  const zip_uint64_t most = st.comp_method == ZIP_CM_STORE ? st.comp_size : st.comp_size * 1032 + 1032;
+  if (st.comp_size > archive_bytes || st.size > most)
+    throw FormatError(where + ": corrupt zip: the directory claims " + std::to_string(st.size) + " bytes from " +
+                      std::to_string(st.comp_size) + " compressed (" +
+                      (st.comp_method == ZIP_CM_STORE ? "stored" : "deflated") + ") in a " +
+                      std::to_string(archive_bytes) + "-byte file");
+}
+
 // The scene keys of a .npz (a zip of "<key>.npy" entries).
 Fields readNpz(const fs::path& path) {
   const std::string origin = path.string();
@@ -326,6 +352,9 @@ Fields readNpz(const fs::path& path) {
     ~Closer() { zip_discard(z); }
   } closer{z};
 
+  std::error_code ec;
+  const std::uintmax_t archive_bytes = fs::file_size(path, ec);
+  if (ec) throw IoError(origin + ": cannot read: " + ec.message());
   Fields f;
   for (const std::string& key : kSceneKeys) {
     const std::string entry = key + ".npy";
@@ -337,6 +366,7 @@ Fields readNpz(const fs::path& path) {
     if (zip_stat_index(z, static_cast<zip_uint64_t>(index), 0, &st) != 0 || !(st.valid & ZIP_STAT_SIZE))
       throw FormatError(where + ": cannot stat the zip entry: " + zip_strerror(z));
     if (st.size > (zip_uint64_t(1) << 32)) throw FormatError(where + ": entry too large");
+    checkEntrySize(st, archive_bytes, where);
     zip_file_t* zf = zip_fopen_index(z, static_cast<zip_uint64_t>(index), 0);
     if (!zf) throw FormatError(where + ": cannot open the zip entry: " + zip_strerror(z));
     std::string bytes(static_cast<std::size_t>(st.size), '\0');
@@ -829,6 +859,11 @@ std::vector<Fields> splitBatch(const Fields& f, const std::string& where) {
   auto t = f.find("translations");
   if (t == f.end() || t->second.rank() != 3) return {f};
   const std::size_t b = t->second.shape[0];
+  // A batch costs a scene per row: bound it by the data. An empty [B,0,3] (a few bytes
+  // in a .npy, whatever B) would otherwise make B scenes of nothing.
+  if (b > 0 && t->second.count() == 0)
+    throw FormatError(where + ": translations has shape " + t->second.shapeString() +
+                      ": a batch of scenes without a single slot");
   std::vector<Fields> out(b);
   for (const auto& [key, a] : f) {
     if (!kSlotKeys.count(key)) {
