@@ -25,6 +25,7 @@
 #include "voxscene/io/result_folder.h"
 #include "voxscene/io/upstream_anchors.h"
 #include "voxscene/retrieve/asset_index.h"
+#include "voxscene/util/checksum.h"
 
 using namespace voxscene;
 namespace fs = std::filesystem;
@@ -54,7 +55,10 @@ void patchCentralDirectorySize(std::string& zip, const std::string& entry, std::
 }
 
 // Rewrites the JSON header of a saved asset index (magic, uint64 length, header, grids).
+// Edits the JSON header of an index and writes its checksum anew (docs/formats.md §6),
+// so that what is tested is the header's typed reads, not the SHA-256.
 void editIndexHeader(const fs::path& file, const std::function<void(Json&)>& edit) {
+  constexpr std::size_t kDigest = 64;
   const std::string bytes = readBytes(file);
   std::uint64_t n = 0;
   std::memcpy(&n, bytes.data() + 8, 8);
@@ -64,7 +68,8 @@ void editIndexHeader(const fs::path& file, const std::function<void(Json&)>& edi
   const std::uint64_t len = text.size();
   std::string out = bytes.substr(0, 8);
   out.append(reinterpret_cast<const char*>(&len), 8);
-  writeBytes(file, out + text + bytes.substr(16 + n));
+  out += text + bytes.substr(16 + n, bytes.size() - 16 - n - kDigest);
+  writeBytes(file, out + sha256Hex(out.substr(16)));
 }
 
 }  // namespace
