@@ -230,7 +230,8 @@ TEST_CASE("6. numeric flags out of range and a bad --config are refused in every
     checkRefused(vm + flags, flags.substr(0, flags.find(' ')));
   const fs::path a = anchorsFile(tmp.path, "a.json");
   const std::string gen = "generate --anchors " + q(a) + " --out " + q(tmp.path / "out") + " ";
-  for (const std::string flags : {"--steps 0", "--attempts 0", "--jobs -3", "--min-inside nan", "--threads -1"})
+  for (const std::string flags : {"--steps 0", "--attempts 0", "--jobs -3", "--min-inside nan", "--threads -1",
+                                   "--max-extent nan", "--max-memory-gb 0"})
     checkRefused(gen + flags, flags.substr(0, flags.find(' ')));
   std::ofstream(tmp.path / "random.json") << "\x01\x02 not json";
   writeJsonFileAtomic(tmp.path / "unknown.json", Json{{"voxel", {{"voxel_sise", 0.05}}}});

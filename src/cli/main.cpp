@@ -63,12 +63,12 @@ int main(int argc, char** argv) {
   app.add_option("--max-memory-gb", limits.max_memory_gb,
                  "Refuse any single grid, image or tensor larger than this (GB)")
       ->capture_default_str()
-      ->check(CLI::Range(0.001, 1e6));
+      ->check(cli::positive(1e6));
   app.add_option("--max-extent", limits.max_extent,
                  "Refuse rooms, objects and meshes larger (or objects farther from their room's centre) than this "
                  "(metres)")
       ->capture_default_str()
-      ->check(CLI::Range(0.01f, 1e5f));
+      ->check(cli::finiteIn(0.01, 1e5));
 
   std::vector<std::pair<CLI::App*, cli::Action>> actions;
   for (const auto& cmd : cli::commandTable()) {
