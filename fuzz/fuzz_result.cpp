@@ -1,5 +1,5 @@
 // libFuzzer target: a result folder's objects.json (readResultObjects: JSON syntax,
-// every field of FORMATS.md §5, floors, boxes, assets and matrices).
+// every field of docs/formats.md §5, floors, boxes, assets and matrices).
 #include <cstddef>
 #include <cstdint>
 

@@ -31,10 +31,6 @@ Action setupSolveBoxes(CLI::App& sub, const CommonOptions&) {
       ->check(finiteIn(0, 1));
   return [o] {
     prepareOutputFile(o->out, "--out");
-    if (o->solver.iterations < 1)
-      throw ConfigError("--iterations: must be at least 1 (got " + std::to_string(o->solver.iterations) + ")");
-    if (!(o->solver.gap >= 0) || !std::isfinite(o->solver.gap))
-      throw ConfigError("--gap: must be finite and >= 0 (got " + std::to_string(o->solver.gap) + ")");
     std::vector<AnchorScene> scenes = readAnchorInput(o->input);
     const BoxSolverStats st = solveBoxes(scenes, o->solver);
     writeAnchors(o->out, scenes);

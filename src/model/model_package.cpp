@@ -74,11 +74,11 @@ fs::path modelsDir() {
   return fs::path(VOXSCENE_SOURCE_DIR "/data/models");
 }
 
-ModelPackageInfo readModelPackage(const fs::path& dir) {
-  const fs::path file = dir / kPackageJson;
+namespace {
+// The name and room types of a package's parsed model.json (`where` names the file).
+ModelPackageInfo packageInfoFromJson(Json j, const std::string& where) {
   ModelPackageInfo info;
-  info.json = readJsonFile(file);
-  const std::string where = file.string();
+  info.json = std::move(j);
   info.name = requireKey(info.json, "name", where).get<std::string>();
   const Json& rt = requireKey(info.json, "room_types", where);
   if (!rt.is_array() || rt.empty()) throw FormatError(where + ".room_types: expected a non-empty array of room types");
@@ -87,6 +87,12 @@ ModelPackageInfo readModelPackage(const fs::path& dir) {
     info.room_types.push_back(r.get<std::string>());
   }
   return info;
+}
+}  // namespace
+
+ModelPackageInfo readModelPackage(const fs::path& dir) {
+  const fs::path file = dir / kPackageJson;
+  return packageInfoFromJson(readJsonFile(file), file.string());
 }
 
 void verifyModelPackage(const fs::path& dir) {
@@ -109,7 +115,7 @@ void verifyModelPackage(const fs::path& dir) {
   const Json& ver = requireKey(j, "version", where);
   if (!ver.is_number_integer() || ver.get<int>() != 1) throw FormatError(where + ": version: expected 1, got " + ver.dump());
   str(requireKey(j, "name", where), "name");
-  const ModelPackageInfo info = readModelPackage(dir);
+  const ModelPackageInfo info = packageInfoFromJson(j, where);  // model.json is read once
   for (const auto& r : info.room_types)
     if (!isRoomType(r)) throw FormatError(where + ": room_types: unknown room type '" + r + "'");
   const Json& names = requireKey(j, "class_names", where);

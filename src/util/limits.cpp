@@ -24,9 +24,12 @@ void checkMemoryBudget(double bytes, const std::string& what) {
 }
 
 void checkGridBudget(double nx, double ny, double nz, double bytes_per_cell, const std::string& what) {
+  // Every DenseGrid comes through here: nothing is formatted unless it is refused.
+  const double bytes = nx * ny * nz * bytes_per_cell;
+  if (std::isfinite(bytes) && bytes <= resourceLimits().max_memory_gb * 1e9) return;
   char dims[96];
   std::snprintf(dims, sizeof dims, " (%.4g x %.4g x %.4g cells)", nx, ny, nz);
-  checkMemoryBudget(nx * ny * nz * bytes_per_cell, what + dims);
+  checkMemoryBudget(bytes, what + dims);
 }
 
 }  // namespace voxscene
