@@ -164,7 +164,7 @@ TEST_CASE("fuzz: asset index header fields of the wrong type are refused naming 
   refused([](Json& h) { h["resolution"] = "4"; }, "'resolution' must be an integer");
   refused([](Json& h) { h["resolution"] = 1e300; }, "'resolution' must be an integer");
   refused([](Json& h) { h["models"] = "abc"; }, "'models' must be a list");
-  refused([](Json& h) { h["models"][0]["model_id"] = 5; }, "models[0]: 'model_id' must be a string");
+  refused([](Json& h) { h["models"][0]["model_id"] = 5; }, "models[0].model_id: expected a string");
   refused([](Json& h) { h["models"][0]["classes"] = Json{{"bedroom", 1}}; }, "models[0].classes.bedroom");
   refused([](Json& h) { h["models"][0]["classes"] = Json::array(); }, "models[0].classes: expected {room_type: class}");
 }

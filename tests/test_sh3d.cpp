@@ -164,7 +164,7 @@ TEST_CASE("model ids are stable and filesystem-safe", "[sh3d]") {
 
 TEST_CASE("catalog reading keeps valid pieces and lists the invalid ones", "[sh3d]") {
   const fs::path dir = scratchDir("read");
-  Sh3dArchive archive(makeFixture(dir));
+  ZipArchive archive(makeFixture(dir));
   const Sh3dCatalog cat = readSh3dCatalog(archive);
   CHECK(cat.id == "Test#Catalog");
   CHECK(cat.name == "Test\xc3\xa9 catalog");
@@ -186,9 +186,9 @@ TEST_CASE("catalog reading keeps valid pieces and lists the invalid ones", "[sh3
   CHECK((*turned.model_rotation * glm::vec3(0.f, 0.f, 1.f)) == glm::vec3(1.f, 0.f, 0.f));
 
   std::ofstream(dir / "junk.sh3f") << "this is no zip";
-  CHECK_THROWS_AS(Sh3dArchive(dir / "junk.sh3f"), IoError);
+  CHECK_THROWS_AS(ZipArchive(dir / "junk.sh3f"), FormatError);  // there, but no zip
   writeZip(dir / "empty.sh3f", {{"README", "x"}});
-  CHECK_THROWS_AS(readSh3dCatalog(Sh3dArchive(dir / "empty.sh3f")), FormatError);
+  CHECK_THROWS_AS(readSh3dCatalog(ZipArchive(dir / "empty.sh3f")), FormatError);
 }
 
 TEST_CASE("canonicalisation scales to the catalog size, centres and floors the model", "[sh3d]") {

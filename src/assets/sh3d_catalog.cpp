@@ -5,32 +5,13 @@
 #include <fstream>
 #include <sstream>
 
-#include <zip.h>
-
 #include "voxscene/error.h"
+#include "voxscene/util/utf8.h"
 
 namespace voxscene {
 namespace fs = std::filesystem;
 
 namespace {
-
-void appendUtf8(std::string& out, unsigned cp) {
-  if (cp < 0x80) {
-    out += static_cast<char>(cp);
-  } else if (cp < 0x800) {
-    out += static_cast<char>(0xC0 | (cp >> 6));
-    out += static_cast<char>(0x80 | (cp & 0x3F));
-  } else if (cp < 0x10000) {
-    out += static_cast<char>(0xE0 | (cp >> 12));
-    out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-    out += static_cast<char>(0x80 | (cp & 0x3F));
-  } else {
-    out += static_cast<char>(0xF0 | (cp >> 18));
-    out += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
-    out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-    out += static_cast<char>(0x80 | (cp & 0x3F));
-  }
-}
 
 // Joins continuation lines into logical lines (raw, escapes still in place).
 std::vector<std::pair<int, std::string>> logicalLines(const std::string& text) {
@@ -172,76 +153,18 @@ std::map<std::string, std::string> parseJavaProperties(const std::string& text, 
   return props;
 }
 
-struct Sh3dArchive::Impl {
-  fs::path path;
-  zip_t* zip = nullptr;
-};
-
-Sh3dArchive::Sh3dArchive(const fs::path& path) : impl_(std::make_unique<Impl>()) {
-  impl_->path = path;
-  int err = 0;
-  impl_->zip = zip_open(path.string().c_str(), ZIP_RDONLY, &err);
-  if (!impl_->zip) {
-    zip_error_t ze;
-    zip_error_init_with_code(&ze, err);
-    std::string msg = zip_error_strerror(&ze);
-    zip_error_fini(&ze);
-    throw IoError("cannot open catalog " + path.string() + " as a zip: " + msg);
-  }
-}
-
-Sh3dArchive::~Sh3dArchive() {
-  if (impl_ && impl_->zip) zip_discard(impl_->zip);
-}
-
-const fs::path& Sh3dArchive::path() const { return impl_->path; }
-
-bool Sh3dArchive::contains(const std::string& entry) const {
-  return zip_name_locate(impl_->zip, entry.c_str(), 0) >= 0;
-}
-
-namespace {
-std::string readIndex(zip_t* zip, zip_int64_t index, const std::string& what) {
-  zip_stat_t st;
-  zip_stat_init(&st);
-  if (zip_stat_index(zip, index, 0, &st) != 0 || !(st.valid & ZIP_STAT_SIZE))
-    throw IoError(what + ": cannot stat: " + zip_strerror(zip));
-  zip_file_t* f = zip_fopen_index(zip, index, 0);
-  if (!f) throw IoError(what + ": cannot open: " + zip_strerror(zip));
-  std::string bytes(static_cast<std::size_t>(st.size), '\0');
-  zip_int64_t got = bytes.empty() ? 0 : zip_fread(f, bytes.data(), bytes.size());
-  // libzip checks an entry's CRC-32 only when a read reaches its end: read once more.
-  char past_end = 0;
-  const zip_int64_t more = got < 0 ? 0 : zip_fread(f, &past_end, 1);
-  zip_fclose(f);
-  if (got < 0 || static_cast<zip_uint64_t>(got) != st.size) throw IoError(what + ": short read (corrupt zip?)");
-  if (more != 0) throw IoError(what + ": CRC-32 mismatch (corrupt zip entry)");
-  return bytes;
-}
-}  // namespace
-
-std::string Sh3dArchive::read(const std::string& entry) const {
-  const std::string what = impl_->path.string() + ":" + entry;
-  zip_int64_t index = zip_name_locate(impl_->zip, entry.c_str(), 0);
-  if (index < 0) throw IoError(what + ": no such entry");
-  return readIndex(impl_->zip, index, what);
-}
-
-std::size_t Sh3dArchive::extractFolder(const std::string& folder, const fs::path& dest) const {
+std::size_t extractZipFolder(const ZipArchive& archive, const std::string& folder, const fs::path& dest) {
   const std::string prefix = folder.empty() ? std::string() : folder + "/";
   std::size_t written = 0;
-  const zip_int64_t n = zip_get_num_entries(impl_->zip, 0);
-  for (zip_int64_t i = 0; i < n; ++i) {
-    const char* raw = zip_get_name(impl_->zip, i, 0);
-    if (!raw) continue;
-    std::string name = raw;
-    if (name.rfind(prefix, 0) != 0 || name.back() == '/') continue;
+  for (std::size_t i = 0; i < archive.size(); ++i) {
+    const std::string name = archive.name(i);
+    if (name.empty() || name.rfind(prefix, 0) != 0 || name.back() == '/') continue;
     fs::path rel = fs::path(name.substr(prefix.size())).lexically_normal();
     if (rel.empty() || rel.is_absolute() || *rel.begin() == "..")
-      throw IoError(impl_->path.string() + ":" + name + ": entry escapes its folder");
+      throw IoError(archive.path().string() + ":" + name + ": entry escapes its folder");
     const fs::path out = dest / rel;
     fs::create_directories(out.parent_path());
-    const std::string bytes = readIndex(impl_->zip, i, impl_->path.string() + ":" + name);
+    const std::string bytes = archive.read(i);
     std::ofstream f(out, std::ios::binary);
     f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     if (!f) throw IoError("cannot write " + out.string());
@@ -250,7 +173,7 @@ std::size_t Sh3dArchive::extractFolder(const std::string& folder, const fs::path
   return written;
 }
 
-Sh3dCatalog readSh3dCatalog(const Sh3dArchive& archive) {
+Sh3dCatalog readSh3dCatalog(const ZipArchive& archive) {
   const std::string kProps = "PluginFurnitureCatalog.properties";
   const std::string origin = archive.path().string() + ":" + kProps;
   if (!archive.contains(kProps)) throw FormatError(origin + ": missing (not a furniture catalog)");

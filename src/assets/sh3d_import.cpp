@@ -211,7 +211,7 @@ struct ImportContext {
 };
 
 // Converts one piece; returns the skip reason ("" when imported).
-std::string importPiece(ImportContext& ctx, const Sh3dArchive& archive, const std::string& catalog_name,
+std::string importPiece(ImportContext& ctx, const ZipArchive& archive, const std::string& catalog_name,
                         const Sh3dPiece& piece, const Sh3dClassEntry& cls) {
   const std::string model_id = sh3dModelId(piece.id);
   if (!ctx.model_ids.insert(model_id).second) return "model id collision";
@@ -228,7 +228,7 @@ std::string importPiece(ImportContext& ctx, const Sh3dArchive& archive, const st
     if (folder.empty())
       writeFileAtomic(work / model_path.filename(), archive.read(piece.model));
     else
-      archive.extractFolder(folder, work);
+      extractZipFolder(archive, folder, work);
   } catch (const Error& e) {
     fs::remove_all(work);
     spdlog::warn("skip {} ({}): {}", piece.id, catalog_name, e.what());
@@ -274,14 +274,20 @@ std::string importPiece(ImportContext& ctx, const Sh3dArchive& archive, const st
 Sh3dCatalogReport importCatalog(ImportContext& ctx, const fs::path& path) {
   Sh3dCatalogReport report;
   report.catalog = path.stem().string();
-  std::unique_ptr<Sh3dArchive> archive;
+  std::unique_ptr<ZipArchive> archive;
   Sh3dCatalog cat;
   try {
-    archive = std::make_unique<Sh3dArchive>(path);
+    archive = std::make_unique<ZipArchive>(path);
+  } catch (const Error& e) {
+    spdlog::error("skip catalog {}: {}", path.string(), e.what());
+    report.skipped["unreadable zip"] = 1;
+    return report;
+  }
+  try {
     cat = readSh3dCatalog(*archive);
   } catch (const Error& e) {
     spdlog::error("skip catalog {}: {}", path.string(), e.what());
-    report.skipped[std::string(dynamic_cast<const IoError*>(&e) ? "unreadable zip" : "catalog properties missing or malformed")] = 1;
+    report.skipped["catalog properties missing or malformed"] = 1;
     return report;
   }
   report.models = cat.pieces.size() + cat.invalid.size();

@@ -137,12 +137,6 @@ int requireInt(const Json& j, const std::string& key, const std::string& where) 
   return v.get<int>();
 }
 
-std::string requireString(const Json& j, const std::string& key, const std::string& where) {
-  const Json& v = requireKey(j, key, where);
-  if (!v.is_string()) throw FormatError(where + "." + key + ": expected a string");
-  return v.get<std::string>();
-}
-
 }  // namespace
 
 Json blockRecordToJson(const BlockRecord& r) {

@@ -38,18 +38,11 @@ glm::vec3 vec3(const Json& v, const std::string& where) {
   return {number(v[0], where + "[0]"), number(v[1], where + "[1]"), number(v[2], where + "[2]")};
 }
 
-std::string str(const Json& obj, const char* key, const std::string& where) {
-  const Json& v = requireKey(obj, key, where);
-  if (!v.is_string() || v.get<std::string>().empty())
-    throw FormatError(where + "." + key + ": expected a non-empty string, got " + v.dump());
-  return v.get<std::string>();
-}
-
 // The box of an object or structure entry: position, size, and angle or heading.
 Box parseBox(const Json& e, const std::string& where) {
   if (!e.is_object()) throw FormatError(where + ": expected an object");
   Box b;
-  b.category = str(e, "category", where);
+  b.category = requireNonEmptyString(e, "category", where);
   b.position = vec3(requireKey(e, "position", where), where + ".position");
   b.size = vec3(requireKey(e, "size", where), where + ".size");
   if (e.contains("angle")) {
@@ -176,9 +169,9 @@ std::vector<AnchorScene> anchorsFromJson(const Json& j, const std::string& origi
     const std::string where = origin + ": scenes[" + std::to_string(i) + "]";
     if (!sj.is_object()) throw FormatError(where + ": expected an object");
     AnchorScene s;
-    s.scene_id = str(sj, "scene_id", where);
+    s.scene_id = requireNonEmptyString(sj, "scene_id", where);
     const std::string swhere = where + " ('" + s.scene_id + "')";
-    s.room_type = str(sj, "room_type", swhere);
+    s.room_type = requireNonEmptyString(sj, "room_type", swhere);
     if (sj.contains("height")) s.height = number(sj["height"], swhere + ".height");
     if (sj.contains("floor")) {
       const Json& f = sj["floor"];
@@ -201,7 +194,7 @@ std::vector<AnchorScene> anchorsFromJson(const Json& j, const std::string& origi
         if (std::string(key) == "structure") {
           AnchorStructure st;
           st.category = b.category;
-          st.mesh = str(list[k], "mesh", w);
+          st.mesh = requireNonEmptyString(list[k], "mesh", w);
           st.box = b;
           s.structure.push_back(std::move(st));
         } else {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdlib>
+#include <set>
 
 #include "voxscene/error.h"
 #include "voxscene/io/json_io.h"
@@ -72,6 +73,67 @@ bool roomTypeMatches(const std::string& dataset_type, const std::string& room_ty
   return key && t.find(key) != std::string::npos;
 }
 
+namespace {
+
+// Lower case, runs of anything but letters and digits -> one '_', no '_' at the ends.
+std::string snakeCase(const std::string& s) {
+  std::string out;
+  bool sep = false;
+  for (unsigned char c : s) {
+    if (std::isalnum(c)) {
+      if (sep && !out.empty()) out += '_';
+      sep = false;
+      out += static_cast<char>(std::tolower(c));
+    } else {
+      sep = true;
+    }
+  }
+  return out;
+}
+
+std::set<std::string> tokens(const std::string& snake) {
+  std::set<std::string> out;
+  std::size_t b = 0;
+  while (b < snake.size()) {
+    std::size_t e = snake.find('_', b);
+    if (e == std::string::npos) e = snake.size();
+    std::string t = snake.substr(b, e - b);
+    if (t.size() > 3 && t.back() == 's') t.pop_back();  // plural: "nightstands" ~ "nightstand"
+    if (!t.empty()) out.insert(t);
+    b = e + 1;
+  }
+  return out;
+}
+
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// Similarity in [0, 2]: token overlap (Jaccard) + 1 - normalised edit distance.
+double similarity(const std::string& a, const std::string& b) {
+  const auto ta = tokens(a), tb = tokens(b);
+  std::size_t common = 0;
+  for (const auto& t : ta) common += tb.count(t);
+  const std::size_t uni = ta.size() + tb.size() - common;
+  const double jaccard = uni ? static_cast<double>(common) / static_cast<double>(uni) : 0.0;
+  const std::size_t len = std::max(a.size(), b.size());
+  const double edit = len ? 1.0 - static_cast<double>(editDistance(a, b)) / static_cast<double>(len) : 1.0;
+  return jaccard + edit;
+}
+
+}  // namespace
+
 ClassTable ClassTable::load(const std::string& room_type) {
   const fs::path dir = configsDir() / "classes";
   // Names only: a room type never selects a file outside the folder.
@@ -117,6 +179,7 @@ ClassTable ClassTable::fromFile(const fs::path& path) {
     if (!t.class_index_.emplace(name, static_cast<int>(i)).second)
       throw ConfigError(where + ": duplicate class '" + name + "'");
     t.classes_.push_back(name);
+    t.match_names_.emplace_back(snakeCase(name), name);
   }
 
   const Json& cats = j["categories"];
@@ -133,6 +196,7 @@ ClassTable ClassTable::fromFile(const fs::path& path) {
     auto [pos, inserted] = t.categories_.emplace(key, cls);
     if (!inserted && pos->second != cls)
       throw ConfigError(where + ": normalises to '" + key + "', already mapped to '" + pos->second + "'");
+    t.match_names_.emplace_back(snakeCase(it.key()), cls);
   }
   return t;
 }
@@ -146,6 +210,26 @@ std::optional<std::string> ClassTable::classOf(const std::string& future_categor
 int ClassTable::indexOf(const std::string& cls) const {
   auto it = class_index_.find(cls);
   return it == class_index_.end() ? -1 : it->second;
+}
+
+std::optional<std::string> ClassTable::matchClass(const std::string& name) const {
+  if (indexOf(name) >= 0) return name;
+  const std::string s = snakeCase(name);
+  if (indexOf(s) >= 0) return s;
+  if (auto c = classOf(name)) return c;
+  for (const auto& [cand, cls] : match_names_)
+    if (cand == s) return cls;
+  return std::nullopt;
+}
+
+ClassTable::NearestClass ClassTable::nearestClass(const std::string& name) const {
+  const std::string s = snakeCase(name);
+  NearestClass best{classes_.empty() ? std::string() : classes_[0], -1.0};
+  for (const auto& [cand, cls] : match_names_) {
+    const double sim = similarity(s, cand);
+    if (sim > best.similarity) best = {cls, sim};
+  }
+  return best;
 }
 
 }  // namespace voxscene

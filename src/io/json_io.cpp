@@ -65,6 +65,25 @@ float requireFiniteFloat(const Json& v, const std::string& where) {
   return static_cast<float>(d);
 }
 
+std::string requireString(const Json& v, const std::string& where) {
+  if (!v.is_string()) throw FormatError(where + ": expected a string, got " + v.dump());
+  return v.get<std::string>();
+}
+
+std::string requireString(const Json& obj, const std::string& key, const std::string& where) {
+  return requireString(requireKey(obj, key, where), where + "." + key);
+}
+
+std::string requireNonEmptyString(const Json& v, const std::string& where) {
+  if (!v.is_string() || v.get<std::string>().empty())
+    throw FormatError(where + ": expected a non-empty string, got " + v.dump());
+  return v.get<std::string>();
+}
+
+std::string requireNonEmptyString(const Json& obj, const std::string& key, const std::string& where) {
+  return requireNonEmptyString(requireKey(obj, key, where), where + "." + key);
+}
+
 glm::vec3 requireVec3(const Json& v, const std::string& where) {
   if (!v.is_array() || v.size() != 3) throw FormatError(where + ": expected [x, y, z], got " + v.dump());
   return {requireFiniteFloat(v[0], where + "[0]"), requireFiniteFloat(v[1], where + "[1]"),

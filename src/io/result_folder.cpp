@@ -11,13 +11,6 @@ namespace voxscene {
 namespace fs = std::filesystem;
 namespace {
 
-
-std::string requireString(const Json& obj, const std::string& key, const std::string& where) {
-  const Json& v = requireKey(obj, key, where);
-  if (!v.is_string()) throw FormatError(where + "." + key + ": expected a string, got " + v.dump());
-  return v.get<std::string>();
-}
-
 float requireFloatKey(const Json& obj, const std::string& key, const std::string& where) {
   return requireFiniteFloat(requireKey(obj, key, where), where + "." + key);
 }

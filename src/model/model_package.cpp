@@ -105,23 +105,19 @@ void verifyModelPackage(const fs::path& dir) {
                                               "validation", "precision", "bytes", "sha256"};
   for (const auto& [key, value] : j.items())
     if (!known.count(key)) throw FormatError(where + ": unknown key '" + key + "'");
-  auto str = [&](const Json& v, const std::string& field) {
-    if (!v.is_string() || v.get<std::string>().empty())
-      throw FormatError(where + ": " + field + ": expected a non-empty string, got " + v.dump());
-    return v.get<std::string>();
-  };
-  if (str(requireKey(j, "format", where), "format") != "voxscene-model")
+  if (requireNonEmptyString(j, "format", where) != "voxscene-model")
     throw FormatError(where + ": format: expected \"voxscene-model\"");
   const Json& ver = requireKey(j, "version", where);
   if (!ver.is_number_integer() || ver.get<int>() != 1) throw FormatError(where + ": version: expected 1, got " + ver.dump());
-  str(requireKey(j, "name", where), "name");
+  requireNonEmptyString(j, "name", where);
   const ModelPackageInfo info = packageInfoFromJson(j, where);  // model.json is read once
   for (const auto& r : info.room_types)
     if (!isRoomType(r)) throw FormatError(where + ": room_types: unknown room type '" + r + "'");
   const Json& names = requireKey(j, "class_names", where);
   if (!names.is_array() || names.empty()) throw FormatError(where + ": class_names: expected a non-empty array");
   std::vector<std::string> class_names;
-  for (std::size_t i = 0; i < names.size(); ++i) class_names.push_back(str(names[i], "class_names[" + std::to_string(i) + "]"));
+  for (std::size_t i = 0; i < names.size(); ++i)
+    class_names.push_back(requireNonEmptyString(names[i], where + ".class_names[" + std::to_string(i) + "]"));
   const Json& bs = requireKey(j, "block_size", where);
   if (!bs.is_number_integer() || bs.get<int>() < 4) throw FormatError(where + ": block_size: expected an integer >= 4");
   const float voxel = requireFiniteFloat(requireKey(j, "voxel_size", where), where + ": voxel_size");
@@ -131,7 +127,7 @@ void verifyModelPackage(const fs::path& dir) {
   const std::map<std::string, std::string> expected = {{"ldm", kPackageLdm}, {"vqvae", kPackageVqvae},
                                                        {"config", "config.json"}};
   for (const auto& [key, name] : expected) {
-    const std::string got = str(requireKey(files, key, where + ": files"), "files." + key);
+    const std::string got = requireNonEmptyString(files, key, where + ".files");
     if (got != name) throw FormatError(where + ": files." + key + ": expected \"" + name + "\", got \"" + got + "\"");
     if (!fs::is_regular_file(dir / name)) throw IoError((dir / name).string() + ": missing (listed in " + where + ")");
   }
@@ -144,7 +140,7 @@ void verifyModelPackage(const fs::path& dir) {
     if (!sums.is_object() || sums.empty()) throw FormatError(where + ": sha256: expected an object of file -> digest");
     for (const auto& [name, digest] : sums.items()) {
       requireSafeName(name, where + ": sha256 key");
-      const std::string want = str(digest, "sha256." + name);
+      const std::string want = requireNonEmptyString(digest, where + ".sha256." + name);
       if (!fs::is_regular_file(dir / name)) throw IoError((dir / name).string() + ": missing (listed in " + where + ")");
       if (sha256File(dir / name) != want)
         throw FormatError((dir / name).string() + ": SHA-256 differs from " + where +

@@ -210,12 +210,7 @@ AssetIndex AssetIndex::load(const fs::path& path, const ProjectConfig& cfg) {
   const Json h = parseJson(bytes.substr(16, n), where);
   // Typed reads: nlohmann's get<> on a value of another type throws its own type_error,
   // which names neither the file nor the field.
-  const auto str = [](const Json& obj, const char* key, const std::string& w) {
-    const Json& v = requireKey(obj, key, w);
-    if (!v.is_string()) throw FormatError(w + ": '" + key + "' must be a string, got " + v.dump());
-    return v.get<std::string>();
-  };
-  if (str(h, "format", where) != "voxscene-asset-index")
+  if (requireString(h, "format", where) != "voxscene-asset-index")
     throw FormatError(where + ": format is not voxscene-asset-index");
   const Json& version = requireKey(h, "version", where);
   if (!version.is_number_integer() || version.get<int>() != kIndexVersion)
@@ -233,9 +228,9 @@ AssetIndex AssetIndex::load(const fs::path& path, const ProjectConfig& cfg) {
   if (!res.is_number_integer() || res.get<long long>() < 1 || res.get<long long>() > 147)
     throw FormatError(where + ": 'resolution' must be an integer in [1, 147], got " + res.dump());
   idx.resolution_ = res.get<int>();
-  idx.key_ = str(h, "key", where);
-  idx.future_root_ = str(h, "future_root", where);
-  idx.model_info_hash_ = str(h, "model_info_hash", where);
+  idx.key_ = requireString(h, "key", where);
+  idx.future_root_ = requireString(h, "future_root", where);
+  idx.model_info_hash_ = requireString(h, "model_info_hash", where);
 
   // Staleness: config, then the CAD folder.
   if (idx.key_ != assetIndexKey(cfg) || idx.resolution_ != cfg.retrieve.asset_resolution)
@@ -261,9 +256,9 @@ AssetIndex AssetIndex::load(const fs::path& path, const ProjectConfig& cfg) {
     const Json& m = models[i];
     const std::string w = where + ": models[" + std::to_string(i) + "]";
     IndexedAsset a;
-    a.model_id = str(m, "model_id", w);
+    a.model_id = requireString(m, "model_id", w);
     requireSafeName(a.model_id, w + ".model_id");  // names the model's folder
-    a.category = str(m, "category", w);
+    a.category = requireString(m, "category", w);
     const Json& classes = requireKey(m, "classes", w);
     if (!classes.is_object()) throw FormatError(w + ".classes: expected {room_type: class}, got " + classes.dump());
     for (auto c = classes.begin(); c != classes.end(); ++c) {

@@ -38,12 +38,6 @@ Json boxToJson(const Box& b) {
           {"angle", b.angle}};
 }
 
-std::string requireString(const Json& obj, const std::string& key, const std::string& where) {
-  const Json& v = requireKey(obj, key, where);
-  if (!v.is_string()) throw FormatError(where + "." + key + ": expected a string, got " + v.dump());
-  return v.get<std::string>();
-}
-
 Json matrixJson(const glm::mat4& m) {
   Json rows = Json::array();
   for (int r = 0; r < 4; ++r) rows.push_back({m[0][r], m[1][r], m[2][r], m[3][r]});  // glm: m[col][row]

@@ -6,12 +6,13 @@
 
 #include <filesystem>
 #include <map>
-#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
+
+#include "voxscene/io/zip_archive.h"
 
 namespace voxscene {
 
@@ -51,31 +52,13 @@ struct Sh3dCatalog {
   std::vector<Sh3dInvalidPiece> invalid;
 };
 
-// Read access to the files of a .sh3f (a zip). Throws IoError naming the file when it
-// cannot be opened as a zip.
-class Sh3dArchive {
- public:
-  explicit Sh3dArchive(const std::filesystem::path& path);
-  ~Sh3dArchive();
-  Sh3dArchive(const Sh3dArchive&) = delete;
-  Sh3dArchive& operator=(const Sh3dArchive&) = delete;
+// Writes every file entry of `archive` under `folder` (a zip path prefix without trailing
+// '/'; "" = all) into `dest`, keeping relative paths; refuses entries escaping `dest`.
+// Returns how many files were written.
+std::size_t extractZipFolder(const ZipArchive& archive, const std::string& folder, const std::filesystem::path& dest);
 
-  const std::filesystem::path& path() const;
-  bool contains(const std::string& entry) const;
-  // Whole content of one entry; IoError naming archive and entry if missing/unreadable.
-  std::string read(const std::string& entry) const;
-  // Writes every file entry under `folder` (a zip path prefix without trailing '/';
-  // "" = all) into `dest`, keeping relative paths; refuses entries escaping `dest`.
-  // Returns how many files were written.
-  std::size_t extractFolder(const std::string& folder, const std::filesystem::path& dest) const;
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
-
-// Reads the catalog description. Throws IoError (not a zip) or FormatError (no
+// Reads the catalog description of an opened .sh3f. Throws FormatError (no
 // PluginFurnitureCatalog.properties); bad pieces go to `invalid`, never throw.
-Sh3dCatalog readSh3dCatalog(const Sh3dArchive& archive);
+Sh3dCatalog readSh3dCatalog(const ZipArchive& archive);
 
 }  // namespace voxscene

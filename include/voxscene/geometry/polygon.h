@@ -28,4 +28,14 @@ inline constexpr std::size_t kMaxFloorVertices = 10000;
 // triples into `poly`, counter-clockwise in the x–z plane. Empty for fewer than 3 points.
 std::vector<glm::ivec3> triangulatePolygon(const Polygon2& poly);
 
+// The outline of a triangulated floor (3D-FRONT floor meshes, ATISS floor_plan_faces):
+// `triangles` index `points` ((x, z), metres), one mesh or several with global indices.
+// Points closer than 0.1 mm are welded, edges are split at points lying on them
+// (T-junctions between floor pieces), shared edges cancel, and the boundary edges are
+// chained into loops (at a vertex with several ways on, the leftmost turn, so loops that
+// touch at a vertex stay apart). Returns the loop of largest area, counter-clockwise,
+// without vertices where it runs straight on; empty when no loop closes.
+std::vector<glm::dvec2> largestBoundaryLoop(const std::vector<glm::dvec2>& points,
+                                            const std::vector<glm::ivec3>& triangles);
+
 }  // namespace voxscene

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace voxscene {
@@ -51,11 +52,29 @@ class ClassTable {
   // Index of a class name in `classes()`, or -1.
   int indexOf(const std::string& cls) const;
 
+  // The class a planner's category name stands for: a class itself, its snake_case form
+  // (lower case, runs of other characters -> '_': "Double Bed" -> "double_bed"), or a
+  // 3D-FUTURE category of the table (as written or in snake_case); nullopt otherwise.
+  std::optional<std::string> matchClass(const std::string& name) const;
+  // The class whose name or category is most like `name` (snake_case, plural 's'
+  // dropped from words): token overlap (Jaccard) + 1 - normalised edit distance, in
+  // [0, 2]; the first of the vocabulary, then the categories, wins a tie.
+  struct NearestClass {
+    std::string cls;
+    double similarity = -1.0;
+  };
+  NearestClass nearestClass(const std::string& name) const;
+  // Below this similarity (no shared word and under half the letters alike) a name is
+  // no near miss of any class: "spaceship" is an error, not a chair.
+  static constexpr double kMinSimilarity = 0.5;
+
  private:
   std::string room_type_;
   std::vector<std::string> classes_;
   std::unordered_map<std::string, int> class_index_;
   std::unordered_map<std::string, std::string> categories_;  // normalised category -> class
+  // (snake_case name, class) for matching: the classes, then the categories in file order.
+  std::vector<std::pair<std::string, std::string>> match_names_;
 };
 
 }  // namespace voxscene

@@ -24,6 +24,12 @@ void writeJsonFileAtomic(const std::filesystem::path& path, const Json& j);
 // Throws FormatError when missing or of the wrong type.
 const Json& requireKey(const Json& obj, const std::string& key, const std::string& where);
 float requireFiniteFloat(const Json& v, const std::string& where);
+// A string: "<where>: expected a string, got <v>" otherwise; the NonEmpty forms refuse ""
+// too. With a key: obj[key], named "<where>.<key>" (missing: requireKey's error).
+std::string requireString(const Json& v, const std::string& where);
+std::string requireString(const Json& obj, const std::string& key, const std::string& where);
+std::string requireNonEmptyString(const Json& v, const std::string& where);
+std::string requireNonEmptyString(const Json& obj, const std::string& key, const std::string& where);
 glm::vec3 requireVec3(const Json& v, const std::string& where);
 
 }  // namespace voxscene

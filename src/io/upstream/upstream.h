@@ -1,0 +1,76 @@
+// Shared by the upstream anchor adapters (io/upstream_anchors.h): a scene's keys as
+// arrays, whether they come from a JSON object or the .npy entries of a .npz, and the
+// scene-level keys every format may carry (scene_id, room type, height, floor).
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "voxscene/geometry/polygon.h"
+#include "voxscene/io/class_table.h"
+#include "voxscene/io/json_io.h"
+#include "voxscene/io/npy.h"
+#include "voxscene/io/upstream_anchors.h"
+
+namespace voxscene::upstream {
+
+using Fields = std::map<std::string, NdArray>;  // one scene's arrays, by key
+
+// The keys read from a scene (JSON keys or .npz entries "<key>.npy"); others are ignored.
+inline const std::vector<std::string> kSceneKeys = {"class_labels",     "class_names",  "translations", "sizes",
+                                             "angles",           "objectness",   "scene_id",     "room_type",
+                                             "scene_type",       "height",       "floor",        "floor_plan_vertices",
+                                             "floor_plan_faces", "px_per_metre", "room_size"};
+// Per-slot keys: split along with `translations` when a scene is a batch.
+inline const std::set<std::string> kSlotKeys = {"class_labels", "class_names", "translations",
+                                         "sizes",        "angles",      "objectness"};
+
+// One file being read: where it is, its format, the user's options, and the class
+// tables of the room types met so far.
+struct Context {
+  std::string origin;  // the file
+  AnchorFormat fmt;
+  const UpstreamOptions* opt;
+  std::map<std::string, ClassTable> tables;
+
+  const ClassTable& table(const std::string& room_type);
+};
+
+// Lower case (ASCII); a number as printf's %g writes it.
+std::string lower(std::string s);
+std::string num(double v);
+
+// The scene keys of a .npz (a zip of "<key>.npy" entries).
+Fields readNpz(const std::filesystem::path& path);
+// Scenes of a JSON file: one object, a list, or {"scenes": [...]} whose other keys every
+// scene inherits when it lacks them.
+std::vector<Json> jsonScenes(const Json& j, const std::string& origin);
+// A JSON value as an array: a number, string or boolean, or rectangular nested lists.
+NdArray arrayFromJson(const Json& v, const std::string& where);
+// The scene keys (kSceneKeys) of a JSON scene object; null values count as absent.
+Fields fieldsFromJson(const Json& s, const std::string& where);
+
+// Scene-level keys; nullopt when absent, FormatError when present but malformed.
+std::optional<std::string> textField(const Fields& f, const std::string& key, const std::string& where);
+std::optional<double> numberField(const Fields& f, const std::string& key, const std::string& where);
+// The option, else the file's room_type or scene_type: a room type itself or a dataset
+// type that matches exactly one (roomTypeMatches: "MasterBedroom" -> bedroom).
+std::string resolveRoomType(const Fields& f, const UpstreamOptions& opt, const std::string& where);
+// FormatError unless `a` holds only finite numbers.
+void checkFinite(const NdArray& a, const std::string& where);
+// The floor of a scene from `floor`, or `floor_plan_vertices` (with `floor_plan_faces`:
+// the outline of the floor mesh), normalised; nullopt without those keys.
+std::optional<Polygon2> floorField(const Fields& f, const std::string& where);
+
+// The adapters. Array formats (ATISS / DiffuScene, PhyScene, M3DLayout): the scenes of
+// one Fields (several when its arrays are a batch); scene `k` of a file named `stem`.
+std::vector<AnchorScene> arrayScenes(Context& ctx, const Fields& f, std::size_t k, const std::string& stem);
+// LayoutGPT: one scene object.
+AnchorScene layoutGptScene(Context& ctx, const Json& scene, std::size_t k, const std::string& stem);
+
+}  // namespace voxscene::upstream
