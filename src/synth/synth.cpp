@@ -27,187 +27,6 @@
 namespace voxscene {
 namespace fs = std::filesystem;
 
-namespace synth {
-
-std::uint64_t mixSeed(std::uint64_t a, std::uint64_t b) {
-  // splitmix64 of a combination: well spread, the same on every platform.
-  std::uint64_t z = a * 0x9E3779B97F4A7C15ull + b + 0x632BE59BD9B4E019ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-// Own distributions: the standard ones are not specified bit for bit across libraries.
-double uniform(Rng& rng, double lo, double hi) {
-  const double u = static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0);
-  return lo + (hi - lo) * u;
-}
-bool chance(Rng& rng, double p) { return uniform(rng, 0, 1) < p; }
-int uniformInt(Rng& rng, int lo, int hi) {
-  if (hi <= lo) return lo;
-  return lo + static_cast<int>(rng() % static_cast<std::uint64_t>(hi - lo + 1));
-}
-
-bool ModelPool::has(const std::string& cls) const {
-  auto it = by_class.find(cls);
-  return it != by_class.end() && !it->second.empty();
-}
-
-float quarterAngle(int k) {
-  static const float a[4] = {0.f, static_cast<float>(M_PI_2), -static_cast<float>(M_PI), -static_cast<float>(M_PI_2)};
-  return a[((k % 4) + 4) % 4];
-}
-
-glm::vec2 rotateQuarter(int k, glm::vec2 v) {
-  // x' = cos·x + sin·z, z' = −sin·x + cos·z with exact quarter-turn cos/sin.
-  switch (((k % 4) + 4) % 4) {
-    case 1: return {v.y, -v.x};
-    case 2: return {-v.x, -v.y};
-    case 3: return {-v.y, v.x};
-    default: return v;
-  }
-}
-
-glm::mat4 quarterMatrix(int k) {
-  const glm::vec2 ex = rotateQuarter(k, {1.f, 0.f}), ez = rotateQuarter(k, {0.f, 1.f});
-  glm::mat4 m(1.f);
-  m[0] = glm::vec4(ex.x, 0.f, ex.y, 0.f);
-  m[2] = glm::vec4(ez.x, 0.f, ez.y, 0.f);
-  return m;
-}
-
-Box placementBox(const Aabb& raw, int k, const glm::vec3& pos, const std::string& cls) {
-  Box b;
-  const glm::vec3 c = raw.centre();
-  const glm::vec2 cxz = rotateQuarter(k, {c.x, c.z});
-  b.position = pos + glm::vec3(cxz.x, c.y, cxz.y);
-  b.size = 0.5f * raw.extent();
-  b.angle = quarterAngle(k);
-  b.category = cls;
-  return b;
-}
-
-void splitHeight(float y, float s, int& j, std::int64_t& residue_q) {
-  j = static_cast<int>(std::floor(y / s));
-  residue_q = std::llround((static_cast<double>(y) - j * static_cast<double>(s)) * 1e5);
-  if (residue_q >= std::llround(s * 1e5)) {  // rounding hit the next voxel
-    ++j;
-    residue_q = 0;
-  }
-}
-
-std::shared_ptr<const OccupancyGrid> VoxelCache::get(const std::string& key, const Mesh& mesh, int k,
-                                                     std::int64_t residue_q) {
-  const auto id = std::make_tuple(key, k, residue_q);
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto it = cache_.find(id);
-    if (it != cache_.end()) return it->second;
-  }
-  if (turn_ && ((k % 4) + 4) % 4 != 0) {
-    auto occ = std::make_shared<const OccupancyGrid>(turnGrid(*get(key, mesh, 0, residue_q), k));
-    std::lock_guard<std::mutex> lock(mutex_);
-    return cache_.emplace(id, occ).first->second;
-  }
-  Mesh placed = mesh;
-  placed.transform(glm::translate(glm::mat4(1.f), glm::vec3(0.f, static_cast<float>(residue_q * 1e-5), 0.f)) *
-                   quarterMatrix(k));
-  Lattice lat;
-  lat.voxel_size = s_;
-  OccupancyGrid grid = voxelizeMesh(placed, lat, opt_);
-  for (int pass = 0; pass < erode_; ++pass) grid = erodeOnce(grid);
-  auto occ = std::make_shared<const OccupancyGrid>(std::move(grid));
-  std::lock_guard<std::mutex> lock(mutex_);
-  return cache_.emplace(id, occ).first->second;  // a racing thread's equal grid may win
-}
-
-OccupancyGrid turnGrid(const OccupancyGrid& g, int k) {
-  k = ((k % 4) + 4) % 4;
-  // Voxel (i, l) has its centre at ((i + 1/2) s, (l + 1/2) s); rotateQuarter takes that
-  // centre to another voxel's: k = 1 (x, z) -> (z, -x), 2 -> (-x, -z), 3 -> (-z, x).
-  auto to = [k](glm::ivec3 v) {
-    switch (k) {
-      case 1: return glm::ivec3(v.z, v.y, -v.x - 1);
-      case 2: return glm::ivec3(-v.x - 1, v.y, -v.z - 1);
-      case 3: return glm::ivec3(-v.z - 1, v.y, v.x);
-      default: return v;
-    }
-  };
-  if (g.data.empty()) return OccupancyGrid(g.lo, glm::ivec3(0), 0);
-  const glm::ivec3 a = to(g.lo), b = to(g.lo + g.dims - 1);
-  OccupancyGrid out(glm::min(a, b), glm::abs(b - a) + 1, 0);
-  for (int z = 0; z < g.dims.z; ++z)
-    for (int y = 0; y < g.dims.y; ++y)
-      for (int x = 0; x < g.dims.x; ++x)
-        if (g.data[g.offset(x, y, z)]) out.at(to(g.lo + glm::ivec3(x, y, z))) = 1;
-  return out;
-}
-
-std::shared_ptr<const OccupancyGrid> VoxelCache::get(const std::string& model_id, int k, std::int64_t residue_q) {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto it = cache_.find(std::make_tuple(model_id, k, residue_q));
-    if (it != cache_.end()) return it->second;
-  }
-  return get(model_id, *db_.loadMesh(model_id), k, residue_q);
-}
-
-int VoxelCache::voxelizations() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return static_cast<int>(cache_.size());
-}
-
-VoxelWorld::VoxelWorld(float s, const Polygon2& floor, int top) : s_(s) {
-  Aabb b;
-  for (const auto& p : floor) b.add(glm::vec3(p.x, 0.f, p.y));
-  const glm::ivec3 lo(static_cast<int>(std::floor(b.lo.x / s)) - 2, 0, static_cast<int>(std::floor(b.lo.z / s)) - 2);
-  const glm::ivec3 hi(static_cast<int>(std::ceil(b.hi.x / s)) + 2, top, static_cast<int>(std::ceil(b.hi.z / s)) + 2);
-  ids_ = DenseGrid<std::int32_t>(lo, hi - lo + 1, 0);
-  Lattice lat;
-  lat.voxel_size = s;
-  // Columns whose centre is outside the floor are wall, as in voxelizeRoom.
-  for (int z = 0; z < ids_.dims.z; ++z)
-    for (int x = 0; x < ids_.dims.x; ++x) {
-      const glm::vec3 c = lat.centre(lo + glm::ivec3(x, 0, z));
-      if (pointInPolygon(floor, {c.x, c.z})) continue;
-      for (int y = 0; y < ids_.dims.y; ++y) ids_.data[ids_.offset(x, y, z)] = -1;
-    }
-}
-
-void VoxelWorld::addStructure(const OccupancyGrid& occ) { add(occ, glm::ivec3(0), -1); }
-
-bool VoxelWorld::fits(const OccupancyGrid& occ, glm::ivec3 shift, int contact_y) const {
-  const glm::ivec3 base = occ.lo + shift;
-  for (int z = 0; z < occ.dims.z; ++z)
-    for (int y = 0; y < occ.dims.y; ++y) {
-      const int ly = base.y + y;
-      if (ly < 0) continue;  // below the floor: outside every room grid
-      for (int x = 0; x < occ.dims.x; ++x) {
-        if (!occ.data[occ.offset(x, y, z)]) continue;
-        const glm::ivec3 ijk = base + glm::ivec3(x, y, z);
-        if (!ids_.contains(ijk)) return false;
-        const std::int32_t v = ids_.at(ijk);
-        if (v > 0 || (v < 0 && ly > contact_y)) return false;
-      }
-    }
-  return true;
-}
-
-void VoxelWorld::add(const OccupancyGrid& occ, glm::ivec3 shift, int id) {
-  const glm::ivec3 base = occ.lo + shift;
-  for (int z = 0; z < occ.dims.z; ++z)
-    for (int y = 0; y < occ.dims.y; ++y)
-      for (int x = 0; x < occ.dims.x; ++x) {
-        if (!occ.data[occ.offset(x, y, z)]) continue;
-        const glm::ivec3 ijk = base + glm::ivec3(x, y, z);
-        if (!ids_.contains(ijk)) continue;
-        std::int32_t& v = ids_.at(ijk);
-        if (v == 0 || id < 0) v = id;
-      }
-}
-
-}  // namespace synth
-
 namespace {
 using namespace synth;
 
@@ -340,88 +159,6 @@ float distanceToWalls(const Polygon2& poly, glm::vec2 p) {
 
 bool isBed(const std::string& cls) { return cls == "double_bed" || cls == "single_bed" || cls == "kids_bed"; }
 
-// A character map of the plan seen from above, 0.15 m a cell: '#' wall, '.' free, a
-// letter for the largest object covering the cell (lower case = its front half), '*' a
-// lamp over free floor.
-std::string asciiView(const Plan& plan) {
-  Aabb b;
-  for (const auto& p : plan.floor) b.add(glm::vec3(p.x, 0.f, p.y));
-  const float cell = plan.room_type == "shelf" ? 0.03f : 0.15f;
-  std::ostringstream o;
-  o << plan.house_id << "_" << plan.room_instance << " (" << plan.split << ", " << plan.objects.size()
-    << " objects; +x right, +z down):\n";
-  std::map<std::string, char> legend;
-  for (float z = b.lo.z + cell / 2; z < b.hi.z; z += cell) {
-    for (float x = b.lo.x + cell / 2; x < b.hi.x; x += cell) {
-      char c = pointInPolygon(plan.floor, {x, z}) ? '.' : '#';
-      float best = -1;
-      const auto consider = [&](const Placement& p, bool lamp) {
-        const glm::vec3 l = p.box.toLocal(glm::vec3(x, p.box.position.y, z));
-        if (std::abs(l.x) > p.box.size.x || std::abs(l.z) > p.box.size.z) return;
-        if (lamp) {
-          if (c == '.') c = '*';
-          return;
-        }
-        if (p.box.volume() <= best) return;
-        best = p.box.volume();
-        char ch = static_cast<char>(std::toupper(static_cast<unsigned char>(p.cls[0])));
-        if (p.cls == "double_bed" || p.cls == "single_bed" || p.cls == "kids_bed") ch = 'B';
-        if (p.cls == "nightstand") ch = 'N';
-        if (p.cls == "chair" || p.cls == "dining_chair" || p.cls == "lounge_chair") ch = 'H';
-        if (l.z > 0) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-        legend[std::string(1, static_cast<char>(std::toupper(static_cast<unsigned char>(ch))))] = ch;
-        c = ch;
-      };
-      for (const auto& p : plan.structure) consider(p, false);
-      for (const auto& p : plan.objects) consider(p, p.cls.find("lamp") != std::string::npos);
-      o << c;
-    }
-    o << "\n";
-  }
-  o << "  objects:";
-  for (const auto& p : plan.objects) o << " " << p.cls;
-  o << "\n";
-  return o.str();
-}
-
-// Shelves seen from the front, 0.03 m a cell: '=' boards, '|' sides, a letter an item.
-std::string asciiFront(const Plan& plan) {
-  std::vector<Aabb> parts;  // the generated shelf is a list of 8-vertex boxes
-  for (const auto& [id, mesh] : plan.generated)
-    for (std::size_t v = 0; v + 8 <= mesh->vertices.size(); v += 8) {
-      Aabb b;
-      for (std::size_t k = 0; k < 8; ++k) b.add(mesh->vertices[v + k]);
-      parts.push_back(b);
-    }
-  Aabb all;
-  for (const auto& b : parts) all.add(b);
-  const float cell = 0.03f;
-  std::ostringstream o;
-  o << plan.house_id << "_" << plan.room_instance << " (" << plan.split << ", " << plan.objects.size()
-    << " items; front view, +x right, +y up):\n";
-  for (float y = all.hi.y - cell / 2; y > 0.f; y -= cell) {
-    for (float x = all.lo.x + cell / 2; x < all.hi.x; x += cell) {
-      char c = ' ';
-      for (const auto& b : parts) {
-        const glm::vec3 e = b.extent();
-        if (e.z < 0.5f * all.extent().z) continue;  // the back panel
-        if (x >= b.lo.x && x <= b.hi.x && y + cell / 2 >= b.lo.y && y - cell / 2 <= b.hi.y) c = e.y > e.x ? '|' : '=';
-      }
-      for (const auto& p : plan.objects) {
-        Aabb b;
-        for (const auto& corner : p.box.corners()) b.add(corner);
-        if (x >= b.lo.x && x <= b.hi.x && y >= b.lo.y && y <= b.hi.y) c = p.cls[0];
-      }
-      o << c;
-    }
-    o << "\n";
-  }
-  o << "  items:";
-  for (const auto& p : plan.objects) o << " " << p.cls;
-  o << "\n";
-  return o.str();
-}
-
 // Hard-links (or copies) every file of a model folder.
 void linkModel(const fs::path& from, const fs::path& to) {
   fs::create_directories(to);
@@ -439,10 +176,10 @@ void linkModel(const fs::path& from, const fs::path& to) {
   }
 }
 
-}  // namespace
+// ---------------------------------------------------------------------------------
+// The steps of runSynth.
 
-SynthResult runSynth(const SynthOptions& opt) {
-  const auto t0 = std::chrono::steady_clock::now();
+void checkSynthOptions(const SynthOptions& opt) {
   const std::vector<std::string> types = {"bedroom", "livingroom", "diningroom", "shelf"};
   if (std::find(types.begin(), types.end(), opt.room_type) == types.end())
     throw ConfigError("synth: --room-type '" + opt.room_type + "' is not one of bedroom, livingroom, diningroom, shelf");
@@ -450,15 +187,10 @@ SynthResult runSynth(const SynthOptions& opt) {
   for (float share : {opt.holdout_share, opt.val_share, opt.test_share})
     if (!(share >= 0.f && share < 1.f)) throw ConfigError("synth: shares must be in [0, 1)");
   if (opt.val_share + opt.test_share >= 1.f) throw ConfigError("synth: val_share + test_share must be below 1");
-  const bool shelf = opt.room_type == "shelf";
-  float s = opt.voxel_size;
-  if (!(s > 0.f)) s = loadConfig(configsDir() / (shelf ? "shelf_cpu.json" : "room_cpu.json")).voxel.voxel_size;
-  const fs::path profiles_path = opt.noise_profiles.empty() ? configsDir() / "noise_profiles.json" : opt.noise_profiles;
-  const std::vector<NoiseProfile> profiles = loadNoiseProfiles(profiles_path);
+}
 
-  // Model pools: every classified model of the CAD folder, with its bounds.
-  const FutureDatabase db = FutureDatabase::open(opt.future);
-  const ClassTable table = ClassTable::load(opt.room_type);
+// Every classified model of the CAD folder, with its bounds; implausible ones skipped.
+ModelPool loadModelPool(const FutureDatabase& db, const ClassTable& table) {
   ModelPool pool;
   for (const auto& m : db.models()) {
     const auto cls = table.classOf(m.category);
@@ -477,7 +209,12 @@ SynthResult runSynth(const SynthOptions& opt) {
     }
     pool.by_class[*cls].push_back({m.model_id, *cls, b, false});
   }
-  // The hold-out: a seeded share of each class's models, seen only in test scenes.
+  return pool;
+}
+
+// The hold-out: a seeded share of each class's models, seen only in test scenes. Marks
+// them in `pool` and returns the ids by class (holdout.json).
+Json holdOutModels(ModelPool& pool, const SynthOptions& opt) {
   Json holdout = Json::object();
   for (auto& [cls, models] : pool.by_class) {
     const int n = static_cast<int>(models.size());
@@ -495,6 +232,12 @@ SynthResult runSynth(const SynthOptions& opt) {
       if (m.held_out) ids.push_back(m.id);
     holdout[cls] = std::move(ids);
   }
+  return holdout;
+}
+
+// A room type's anchor class (a bed, a sofa, a dining table) must have models.
+void requireAnchorClasses(const ModelPool& pool, const SynthOptions& opt) {
+  const bool shelf = opt.room_type == "shelf";
   const std::vector<std::string> needed =
       opt.room_type == "bedroom" ? std::vector<std::string>{"double_bed|single_bed|kids_bed"}
       : opt.room_type == "livingroom"
@@ -512,28 +255,29 @@ SynthResult runSynth(const SynthOptions& opt) {
   if (shelf && pool.by_class.empty())
     throw ConfigError("synth: " + opt.future.string() + " has no model of a shelf item class");
 
-  // Splits: a seeded permutation of the scene indices.
-  std::vector<std::string> split(static_cast<std::size_t>(opt.count), "train");
-  {
-    std::vector<int> perm(static_cast<std::size_t>(opt.count));
-    std::iota(perm.begin(), perm.end(), 0);
-    Rng rng(mixSeed(opt.seed, fnv1a("splits")));
-    std::shuffle(perm.begin(), perm.end(), rng);
-    int n_test = static_cast<int>(std::lround(opt.test_share * opt.count));
-    int n_val = static_cast<int>(std::lround(opt.val_share * opt.count));
-    if (opt.count >= 3 && opt.test_share > 0.f) n_test = std::max(n_test, 1);
-    if (opt.count >= 3 && opt.val_share > 0.f) n_val = std::max(n_val, 1);
-    for (int i = 0; i < opt.count; ++i)
-      if (i < n_test) split[static_cast<std::size_t>(perm[static_cast<std::size_t>(i)])] = "test";
-      else if (i < n_test + n_val) split[static_cast<std::size_t>(perm[static_cast<std::size_t>(i)])] = "val";
-  }
+}
 
-  // Layouts, in parallel; each scene has its own generator, so threads do not matter.
-  VoxelCache cache(db, s, opt.voxelize);
-  // Room furniture may touch: the contact world compares 1 cm solids less their outer
-  // layer where boxes overlap (synth_detail.h).
-  VoxelCache cores(db, kContactPitch, opt.voxelize, 1, true);
-  const LayoutContext ctx{pool, cache, db, s, opt.seed, shelf ? nullptr : &cores};
+// Splits: a seeded permutation of the scene indices; per scene "train", "val" or "test".
+std::vector<std::string> assignSplits(const SynthOptions& opt) {
+  std::vector<std::string> split(static_cast<std::size_t>(opt.count), "train");
+  std::vector<int> perm(static_cast<std::size_t>(opt.count));
+  std::iota(perm.begin(), perm.end(), 0);
+  Rng rng(mixSeed(opt.seed, fnv1a("splits")));
+  std::shuffle(perm.begin(), perm.end(), rng);
+  int n_test = static_cast<int>(std::lround(opt.test_share * opt.count));
+  int n_val = static_cast<int>(std::lround(opt.val_share * opt.count));
+  if (opt.count >= 3 && opt.test_share > 0.f) n_test = std::max(n_test, 1);
+  if (opt.count >= 3 && opt.val_share > 0.f) n_val = std::max(n_val, 1);
+  for (int i = 0; i < opt.count; ++i)
+    if (i < n_test) split[static_cast<std::size_t>(perm[static_cast<std::size_t>(i)])] = "test";
+    else if (i < n_test + n_val) split[static_cast<std::size_t>(perm[static_cast<std::size_t>(i)])] = "val";
+  return split;
+}
+
+// Layouts, in parallel; each scene has its own generator, so threads do not matter.
+// Throws naming the first scene that found no layout.
+std::vector<Plan> layoutScenes(const LayoutContext& ctx, const std::vector<std::string>& split, const SynthOptions& opt) {
+  const bool shelf = opt.room_type == "shelf";
   std::vector<Plan> plans(static_cast<std::size_t>(opt.count));
   std::vector<std::string> failures(plans.size());
   Progress progress("synth " + opt.room_type, plans.size());
@@ -570,12 +314,14 @@ SynthResult runSynth(const SynthOptions& opt) {
   for (std::size_t i = 0; i < plans.size(); ++i)
     if (!failures[i].empty())
       throw Error("synth: scene " + plans[i].house_id + ": " + failures[i]);
+  return plans;
+}
 
-  // The CAD folder: used input models (linked), then the generated ones.
+// The output CAD folder: the input models the scenes use (linked), then the generated
+// ones (shelves); returns how many models it lists.
+int writeCadFolder(const std::vector<Plan>& plans, const SynthOptions& opt) {
   const fs::path out_future = opt.out / "future";
   fs::create_directories(out_future);
-  fs::create_directories(opt.out / "houses");
-  fs::create_directories(opt.out / "anchors");
   std::set<std::string> used;
   for (const auto& p : plans)
     for (const auto* list : {&p.objects, &p.structure})
@@ -608,32 +354,14 @@ SynthResult runSynth(const SynthOptions& opt) {
   writeJsonFileAtomic(out_future / "model_info.json", info_out);
   if (fs::exists(opt.future / "ATTRIBUTION.md"))
     fs::copy_file(opt.future / "ATTRIBUTION.md", out_future / "ATTRIBUTION.md", fs::copy_options::overwrite_existing);
+  return static_cast<int>(info_out.size());
+}
 
-  // Houses, statistics, anchors, splits.
-  SynthResult result;
-  result.models_used = static_cast<int>(info_out.size());
-  result.voxelizations = cache.voxelizations() + cores.voxelizations();
-  Json splits{{"format", "voxscene-splits"}, {"version", 1}, {"room_type", opt.room_type},
-              {"seed", opt.seed}, {"train", Json::array()}, {"val", Json::array()}, {"test", Json::array()}};
-  std::vector<AnchorScene> gt;
-  std::map<std::string, std::vector<AnchorScene>> noisy;
-  double objects = 0, beds = 0, beds_wall = 0, ns = 0, ns_by_bed = 0, wall_items = 0, wall_items_ok = 0, lshape = 0;
-  std::map<std::string, double> class_counts, facing;
-  for (const auto& p : plans) {
-    const std::string house_file = "houses/" + p.house_id + ".json";
-    writeJsonFileAtomic(opt.out / house_file, houseJson(p));
-    const std::string scene_id = p.house_id + "_" + p.room_instance;
-    result.scenes.push_back({scene_id, house_file, p.split, static_cast<int>(p.objects.size()), p.attempts});
-    result.candidates += p.candidates;
-    result.rejected += p.rejected;
-    splits[p.split].push_back(scene_id);
-    const auto boxes = boxesOf(p);
-    gt.push_back(anchorsOf(p, boxes));
-    for (const auto& prof : profiles)
-      noisy[prof.name].push_back(
-          anchorsOf(p, applyNoise(boxes, prof, mixSeed(mixSeed(opt.seed, static_cast<std::uint64_t>(p.index)),
-                                                        fnv1a("noise/" + prof.name)))));
-    // Statistics: how often the rules hold in the result.
+// How often the layout rules hold in the scenes (synth.json "stats").
+class RuleStats {
+ public:
+  void add(const Plan& p) {
+    ++scenes_;
     objects += static_cast<double>(p.objects.size());
     if (p.floor.size() > 4) ++lshape;
     for (const auto& o : p.objects) {
@@ -688,28 +416,90 @@ SynthResult runSynth(const SynthOptions& opt) {
         ns_by_bed += beside;
       }
     }
+  }
+  void finish(SynthResult& result) {
+    const double n = static_cast<double>(scenes_);
+    result.stats["scenes"] = n;
+    result.stats["objects_per_scene_mean"] = objects / n;
+    result.stats["l_shaped_share"] = lshape / n;
+    if (beds > 0) result.stats["beds_against_wall_share"] = beds_wall / beds;
+    if (beds > 0) result.stats["beds_per_bedroom"] = beds / n;
+    if (ns > 0) result.stats["nightstands_beside_bed_share"] = ns_by_bed / ns;
+    if (wall_items > 0) result.stats["wardrobe_bookshelf_tv_against_wall_share"] = wall_items_ok / wall_items;
+    for (const auto& [k, v] : class_counts) result.stats[k] = v;
+    for (const char* key : {"chairs", "sofas"})
+      if (facing[std::string(key) + "_with_table"] > 0)
+        result.stats[std::string(key) + "_facing_their_table_share"] =
+            facing[std::string(key) + "_facing_their_table_share"] / facing[std::string(key) + "_with_table"];
+    int mn = 1 << 30, mx = 0;
+    for (const auto& sc : result.scenes) {
+      mn = std::min(mn, sc.objects);
+      mx = std::max(mx, sc.objects);
+    }
+    result.stats["objects_min"] = mn;
+    result.stats["objects_max"] = mx;
+  }
+
+ private:
+  std::size_t scenes_ = 0;
+  double objects = 0, beds = 0, beds_wall = 0, ns = 0, ns_by_bed = 0, wall_items = 0, wall_items_ok = 0, lshape = 0;
+  std::map<std::string, double> class_counts, facing;  // per class; seats facing their table
+};
+
+}  // namespace
+
+SynthResult runSynth(const SynthOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  checkSynthOptions(opt);
+  const bool shelf = opt.room_type == "shelf";
+  float s = opt.voxel_size;
+  if (!(s > 0.f)) s = loadConfig(configsDir() / (shelf ? "shelf_cpu.json" : "room_cpu.json")).voxel.voxel_size;
+  const fs::path profiles_path = opt.noise_profiles.empty() ? configsDir() / "noise_profiles.json" : opt.noise_profiles;
+  const std::vector<NoiseProfile> profiles = loadNoiseProfiles(profiles_path);
+
+  const FutureDatabase db = FutureDatabase::open(opt.future);
+  ModelPool pool = loadModelPool(db, ClassTable::load(opt.room_type));
+  Json holdout = holdOutModels(pool, opt);
+  requireAnchorClasses(pool, opt);
+  const std::vector<std::string> split = assignSplits(opt);
+
+  VoxelCache cache(db, s, opt.voxelize);
+  // Room furniture may touch: the contact world compares 1 cm solids less their outer
+  // layer where boxes overlap (synth_detail.h).
+  VoxelCache cores(db, kContactPitch, opt.voxelize, 1, true);
+  const LayoutContext ctx{pool, cache, db, s, opt.seed, shelf ? nullptr : &cores};
+  const std::vector<Plan> plans = layoutScenes(ctx, split, opt);
+
+  fs::create_directories(opt.out / "houses");
+  fs::create_directories(opt.out / "anchors");
+  SynthResult result;
+  result.models_used = writeCadFolder(plans, opt);
+  result.voxelizations = cache.voxelizations() + cores.voxelizations();
+
+  // Houses, anchors (exact and each noise profile), splits, statistics.
+  Json splits{{"format", "voxscene-splits"}, {"version", 1}, {"room_type", opt.room_type},
+              {"seed", opt.seed}, {"train", Json::array()}, {"val", Json::array()}, {"test", Json::array()}};
+  std::vector<AnchorScene> gt;
+  std::map<std::string, std::vector<AnchorScene>> noisy;
+  RuleStats rules;
+  for (const auto& p : plans) {
+    const std::string house_file = "houses/" + p.house_id + ".json";
+    writeJsonFileAtomic(opt.out / house_file, houseJson(p));
+    const std::string scene_id = p.house_id + "_" + p.room_instance;
+    result.scenes.push_back({scene_id, house_file, p.split, static_cast<int>(p.objects.size()), p.attempts});
+    result.candidates += p.candidates;
+    result.rejected += p.rejected;
+    splits[p.split].push_back(scene_id);
+    const auto boxes = boxesOf(p);
+    gt.push_back(anchorsOf(p, boxes));
+    for (const auto& prof : profiles)
+      noisy[prof.name].push_back(
+          anchorsOf(p, applyNoise(boxes, prof, mixSeed(mixSeed(opt.seed, static_cast<std::uint64_t>(p.index)),
+                                                        fnv1a("noise/" + prof.name)))));
+    rules.add(p);
     if (p.index < opt.ascii_views) result.ascii += shelf ? asciiFront(p) : asciiView(p);
   }
-  const double n = static_cast<double>(plans.size());
-  result.stats["scenes"] = n;
-  result.stats["objects_per_scene_mean"] = objects / n;
-  result.stats["l_shaped_share"] = lshape / n;
-  if (beds > 0) result.stats["beds_against_wall_share"] = beds_wall / beds;
-  if (beds > 0) result.stats["beds_per_bedroom"] = beds / n;
-  if (ns > 0) result.stats["nightstands_beside_bed_share"] = ns_by_bed / ns;
-  if (wall_items > 0) result.stats["wardrobe_bookshelf_tv_against_wall_share"] = wall_items_ok / wall_items;
-  for (const auto& [k, v] : class_counts) result.stats[k] = v;
-  for (const char* key : {"chairs", "sofas"})
-    if (facing[std::string(key) + "_with_table"] > 0)
-      result.stats[std::string(key) + "_facing_their_table_share"] =
-          facing[std::string(key) + "_facing_their_table_share"] / facing[std::string(key) + "_with_table"];
-  int mn = 1 << 30, mx = 0;
-  for (const auto& sc : result.scenes) {
-    mn = std::min(mn, sc.objects);
-    mx = std::max(mx, sc.objects);
-  }
-  result.stats["objects_min"] = mn;
-  result.stats["objects_max"] = mx;
+  rules.finish(result);
 
   writeJsonFileAtomic(opt.out / "holdout.json", Json{{"seed", opt.seed}, {"share", r6(opt.holdout_share)},
                                                      {"models", std::move(holdout)}});

@@ -192,4 +192,9 @@ struct LayoutContext {
 bool layoutRoom(const LayoutContext& ctx, Rng& rng, Plan& plan);
 bool layoutShelf(const LayoutContext& ctx, Rng& rng, Plan& plan);
 
+// Character maps of a plan: rooms seen from above (0.15 m a cell), shelves from the front
+// (0.03 m a cell); ascii_view.cpp says what each character is.
+std::string asciiView(const Plan& plan);
+std::string asciiFront(const Plan& plan);
+
 }  // namespace voxscene::synth
