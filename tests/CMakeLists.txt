@@ -10,7 +10,7 @@ if(VOXSCENE_READER_TESTS_ONLY)
   set(VOXSCENE_READER_TEST_SOURCES test_anchors.cpp test_upstream_anchors.cpp test_result_folder.cpp
       test_geometry.cpp test_front_reader.cpp test_voxelizer.cpp test_reader_robustness.cpp)
   add_executable(voxscene_reader_tests ${VOXSCENE_READER_TEST_SOURCES})
-  target_link_libraries(voxscene_reader_tests PRIVATE voxscene_readers Catch2::Catch2WithMain)
+  target_link_libraries(voxscene_reader_tests PRIVATE voxscene_readers Catch2::Catch2WithMain voxscene_warnings)
   target_compile_definitions(voxscene_reader_tests PRIVATE VOXSCENE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   add_test(NAME voxscene_reader_tests COMMAND voxscene_reader_tests --order lex)
   file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
@@ -22,7 +22,8 @@ endif()
 file(GLOB VOXSCENE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(voxscene_tests ${VOXSCENE_TEST_SOURCES})
 target_include_directories(voxscene_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(voxscene_tests PRIVATE voxscene_core Catch2::Catch2WithMain)
+# torch: test_image_metrics.cpp writes a TorchScript file.
+target_link_libraries(voxscene_tests PRIVATE voxscene_core Catch2::Catch2WithMain voxscene_warnings ${TORCH_LIBRARIES})
 target_compile_definitions(voxscene_tests PRIVATE
   VOXSCENE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   VOXSCENE_BINARY="$<TARGET_FILE:voxscene>")
@@ -35,3 +36,9 @@ add_test(NAME voxscene_tests COMMAND voxscene_tests --order lex)
 # once never share temporary paths.
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
 set_tests_properties(voxscene_tests PROPERTIES ENVIRONMENT "TMPDIR=${CMAKE_BINARY_DIR}/test-tmp")
+
+# The include graph keeps to the layers of docs/architecture.md.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME include_layers COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check_layers.py ${CMAKE_SOURCE_DIR})
+endif()
