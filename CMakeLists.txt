@@ -13,6 +13,13 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
+# One warning set for every target of every build; -Werror where VOXSCENE_WERROR is on
+# (CI: .ci/run), so a new warning fails there and nowhere else.
+option(VOXSCENE_WERROR "Treat compiler warnings as errors" OFF)
+add_library(voxscene_warnings INTERFACE)
+target_compile_options(voxscene_warnings INTERFACE -Wall -Wextra -Wno-unused-parameter
+                       $<$<BOOL:${VOXSCENE_WERROR}>:-Werror>)
+
 # The fuzz build (fuzz/, scripts/fuzz.sh) is a separate clang build of the readers only.
 option(VOXSCENE_FUZZ "Build only the libFuzzer targets of the readers (clang; fuzz/)" OFF)
 if(VOXSCENE_FUZZ)
@@ -63,13 +70,12 @@ file(GLOB_RECURSE VOXSCENE_CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER VOXSCENE_CORE_SOURCES EXCLUDE REGEX "/src/cli/")
 add_library(voxscene_core STATIC ${VOXSCENE_CORE_SOURCES})
 target_include_directories(voxscene_core PUBLIC include PRIVATE src)
-target_compile_options(voxscene_core PRIVATE -Wall -Wextra -Wno-unused-parameter)
 target_compile_definitions(voxscene_core PUBLIC
   VOXSCENE_VERSION="${PROJECT_VERSION}"
   VOXSCENE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(voxscene_core
   PUBLIC glm::glm nlohmann_json::nlohmann_json spdlog::spdlog
-  PRIVATE ${TORCH_LIBRARIES} OpenVDB::openvdb TBB::tbb embree TinyGLTF::TinyGLTF
+  PRIVATE voxscene_warnings ${TORCH_LIBRARIES} OpenVDB::openvdb TBB::tbb embree TinyGLTF::TinyGLTF
           tinyobjloader::tinyobjloader PkgConfig::LIBZIP flann::flann_cpp OpenImageIO::OpenImageIO
           OpenSSL::Crypto)
 
@@ -77,7 +83,7 @@ target_link_libraries(voxscene_core
 file(GLOB VOXSCENE_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(voxscene ${VOXSCENE_CLI_SOURCES})
 target_include_directories(voxscene PRIVATE src)
-target_link_libraries(voxscene PRIVATE voxscene_core CLI11::CLI11)
+target_link_libraries(voxscene PRIVATE voxscene_core CLI11::CLI11 voxscene_warnings)
 
 option(VOXSCENE_BUILD_TESTS "Build the Catch2 suite" ON)
 if(VOXSCENE_BUILD_TESTS)

@@ -3,11 +3,11 @@
 # OpenVDB's mesh-to-solid path, the reference the voxelizer is measured against.
 add_library(voxscene_openvdb_reference STATIC openvdb_reference.cpp)
 target_include_directories(voxscene_openvdb_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_options(voxscene_openvdb_reference PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(voxscene_openvdb_reference PRIVATE voxscene_warnings)
 target_link_libraries(voxscene_openvdb_reference PUBLIC voxscene_core PRIVATE OpenVDB::openvdb TBB::tbb)
 
 add_executable(voxscene_bench_voxelize voxelize_bench.cpp)
-target_compile_options(voxscene_bench_voxelize PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(voxscene_bench_voxelize PRIVATE voxscene_warnings)
 target_link_libraries(voxscene_bench_voxelize PRIVATE voxscene_openvdb_reference voxscene_core TBB::tbb
                       PkgConfig::LIBZIP CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)
 
@@ -19,11 +19,11 @@ endif()
 
 # Retrieval: EDT vs FLANN Soft Chamfer on result folders (bench/retrieve.sh).
 add_executable(voxscene_bench_retrieve retrieve_bench.cpp)
-target_compile_options(voxscene_bench_retrieve PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(voxscene_bench_retrieve PRIVATE voxscene_warnings)
 target_link_libraries(voxscene_bench_retrieve PRIVATE voxscene_core CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)
 
 # Models: VQ-VAE and LDM throughput against the measured Conv3d peak (bench/models.sh).
 add_executable(voxscene_bench_models model_bench.cpp)
-target_compile_options(voxscene_bench_models PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(voxscene_bench_models PRIVATE voxscene_warnings)
 target_link_libraries(voxscene_bench_models PRIVATE voxscene_core ${TORCH_LIBRARIES} CLI11::CLI11
                       nlohmann_json::nlohmann_json spdlog::spdlog)

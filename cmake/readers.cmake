@@ -17,9 +17,9 @@ set(VOXSCENE_READER_SOURCES
   io/npy.cpp io/zip_archive.cpp io/class_table.cpp io/json_io.cpp io/atomic_file.cpp
   io/obj_io.cpp io/result_folder.cpp io/future_db.cpp io/front_reader.cpp io/safe_name.cpp
   geometry/box.cpp geometry/mesh.cpp geometry/polygon.cpp
-  util/error.cpp util/config.cpp util/progress.cpp util/embree_device.cpp util/limits.cpp util/checksum.cpp
+  util/error.cpp io/config.cpp util/progress.cpp util/embree_device.cpp util/limits.cpp util/checksum.cpp
   retrieve/asset_index.cpp retrieve/unit_shape.cpp
-  voxel/voxelizer.cpp voxel/room_voxelizer.cpp voxel/instance_grid.cpp scene/room_scene.cpp)
+  voxel/voxelizer.cpp voxel/room_voxelizer.cpp voxel/distance_transform.cpp voxel/instance_grid.cpp scene/room_scene.cpp)
 list(TRANSFORM VOXSCENE_READER_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/src/)
 
 # voxscene_add_reader_library(NAME [extra sources...]): the library, OBJ parser not
@@ -31,5 +31,5 @@ function(voxscene_add_reader_library name)
     VOXSCENE_VERSION="${PROJECT_VERSION}" VOXSCENE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_link_libraries(${name}
     PUBLIC glm::glm nlohmann_json::nlohmann_json spdlog::spdlog PkgConfig::LIBZIP
-    PRIVATE TBB::tbb embree OpenSSL::Crypto)
+    PRIVATE TBB::tbb embree OpenSSL::Crypto voxscene_warnings)
 endfunction()

@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 PACKAGES=(
-  build-essential cmake pkg-config ninja-build ccache git
+  build-essential cmake pkg-config ninja-build ccache git python3
   libtorch-dev libopenblas0-openmp libgloo-dev
   libopenvdb-dev libopenvdb-tools libtbb-dev libblosc-dev libboost-iostreams-dev
   libembree-dev libtinygltf-dev libstb-dev libtinyobjloader-dev
@@ -34,6 +34,6 @@ fi
 blas=$(readlink -f /usr/lib/"$(gcc -dumpmachine)"/libblas.so.3 || true)
 [[ $blas == *openblas* ]] || echo "setup: warning: libblas.so.3 is $blas, not OpenBLAS (3D convolutions will be slow)"
 
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DVOXSCENE_WERROR="${VOXSCENE_WERROR:-OFF}"
 ninja -C build -j"${VOXSCENE_JOBS:-2}"
 echo "setup: built build/voxscene"
