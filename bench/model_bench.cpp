@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
   row("Conv3d 64 ch at 16^3", 0, "", p16, p64);
   row("Conv3d 128 ch at 8^3", 0, "", p8, p64);
 
-  VqvaeModel vq(cfg.vqvae, K, cfg.block.sdf_truncation, "cpu", 0);
+  VqvaeModel vq(cfg.vqvae, K, cfg.block.sdf_truncation, Device::kCpu, 0);
   const VqvaeBatch vb = makeVqvaeBatch(blocks(K, vq_batch));
   const double fwd = vq.encoderFlops() + vq.decoderFlops();
   const double t_train = best(reps, [&] { vq.trainStep(vb); });
@@ -137,7 +137,7 @@ int main(int argc, char** argv) {
       fwd * vq_batch / t_rec / 1e9, p64);
 
   const LdmShape shape{K, cfg.vqvae.code_dim, classes};
-  LdmModel ldm(cfg.ldm, shape, "cpu", 0);
+  LdmModel ldm(cfg.ldm, shape, Device::kCpu, 0);
   ldm.setLatentScale(1.f);
   const BlockConditions c = conditions(K, cfg.voxel.voxel_size, classes, cfg.block.shift_extent);
   std::vector<BlockConditions> cb(ldm_batch, c);
@@ -151,7 +151,7 @@ int main(int argc, char** argv) {
     std::vector<BlockConditions> cs(b, c);
     std::vector<std::uint64_t> seeds(b);
     for (int i = 0; i < b; ++i) seeds[i] = i;
-    const double t = best(std::max(1, reps - 1), [&] { ldm.sample(cs, seeds, "ddim", ddim_steps); });
+    const double t = best(std::max(1, reps - 1), [&] { ldm.sample(cs, seeds, Sampler::kDdim, ddim_steps); });
     row("LDM DDIM " + std::to_string(ddim_steps) + " steps (batch " + std::to_string(b) + ")", t / b, "s/object",
         (ddim_steps * uf + cf) * b / t / 1e9, p64);
   }

@@ -70,13 +70,13 @@ void flipByte(const fs::path& p, std::size_t at) {
 TEST_CASE("1. a scene_id that is not one path component is refused; nothing is written outside --out",
           "[hardening]") {
   CHECK(isSafeName("synth-bedroom-s1-00741_Bedroom-741"));
-  for (const std::string bad : std::vector<std::string>{"", ".", "..", "../victim", "/abs/path", "a/b", "a\\b",
+  for (const std::string& bad : std::vector<std::string>{"", ".", "..", "../victim", "/abs/path", "a/b", "a\\b",
                                                        "a\nb", std::string(300, 'x')})
     CHECK_FALSE(isSafeName(bad));
   ScratchDir tmp("hard_paths");
   fs::create_directories(tmp.path / "victim");
   std::ofstream(tmp.path / "victim" / "keep.txt") << "precious";
-  for (const std::string id : std::vector<std::string>{"../victim", (tmp.path / "victim").string()}) {
+  for (const std::string& id : std::vector<std::string>{"../victim", (tmp.path / "victim").string()}) {
     const fs::path a = anchorsFile(tmp.path, "a.json", [&](Json& s) { s["scene_id"] = id; });
     CHECK_THROWS_WITH(readAnchors(a), Catch::Contains("scene_id") && Catch::Contains("file name"));
     checkRefused("generate --anchors " + q(a) + " --model " + q(kSource + "/data/models/bedroom") + " --out " +
@@ -145,11 +145,11 @@ TEST_CASE("3. corrupt or edited weights, model.json and config.json are refused"
   vc.base_channels = 8;
   vc.codebook_size = 16;
   vc.code_dim = 4;
-  const VqvaeModel model(vc, 8, 4, "cpu", 7);
+  const VqvaeModel model(vc, 8, 4, Device::kCpu, 7);
   for (const bool weights_only : {true, false}) {
     const fs::path file = tmp.path / (weights_only ? "weights.pt" : "full.pt");
     weights_only ? model.saveWeights(file, "{}") : model.save(file, "{}");
-    VqvaeModel fresh(vc, 8, 4, "cpu", 1);
+    VqvaeModel fresh(vc, 8, 4, Device::kCpu, 1);
     CHECK_NOTHROW(fresh.load(file));
     const std::string good = readFileBytes(file);
     int digest_caught = 0;

@@ -4,6 +4,7 @@
 // Torch only to build stand-in networks (the library API has no torch types). It comes
 // first: its glog brings a CHECK macro that must not replace Catch2's.
 // clang-format off
+#include <torch/cuda.h>
 #include <torch/script.h>
 #undef CHECK
 #include <catch2/catch.hpp>
@@ -300,7 +301,9 @@ TEST_CASE("image metrics: TorchScript features of PNGs", "[image_metrics]") {
                       Catch::Contains("not_a_model.pt") && Catch::Contains("TorchScript"));
     CHECK_THROWS_AS(InceptionFeatures::load(tmp.path / "missing.pt"), IoError);
     CHECK_THROWS_WITH(InceptionFeatures::load(tmp.path / "missing.pt"), Catch::Contains("missing.pt"));
-    CHECK_THROWS_AS(InceptionFeatures::load(net, "tpu"), ConfigError);
+    CHECK_THROWS_WITH(parseDevice("tpu"), Catch::Contains("'tpu' is neither cpu nor cuda"));
+    if (!torch::cuda::is_available())
+      CHECK_THROWS_WITH(InceptionFeatures::load(net, Device::kCuda), Catch::Contains("no CUDA device"));
     CHECK_THROWS_AS(inception.features({tmp.path / "nowhere.png"}), IoError);
     CHECK_THROWS_WITH(inception.features({tmp.path / "nowhere.png"}), Catch::Contains("nowhere.png"));
   }

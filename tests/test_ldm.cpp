@@ -157,7 +157,7 @@ TEST_CASE("LDM anchor shift: the kernel at any shifted centre covers the origina
 TEST_CASE("LDM: shapes, one training step lowers the loss, deterministic sampling, checkpoint", "[ldm][model]") {
   applyRuntimeSettings();
   const LdmShape shape{8, 4, 4};
-  LdmModel model(tinyConfig(), shape, "cpu", 3);
+  LdmModel model(tinyConfig(), shape, Device::kCpu, 3);
   REQUIRE(model.parameterCount() > 0);
   REQUIRE(model.unetFlops() > 0);
   model.setLatentScale(0.5f);
@@ -173,29 +173,29 @@ TEST_CASE("LDM: shapes, one training step lowers the loss, deterministic samplin
   REQUIRE(model.step() == 60);
 
   // Deterministic per seed; another seed gives another sample.
-  const auto a = model.sample(conds, {1, 2}, "ddim", 5);
-  const auto b = model.sample(conds, {1, 2}, "ddim", 5);
-  const auto c = model.sample(conds, {1, 3}, "ddim", 5);
+  const auto a = model.sample(conds, {1, 2}, Sampler::kDdim, 5);
+  const auto b = model.sample(conds, {1, 2}, Sampler::kDdim, 5);
+  const auto c = model.sample(conds, {1, 3}, Sampler::kDdim, 5);
   REQUIRE(a.size() == 2 * shape.latentValues());
   CHECK(a == b);
   CHECK(a != c);
   CHECK(std::equal(a.begin(), a.begin() + shape.latentValues(), c.begin()));  // sample 0 kept its seed
-  const auto d = model.sample(conds, {1, 2}, "ddpm", 0);
+  const auto d = model.sample(conds, {1, 2}, Sampler::kDdpm, 0);
   REQUIRE(d.size() == a.size());
   for (float v : d) REQUIRE(std::isfinite(v));
-  CHECK_THROWS_AS(model.sample(conds, {1, 2}, "ddim", 51), ConfigError);
+  CHECK_THROWS_AS(model.sample(conds, {1, 2}, Sampler::kDdim, 51), ConfigError);
 
   // Checkpoint round trip: the same samples after loading into a fresh model.
   const auto file = std::filesystem::temp_directory_path() / "voxscene_test_ldm.pt";
   model.save(file, R"({"hello": 1})");
-  LdmModel other(tinyConfig(), shape, "cpu", 99);
+  LdmModel other(tinyConfig(), shape, Device::kCpu, 99);
   REQUIRE(other.load(file) == R"({"hello": 1})");
   CHECK(other.step() == 60);
   CHECK(other.latentScale() == 0.5f);
-  CHECK(other.sample(conds, {1, 2}, "ddim", 5) == a);
+  CHECK(other.sample(conds, {1, 2}, Sampler::kDdim, 5) == a);
   LdmConfig wider = tinyConfig();
   wider.base_channels = 16;
-  LdmModel wrong(wider, shape, "cpu", 0);
+  LdmModel wrong(wider, shape, Device::kCpu, 0);
   CHECK_THROWS_AS(wrong.load(file), FormatError);
   std::filesystem::remove(file);
 }
@@ -206,16 +206,16 @@ TEST_CASE("LDM: latent shapes for K = 32 and K = 64", "[ldm][model]") {
   cfg.levels = 2;
   for (int K : {32, 64}) {
     const LdmShape shape{K, 4, 3};
-    LdmModel m(cfg, shape, "cpu", 0);
+    LdmModel m(cfg, shape, Device::kCpu, 0);
     m.setLatentScale(1.f);
     InlineBlock blk(K);
     ConditionInputs in = inputsFor(blk, axisBox({0, 0, 0}, {0.4f, 0.4f, 0.4f}), 0);
     in.num_classes = 3;
-    const auto z = m.sample({rasteriseConditions(in)}, {5}, "ddim", 2);
+    const auto z = m.sample({rasteriseConditions(in)}, {5}, Sampler::kDdim, 2);
     CHECK(z.size() == static_cast<std::size_t>(4 * (K / 4) * (K / 4) * (K / 4)));
   }
   // A latent too small for the levels is refused with the key.
   LdmConfig deep = tinyConfig();
   deep.levels = 4;
-  CHECK_THROWS_AS(LdmModel(deep, LdmShape{8, 4, 3}, "cpu", 0), ConfigError);
+  CHECK_THROWS_AS(LdmModel(deep, LdmShape{8, 4, 3}, Device::kCpu, 0), ConfigError);
 }

@@ -8,7 +8,7 @@
 #include "voxscene/error.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/model/vqvae.h"
-#include "voxscene/model/vqvae_trainer.h"
+#include "voxscene/train/vqvae_trainer.h"
 #include "voxscene/util/runtime.h"
 
 using namespace voxscene;
@@ -57,7 +57,7 @@ TEST_CASE("VQ-VAE: shapes, training lowers the loss, codebook alive, checkpoint 
   REQUIRE(batch.state.size() == 2 * 512);
   REQUIRE(batch.sdf.size() == 2 * 512);
 
-  VqvaeModel model(tinyConfig(), 8, 4, "cpu", 7);
+  VqvaeModel model(tinyConfig(), 8, 4, Device::kCpu, 7);
   REQUIRE(model.latentSize() == 2);
   REQUIRE(model.parameterCount() > 0);
 
@@ -91,7 +91,7 @@ TEST_CASE("VQ-VAE: shapes, training lowers the loss, codebook alive, checkpoint 
   const auto file = dir / "ckpt.pt";
   model.save(file, R"({"k":1})");
   REQUIRE(VqvaeModel::readCheckpointExtra(file) == R"({"k":1})");
-  VqvaeModel other(tinyConfig(), 8, 4, "cpu", 99);
+  VqvaeModel other(tinyConfig(), 8, 4, Device::kCpu, 99);
   REQUIRE(other.load(file) == R"({"k":1})");
   REQUIRE(other.step() == 30);
   const VqvaeReconstruction a = model.reconstruct(batch), b = other.reconstruct(batch);
@@ -106,7 +106,7 @@ TEST_CASE("VQ-VAE: shapes, training lowers the loss, codebook alive, checkpoint 
   // A model of another shape refuses the checkpoint.
   VqvaeConfig wide = tinyConfig();
   wide.base_channels = 16;
-  VqvaeModel wrong(wide, 8, 4, "cpu", 1);
+  VqvaeModel wrong(wide, 8, 4, Device::kCpu, 1);
   CHECK_THROWS(wrong.load(file));
   std::filesystem::remove_all(dir);
 }

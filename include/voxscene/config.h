@@ -119,6 +119,12 @@ struct VqvaeConfig {
   void validate(const std::string& where) const;
 };
 
+// The LDM's reverse process: DDIM (deterministic, `sample_steps` steps) or DDPM (all T).
+enum class Sampler { kDdim, kDdpm };
+// "ddim" | "ddpm". Throws ConfigError naming `where` and the value otherwise.
+Sampler parseSampler(const std::string& name, const std::string& where);
+const char* samplerName(Sampler sampler);  // "ddim" | "ddpm"
+
 // The anchor-conditioned latent diffusion model (Method, "Anchor Conditions",
 // "Denoising process", "Training Policy"). Small CPU defaults; configs/paper_*.json
 // hold the paper's optimiser settings.
@@ -136,7 +142,7 @@ struct LdmConfig {
   float mask_prob = 0.5f;        // stochastic context masking: P(context object is pending)
   bool anchor_shift = true;      // δ and δ_l of the Training Policy (off: the ablation)
   bool pending = true;           // c_p from the pending anchors (off: the ablation)
-  std::string sampler = "ddim";  // ddim | ddpm
+  Sampler sampler = Sampler::kDdim;
   int sample_steps = 50;         // DDIM steps (DDPM always runs all T)
   int batch_size = 16;
   int steps = 20000;             // train-ldm default, overridden by --steps

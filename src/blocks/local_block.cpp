@@ -5,7 +5,7 @@
 #include <string>
 
 #include "voxscene/error.h"
-#include "voxscene/retrieve/unit_shape.h"
+#include "voxscene/voxel/distance_transform.h"
 
 namespace voxscene {
 

@@ -1,7 +1,7 @@
 #include <iostream>
 
 #include "cli/command.h"
-#include "voxscene/model/ldm_trainer.h"
+#include "voxscene/train/ldm_trainer.h"
 
 namespace voxscene::cli {
 
@@ -16,7 +16,7 @@ Action setupEvalLdm(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--split", opt->split, "Split to evaluate (train | val | test)");
   sub.add_option("--max-blocks", opt->max_blocks, "Evaluate at most this many objects (0: all)")
       ->check(CLI::Range(0, 1000000000));
-  sub.add_option("--sampler", opt->sampler, "ddim | ddpm (default: ldm.sampler of the run)");
+  addSamplerOption(sub, opt->sampler, "ddim | ddpm (default: ldm.sampler of the run)");
   sub.add_option("--steps", opt->steps, "DDIM steps (default: ldm.sample_steps of the run)")
       ->check(CLI::Range(1, 100000));
   sub.add_option("--batch", opt->batch, "Objects sampled together")
@@ -32,7 +32,7 @@ Action setupEvalLdm(CLI::App& sub, const CommonOptions& common) {
                                 {"gt_iou_pooled", r.gt_iou_pooled},
                                 {"empty_rate", r.empty_rate},
                                 {"context_overlap", r.context_overlap},
-                                {"sampler", r.sampler},
+                                {"sampler", samplerName(r.sampler)},
                                 {"steps", r.steps},
                                 {"seconds", r.seconds},
                                 {"seconds_per_object", r.seconds_per_object}}

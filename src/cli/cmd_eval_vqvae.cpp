@@ -1,7 +1,7 @@
 #include <iostream>
 
 #include "cli/command.h"
-#include "voxscene/model/vqvae_trainer.h"
+#include "voxscene/train/vqvae_trainer.h"
 
 namespace voxscene::cli {
 

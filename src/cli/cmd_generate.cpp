@@ -37,7 +37,7 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--min-inside", o->job.generate.min_inside,
                  "Share of an object's voxels that must lie in its anchor box grown by 2E")
       ->check(finiteIn(0, 1));
-  sub.add_option("--sampler", o->job.sampler, "ddim | ddpm (default: the run's ldm.sampler)");
+  addSamplerOption(sub, o->job.sampler, "ddim | ddpm (default: the run's ldm.sampler)");
   sub.add_option("--steps", o->job.steps, "DDIM steps (default: the run's ldm.sample_steps)")
       ->check(CLI::Range(1, 100000));
   sub.add_option("--shard", o->shard, "i/n: generate only every n-th scene starting at i (cluster array jobs)");

@@ -3,7 +3,7 @@
 #include "cli/command.h"
 #include "cli/sigint.h"
 #include "voxscene/io/atomic_file.h"
-#include "voxscene/model/ldm_trainer.h"
+#include "voxscene/train/ldm_trainer.h"
 
 namespace voxscene::cli {
 

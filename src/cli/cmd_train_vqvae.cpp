@@ -5,7 +5,7 @@
 #include "cli/command.h"
 #include "cli/sigint.h"
 #include "voxscene/io/atomic_file.h"
-#include "voxscene/model/vqvae_trainer.h"
+#include "voxscene/train/vqvae_trainer.h"
 
 namespace voxscene::cli {
 

@@ -4,11 +4,13 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "voxscene/config.h"
+#include "voxscene/util/device.h"
 
 namespace voxscene::cli {
 
@@ -17,7 +19,7 @@ namespace voxscene::cli {
 struct CommonOptions {
   int threads = 0;               // 0 = one per hardware thread
   unsigned long long seed = 0;
-  std::string device = "cpu";    // cpu | cuda
+  Device device = Device::kCpu;
   std::string config;            // configs/*.json; empty = built-in defaults
   std::string log_level = "info";
   bool quiet = false;
@@ -44,6 +46,9 @@ void recordCommandLine(const std::filesystem::path& run, const CommonOptions& co
 CLI::Validator finiteIn(double lo, double hi);
 // A finite number > 0 (and at most `hi`).
 CLI::Validator positive(double hi = 1e9);
+
+// --sampler ddim|ddpm into `out` (left empty when the flag is not given).
+void addSamplerOption(CLI::App& sub, std::optional<Sampler>& out, const std::string& help);
 
 // Every subcommand, in the order `--help` lists them.
 const std::vector<Command>& commandTable();

@@ -37,6 +37,12 @@ CLI::Validator numberCheck(double lo, double hi, bool open_lo) {
 CLI::Validator finiteIn(double lo, double hi) { return numberCheck(lo, hi, false); }
 CLI::Validator positive(double hi) { return numberCheck(0, hi, true); }
 
+void addSamplerOption(CLI::App& sub, std::optional<Sampler>& out, const std::string& help) {
+  sub.add_option_function<std::string>(
+         "--sampler", [&out](const std::string& name) { out = parseSampler(name, "--sampler"); }, help)
+      ->check(CLI::IsMember({"ddim", "ddpm"}));
+}
+
 const std::vector<Command>& commandTable() {
   static const std::vector<Command> table = {
       {"doctor", "Print the version and the runtime settings in force (threads, BLAS, malloc)", setupDoctor},

@@ -18,6 +18,7 @@
 
 #include "voxscene/error.h"
 #include "voxscene/util/progress.h"
+#include "util/torch_device.h"
 
 namespace voxscene {
 
@@ -204,15 +205,10 @@ InceptionFeatures::~InceptionFeatures() = default;
 
 const std::filesystem::path& InceptionFeatures::file() const { return impl_->file; }
 
-InceptionFeatures InceptionFeatures::load(const std::filesystem::path& file, const std::string& device) {
+InceptionFeatures InceptionFeatures::load(const std::filesystem::path& file, Device device) {
   auto impl = std::make_unique<Impl>();
   impl->file = file;
-  if (device == "cuda") {
-    if (!torch::cuda::is_available()) throw ConfigError("--device cuda: this libtorch sees no CUDA device");
-    impl->device = torch::Device(torch::kCUDA);
-  } else if (device != "cpu") {
-    throw ConfigError("--device: '" + device + "' is neither cpu nor cuda");
-  }
+  impl->device = torchDevice(device);
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec))
     throw IoError(file.string() + ": cannot read the feature network: no such file");

@@ -15,13 +15,27 @@
 #include "voxscene/io/atomic_file.h"
 #include "voxscene/io/result_folder.h"
 #include "voxscene/model/model_package.h"
+#include "voxscene/render/image.h"
+#include "voxscene/render/render_scene.h"
+#include "voxscene/render/renderer.h"
 #include "voxscene/retrieve/asset_index.h"
 #include "voxscene/retrieve/result_retrieval.h"
 #include "voxscene/util/progress.h"
+#include "voxscene/voxel/vdb_io.h"
 
 namespace voxscene {
 
 namespace fs = std::filesystem;
+
+void writeGeneratedScene(const GeneratedScene& gs, const fs::path& dir) {
+  writeFolderAtomically(dir, [&](const fs::path& tmp) {
+    writeResultObjects(tmp / "objects.json", gs.result);
+    writeInstanceGridVdb(tmp / "layout.vdb", gs.grid,
+                         {{"scene_id", gs.result.scene_id}, {"room_type", gs.result.room_type}});
+    RenderOptions ro = defaultRenderOptions();
+    writePng(tmp / "topdown.png", renderTop(renderSceneFromGrid(gs.grid), ro));
+  });
+}
 
 std::vector<std::size_t> shardScenes(std::size_t n, int index, int count) {
   if (count < 1 || index < 0 || index >= count)

@@ -10,19 +10,13 @@
 #include <random>
 
 #include "voxscene/error.h"
-#include "voxscene/io/atomic_file.h"
 #include "voxscene/io/class_table.h"
 #include "voxscene/io/obj_io.h"
-#include "voxscene/render/image.h"
-#include "voxscene/render/render_scene.h"
-#include "voxscene/render/renderer.h"
 #include "voxscene/scene/room_scene.h"
 #include "voxscene/voxel/room_voxelizer.h"
-#include "voxscene/voxel/vdb_io.h"
 
 namespace voxscene {
 
-namespace fs = std::filesystem;
 
 AnchorOrder parseAnchorOrder(const std::string& s) {
   if (s == "given") return AnchorOrder::kGiven;
@@ -224,9 +218,9 @@ WriteBack anchorBoxVoxels(const InstanceGrid& g, const Box& anchor, float band_v
 
 }  // namespace
 
-LdmGenerator::LdmGenerator(const LdmRun& run, std::string sampler, int steps)
+LdmGenerator::LdmGenerator(const LdmRun& run, std::optional<Sampler> sampler, int steps)
     : run_(run),
-      sampler_(sampler.empty() ? run.config.ldm.sampler : std::move(sampler)),
+      sampler_(sampler.value_or(run.config.ldm.sampler)),
       steps_(steps > 0 ? steps : run.config.ldm.sample_steps) {}
 
 ObjectSample LdmGenerator::sample(const LocalBlock& block, const ClassBox& target, const std::vector<ClassBox>& pending,
@@ -367,16 +361,6 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
-}
-
-void writeGeneratedScene(const GeneratedScene& gs, const fs::path& dir) {
-  writeFolderAtomically(dir, [&](const fs::path& tmp) {
-    writeResultObjects(tmp / "objects.json", gs.result);
-    writeInstanceGridVdb(tmp / "layout.vdb", gs.grid,
-                         {{"scene_id", gs.result.scene_id}, {"room_type", gs.result.room_type}});
-    RenderOptions ro = defaultRenderOptions();
-    writePng(tmp / "topdown.png", renderTop(renderSceneFromGrid(gs.grid), ro));
-  });
 }
 
 }  // namespace voxscene

@@ -59,6 +59,10 @@ class Reader {
     if (!v.is_string()) throw ConfigError(w + ": expected a string, got " + v.dump());
     out = v.get<std::string>();
   }
+  static void read(const Json& v, Sampler& out, const std::string& w) {
+    if (!v.is_string()) throw ConfigError(w + ": expected a string, got " + v.dump());
+    out = parseSampler(v.get<std::string>(), w);
+  }
   static void read(const Json& v, glm::ivec3& out, const std::string& w) {
     if (!v.is_array() || v.size() != 3 || !v[0].is_number_integer() || !v[1].is_number_integer() ||
         !v[2].is_number_integer())
@@ -79,6 +83,7 @@ class Writer {
     j_[key] = value;
   }
   void operator()(const char* key, const glm::ivec3& v) { j_[key] = {v.x, v.y, v.z}; }
+  void operator()(const char* key, const Sampler& v) { j_[key] = samplerName(v); }
   // Floats through their shortest decimal form, so 0.075 stays 0.075 in the JSON.
   void operator()(const char* key, const float& v) { j_[key] = std::stod(fmt::format("{}", v)); }
   template <class S>
@@ -98,6 +103,14 @@ void require(bool ok, const std::string& where, const std::string& what) {
 }
 
 }  // namespace
+
+Sampler parseSampler(const std::string& name, const std::string& where) {
+  if (name == "ddim") return Sampler::kDdim;
+  if (name == "ddpm") return Sampler::kDdpm;
+  throw ConfigError(where + ": '" + name + "' is neither ddim nor ddpm");
+}
+
+const char* samplerName(Sampler sampler) { return sampler == Sampler::kDdpm ? "ddpm" : "ddim"; }
 
 void VoxelConfig::validate(const std::string& w) const {
   require(voxel_size > 0.f && voxel_size < 10.f, w + ".voxel_size", "must be in (0, 10) metres");
@@ -151,7 +164,6 @@ void LdmConfig::validate(const std::string& w) const {
   require(weight_decay >= 0.f, w + ".weight_decay", "must be non-negative");
   require(ema_decay >= 0.f && ema_decay < 1.f, w + ".ema_decay", "must be in [0, 1)");
   require(mask_prob >= 0.f && mask_prob <= 1.f, w + ".mask_prob", "must be in [0, 1]");
-  require(sampler == "ddim" || sampler == "ddpm", w + ".sampler", "must be ddim or ddpm");
   require(sample_steps >= 1 && sample_steps <= timesteps, w + ".sample_steps", "must be in [1, timesteps]");
   require(batch_size >= 1, w + ".batch_size", "must be at least 1");
   require(steps >= 0, w + ".steps", "must be non-negative");

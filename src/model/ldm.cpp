@@ -10,6 +10,7 @@
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
 #include "model/torch_checkpoint.h"
+#include "util/torch_device.h"
 
 namespace voxscene {
 
@@ -296,7 +297,7 @@ struct LdmModel::Impl {
   }
 };
 
-LdmModel::LdmModel(const LdmConfig& cfg, const LdmShape& shape, const std::string& device, std::uint64_t seed)
+LdmModel::LdmModel(const LdmConfig& cfg, const LdmShape& shape, Device device, std::uint64_t seed)
     : impl_(std::make_unique<Impl>()) {
   cfg.validate("ldm");
   if (shape.block_size < 4 || shape.block_size % 4 != 0)
@@ -307,12 +308,7 @@ LdmModel::LdmModel(const LdmConfig& cfg, const LdmShape& shape, const std::strin
                       std::to_string(1 << (cfg.levels - 1)) + ", the latent is " + std::to_string(k) + "^3");
   if (shape.num_classes < 1 || shape.num_classes > 64)
     throw ConfigError("ldm: " + std::to_string(shape.num_classes) + " object classes (supported: 1 to 64)");
-  if (device == "cuda") {
-    if (!torch::cuda::is_available()) throw ConfigError("--device cuda: this libtorch sees no CUDA device");
-    impl_->device = torch::Device(torch::kCUDA);
-  } else if (device != "cpu") {
-    throw ConfigError("--device: '" + device + "' is neither cpu nor cuda");
-  }
+  impl_->device = torchDevice(device);
   impl_->cfg = cfg;
   impl_->shape = shape;
   torch::manual_seed(seed);
@@ -389,13 +385,11 @@ LdmStats LdmModel::evaluate(const std::vector<BlockConditions>& conditions, cons
 }
 
 std::vector<float> LdmModel::sample(const std::vector<BlockConditions>& conditions,
-                                    const std::vector<std::uint64_t>& seeds, const std::string& sampler,
-                                    int steps) const {
+                                    const std::vector<std::uint64_t>& seeds, Sampler sampler, int steps) const {
   torch::NoGradGuard ng;
   const Impl& m = *impl_;
-  if (sampler != "ddim" && sampler != "ddpm") throw ConfigError("sampler '" + sampler + "': expected ddim or ddpm");
   const int T = m.cfg.timesteps;
-  if (sampler == "ddim" && (steps < 1 || steps > T))
+  if (sampler == Sampler::kDdim && (steps < 1 || steps > T))
     throw ConfigError("DDIM steps " + std::to_string(steps) + " must be in [1, " + std::to_string(T) + "]");
   const float scale = m.net->latent_scale.item<float>();
   if (scale <= 0.f) throw Error("LDM: the model is untrained (no latent scale)");
@@ -403,7 +397,7 @@ std::vector<float> LdmModel::sample(const std::vector<BlockConditions>& conditio
   net->eval();
   const std::int64_t B = static_cast<std::int64_t>(conditions.size());
   const int k = m.shape.latentSize();
-  if (seeds.size() != conditions.size()) throw Error("LDM sample: one seed per condition");
+  VOX_CHECK_EQ(seeds.size(), conditions.size());  // one seed per condition
   std::vector<at::Generator> gens;
   for (std::uint64_t s : seeds) gens.push_back(at::make_generator<at::CPUGeneratorImpl>(s));
   auto noise = [&] {
@@ -420,7 +414,7 @@ std::vector<float> LdmModel::sample(const std::vector<BlockConditions>& conditio
     return net->forward(z, tt, c, yb);
   };
   const auto& ab = m.alpha_bar;
-  if (sampler == "ddim") {
+  if (sampler == Sampler::kDdim) {
     std::vector<int> ts;
     for (int i = 0; i < steps; ++i) {
       const int t = static_cast<int>(std::llround((T - 1) * (1.0 - static_cast<double>(i) / steps)));

@@ -49,7 +49,7 @@ LdmClasses LdmClasses::of(const BlockDataset& data, const fs::path& where) {
   return c;
 }
 
-VqvaeModel loadVqvaeRun(const fs::path& run, const BlockSetConfig& bc, const std::string& device) {
+VqvaeModel loadVqvaeRun(const fs::path& run, const BlockSetConfig& bc, Device device) {
   const fs::path ckpt = vqvaeCheckpoint(run);
   const Json extra = parseJson(VqvaeModel::readCheckpointExtra(ckpt), ckpt.string());
   const ProjectConfig cfg = configFromJson(extra.at("config"), ckpt.string() + ": config");
@@ -62,7 +62,7 @@ VqvaeModel loadVqvaeRun(const fs::path& run, const BlockSetConfig& bc, const std
   return m;
 }
 
-LdmRun LdmRun::load(const fs::path& model, const fs::path& vqvae, const std::string& device) {
+LdmRun LdmRun::load(const fs::path& model, const fs::path& vqvae, Device device) {
   const ModelFiles files = resolveModelFiles(model, vqvae);
   const fs::path& ckpt = files.ldm;
   const Json extra = parseJson(LdmModel::readCheckpointExtra(ckpt), ckpt.string());
@@ -121,7 +121,7 @@ ObjectRequest LdmRun::request(const LocalBlock& block, const ClassBox& target, c
   return r;
 }
 
-std::vector<ObjectSample> LdmRun::sampleObjects(const std::vector<ObjectRequest>& requests, const std::string& sampler,
+std::vector<ObjectSample> LdmRun::sampleObjects(const std::vector<ObjectRequest>& requests, Sampler sampler,
                                                 int steps) const {
   std::vector<ObjectSample> out;
   if (requests.empty()) return out;

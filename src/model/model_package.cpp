@@ -243,10 +243,10 @@ Json exportModelPackage(const ExportModelOptions& opt) {
   bc.size = mk.at("block_size").get<int>();
   bc.voxel_size = mk.at("voxel_size").get<float>();
   bc.sdf_truncation = cfg.block.sdf_truncation;
-  const VqvaeModel vq = loadVqvaeRun(vq_run, bc, "cpu");
+  const VqvaeModel vq = loadVqvaeRun(vq_run, bc, Device::kCpu);
   if (vq.config().code_dim != mk.at("latent_channels").get<int>())
     throw ConfigError(vq_ckpt.string() + ": not the VQ-VAE of " + ldm_ckpt.string() + " (latent channels differ)");
-  LdmModel ldm(cfg.ldm, LdmShape{bc.size, vq.config().code_dim, objectClassCount(class_names)}, "cpu", 0);
+  LdmModel ldm(cfg.ldm, LdmShape{bc.size, vq.config().code_dim, objectClassCount(class_names)}, Device::kCpu, 0);
   ldm.load(ldm_ckpt);
 
   Json info;

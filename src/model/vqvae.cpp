@@ -9,6 +9,7 @@
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
 #include "model/torch_checkpoint.h"
+#include "util/torch_device.h"
 
 namespace voxscene {
 
@@ -206,19 +207,14 @@ struct VqvaeModel::Impl {
   }
 };
 
-VqvaeModel::VqvaeModel(const VqvaeConfig& cfg, int block_size, int sdf_truncation, const std::string& device,
+VqvaeModel::VqvaeModel(const VqvaeConfig& cfg, int block_size, int sdf_truncation, Device device,
                        std::uint64_t seed)
     : impl_(std::make_unique<Impl>()) {
   cfg.validate("vqvae");
   if (block_size < 4 || block_size % 4 != 0)
     throw ConfigError("vqvae: block size " + std::to_string(block_size) + " must be a positive multiple of 4");
   if (sdf_truncation < 1) throw ConfigError("vqvae: sdf_truncation must be at least 1");
-  if (device == "cuda") {
-    if (!torch::cuda::is_available()) throw ConfigError("--device cuda: this libtorch sees no CUDA device");
-    impl_->device = torch::Device(torch::kCUDA);
-  } else if (device != "cpu") {
-    throw ConfigError("--device: '" + device + "' is neither cpu nor cuda");
-  }
+  impl_->device = torchDevice(device);
   impl_->cfg = cfg;
   impl_->K = block_size;
   impl_->T = sdf_truncation;

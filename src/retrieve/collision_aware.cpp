@@ -5,7 +5,7 @@
 #include <memory>
 #include <numeric>
 
-#include "voxscene/eval/geometry_metrics.h"
+#include "voxscene/voxel/solid_voxels.h"
 #include "voxscene/io/obj_io.h"
 #include "voxscene/voxel/voxelizer.h"
 

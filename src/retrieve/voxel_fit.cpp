@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "voxscene/geometry/aabb.h"
-#include "voxscene/retrieve/unit_shape.h"
+#include "voxscene/voxel/distance_transform.h"
 
 namespace voxscene {
 

@@ -1,5 +1,5 @@
 // The LDM's training loop and evaluation over the model interfaces (no torch here).
-#include "voxscene/model/ldm_trainer.h"
+#include "voxscene/train/ldm_trainer.h"
 
 #include <algorithm>
 #include <chrono>
@@ -17,7 +17,7 @@
 #include "voxscene/io/json_io.h"
 #include "voxscene/model/ldm.h"
 #include "voxscene/model/ldm_sampling.h"
-#include "voxscene/model/training_run.h"
+#include "voxscene/train/training_run.h"
 #include "voxscene/model/vqvae.h"
 #include "voxscene/synth/noise.h"
 #include "voxscene/util/progress.h"
@@ -299,7 +299,7 @@ LdmEvalResult evalLdm(const LdmEvalOptions& opt) {
 
   LdmEvalResult res;
   res.profile = profile.name;
-  res.sampler = opt.sampler.empty() ? cfg.ldm.sampler : opt.sampler;
+  res.sampler = opt.sampler.value_or(cfg.ldm.sampler);
   res.steps = opt.steps > 0 ? opt.steps : cfg.ldm.sample_steps;
   double iou_sum = 0, inter_all = 0, union_all = 0, gen_all = 0, on_ctx = 0;
   std::size_t empty = 0;

@@ -1,4 +1,4 @@
-#include "voxscene/model/training_run.h"
+#include "voxscene/train/training_run.h"
 
 #include <algorithm>
 #include <random>

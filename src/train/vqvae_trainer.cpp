@@ -1,5 +1,5 @@
 // The training loop and evaluation over the VqvaeModel interface (no torch here).
-#include "voxscene/model/vqvae_trainer.h"
+#include "voxscene/train/vqvae_trainer.h"
 
 #include <algorithm>
 #include <chrono>
@@ -13,7 +13,7 @@
 #include "voxscene/blocks/block_shard.h"
 #include "voxscene/error.h"
 #include "voxscene/io/json_io.h"
-#include "voxscene/model/training_run.h"
+#include "voxscene/train/training_run.h"
 #include "voxscene/util/progress.h"
 
 namespace voxscene {
@@ -128,7 +128,7 @@ VqvaeTrainResult trainVqvae(const VqvaeTrainOptions& opt) {
 }
 
 VqvaeEvalResult evalVqvae(const fs::path& run, const fs::path& data_dir, const std::string& split,
-                          const std::string& device, int batch, std::size_t max_blocks) {
+                          Device device, int batch, std::size_t max_blocks) {
   const fs::path ckpt = run / "checkpoint.pt";
   const Json extra = parseJson(VqvaeModel::readCheckpointExtra(ckpt), ckpt.string());
   const ProjectConfig cfg = configFromJson(extra.at("config"), ckpt.string() + ": config");

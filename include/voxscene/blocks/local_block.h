@@ -81,7 +81,7 @@ LocalBlock extractLocalBlock(const InstanceGrid& grid, const Box& box, int objec
 //    in the block (-1 on the target's boundary layer). Voxels beyond the block are not
 //    seen: a target cut by the block edge has no surface there; a block that is all
 //    target reads -T^2.
-// Exact: squaredDistanceTransform (retrieve/unit_shape.h) on both masks.
+// Exact: squaredDistanceTransform (voxel/distance_transform.h) on both masks.
 std::vector<std::int8_t> targetSignedSquaredDistance(const std::vector<std::uint8_t>& state, int size,
                                                       int truncation);
 

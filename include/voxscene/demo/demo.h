@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "voxscene/util/device.h"
+
 namespace voxscene {
 
 struct DemoOptions {
@@ -21,7 +23,7 @@ struct DemoOptions {
   std::vector<std::string> only;   // example stems to run (empty: all native examples)
   std::uint64_t seed = 0;
   int threads = 0;
-  std::string device = "cpu";
+  Device device = Device::kCpu;
 };
 
 struct DemoScene {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "voxscene/io/json_io.h"
+#include "voxscene/util/device.h"
 
 namespace voxscene {
 
@@ -25,7 +26,7 @@ struct DistributionOptions {
   int image_size = 256;
   int kid_subsets = 100, kid_subset_size = 1000;
   int threads = 0;
-  std::string device = "cpu";
+  Device device = Device::kCpu;
 };
 
 // Class counts of the placed objects of result folders (KL's P and Q).

@@ -16,16 +16,9 @@
 #include "voxscene/geometry/mesh.h"
 #include "voxscene/geometry/polygon.h"
 #include "voxscene/voxel/dense_grid.h"
+#include "voxscene/voxel/solid_voxels.h"
 
 namespace voxscene {
-
-// Solid voxel sets of meshes (room frame, metres) on one lattice of pitch `pitch`
-// (origin 0), so that sets of different objects can be intersected voxel by voxel.
-std::vector<OccupancyGrid> solidVoxelSets(const std::vector<Mesh>& meshes, float pitch, int threads = 0);
-
-// |A ∩ B| of two grids on the same lattice.
-std::size_t intersectionCount(const OccupancyGrid& a, const OccupancyGrid& b);
-std::size_t voxelCount(const OccupancyGrid& a);
 
 struct CollisionMetrics {
   double I_p = 0;  // fraction (× 10³ in the tables); 0 with fewer than two objects
@@ -43,6 +36,5 @@ struct FloorMetrics {
 // `floor`: room frame (x, z); `eta`: dilation, metres (0.02 in the paper).
 FloorMetrics floorMetrics(const std::vector<OccupancyGrid>& solids, const Lattice& lattice, const Polygon2& floor,
                           float eta);
-
 
 }  // namespace voxscene

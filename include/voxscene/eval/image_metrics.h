@@ -39,6 +39,7 @@
 #include <vector>
 
 #include "voxscene/render/image.h"
+#include "voxscene/util/device.h"
 
 namespace voxscene {
 
@@ -50,10 +51,10 @@ class InceptionFeatures {
  public:
   static constexpr int kInputSize = 299;  // clean-fid's Inception input, pixels
 
-  // Loads a TorchScript module onto `device` ("cpu" or "cuda").
+  // Loads a TorchScript module onto `device`.
   // Throws IoError when `file` is missing, FormatError naming it when it is not a
   // TorchScript module, ConfigError for a bad device.
-  static InceptionFeatures load(const std::filesystem::path& file, const std::string& device = "cpu");
+  static InceptionFeatures load(const std::filesystem::path& file, Device device = Device::kCpu);
 
   InceptionFeatures(InceptionFeatures&&) noexcept;
   InceptionFeatures& operator=(InceptionFeatures&&) noexcept;

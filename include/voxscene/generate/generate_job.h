@@ -4,14 +4,21 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "voxscene/generate/generator.h"
 #include "voxscene/retrieve/retriever.h"
 #include "voxscene/io/anchors.h"
+#include "voxscene/util/device.h"
 
 namespace voxscene {
+
+// Writes objects.json, layout.vdb and topdown.png into `dir` (docs/formats.md §5), through a
+// temporary sibling folder renamed into place: a reader never sees half a result, and
+// an existing `dir` is replaced only once the new one is complete.
+void writeGeneratedScene(const GeneratedScene& g, const std::filesystem::path& dir);
 
 // Scene positions [0, n) of shard `index` of `count`: every count-th scene starting at
 // index, so the shards of one file partition it and each gets a mix of the file.
@@ -27,12 +34,12 @@ struct GenerateJobOptions {
   std::filesystem::path retrieve_index;  // non-empty: retrieve after generating
   RetrieveOptions retrieve;         // how (fit to the voxels and settle: on)
   GenerateOptions generate;
-  std::string sampler;              // "": the run's ldm.sampler
+  std::optional<Sampler> sampler;   // none: the run's ldm.sampler
   int steps = 0;                    // 0: the run's ldm.sample_steps
   int shard_index = 0, shard_count = 1;
   bool overwrite = false;           // else scenes with a finished folder are skipped
   int jobs = 1;                     // scenes generated concurrently (one model copy each)
-  std::string device = "cpu";
+  Device device = Device::kCpu;
 };
 
 struct GenerateJobResult {

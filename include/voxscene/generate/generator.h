@@ -20,6 +20,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,8 @@ struct GeneratedScene {
 // What the loop needs from a model: its lattice and vocabulary, and one sample of the
 // object at `target` given the current G_o block (in the anchor frame, shift 0) and
 // the pending anchors. LdmGenerator is the real one; tests substitute their own.
+// Thread-safety: generateScene calls one generator from one thread; LdmGenerator is as
+// thread-safe as its LdmRun (one per thread).
 class ObjectGenerator {
  public:
   virtual ~ObjectGenerator() = default;
@@ -68,10 +71,10 @@ class ObjectGenerator {
                               std::uint64_t seed) const = 0;
 };
 
-// A trained LDM run as an ObjectGenerator (sampler/steps: "" / 0 = the run's config).
+// A trained LDM run as an ObjectGenerator (sampler/steps: none / 0 = the run's config).
 class LdmGenerator : public ObjectGenerator {
  public:
-  LdmGenerator(const LdmRun& run, std::string sampler = "", int steps = 0);
+  LdmGenerator(const LdmRun& run, std::optional<Sampler> sampler = std::nullopt, int steps = 0);
   const std::vector<std::string>& classNames() const override { return run_.class_names; }
   float voxelSize() const override { return run_.voxel_size; }
   int blockSize() const override { return run_.block_size; }
@@ -81,17 +84,12 @@ class LdmGenerator : public ObjectGenerator {
 
  private:
   const LdmRun& run_;
-  std::string sampler_;
+  Sampler sampler_;
   int steps_;
 };
 
 // Throws FormatError naming the scene and object for categories outside the model's
 // vocabulary, ConfigError when the scene's room type has another vocabulary.
 GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& model, const GenerateOptions& opt);
-
-// Writes objects.json, layout.vdb and topdown.png into `dir` (docs/formats.md §5), through a
-// temporary sibling folder renamed into place: a reader never sees half a result, and
-// an existing `dir` is replaced only once the new one is complete.
-void writeGeneratedScene(const GeneratedScene& g, const std::filesystem::path& dir);
 
 }  // namespace voxscene

@@ -34,6 +34,7 @@ std::string normaliseCategory(const std::string& category);
 // `room_type` matches nothing.
 bool roomTypeMatches(const std::string& dataset_type, const std::string& room_type);
 
+// Thread-safety: immutable once loaded; const methods may be called from several threads.
 class ClassTable {
  public:
   // Reads `configsDir()/classes/<room_type>.json`. Throws ConfigError naming the room

@@ -28,6 +28,7 @@
 
 #include "voxscene/config.h"
 #include "voxscene/model/ldm_conditions.h"
+#include "voxscene/util/device.h"
 
 namespace voxscene {
 
@@ -46,10 +47,13 @@ struct LdmStats {
   double loss = 0;   // MSE to the velocity target, per latent value
 };
 
+// Thread-safety: one thread at a time per instance. sample() and evaluate() are const
+// but switch the network to eval mode and run it, so two threads must not share one
+// model (`generate --jobs N` loads one LdmRun per worker); instances are independent.
 class LdmModel {
  public:
   // Throws ConfigError for a bad config, K not a multiple of 4 or an unavailable device.
-  LdmModel(const LdmConfig& cfg, const LdmShape& shape, const std::string& device = "cpu", std::uint64_t seed = 0);
+  LdmModel(const LdmConfig& cfg, const LdmShape& shape, Device device = Device::kCpu, std::uint64_t seed = 0);
   ~LdmModel();
   LdmModel(LdmModel&&) noexcept;
   LdmModel& operator=(LdmModel&&) noexcept;
@@ -74,10 +78,10 @@ class LdmModel {
   LdmStats evaluate(const std::vector<BlockConditions>& conditions, const std::vector<float>& z0,
                     std::uint64_t seed) const;
   // Samples one latent per condition (B x latentValues(), unscaled), with the EMA
-  // weights. sampler "ddim" | "ddpm"; steps (DDIM only) <= T. The noise of sample b
+  // weights. steps (DDIM only) in [1, T]. The noise of sample b
   // comes from its own generator seeded with seeds[b]: deterministic per seed.
   std::vector<float> sample(const std::vector<BlockConditions>& conditions, const std::vector<std::uint64_t>& seeds,
-                            const std::string& sampler, int steps) const;
+                            Sampler sampler, int steps) const;
 
   // Checkpoint: weights, EMA weights, AdamW state, step, latent scale and extra_json,
   // written atomically.

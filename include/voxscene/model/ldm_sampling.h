@@ -35,7 +35,7 @@ struct LdmClasses {
 
 // Loads a VQ-VAE (a run folder, a package or a checkpoint file: vqvaeCheckpoint) and
 // checks it was trained on blocks like `bc`.
-VqvaeModel loadVqvaeRun(const std::filesystem::path& run, const BlockSetConfig& bc, const std::string& device);
+VqvaeModel loadVqvaeRun(const std::filesystem::path& run, const BlockSetConfig& bc, Device device);
 
 struct ObjectRequest {
   BlockConditions cond;
@@ -47,13 +47,14 @@ struct ObjectSample {
   std::size_t target_voxels = 0;    // τ = 2 count
 };
 
-// A trained LDM with its VQ-VAE and resolved config.
+// A trained LDM with its VQ-VAE and resolved config. Thread-safety: one thread at a
+// time per instance (it owns an LdmModel and a VqvaeModel); load one per worker.
 class LdmRun {
  public:
   // `model`: a train-ldm run, a model package or a checkpoint (resolveModelFiles);
   // `vqvae` empty: the package's VQ-VAE, else the run recorded in the checkpoint.
   static LdmRun load(const std::filesystem::path& model, const std::filesystem::path& vqvae = {},
-                     const std::string& device = "cpu");
+                     Device device = Device::kCpu);
 
   // Throws ConfigError when the blocks' K, voxel size or classes differ from training.
   void checkCompatible(const BlockSetConfig& bc, const LdmClasses& classes, const std::string& where) const;
@@ -65,7 +66,7 @@ class LdmRun {
                         std::function<bool(std::int32_t)> generated, std::uint64_t seed) const;
 
   // Samples and decodes the requests (batched); sampler/steps as in LdmModel::sample.
-  std::vector<ObjectSample> sampleObjects(const std::vector<ObjectRequest>& requests, const std::string& sampler,
+  std::vector<ObjectSample> sampleObjects(const std::vector<ObjectRequest>& requests, Sampler sampler,
                                           int steps) const;
 
   ProjectConfig config;

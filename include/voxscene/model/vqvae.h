@@ -8,7 +8,7 @@
 //     L = CE(τ, H_state(D(z_q))) + β ||z_e - sg(z_q)||² + w_sdf |x_sdf/T - H_sdf(D(z_q))|
 // The codebook itself is learned by EMA (no codebook loss term), and a code whose EMA
 // assignment count drops below `dead_code_threshold` is restarted at a random encoder
-// output. Adam at `learning_rate`. float32; device "cpu" or "cuda".
+// output. Adam at `learning_rate`. float32, on the CPU or a CUDA device.
 //
 // torch stays behind this interface (one translation unit: src/model/vqvae.cpp).
 #pragma once
@@ -21,6 +21,7 @@
 
 #include "voxscene/blocks/local_block.h"
 #include "voxscene/config.h"
+#include "voxscene/util/device.h"
 
 namespace voxscene {
 
@@ -53,13 +54,14 @@ struct VqvaeReconstruction {
   std::vector<std::int64_t> codes;   // B (K/4)^3 code indices, x fastest
 };
 
+// Thread-safety: one thread at a time per instance (as LdmModel).
 class VqvaeModel {
  public:
-  // K must be a multiple of 4, T the blocks' SDF truncation. device: "cpu" | "cuda"
+  // K must be a multiple of 4, T the blocks' SDF truncation. device: Device::kCpu or kCuda
   // (ConfigError when cuda is asked for and unavailable). `seed` fixes the initial
   // weights and the dead-code restarts.
   VqvaeModel(const VqvaeConfig& cfg, int block_size, int sdf_truncation,
-             const std::string& device = "cpu", std::uint64_t seed = 0);
+             Device device = Device::kCpu, std::uint64_t seed = 0);
   ~VqvaeModel();
   VqvaeModel(VqvaeModel&&) noexcept;
   VqvaeModel& operator=(VqvaeModel&&) noexcept;

@@ -60,6 +60,8 @@ std::string fileHash(const std::filesystem::path& path);
 // a picture) is treated as 1 mm thick.
 UnitShape voxelizeUnitShape(const Mesh& mesh, int resolution, const VoxelizeOptions& opt, Aabb* bounds = nullptr);
 
+// Thread-safety: immutable once built or loaded; its const methods may be called from
+// several threads at once.
 class AssetIndex {
  public:
   // Indexes every model of `db` whose category maps to a class in one of the class

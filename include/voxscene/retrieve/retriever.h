@@ -91,6 +91,8 @@ struct RetrieveOptions {
   float settle_pitch = 0.f;
 };
 
+// Thread-safety: no state changes after construction; const methods may be called from
+// several threads at once (each call works on its own buffers).
 class Retriever {
  public:
   // `index` must outlive the retriever. Throws ConfigError when the index's resolution

@@ -42,12 +42,6 @@ struct UnitShape {
   static UnitShape fromSquaredDistances(std::vector<std::uint16_t> sq_dist, int resolution);
 };
 
-// Exact squared Euclidean distance transform (Felzenszwalb & Huttenlocher 2012, three
-// separable 1-D passes) of a dims.x * dims.y * dims.z occupancy array (x fastest): per
-// cell the squared distance, in cells, to the nearest non-zero cell; UINT32_MAX when
-// there is none.
-std::vector<std::uint32_t> squaredDistanceTransform(const std::vector<std::uint8_t>& occ, int nx, int ny, int nz);
-
 // Occupancy IoU of two shapes of one resolution (1 for two empty shapes).
 double occupancyIoU(const UnitShape& a, const UnitShape& b);
 

@@ -21,10 +21,12 @@
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "voxscene/config.h"
+#include "voxscene/util/device.h"
 
 namespace voxscene {
 
@@ -36,7 +38,7 @@ struct LdmTrainOptions {
   std::int64_t steps = -1;              // -1: config.ldm.steps
   int batch = -1;                       // -1: config.ldm.batch_size
   bool resume = false;
-  std::string device = "cpu";
+  Device device = Device::kCpu;
   std::uint64_t seed = 0;
   const std::atomic<bool>* stop = nullptr;
 };
@@ -63,10 +65,10 @@ struct LdmEvalOptions {
   std::filesystem::path noise_profiles = "configs/noise_profiles.json";
   std::string split = "val";
   std::size_t max_blocks = 0;           // 0: all
-  std::string sampler;                  // "": the run's config
+  std::optional<Sampler> sampler;       // none: the run's config
   int steps = 0;                        // 0: the run's config
   int batch = 8;
-  std::string device = "cpu";
+  Device device = Device::kCpu;
   std::uint64_t seed = 0;
 };
 
@@ -77,7 +79,8 @@ struct LdmEvalResult {
   double empty_rate = 0;       // share of objects with no generated target voxel
   double context_overlap = 0;  // share of generated target voxels on c_gen voxels (pooled)
   double seconds = 0, seconds_per_object = 0;
-  std::string profile, sampler;
+  std::string profile;
+  Sampler sampler = Sampler::kDdim;
   int steps = 0;
 };
 

@@ -20,6 +20,7 @@
 
 #include "voxscene/config.h"
 #include "voxscene/model/vqvae.h"
+#include "voxscene/util/device.h"
 
 namespace voxscene {
 
@@ -30,7 +31,7 @@ struct VqvaeTrainOptions {
   std::int64_t steps = -1;            // total steps to reach (-1: config.vqvae.steps)
   int batch = -1;                     // -1: config.vqvae.batch_size
   bool resume = false;                // continue from out/checkpoint.pt
-  std::string device = "cpu";
+  Device device = Device::kCpu;
   std::uint64_t seed = 0;
   const std::atomic<bool>* stop = nullptr;  // set (e.g. by SIGINT): save and return
 };
@@ -61,7 +62,7 @@ struct VqvaeEvalResult {
 
 // Evaluates RUN/checkpoint.pt on one split of the blocks (`max_blocks` 0: all).
 VqvaeEvalResult evalVqvae(const std::filesystem::path& run, const std::filesystem::path& data,
-                          const std::string& split = "val", const std::string& device = "cpu", int batch = 16,
+                          const std::string& split = "val", Device device = Device::kCpu, int batch = 16,
                           std::size_t max_blocks = 0);
 
 }  // namespace voxscene

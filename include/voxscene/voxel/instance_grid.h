@@ -12,6 +12,8 @@
 
 namespace voxscene {
 
+// Thread-safety: concurrent const reads are safe (plain arrays, no cached accessors);
+// writes need exclusive access.
 class InstanceGrid {
  public:
   static constexpr std::int32_t kFree = 0;

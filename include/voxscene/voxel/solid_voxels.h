@@ -1,0 +1,24 @@
+// Placed CAD models as solid voxel sets on one shared lattice: surface voxels at the
+// pitch, then 3D hole filling (the paper's evaluation voxelisation: no ray parity). The
+// metrics (eval/), the settle and the collision-aware retrieval (retrieve/) intersect
+// them voxel by voxel.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "voxscene/geometry/mesh.h"
+#include "voxscene/voxel/dense_grid.h"
+
+namespace voxscene {
+
+// Solid voxel sets of meshes (room frame, metres) on one lattice of pitch `pitch`
+// (origin 0), so that sets of different objects can be intersected voxel by voxel.
+// `threads` 0: one per hardware thread.
+std::vector<OccupancyGrid> solidVoxelSets(const std::vector<Mesh>& meshes, float pitch, int threads = 0);
+
+// |A ∩ B| of two grids on the same lattice.
+std::size_t intersectionCount(const OccupancyGrid& a, const OccupancyGrid& b);
+std::size_t voxelCount(const OccupancyGrid& a);
+
+}  // namespace voxscene

@@ -1,0 +1,15 @@
+#include "voxscene/util/device.h"
+
+#include "voxscene/error.h"
+
+namespace voxscene {
+
+Device parseDevice(const std::string& name, const std::string& where) {
+  if (name == "cpu") return Device::kCpu;
+  if (name == "cuda") return Device::kCuda;
+  throw ConfigError(where + ": '" + name + "' is neither cpu nor cuda");
+}
+
+const char* deviceName(Device device) { return device == Device::kCuda ? "cuda" : "cpu"; }
+
+}  // namespace voxscene

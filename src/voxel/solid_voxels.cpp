@@ -1,0 +1,34 @@
+#include "voxscene/voxel/solid_voxels.h"
+
+#include <algorithm>
+#include <thread>
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include "voxscene/voxel/voxelizer.h"
+
+namespace voxscene {
+
+std::vector<OccupancyGrid> solidVoxelSets(const std::vector<Mesh>& meshes, float pitch, int threads) {
+  const Lattice lattice{pitch, glm::vec3(0.f)};
+  VoxelizeOptions opt;  // surface band + hole filling, as the paper evaluates
+  opt.parity = false;
+  std::vector<OccupancyGrid> out(meshes.size());
+  const int n = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n));
+  tbb::parallel_for(std::size_t(0), meshes.size(), [&](std::size_t i) { out[i] = voxelizeMesh(meshes[i], lattice, opt); });
+  return out;
+}
+
+std::size_t voxelCount(const OccupancyGrid& a) {
+  return static_cast<std::size_t>(std::count(a.data.begin(), a.data.end(), std::uint8_t(1)));
+}
+
+std::size_t intersectionCount(const OccupancyGrid& a, const OccupancyGrid& b) {
+  std::size_t n = 0;
+  forEachShared(a, b, [&](const glm::ivec3& p) { n += (a.at(p) && b.at(p)) ? 1 : 0; });
+  return n;
+}
+
+}  // namespace voxscene
