@@ -13,8 +13,8 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
-# One warning set for every target of every build; -Werror where VOXSCENE_WERROR is on
-# (CI: .ci/run), so a new warning fails there and nowhere else.
+# One warning set for every target of every build. CI fails on any warning (setup.sh's
+# VOXSCENE_FAIL_ON_WARNINGS); -DVOXSCENE_WERROR=ON makes them errors in a build of yours.
 option(VOXSCENE_WERROR "Treat compiler warnings as errors" OFF)
 add_library(voxscene_warnings INTERFACE)
 target_compile_options(voxscene_warnings INTERFACE -Wall -Wextra -Wno-unused-parameter

@@ -34,6 +34,18 @@ fi
 blas=$(readlink -f /usr/lib/"$(gcc -dumpmachine)"/libblas.so.3 || true)
 [[ $blas == *openblas* ]] || echo "setup: warning: libblas.so.3 is $blas, not OpenBLAS (3D convolutions will be slow)"
 
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DVOXSCENE_WERROR="${VOXSCENE_WERROR:-OFF}"
-ninja -C build -j"${VOXSCENE_JOBS:-2}"
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
+# VOXSCENE_FAIL_ON_WARNINGS=1 (CI): any compiler warning fails the build. Read from the
+# build log rather than with -Werror, so that objects ccache replays (with their
+# warnings) count too and CI shares the cache of an ordinary build.
+if [[ ${VOXSCENE_FAIL_ON_WARNINGS:-0} == 1 ]]; then
+  ninja -C build -j"${VOXSCENE_JOBS:-2}" 2>&1 | tee build/build.log
+  [[ ${PIPESTATUS[0]} -eq 0 ]] || exit 1
+  if grep -q "warning:" build/build.log; then
+    echo "setup: the build has compiler warnings (above); CI refuses them" >&2
+    exit 1
+  fi
+else
+  ninja -C build -j"${VOXSCENE_JOBS:-2}"
+fi
 echo "setup: built build/voxscene"
