@@ -1,7 +1,7 @@
 // The native anchors format (docs/formats.md §4): round trip and validation errors.
 #include <catch2/catch.hpp>
-#include <unistd.h>
 
+#include "test_scratch.h"
 #include "voxscene/error.h"
 #include "voxscene/io/anchors.h"
 
@@ -43,8 +43,8 @@ TEST_CASE("anchors: parse, heading, round trip", "[anchors]") {
   CHECK(s.floor.size() == 4);
   CHECK(signedArea(s.floor) > 0);
 
-  const fs::path dir = fs::temp_directory_path() / ("voxscene_test_anchors_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  ScratchDir scratch("anchors_roundtrip");
+  const fs::path& dir = scratch.path;
   AnchorScene with_structure = s;
   with_structure.room_type = "shelf";
   with_structure.objects = {};
@@ -61,7 +61,6 @@ TEST_CASE("anchors: parse, heading, round trip", "[anchors]") {
   // Byte-identical when written twice.
   writeAnchors(dir / "b.json", {s, with_structure});
   CHECK(anchorsToJson({s}).dump() == anchorsToJson(anchorsFromJson(anchorsToJson({s}), "x")).dump());
-  fs::remove_all(dir);
 }
 
 TEST_CASE("anchors: validation errors name the scene, object and field", "[anchors]") {

@@ -8,6 +8,7 @@
 
 
 #include "test_cli_run.h"
+#include "test_scratch.h"
 #include "voxscene/blocks/block_shard.h"
 #include "voxscene/blocks/blocks_job.h"
 #include "voxscene/blocks/local_block.h"
@@ -44,13 +45,6 @@ Box boxOf(glm::ivec3 lo, glm::ivec3 hi) {
   b.size = 0.5f * glm::vec3(hi - lo) * kS;
   b.category = "double_bed";
   return b;
-}
-
-fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("voxscene_test_blocks_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
 }
 
 // A room folder of `voxscene voxelize` by hand: grid.vdb + objects.json.
@@ -256,7 +250,8 @@ TEST_CASE("block records round-trip bit-exactly and reject corruption", "[blocks
 }
 
 TEST_CASE("runBlocksJob writes shards and an index the dataset reads back; resume keeps shards", "[blocks][io]") {
-  const fs::path root = freshDir("job");
+  ScratchDir scratch("blocks_job");
+  const fs::path& root = scratch.path;
   const fs::path rooms = root / "rooms", out = root / "out";
   std::vector<InstanceGrid> grids;
   std::vector<std::vector<Box>> boxes;
@@ -328,11 +323,11 @@ TEST_CASE("runBlocksJob writes shards and an index the dataset reads back; resum
   CHECK(fewer.shards_kept == 1);
   CHECK(BlockDataset::open(out).size() == 4);
   CHECK_FALSE(fs::exists(out / "shard-00001.vxb"));
-  fs::remove_all(root);
 }
 
 TEST_CASE("blocks: bad input gives errors naming the file", "[blocks][io]") {
-  const fs::path root = freshDir("bad");
+  ScratchDir scratch("blocks_bad");
+  const fs::path& root = scratch.path;
   InstanceGrid g = emptyGrid();
   fill(g, {10, 1, 10}, {16, 5, 18}, 1, 0);
   writeRoom(root / "rooms" / "a", "a", g, {boxOf({10, 1, 10}, {16, 5, 18})});
@@ -353,11 +348,11 @@ TEST_CASE("blocks: bad input gives errors naming the file", "[blocks][io]") {
   CHECK_FALSE(fs::exists(root / "out" / "shard-00000.vxb"));
   CHECK_THROWS_WITH(BlockDataset::open(root / "out"), Catch::Contains("index.json"));
   CHECK_THROWS_WITH(BlockDataset::open(root / "nowhere"), Catch::Contains("index.json"));
-  fs::remove_all(root);
 }
 
 TEST_CASE("voxscene blocks: CLI smoke, then a clear error for a bad --rooms", "[blocks][cli]") {
-  const fs::path root = freshDir("cli");
+  ScratchDir scratch("blocks_cli");
+  const fs::path& root = scratch.path;
   InstanceGrid g = emptyGrid();
   fill(g, {0, 0, 0}, {40, 1, 40}, -1, 2);
   fill(g, {10, 1, 10}, {16, 5, 18}, 1, 0);
@@ -371,11 +366,11 @@ TEST_CASE("voxscene blocks: CLI smoke, then a clear error for a bad --rooms", "[
   const CliResult bad = runVoxscene("blocks --rooms " + (root / "nowhere").string() + " --out " + (root / "out2").string());
   CHECK(bad.code != 0);
   CHECK_THAT(bad.output, Catch::Contains("nowhere"));
-  fs::remove_all(root);
 }
 
 TEST_CASE("blocks: timing of extraction, SDF, encode, decode at K = 32 (prints)", "[blocks][.slow]") {
-  const fs::path root = freshDir("bench");
+  ScratchDir scratch("blocks_bench");
+  const fs::path& root = scratch.path;
   InstanceGrid g = emptyGrid();
   fill(g, {0, 0, 0}, {40, 1, 40}, -1, 2);
   fill(g, {8, 1, 8}, {30, 9, 32}, 1, 0);
@@ -401,5 +396,4 @@ TEST_CASE("blocks: timing of extraction, SDF, encode, decode at K = 32 (prints)"
   const double dec = std::chrono::duration<double, std::micro>(clk::now() - t).count() / n;
   WARN("K=32 per block: extract " << extract << " us (of which SDF " << sdf << " us), encode " << enc
                                   << " us, decode " << dec << " us, record " << rec.size() << " bytes");
-  fs::remove_all(root);
 }

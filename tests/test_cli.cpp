@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "test_cli_run.h"
+#include "test_scratch.h"
 #include "voxscene/config.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/voxel/vdb_io.h"
@@ -14,14 +15,6 @@ namespace fs = std::filesystem;
 using namespace voxscene;
 
 namespace {
-
-
-fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("voxscene_cli_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 const std::string kData = VOXSCENE_TEST_DATA;
 const std::string kConfigs = std::string(VOXSCENE_SOURCE_DIR) + "/configs";
@@ -37,7 +30,8 @@ TEST_CASE("doctor prints the runtime settings", "[cli]") {
 }
 
 TEST_CASE("voxelize writes one folder per room and resumes", "[cli]") {
-  const fs::path out = freshDir("voxelize");
+  ScratchDir scratch("cli_voxelize");
+  const fs::path& out = scratch.path;
   const std::string args = "voxelize --front " + kData + "/front_tiny/house.json --future " + kData +
                            "/front_tiny/future --room-type bedroom --config " + kConfigs +
                            "/room_cpu.json --out " + out.string();
@@ -58,11 +52,11 @@ TEST_CASE("voxelize writes one folder per room and resumes", "[cli]") {
   r = runVoxscene(args);
   CHECK(r.code == 0);
   CHECK_THAT(r.output, Catch::Contains("1 already there"));
-  fs::remove_all(out);
 }
 
 TEST_CASE("voxelize reports malformed input by file and line, and writes nothing", "[cli]") {
-  const fs::path out = freshDir("bad");
+  ScratchDir scratch("cli_bad");
+  const fs::path& out = scratch.path;
   const fs::path house = out / "broken.json";
   std::ofstream(house) << "{\n  \"uid\": \"x\",\n  \"furniture\": [ {\"uid\": 1,, }\n}\n";
   const CliResult r = runVoxscene("voxelize --front " + house.string() + " --future " + kData +
@@ -70,11 +64,11 @@ TEST_CASE("voxelize reports malformed input by file and line, and writes nothing
   CHECK(r.code == 1);
   CHECK_THAT(r.output, Catch::Contains("broken.json") && Catch::Contains("line 3"));
   CHECK_FALSE(fs::exists(out / "rooms" / "x_MasterBedroom-101"));
-  fs::remove_all(out);
 }
 
 TEST_CASE("configs: unknown keys and bad values are rejected with file and key", "[cli]") {
-  const fs::path dir = freshDir("cfg");
+  ScratchDir scratch("cli_cfg");
+  const fs::path& dir = scratch.path;
   std::ofstream(dir / "typo.json") << R"({"voxel": {"voxel_sise": 0.05}})";
   CliResult r = runVoxscene("voxelize-mesh " + kData + "/front_tiny/future/bed-0001/raw_model.obj --config " +
                     (dir / "typo.json").string() + " --out " + (dir / "x.vdb").string());
@@ -89,7 +83,6 @@ TEST_CASE("configs: unknown keys and bad values are rejected with file and key",
   CHECK(r.code == 1);
   CHECK_THAT(r.output, Catch::Contains("block.size"));
   CHECK_FALSE(fs::exists(dir / "x.vdb"));
-  fs::remove_all(dir);
 }
 
 TEST_CASE("every shipped config loads", "[cli]") {
@@ -104,7 +97,8 @@ TEST_CASE("every shipped config loads", "[cli]") {
 }
 
 TEST_CASE("voxelize-mesh writes an occupancy VDB and prints its counts", "[cli]") {
-  const fs::path dir = freshDir("mesh");
+  ScratchDir scratch("cli_mesh");
+  const fs::path& dir = scratch.path;
   const fs::path vdb = dir / "bed.vdb";
   const CliResult r = runVoxscene("voxelize-mesh " + kData + "/front_tiny/future/bed-0001/raw_model.obj --resolution 32 --out " +
                           vdb.string());
@@ -121,5 +115,4 @@ TEST_CASE("voxelize-mesh writes an occupancy VDB and prints its counts", "[cli]"
                                 (dir / "n.vdb").string());
   CHECK(missing.code == 1);
   CHECK_THAT(missing.output, Catch::Contains("nope.obj"));
-  fs::remove_all(dir);
 }

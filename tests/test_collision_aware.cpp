@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "test_meshes.h"
+#include "test_scratch.h"
 #include "voxscene/io/obj_io.h"
 #include "voxscene/retrieve/collision_aware.h"
 
@@ -30,9 +31,8 @@ Box boxAt(glm::vec3 c, glm::vec3 half) {
 }  // namespace
 
 TEST_CASE("collision-aware choice takes the candidate that collides least", "[retrieve]") {
-  const fs::path dir = fs::temp_directory_path() / "voxscene_test_collision_aware";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  ScratchDir scratch("collision_aware");
+  const fs::path& dir = scratch.path;
   Mesh table;  // a 1 x 0.75 x 0.6 m table: top and four legs
   table.append(testmesh::box({0, 0.7f, 0}, {1, 0.75f, 0.6f}));
   for (float x : {0.f, 0.94f})
@@ -56,5 +56,4 @@ TEST_CASE("collision-aware choice takes the candidate that collides least", "[re
   CHECK(p[1].asset == 2);  // the legged table: only its legs meet the cabinet
   CHECK(st.changed == 1);
   CHECK(st.shared_after < st.shared_before);
-  fs::remove_all(dir);
 }

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "test_meshes.h"
+#include "test_scratch.h"
 #include "voxscene/eval/evaluate.h"
 #include "voxscene/io/atomic_file.h"
 #include "voxscene/io/json_io.h"
@@ -30,8 +31,8 @@ ResultObject placedAt(int index, const glm::vec3& t) {
 }  // namespace
 
 TEST_CASE("evaluate: two coinciding cubes, one shifted out of the floor", "[eval]") {
-  const fs::path root = fs::temp_directory_path() / "voxscene_test_evaluate";
-  fs::remove_all(root);
+  ScratchDir scratch("evaluate_cubes");
+  const fs::path& root = scratch.path;
   // A cube covering exactly 10^3 voxels of pitch 0.1 (faces 0.04 m off the centre planes).
   const fs::path scene_dir = root / "room-a";
   fs::create_directories(scene_dir);
@@ -59,20 +60,19 @@ TEST_CASE("evaluate: two coinciding cubes, one shifted out of the floor", "[eval
   CHECK(m.R_o == Approx(1.0 / 3.0));
   CHECK(m.R_vo == Approx(500.0 / 3000.0));
   CHECK(r.summary["CD"].get<double>() == Approx(1.0 / 3.0));  // one model, three instances
-  fs::remove_all(root);
 }
 
 TEST_CASE("evaluate: a folder without results is a clear error", "[eval]") {
-  const fs::path empty = fs::temp_directory_path() / "voxscene_test_evaluate_empty";
-  fs::create_directories(empty);
+  ScratchDir scratch("evaluate_empty");
+  const fs::path& empty = scratch.path;
   EvaluateOptions opt;
   opt.results = empty;
   CHECK_THROWS_WITH(evaluateResults(opt), Catch::Contains("no result folder"));
 }
 
 TEST_CASE("evaluate --gt: per-scene and summary GT metrics against the folder of the same scene_id", "[eval][gt]") {
-  const fs::path root = fs::temp_directory_path() / "voxscene_test_evaluate_gt";
-  fs::remove_all(root);
+  ScratchDir scratch("evaluate_gt");
+  const fs::path& root = scratch.path;
   ResultScene s;
   s.scene_id = "room-a";
   s.room_type = "bedroom";
@@ -116,7 +116,6 @@ TEST_CASE("evaluate --gt: per-scene and summary GT metrics against the folder of
   CHECK(j["summary"]["gt_iou"].get<double>() == Approx((1.0 + 1.0 / 3.0) / 2.0));
   CHECK(j["summary"]["gt_top1"].get<double>() == Approx(0.5));
   CHECK(j["summary"]["gt_missing"].get<int>() == 0);
-  fs::remove_all(root);
 }
 
 namespace {
@@ -143,8 +142,8 @@ ResultObject cupAt(int index, const glm::vec3& centre) {
 }  // namespace
 
 TEST_CASE("evaluate: shelf R_o, R_s, R_f and the LLM bundle", "[eval][shelf]") {
-  const fs::path root = fs::temp_directory_path() / "voxscene_test_evaluate_shelf";
-  fs::remove_all(root);
+  ScratchDir scratch("evaluate_shelf");
+  const fs::path& root = scratch.path;
   const fs::path dir = root / "results" / "shelf-0";
   fs::create_directories(dir);
   writeObj(dir / "shelf.obj", shelfBoards());
@@ -214,12 +213,11 @@ TEST_CASE("evaluate: shelf R_o, R_s, R_f and the LLM bundle", "[eval][shelf]") {
   CHECK(prompt.find('{' + std::string("llm_view}")) == std::string::npos);
   const Json index = readJsonFile(root / "bundle" / "index.json");
   CHECK(index["scenes"] == Json::array({"shelf-0"}));
-  fs::remove_all(root);
 }
 
 TEST_CASE("evaluate: a shelf scene without its shelf mesh is reported, not evaluated", "[eval][shelf]") {
-  const fs::path root = fs::temp_directory_path() / "voxscene_test_evaluate_shelf_nomesh";
-  fs::remove_all(root);
+  ScratchDir scratch("evaluate_shelf_nomesh");
+  const fs::path& root = scratch.path;
   const fs::path dir = root / "shelf-1";
   fs::create_directories(dir);
   writeObj(dir / "cup.obj", testmesh::box({-0.05f, -0.05f, -0.05f}, {0.05f, 0.05f, 0.05f}));
@@ -239,5 +237,4 @@ TEST_CASE("evaluate: a shelf scene without its shelf mesh is reported, not evalu
   const EvaluateResult r = evaluateResults(opt);
   CHECK(r.scenes.empty());
   CHECK(r.summary["failed"].get<int>() == 1);
-  fs::remove_all(root);
 }

@@ -3,15 +3,13 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <fstream>
 #include <random>
 #include <sstream>
 #include <thread>
 
-#include <unistd.h>
-
+#include "test_scratch.h"
 #include "voxscene/error.h"
 #include "voxscene/geometry/polygon.h"
 #include "voxscene/io/class_table.h"
@@ -25,27 +23,13 @@ namespace {
 
 const fs::path kTiny = fs::path(VOXSCENE_TEST_DATA) / "front_tiny";
 
-// A fresh folder under the system temp dir, removed with the object.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static std::atomic<int> counter{0};
-    path = fs::temp_directory_path() /
-           ("voxscene_front_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  fs::path write(const std::string& name, const std::string& text) const {
-    const fs::path p = path / name;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
-};
+// Writes `text` to dir/name (parents made) and returns that path.
+fs::path writeIn(const fs::path& dir, const std::string& name, const std::string& text) {
+  const fs::path p = dir / name;
+  fs::create_directories(p.parent_path());
+  std::ofstream(p, std::ios::binary) << text;
+  return p;
+}
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -137,27 +121,27 @@ TEST_CASE("class lookup normalises case and ' / '", "[front]") {
 }
 
 TEST_CASE("class table files are checked key by key", "[front]") {
-  TempDir dir;
+  ScratchDir dir("front_class_files");
   const std::string good_head = R"({"room_type": "toy", "classes": ["a", "b"], )";
-  const fs::path ok = dir.write("ok.json", good_head + R"("categories": {"Thing / Other": "b"}})");
+  const fs::path ok = writeIn(dir.path, "ok.json", good_head + R"("categories": {"Thing / Other": "b"}})");
   const ClassTable t = ClassTable::fromFile(ok);
   CHECK(t.classOf("thing/other") == std::optional<std::string>("b"));
   CHECK(t.indexOf("b") == 1);
 
-  const fs::path extra = dir.write("extra.json", good_head + R"("categories": {}, "colour": 3})");
+  const fs::path extra = writeIn(dir.path, "extra.json", good_head + R"("categories": {}, "colour": 3})");
   std::string msg = messageOf<ConfigError>([&] { ClassTable::fromFile(extra); });
   CHECK_THAT(msg, Catch::Contains("extra.json") && Catch::Contains("colour"));
 
-  const fs::path bad_cls = dir.write("badcls.json", good_head + R"("categories": {"sofa": "c"}})");
+  const fs::path bad_cls = writeIn(dir.path, "badcls.json", good_head + R"("categories": {"sofa": "c"}})");
   msg = messageOf<ConfigError>([&] { ClassTable::fromFile(bad_cls); });
   CHECK_THAT(msg, Catch::Contains("badcls.json") && Catch::Contains("sofa") && Catch::Contains("'c'"));
 
-  const fs::path dup = dir.write("dup.json", R"({"room_type": "t", "classes": ["a", "a"], "categories": {}})");
+  const fs::path dup = writeIn(dir.path, "dup.json", R"({"room_type": "t", "classes": ["a", "a"], "categories": {}})");
   CHECK_THROWS_AS(ClassTable::fromFile(dup), ConfigError);
-  const fs::path missing = dir.write("missing.json", R"({"room_type": "t", "classes": ["a"]})");
+  const fs::path missing = writeIn(dir.path, "missing.json", R"({"room_type": "t", "classes": ["a"]})");
   CHECK_THROWS_AS(ClassTable::fromFile(missing), ConfigError);
   CHECK_THROWS_AS(ClassTable::fromFile(dir.path / "absent.json"), IoError);
-  CHECK_THROWS_AS(ClassTable::fromFile(dir.write("syntax.json", "{\"room_type\": ")), FormatError);
+  CHECK_THROWS_AS(ClassTable::fromFile(writeIn(dir.path, "syntax.json", "{\"room_type\": ")), FormatError);
 
   msg = messageOf<ConfigError>([] { ClassTable::load("kitchen"); });
   CHECK_THAT(msg, Catch::Contains("kitchen"));
@@ -166,8 +150,8 @@ TEST_CASE("class table files are checked key by key", "[front]") {
 }
 
 TEST_CASE("VOXSCENE_CONFIGS moves the configs folder", "[front]") {
-  TempDir dir;
-  dir.write("classes/toy.json", R"({"room_type": "toy", "classes": ["a"], "categories": {"x": "a"}})");
+  ScratchDir dir("front_configs_env");
+  writeIn(dir.path, "classes/toy.json", R"({"room_type": "toy", "classes": ["a"], "categories": {"x": "a"}})");
   const char* before = std::getenv("VOXSCENE_CONFIGS");
   const std::string saved = before ? before : "";
   ::setenv("VOXSCENE_CONFIGS", dir.path.c_str(), 1);
@@ -239,20 +223,20 @@ TEST_CASE("meshes load once across threads", "[front]") {
 }
 
 TEST_CASE("malformed model_info.json names the entry", "[front]") {
-  TempDir dir;
-  dir.write("model_info.json", R"([{"model_id": "a", "category": null}, 3])");
+  ScratchDir dir("front_model_info");
+  writeIn(dir.path, "model_info.json", R"([{"model_id": "a", "category": null}, 3])");
   std::string msg = messageOf<FormatError>([&] { FutureDatabase::open(dir.path); });
   CHECK_THAT(msg, Catch::Contains("model_info.json") && Catch::Contains("[1]"));
 
-  dir.write("model_info.json", R"([{"model_id": "a"}, {"model_id": "b", "category": 5}])");
+  writeIn(dir.path, "model_info.json", R"([{"model_id": "a"}, {"model_id": "b", "category": 5}])");
   msg = messageOf<FormatError>([&] { FutureDatabase::open(dir.path); });
   CHECK_THAT(msg, Catch::Contains("[1].category"));
 
-  dir.write("model_info.json", R"([{"model_id": "../escape"}])");
+  writeIn(dir.path, "model_info.json", R"([{"model_id": "../escape"}])");
   CHECK_THROWS_AS(FutureDatabase::open(dir.path), FormatError);
-  dir.write("model_info.json", R"({"model_id": "a"})");
+  writeIn(dir.path, "model_info.json", R"({"model_id": "a"})");
   CHECK_THROWS_AS(FutureDatabase::open(dir.path), FormatError);
-  dir.write("model_info.json", "[\n{\"model_id\": \"a\"},\n{\"model_id\" \"b\"}\n]");
+  writeIn(dir.path, "model_info.json", "[\n{\"model_id\": \"a\"},\n{\"model_id\" \"b\"}\n]");
   msg = messageOf<FormatError>([&] { FutureDatabase::open(dir.path); });
   CHECK_THAT(msg, Catch::Contains("model_info.json") && Catch::Contains("line 3"));
 }
@@ -374,11 +358,11 @@ TEST_CASE("without meshes the boxes are the same", "[front]") {
 }
 
 TEST_CASE("a room without a ceiling gets the default height", "[front]") {
-  TempDir dir;
+  ScratchDir dir("front_no_ceiling");
   const std::string text = replaced(slurp(kTiny / "house.json"),
                                     R"({"ref": "m-ceil-bed", "instanceid": "mesh/1", "pos": [0, 0, 0], "rot": [0, 0, 0, 1], "scale": [1, 1, 1]},)",
                                     "");
-  const fs::path house = dir.write("open-top.json", replaced(text, R"("uid": "house-tiny",)", ""));
+  const fs::path house = writeIn(dir.path, "open-top.json", replaced(text, R"("uid": "house-tiny",)", ""));
   const FutureDatabase db = FutureDatabase::open(kTiny / "future");
   FrontReadOptions opt{"bedroom"};
   opt.default_height = 2.4f;
@@ -389,7 +373,7 @@ TEST_CASE("a room without a ceiling gets the default height", "[front]") {
 }
 
 TEST_CASE("bad 3D-FRONT input fails with the file and field", "[front]") {
-  TempDir dir;
+  ScratchDir dir("front_bad_input");
   const FutureDatabase db = FutureDatabase::open(kTiny / "future");
   const ClassTable bedroom = ClassTable::load("bedroom");
   const FrontReadOptions opt{"bedroom"};
@@ -397,33 +381,33 @@ TEST_CASE("bad 3D-FRONT input fails with the file and field", "[front]") {
   auto read = [&](const fs::path& p) { return readFrontHouse(p, db, bedroom, opt, nullptr); };
 
   SECTION("malformed JSON") {
-    const fs::path p = dir.write("broken.json", "{\n  \"uid\": \"x\",\n  \"furniture\": [,]\n}\n");
+    const fs::path p = writeIn(dir.path, "broken.json", "{\n  \"uid\": \"x\",\n  \"furniture\": [,]\n}\n");
     const std::string msg = messageOf<FormatError>([&] { read(p); });
     CHECK_THAT(msg, Catch::Contains("broken.json") && Catch::Contains("line 3"));
   }
   SECTION("NaN position") {
-    const fs::path p = dir.write("nan.json", replaced(good, "[2.0, 0.0, 4.0]", "[NaN, 0.0, 4.0]"));
+    const fs::path p = writeIn(dir.path, "nan.json", replaced(good, "[2.0, 0.0, 4.0]", "[NaN, 0.0, 4.0]"));
     const std::string msg = messageOf<FormatError>([&] { read(p); });
     CHECK_THAT(msg, Catch::Contains("nan.json") && Catch::Contains("scene.room[0].children[2].pos"));
   }
   SECTION("infinite scale and overflowing numbers") {
-    const fs::path p = dir.write("inf.json", replaced(good, "[1.1, 1.0, 0.9]", "[1.1, -Infinity, 0.9]"));
+    const fs::path p = writeIn(dir.path, "inf.json", replaced(good, "[1.1, 1.0, 0.9]", "[1.1, -Infinity, 0.9]"));
     CHECK_THAT(messageOf<FormatError>([&] { read(p); }), Catch::Contains("scene.room[0].children[2].scale"));
-    const fs::path q = dir.write("big.json", replaced(good, "[1.1, 1.0, 0.9]", "[1.1, 1e999, 0.9]"));
+    const fs::path q = writeIn(dir.path, "big.json", replaced(good, "[1.1, 1.0, 0.9]", "[1.1, 1e999, 0.9]"));
     CHECK_THAT(messageOf<FormatError>([&] { read(q); }), Catch::Contains("big.json"));
   }
   SECTION("NaN in a floor vertex") {
-    const fs::path p = dir.write("nanxyz.json", replaced(good, "[1, 0, 2,  5, 0, 2", "[1, 0, NaN,  5, 0, 2"));
+    const fs::path p = writeIn(dir.path, "nanxyz.json", replaced(good, "[1, 0, 2,  5, 0, 2", "[1, 0, NaN,  5, 0, 2"));
     CHECK_THAT(messageOf<FormatError>([&] { read(p); }), Catch::Contains("mesh[0].xyz[2]"));
   }
   SECTION("face index out of range") {
-    const fs::path p = dir.write("faces.json", replaced(good, "[0, 2, 1,  0, 3, 2]", "[0, 2, 1,  0, 4, 2]"));
+    const fs::path p = writeIn(dir.path, "faces.json", replaced(good, "[0, 2, 1,  0, 3, 2]", "[0, 2, 1,  0, 4, 2]"));
     CHECK_THAT(messageOf<FormatError>([&] { read(p); }), Catch::Contains("mesh[0].faces[4]"));
   }
   SECTION("a folded floor is not a simple polygon") {
     // The second triangle folds back over the first: the outline passes (4, 0) twice.
     const std::string folded = R"("xyz": [0, 0, 0,  4, 0, 0,  0, 0, 4,  1, 0, 1], "faces": [0, 1, 2,  1, 2, 3])";
-    const fs::path p = dir.write("folded.json",
+    const fs::path p = writeIn(dir.path, "folded.json",
         replaced(good, R"("xyz": [1, 0, 2,  5, 0, 2,  5, 0, 5,  1, 0, 5], "faces": [0, 2, 1,  0, 3, 2])", folded));
     const std::string msg = messageOf<FormatError>([&] { read(p); });
     CHECK_THAT(msg, Catch::Contains("folded.json") && Catch::Contains("house-tiny") &&
@@ -431,13 +415,13 @@ TEST_CASE("bad 3D-FRONT input fails with the file and field", "[front]") {
   }
   SECTION("floors split along a diagonal or touching at a point") {
     const std::string bowtie = R"("xyz": [1, 0, 2,  5, 0, 5,  5, 0, 2,  1, 0, 5], "faces": [0, 1, 2,  0, 1, 3])";
-    const fs::path p = dir.write("bowtie.json",
+    const fs::path p = writeIn(dir.path, "bowtie.json",
         replaced(good, R"("xyz": [1, 0, 2,  5, 0, 2,  5, 0, 5,  1, 0, 5], "faces": [0, 2, 1,  0, 3, 2])", bowtie));
     const auto rooms = read(p);  // two triangles sharing the other diagonal: the square
     REQUIRE(rooms.size() == 1);
     CHECK(rooms[0].floor.size() == 4);
     const std::string pinch = R"("xyz": [1, 0, 2,  3, 0, 3.5,  1, 0, 5,  5, 0, 2,  5, 0, 5], "faces": [0, 1, 2,  1, 3, 4])";
-    const fs::path q = dir.write("pinch.json",
+    const fs::path q = writeIn(dir.path, "pinch.json",
         replaced(good, R"("xyz": [1, 0, 2,  5, 0, 2,  5, 0, 5,  1, 0, 5], "faces": [0, 2, 1,  0, 3, 2])", pinch));
     const auto pinched = read(q);  // two triangles touching at a point: the loops stay apart
     REQUIRE(pinched.size() == 1);
@@ -451,17 +435,17 @@ TEST_CASE("bad 3D-FRONT input fails with the file and field", "[front]") {
     CHECK_THROWS_AS(readFrontHouse(kTiny / "house.json", db, bedroom, living, nullptr), ConfigError);
   }
   SECTION("wrong shapes") {
-    CHECK_THROWS_AS(read(dir.write("list.json", "[1, 2]")), FormatError);
-    CHECK_THROWS_AS(read(dir.write("noscene.json", R"({"uid": "a"})")), FormatError);
-    CHECK_THROWS_AS(read(dir.write("rooms.json", R"({"scene": {"room": 5}})")), FormatError);
-    CHECK_THROWS_AS(read(dir.write("rot.json", replaced(good, "[0, 0.70710678, 0, 0.70710678]", "[0, 0, 0, 0]"))),
+    CHECK_THROWS_AS(read(writeIn(dir.path, "list.json", "[1, 2]")), FormatError);
+    CHECK_THROWS_AS(read(writeIn(dir.path, "noscene.json", R"({"uid": "a"})")), FormatError);
+    CHECK_THROWS_AS(read(writeIn(dir.path, "rooms.json", R"({"scene": {"room": 5}})")), FormatError);
+    CHECK_THROWS_AS(read(writeIn(dir.path, "rot.json", replaced(good, "[0, 0.70710678, 0, 0.70710678]", "[0, 0, 0, 0]"))),
                     FormatError);
-    CHECK_THROWS_AS(read(dir.write("pos.json", replaced(good, "[2.0, 0.0, 4.0]", "[2.0, 0.0]"))), FormatError);
+    CHECK_THROWS_AS(read(writeIn(dir.path, "pos.json", replaced(good, "[2.0, 0.0, 4.0]", "[2.0, 0.0]"))), FormatError);
   }
 }
 
 TEST_CASE("mangled houses never escape as anything but voxscene errors", "[front]") {
-  TempDir dir;
+  ScratchDir dir("front_mangled");
   const FutureDatabase db = FutureDatabase::open(kTiny / "future");
   const ClassTable bedroom = ClassTable::load("bedroom");
   const FrontReadOptions opt{"bedroom"};
@@ -476,7 +460,7 @@ TEST_CASE("mangled houses never escape as anything but voxscene errors", "[front
     } else {
       for (int k = 0; k < 1 + trial % 4; ++k) text[rng() % text.size()] = junk[rng() % junk.size()];
     }
-    const fs::path p = dir.write("m.json", text);
+    const fs::path p = writeIn(dir.path, "m.json", text);
     try {
       readFrontHouse(p, db, bedroom, opt, nullptr);
     } catch (const Error&) {
@@ -490,10 +474,10 @@ TEST_CASE("mangled houses never escape as anything but voxscene errors", "[front
 }
 
 TEST_CASE("house lists are files or sorted folders", "[front]") {
-  TempDir dir;
-  dir.write("b.json", "{}");
-  dir.write("a.json", "{}");
-  dir.write("notes.txt", "");
+  ScratchDir dir("front_house_lists");
+  writeIn(dir.path, "b.json", "{}");
+  writeIn(dir.path, "a.json", "{}");
+  writeIn(dir.path, "notes.txt", "");
   fs::create_directories(dir.path / "sub.json");
   const auto list = listFrontHouses(dir.path);
   REQUIRE(list.size() == 2);

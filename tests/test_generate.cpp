@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <set>
 
+#include "test_scratch.h"
 #include "voxscene/error.h"
 #include "voxscene/generate/generate_job.h"
 #include "voxscene/generate/generator.h"
@@ -219,8 +220,8 @@ TEST_CASE("generate: rejection policy resamples, then marks empty or rejected wi
 
 TEST_CASE("generate: result folder written whole, shards partition a file, resume skips finished scenes",
           "[generate]") {
-  const fs::path dir = fs::temp_directory_path() / "voxscene_test_generate";
-  fs::remove_all(dir);
+  ScratchDir scratch("generate_job");
+  const fs::path& dir = scratch.path;
   const OracleGenerator oracle(OracleGenerator::kBox);
   const GeneratedScene g =
       generateScene(room("r0", {box("wardrobe", {-1.0f, 1.0f, -1.2f}, {0.5f, 1.0f, 0.3f})}), oracle, {});
@@ -255,5 +256,4 @@ TEST_CASE("generate: result folder written whole, shards partition a file, resum
   job.overwrite = true;
   CHECK_THROWS(runGenerateJob({room("r0", {})}, job));  // now it must load the model
   CHECK_THROWS_AS(runGenerateJob({room("a", {}), room("a", {})}, GenerateJobOptions{}), FormatError);
-  fs::remove_all(dir);
 }

@@ -6,6 +6,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "test_meshes.h"
+#include "test_scratch.h"
 #include "voxscene/error.h"
 #include "voxscene/io/gltf_io.h"
 
@@ -13,13 +14,6 @@ using namespace voxscene;
 namespace fs = std::filesystem;
 
 namespace {
-
-fs::path scratchDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("voxscene_test_gltf_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 // A unit cube whose first 6 triangles use material 0 (red) and the others material 1
 // (half-transparent blue): already grouped, so the round trip keeps triangle order.
@@ -59,7 +53,8 @@ void requireSameMesh(const Mesh& a, const Mesh& b) {
 }  // namespace
 
 TEST_CASE("GLB round-trips nodes, meshes, materials and transforms", "[gltf]") {
-  const fs::path dir = scratchDir("roundtrip");
+  ScratchDir scratch("gltf_roundtrip");
+  const fs::path& dir = scratch.path;
   glm::mat4 t = glm::translate(glm::mat4(1.f), glm::vec3(1.5f, 0.25f, -2.f));
   t = glm::rotate(t, 0.7f, glm::vec3(0.f, 1.f, 0.f));
   t = glm::scale(t, glm::vec3(2.f, 1.f, 0.5f));
@@ -90,7 +85,8 @@ TEST_CASE("GLB round-trips nodes, meshes, materials and transforms", "[gltf]") {
 }
 
 TEST_CASE("GLB writer groups triangles by material and skips empty meshes", "[gltf]") {
-  const fs::path dir = scratchDir("groups");
+  ScratchDir scratch("gltf_groups");
+  const fs::path& dir = scratch.path;
   Mesh m = twoMaterialCube();
   // Interleave materials: the reader sees them grouped in order of first use.
   for (std::size_t i = 0; i < m.triangles.size(); ++i) m.triangle_material[i] = static_cast<int>(i % 2);
@@ -109,7 +105,8 @@ TEST_CASE("GLB writer groups triangles by material and skips empty meshes", "[gl
 }
 
 TEST_CASE("glTF reader composes node transforms down the hierarchy", "[gltf]") {
-  const fs::path dir = scratchDir("hierarchy");
+  ScratchDir scratch("gltf_hierarchy");
+  const fs::path& dir = scratch.path;
   // A hand-written .gltf: parent (translation) -> child (scale, holding a triangle).
   const std::string gltf = R"({
     "asset": {"version": "2.0"},
@@ -137,7 +134,8 @@ TEST_CASE("glTF reader composes node transforms down the hierarchy", "[gltf]") {
 }
 
 TEST_CASE("glTF errors name the file", "[gltf]") {
-  const fs::path dir = scratchDir("errors");
+  ScratchDir scratch("gltf_errors");
+  const fs::path& dir = scratch.path;
   CHECK_THROWS_AS(readGltf(dir / "missing.glb"), IoError);
   std::ofstream(dir / "bad.glb") << "not a glb";
   CHECK_THROWS_WITH(readGltf(dir / "bad.glb"), Catch::Contains("bad.glb"));

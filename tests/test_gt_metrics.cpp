@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "test_meshes.h"
+#include "test_scratch.h"
 #include "voxscene/error.h"
 #include "voxscene/eval/gt_metrics.h"
 #include "voxscene/io/json_io.h"
@@ -116,8 +117,8 @@ TEST_CASE("gt: a true object without a mesh is compared as its box", "[eval][gt]
 
 TEST_CASE("gt: reading a ground-truth folder: own asset when it is the true model, else the box",
           "[eval][gt]") {
-  const fs::path root = fs::temp_directory_path() / "voxscene_test_gt_read";
-  fs::remove_all(root);
+  ScratchDir scratch("gt_read");
+  const fs::path& root = scratch.path;
   const fs::path dir = root / "gt" / "room-a";
   fs::create_directories(dir);
   writeObj(dir / "cube.obj", testmesh::box({-0.46f, -0.46f, -0.46f}, {0.46f, 0.46f, 0.46f}));
@@ -157,5 +158,4 @@ TEST_CASE("gt: reading a ground-truth folder: own asset when it is the true mode
   fs::copy_file(dir / "objects.json", root / "gt" / "copy" / "objects.json");
   CHECK_THROWS_WITH(indexGtFolders(root / "gt"), Catch::Contains("also in"));
   CHECK_THROWS_AS(indexGtFolders(root / "nothing"), IoError);
-  fs::remove_all(root);
 }

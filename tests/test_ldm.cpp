@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "test_scratch.h"
 #include "voxscene/blocks/local_block.h"
 #include "voxscene/error.h"
 #include "voxscene/model/ldm.h"
@@ -186,7 +187,8 @@ TEST_CASE("LDM: shapes, one training step lowers the loss, deterministic samplin
   CHECK_THROWS_AS(model.sample(conds, {1, 2}, "ddim", 51), ConfigError);
 
   // Checkpoint round trip: the same samples after loading into a fresh model.
-  const auto file = std::filesystem::temp_directory_path() / "voxscene_test_ldm.pt";
+  ScratchDir scratch("ldm_checkpoint");
+  const auto file = scratch.path / "ldm.pt";
   model.save(file, R"({"hello": 1})");
   LdmModel other(tinyConfig(), shape, "cpu", 99);
   REQUIRE(other.load(file) == R"({"hello": 1})");
@@ -197,7 +199,6 @@ TEST_CASE("LDM: shapes, one training step lowers the loss, deterministic samplin
   wider.base_channels = 16;
   LdmModel wrong(wider, shape, "cpu", 0);
   CHECK_THROWS_AS(wrong.load(file), FormatError);
-  std::filesystem::remove(file);
 }
 
 TEST_CASE("LDM: latent shapes for K = 32 and K = 64", "[ldm][model]") {

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "test_scratch.h"
 #include "voxscene/blocks/block_shard.h"
 #include "voxscene/blocks/blocks_job.h"
 #include "voxscene/error.h"
@@ -23,8 +24,8 @@ namespace fs = std::filesystem;
 
 TEST_CASE("LDM pipeline on the tiny fixture: train, resume, refuse, evaluate, generate", "[ldm][pipeline]") {
   applyRuntimeSettings();
-  const fs::path root = fs::temp_directory_path() / "voxscene_test_ldm_pipeline";
-  fs::remove_all(root);
+  ScratchDir scratch("ldm_pipeline");
+  const fs::path& root = scratch.path;
   const fs::path tiny = fs::path(VOXSCENE_TEST_DATA) / "front_tiny";
 
   ProjectConfig cfg;
@@ -166,5 +167,4 @@ TEST_CASE("LDM pipeline on the tiny fixture: train, resume, refuse, evaluate, ge
   std::size_t same = 0, n = packaged.ids().data.size();
   for (std::size_t i = 0; i < n; ++i) same += packaged.ids().data[i] == layout.ids().data[i];
   CHECK(same >= n * 99 / 100);  // float16 rounding may move a few voxels, not the layout
-  fs::remove_all(root);
 }

@@ -8,6 +8,7 @@
 
 #include "test_cli_run.h"
 #include "test_meshes.h"
+#include "test_scratch.h"
 #include "voxscene/error.h"
 #include "voxscene/io/anchors.h"
 #include "voxscene/io/atomic_file.h"
@@ -48,13 +49,6 @@ RenderScene cubeOnFloor(float x0 = -0.5f) {
   s.height = 2.f;
   s.addMesh(testmesh::box({x0, 0.f, -0.5f}, {x0 + 1.f, 1.f, 0.5f}), "double_bed");
   return s;
-}
-
-fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("voxscene_render_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
 }
 
 }  // namespace
@@ -155,7 +149,8 @@ TEST_CASE("renders are deterministic and independent of the thread count", "[ren
     CHECK(ia == ib);
     CHECK(ib == ic);
   }
-  const fs::path d = freshDir("determinism");
+  ScratchDir scratch("render_determinism");
+  const fs::path& d = scratch.path;
   const Image img = renderPersp(s, testOptions(32, 0.05f));
   writePng(d / "a.png", img);
   writePng(d / "b.png", renderPersp(s, testOptions(32, 0.05f)));
@@ -188,7 +183,8 @@ TEST_CASE("PNG round trip through OpenImageIO", "[render]") {
   Image img(7, 5);
   for (int y = 0; y < 5; ++y)
     for (int x = 0; x < 7; ++x) img.set(x, y, Rgb8(x * 30, y * 50, (x * y * 17) % 256));
-  const fs::path d = freshDir("png");
+  ScratchDir scratch("render_png");
+  const fs::path& d = scratch.path;
   writePng(d / "img.png", img);
   const Image back = readImage(d / "img.png");
   CHECK(back == img);
@@ -201,13 +197,14 @@ TEST_CASE("PNG round trip through OpenImageIO", "[render]") {
 }
 
 TEST_CASE("render: bad input is an error, an unknown class is drawn grey", "[render]") {
+  ScratchDir scratch("render_bad_input");
   RenderScene s;
   s.addMesh(testmesh::box({0.f, 0.f, 0.f}, {1.f, 1.f, 1.f}), "no_such_class");
   const Image img = renderTop(s, testOptions(16, 0.f));
   CHECK(img.count(kGrey) == 16 * 16);
 
-  CHECK_THROWS_AS(detectRenderInput("/nonexistent/house.json"), IoError);
-  CHECK_THROWS_AS(renderSceneFromResult("/nonexistent/folder"), IoError);
+  CHECK_THROWS_AS(detectRenderInput(scratch.path / "nonexistent" / "house.json"), IoError);
+  CHECK_THROWS_AS(renderSceneFromResult(scratch.path / "nonexistent" / "folder"), IoError);
   CHECK_THROWS_AS(parseRenderView("side"), ConfigError);
   RenderOptions bad = testOptions(0, 0.f);
   CHECK_THROWS_AS(renderTop(s, bad), ConfigError);
@@ -256,7 +253,8 @@ TEST_CASE("render the 3D-FRONT fixture: its bedroom from above", "[render]") {
 }
 
 TEST_CASE("render a result folder: assets through their matrix, boxes for the rest", "[render]") {
-  const fs::path d = freshDir("result");
+  ScratchDir scratch("render_result");
+  const fs::path& d = scratch.path;
   // A 1 m cube OBJ centred at the origin, bottom at -0.5.
   {
     std::ofstream f(d / "cube.obj");
@@ -307,7 +305,8 @@ namespace {
 }  // namespace
 
 TEST_CASE("voxscene render: the fixture house, a voxel grid, bad input", "[render][cli]") {
-  const fs::path d = freshDir("cli");
+  ScratchDir scratch("render_cli");
+  const fs::path& d = scratch.path;
   const std::string data = VOXSCENE_TEST_DATA;
   const std::string house = data + "/front_tiny/house.json --future " + data + "/front_tiny/future";
   CliResult r = runVoxscene("render " + house + " --room-type bedroom --view top --size 64 --out " + (d / "top.png").string());
@@ -345,7 +344,8 @@ TEST_CASE("voxscene render: the fixture house, a voxel grid, bad input", "[rende
 }
 
 TEST_CASE("render an anchors file: one scene each, anchors as boxes", "[render]") {
-  const fs::path d = freshDir("anchors");
+  ScratchDir scratch("render_anchors");
+  const fs::path& d = scratch.path;
   AnchorScene a;
   a.scene_id = "Bedroom-7";
   a.room_type = "bedroom";

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "test_scratch.h"
 #include "voxscene/error.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/result_folder.h"
@@ -57,9 +58,8 @@ void checkFails(Json j, const std::string& fragment) {
 }  // namespace
 
 TEST_CASE("result objects.json: write, read back, same fields", "[result]") {
-  const fs::path d = fs::temp_directory_path() / "voxscene_result_rt";
-  fs::remove_all(d);
-  fs::create_directories(d);
+  ScratchDir scratch("result_roundtrip");
+  const fs::path& d = scratch.path;
   writeResultObjects(d, sample());
   const Json raw = readJsonFile(d / "objects.json");
   CHECK(raw["format"] == "voxscene-result");
@@ -91,6 +91,7 @@ TEST_CASE("result objects.json: write, read back, same fields", "[result]") {
 }
 
 TEST_CASE("result objects.json: validation names the field", "[result]") {
+  ScratchDir scratch("result_validation");
   CHECK_NOTHROW(resultSceneFromJson(sampleJson(), "objects.json"));
   Json j = sampleJson();
   j["format"] = "voxscene-anchors";
@@ -151,8 +152,8 @@ TEST_CASE("result objects.json: validation names the field", "[result]") {
   // Writing checks the same rules.
   ResultScene bad = sample();
   bad.objects[1].reason.clear();
-  CHECK_THROWS_AS(writeResultObjects(fs::temp_directory_path() / "voxscene_result_bad.json", bad), FormatError);
-  CHECK_THROWS_AS(readResultObjects("/nonexistent/objects.json"), IoError);
+  CHECK_THROWS_AS(writeResultObjects(scratch.path / "bad.json", bad), FormatError);
+  CHECK_THROWS_AS(readResultObjects(scratch.path / "nonexistent" / "objects.json"), IoError);
 }
 
 TEST_CASE("boxFitMatrix puts a raw mesh's bounds onto a box", "[result]") {

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "test_meshes.h"
+#include "test_scratch.h"
 #include "voxscene/voxel/room_voxelizer.h"
 #include "voxscene/voxel/vdb_io.h"
 
@@ -81,7 +82,8 @@ TEST_CASE("instance grids round-trip through OpenVDB", "[voxel][io]") {
   VoxelConfig cfg;
   cfg.voxel_size = 0.5f;
   const RoomGrid rg = voxelizeRoom(scene, cfg, kVocab, 1);
-  const fs::path path = fs::temp_directory_path() / "voxscene_test_rt.vdb";
+  ScratchDir scratch("room_voxelizer_vdb");
+  const fs::path path = scratch.path / "rt.vdb";
   writeInstanceGridVdb(path, rg.grid, {{"scene_id", "rt"}});
   std::map<std::string, std::string> extra;
   const InstanceGrid back = readInstanceGridVdb(path, &extra);
@@ -92,13 +94,13 @@ TEST_CASE("instance grids round-trip through OpenVDB", "[voxel][io]") {
   CHECK(back.class_names == rg.grid.class_names);
   CHECK(back.ids().data == rg.grid.ids().data);
   CHECK(back.classes().data == rg.grid.classes().data);
-  fs::remove(path);
 }
 
 TEST_CASE("occupancy grids round-trip through OpenVDB", "[voxel][io]") {
   const Lattice lat{0.25f, glm::vec3(1.f, 2.f, 3.f)};
   const OccupancyGrid occ = voxelizeMesh(testmesh::box({1.1f, 2.1f, 3.1f}, {1.9f, 2.6f, 3.4f}), lat);
-  const fs::path path = fs::temp_directory_path() / "voxscene_test_occ.vdb";
+  ScratchDir scratch("room_voxelizer_occ");
+  const fs::path path = scratch.path / "occ.vdb";
   writeOccupancyVdb(path, occ, lat);
   Lattice back_lat;
   const OccupancyGrid back = readOccupancyVdb(path, &back_lat);
@@ -106,5 +108,4 @@ TEST_CASE("occupancy grids round-trip through OpenVDB", "[voxel][io]") {
   CHECK(back.dims == occ.dims);
   CHECK(back.data == occ.data);
   CHECK(back_lat.origin == lat.origin);
-  fs::remove(path);
 }

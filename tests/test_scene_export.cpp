@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "test_meshes.h"
+#include "test_scratch.h"
 #include "voxscene/io/gltf_io.h"
 #include "voxscene/io/obj_io.h"
 #include "voxscene/io/result_folder.h"
@@ -23,8 +24,8 @@ TEST_CASE("floor polygons triangulate, L-shapes included", "[geometry]") {
 }
 
 TEST_CASE("scene.glb re-reads with the same nodes, names and placement", "[retrieve][io]") {
-  const fs::path dir = fs::temp_directory_path() / "voxscene_test_export" / "room";
-  fs::remove_all(dir.parent_path());
+  ScratchDir scratch("export_glb");
+  const fs::path dir = scratch.path / "room";
   fs::create_directories(dir);
   writeObj(dir / "cube.obj", testmesh::box({-0.5f, 0.f, -0.5f}, {0.5f, 1.f, 0.5f}));
   ResultScene s;
@@ -66,13 +67,11 @@ TEST_CASE("scene.glb re-reads with the same nodes, names and placement", "[retri
   CHECK(b.hi.x == Approx(2.5f));
   CHECK(b.lo.z == Approx(-1.5f));
   CHECK(nodes[2].mesh.triangles.size() == 2);
-  fs::remove_all(dir.parent_path());
 }
 
 TEST_CASE("scene.glb export names the missing asset", "[retrieve][io]") {
-  const fs::path dir = fs::temp_directory_path() / "voxscene_test_export_missing";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  ScratchDir scratch("export_missing");
+  const fs::path& dir = scratch.path;
   ResultScene s;
   s.scene_id = "x";
   s.room_type = "shelf";
@@ -85,5 +84,4 @@ TEST_CASE("scene.glb export names the missing asset", "[retrieve][io]") {
   writeResultObjects(dir / "objects.json", s);
   CHECK_THROWS_WITH(exportSceneGlb(dir), Catch::Contains("gone/raw_model.obj"));
   CHECK_FALSE(fs::exists(dir / "scene.glb"));
-  fs::remove_all(dir);
 }

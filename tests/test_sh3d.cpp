@@ -2,6 +2,7 @@
 // libzip (a few hundred bytes), so no binary is committed.
 #include <catch2/catch.hpp>
 
+#include "test_scratch.h"
 #include "test_zip.h"
 
 #include <cmath>
@@ -22,13 +23,6 @@ using namespace voxscene;
 namespace fs = std::filesystem;
 
 namespace {
-
-fs::path scratchDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("voxscene_test_sh3d_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 using testzip::writeZip;
 
@@ -163,7 +157,8 @@ TEST_CASE("model ids are stable and filesystem-safe", "[sh3d]") {
 }
 
 TEST_CASE("catalog reading keeps valid pieces and lists the invalid ones", "[sh3d]") {
-  const fs::path dir = scratchDir("read");
+  ScratchDir scratch("sh3d_read");
+  const fs::path& dir = scratch.path;
   ZipArchive archive(makeFixture(dir));
   const Sh3dCatalog cat = readSh3dCatalog(archive);
   CHECK(cat.id == "Test#Catalog");
@@ -192,7 +187,8 @@ TEST_CASE("catalog reading keeps valid pieces and lists the invalid ones", "[sh3
 }
 
 TEST_CASE("canonicalisation scales to the catalog size, centres and floors the model", "[sh3d]") {
-  const fs::path dir = scratchDir("canon");
+  ScratchDir scratch("sh3d_canon");
+  const fs::path& dir = scratch.path;
   std::ofstream(dir / "bed.obj") << kBedObj;
   std::ofstream(dir / "bed.mtl") << kBedMtl;
   const Mesh raw = readObj(dir / "bed.obj");
@@ -223,7 +219,8 @@ TEST_CASE("canonicalisation scales to the catalog size, centres and floors the m
 }
 
 TEST_CASE("import writes a CAD folder, skips bad models and keeps earlier entries", "[sh3d]") {
-  const fs::path dir = scratchDir("import");
+  ScratchDir scratch("sh3d_import");
+  const fs::path& dir = scratch.path;
   const fs::path cat = makeFixture(dir);
   std::ofstream(dir / "junk.sh3f") << "this is no zip";
   const fs::path out = dir / "cad";
@@ -293,7 +290,8 @@ TEST_CASE("the project's class table maps Sweet Home 3D ids to 3D-FUTURE categor
 }
 
 TEST_CASE("CLI: assets import-sh3d on the fixture", "[sh3d][cli]") {
-  const fs::path dir = scratchDir("cli");
+  ScratchDir scratch("sh3d_cli");
+  const fs::path& dir = scratch.path;
   const fs::path cat = makeFixture(dir);
   const std::string cmd = std::string(VOXSCENE_BINARY) + " -q assets import-sh3d " + cat.string() + " --out " +
                           (dir / "cad").string() + " > " + (dir / "summary.txt").string();

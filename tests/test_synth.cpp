@@ -9,11 +9,11 @@
 #include <sstream>
 
 #include <catch2/catch.hpp>
-#include <unistd.h>
 
 #include "synth/synth_detail.h"
 #include "test_cli_run.h"
 #include "test_meshes.h"
+#include "test_scratch.h"
 #include "voxscene/config.h"
 #include "voxscene/io/anchors.h"
 #include "voxscene/io/class_table.h"
@@ -29,30 +29,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The test folders live under one root a process, removed at exit.
-const fs::path& tempRoot() {
-  struct Root {
-    fs::path path = fs::temp_directory_path() / ("voxscene_test_synth_" + std::to_string(::getpid()));
-    ~Root() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  };
-  static const Root root;
-  return root.path;
-}
-
-fs::path tempDir(const std::string& name) {
-  const fs::path p = tempRoot() / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
-
 // A CAD folder of boxes: {id, category, width, height, depth} (metres, bottom at y = 0).
 fs::path tinyCad() {
+  static const ScratchDir cad("synth_cad");  // shared by the tests, removed at exit
   static const fs::path root = [] {
-    const fs::path r = tempDir("cad");
+    const fs::path& r = cad.path;
     struct M {
       const char* id;
       const char* category;
@@ -272,7 +253,8 @@ float backToWall(const RoomScene& s, const Box& b) {
 }  // namespace
 
 TEST_CASE("synth bedrooms: readable, not interpenetrating, inside the floor, a bed each", "[synth]") {
-  const fs::path out = tempDir("bedroom");
+  ScratchDir scratch("synth_bedroom");
+  const fs::path& out = scratch.path;
   const SynthResult r = runSynth(options("bedroom", out, 5));
   REQUIRE(r.scenes.size() == 5);
   const auto scenes = readAll(out, "bedroom", r);
@@ -302,7 +284,8 @@ TEST_CASE("synth bedrooms: readable, not interpenetrating, inside the floor, a b
 
 TEST_CASE("synth living and dining rooms read back, not interpenetrating", "[synth]") {
   for (const char* rt : {"livingroom", "diningroom"}) {
-    const fs::path out = tempDir(rt);
+    ScratchDir scratch(std::string("synth_") + rt);
+    const fs::path& out = scratch.path;
     const SynthResult r = runSynth(options(rt, out, 3));
     const auto scenes = readAll(out, rt, r);
     for (const auto& s : scenes) {
@@ -316,7 +299,8 @@ TEST_CASE("synth living and dining rooms read back, not interpenetrating", "[syn
 }
 
 TEST_CASE("synth rooms are tight: flush against walls and beside each other", "[synth]") {
-  const fs::path out = tempDir("tight");
+  ScratchDir scratch("synth_tight");
+  const fs::path& out = scratch.path;
   const SynthResult r = runSynth(options("bedroom", out, 30));
   const auto scenes = readAll(out, "bedroom", r);
   int nightstands = 0, flush = 0, wall_items = 0, two_wardrobes = 0, side_by_side = 0;
@@ -366,7 +350,8 @@ TEST_CASE("synth rooms are tight: flush against walls and beside each other", "[
 // its rear up to 0.92 m), front +Z, bottoms at y = 0: a chair may go under the top until
 // its back meets the top's edge.
 TEST_CASE("contact world: flush boxes pass, a chair goes under the table until its back meets it", "[synth]") {
-  const fs::path root = tempDir("contact_cad");
+  ScratchDir scratch("synth_contact_cad");
+  const fs::path& root = scratch.path;
   Mesh table = testmesh::box({-0.6f, 0.72f, -0.4f}, {0.6f, 0.75f, 0.4f});
   for (float x : {-0.6f, 0.55f})
     for (float z : {-0.4f, 0.35f}) table.append(testmesh::box({x, 0.f, z}, {x + 0.05f, 0.72f, z + 0.05f}));
@@ -453,7 +438,8 @@ TEST_CASE("footprints inside the floor: corners inside and no outline edge throu
 }
 
 TEST_CASE("synth shelves: items rest on boards, the shelf is structure", "[synth]") {
-  const fs::path out = tempDir("shelf");
+  ScratchDir scratch("synth_shelf");
+  const fs::path& out = scratch.path;
   const SynthResult r = runSynth(options("shelf", out, 6));
   const auto scenes = readAll(out, "shelf", r);
   int catalog = 0;
@@ -492,7 +478,8 @@ TEST_CASE("synth shelves: items rest on boards, the shelf is structure", "[synth
 }
 
 TEST_CASE("synth is deterministic in the seed, whatever the threads", "[synth]") {
-  const fs::path a = tempDir("det_a"), b = tempDir("det_b"), c = tempDir("det_c");
+  ScratchDir da("synth_det_a"), db("synth_det_b"), dc("synth_det_c");
+  const fs::path &a = da.path, &b = db.path, &c = dc.path;
   runSynth(options("bedroom", a, 4, 1));
   runSynth(options("bedroom", b, 4, 2));
   auto oc = options("bedroom", c, 4, 2);
@@ -509,7 +496,8 @@ TEST_CASE("synth is deterministic in the seed, whatever the threads", "[synth]")
 }
 
 TEST_CASE("synth splits and the model hold-out", "[synth]") {
-  const fs::path out = tempDir("splits");
+  ScratchDir scratch("synth_splits");
+  const fs::path& out = scratch.path;
   auto o = options("bedroom", out, 10);
   o.holdout_share = 0.5f;
   const SynthResult r = runSynth(o);
@@ -535,7 +523,8 @@ TEST_CASE("synth splits and the model hold-out", "[synth]") {
 }
 
 TEST_CASE("synth rejects bad options and CAD folders without the needed classes", "[synth]") {
-  const fs::path out = tempDir("bad");
+  ScratchDir scratch("synth_bad");
+  const fs::path& out = scratch.path;
   auto o = options("kitchen", out);
   CHECK_THROWS_AS(runSynth(o), ConfigError);
   o = options("bedroom", out);
@@ -651,7 +640,8 @@ TEST_CASE("noise profile crowd: seeded, pulls each object 30 % towards its neare
 }
 
 TEST_CASE("bad noise profile files are ConfigErrors naming the key", "[synth]") {
-  const fs::path dir = tempDir("noise");
+  ScratchDir scratch("synth_noise");
+  const fs::path& dir = scratch.path;
   writeJsonFileAtomic(dir / "a.json", Json{{"profiles", Json::array({Json{{"name", "x"}, {"flip_prob", 2.0}}})}});
   CHECK_THROWS_WITH(loadNoiseProfiles(dir / "a.json"), Catch::Contains("flip_prob"));
   writeJsonFileAtomic(dir / "b.json", Json{{"profiles", Json::array({Json{{"name", "x"}, {"sigma", 1.0}}})}});
@@ -683,7 +673,8 @@ TEST_CASE("synth on the real CAD folder keeps the invariants", "[synth][.slow]")
     return;
   }
   for (const char* rt : {"bedroom", "livingroom", "diningroom", "shelf"}) {
-    const fs::path out = tempDir(std::string("real_") + rt);
+    ScratchDir scratch(std::string("synth_real_") + rt);
+    const fs::path& out = scratch.path;
     const char* n = std::getenv("VOXSCENE_SYNTH_CHECK_COUNT");  // more scenes on demand
     auto o = options(rt, out, n && *n ? std::max(1, std::atoi(n)) : 6);
     o.future = cad;
@@ -698,7 +689,8 @@ TEST_CASE("synth on the real CAD folder keeps the invariants", "[synth][.slow]")
 }
 
 TEST_CASE("voxscene synth on the command line", "[synth][cli]") {
-  const fs::path out = tempDir("cli");
+  ScratchDir scratch("synth_cli");
+  const fs::path& out = scratch.path;
   const CliResult run = runVoxscene("synth --room-type bedroom --count 3 --seed 5 --future " + tinyCad().string() +
                                     " --out " + out.string() + " --ascii 1 --threads 1");
   const std::string& text = run.output;

@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include "test_meshes.h"
+#include "test_scratch.h"
 #include <filesystem>
 #include <fstream>
 
@@ -113,11 +114,11 @@ TEST_CASE("bad meshes: empty gives an empty grid, NaN is a clear error", "[voxel
 }
 
 TEST_CASE("OBJ with a NaN vertex is a FormatError naming the line", "[voxel][io]") {
-  const auto path = std::filesystem::temp_directory_path() / "voxscene_test_nan.obj";
+  ScratchDir scratch("voxelizer_nan_obj");
+  const auto path = scratch.path / "nan.obj";
   {
     std::ofstream f(path);
     f << "v 0 0 0\nv 1 0 0\nv 0 nan 1\nf 1 2 3\n";
   }
   CHECK_THROWS_WITH(readObj(path), Catch::Contains("line 3") && Catch::Contains("'nan' is not a finite number"));
-  std::filesystem::remove(path);
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "test_scratch.h"
 #include "voxscene/blocks/block_shard.h"
 #include "voxscene/blocks/local_block.h"
 #include "voxscene/error.h"
@@ -86,9 +87,8 @@ TEST_CASE("VQ-VAE: shapes, training lowers the loss, codebook alive, checkpoint 
   CHECK(ppl > 1.0);
 
   // Save -> load into a differently seeded model: identical outputs.
-  const auto dir = std::filesystem::temp_directory_path() / "voxscene_test_vqvae";
-  std::filesystem::create_directories(dir);
-  const auto file = dir / "ckpt.pt";
+  ScratchDir scratch("vqvae_checkpoint");
+  const auto file = scratch.path / "ckpt.pt";
   model.save(file, R"({"k":1})");
   REQUIRE(VqvaeModel::readCheckpointExtra(file) == R"({"k":1})");
   VqvaeModel other(tinyConfig(), 8, 4, "cpu", 99);
@@ -108,14 +108,13 @@ TEST_CASE("VQ-VAE: shapes, training lowers the loss, codebook alive, checkpoint 
   wide.base_channels = 16;
   VqvaeModel wrong(wide, 8, 4, "cpu", 1);
   CHECK_THROWS(wrong.load(file));
-  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("trainVqvae: checkpoints, resume continues, another model config is refused; evalVqvae", "[model][io]") {
   applyRuntimeSettings();
   namespace fs = std::filesystem;
-  const fs::path root = fs::temp_directory_path() / "voxscene_test_vqvae_train";
-  fs::remove_all(root);
+  ScratchDir scratch("vqvae_train");
+  const fs::path& root = scratch.path;
   const fs::path data = root / "blocks", run = root / "run";
   fs::create_directories(data);
   // A 6-block cache of K = 8 by hand: 4 train, 2 val.
@@ -186,5 +185,4 @@ TEST_CASE("trainVqvae: checkpoints, resume continues, another model config is re
   CHECK(std::isfinite(e.sdf_l1));
   CHECK(e.perplexity >= 1.0);
   CHECK_THROWS_AS(evalVqvae(run, data, "nosuch"), ConfigError);
-  fs::remove_all(root);
 }
