@@ -4,6 +4,7 @@
 # Table S3. Everything runs here, on the shipped models (data/models) and on synthetic
 # scenes the models never saw (seed 99):
 #   - voxelization: bench/voxelize.sh (72 catalog models, 64 voxels, 1 thread), median ms;
+#   - block cache: bench/blocks.sh (K = 32, 1 thread), us/block to extract, encode, decode;
 #   - generation: `generate` on N shelves and N bedrooms (jitter anchors), s/object,
 #     s/scene, peak RSS; retrieval: `retrieve` on those results, 1 thread, ms/object;
 #     end to end = generation + retrieval per scene;
@@ -23,12 +24,14 @@ vs="$build/voxscene"
 cad="$root/data/cad"
 [[ -x "$vs" ]] || { echo "bench/run.sh: $vs missing: run scripts/setup.sh" >&2; exit 1; }
 [[ -f "$cad/model_info.json" ]] || "$vs" --quiet assets import-sh3d --out "$cad" >&2
-ninja -C "$build" voxscene_bench_voxelize >&2
+ninja -C "$build" voxscene_bench_voxelize voxscene_bench_blocks >&2
 rm -rf "$work" && mkdir -p "$work"
 tm() { /usr/bin/time -f "%M %e" -o "$1" "${@:2}"; }  # peak RSS KiB, wall seconds
 
 # Voxelization.
 "$build/bench/voxscene_bench_voxelize" > "$work/voxelize.txt"
+# The block cache, per block at K = 32.
+"$build/bench/voxscene_bench_blocks" --json > "$work/blocks.txt"
 
 # Scenes the shipped models never saw; their retrieval index.
 "$vs" --quiet --threads "$threads" assets index --future "$cad" --config "$root/configs/room_cpu.json" \
@@ -75,6 +78,11 @@ print(f"| {'stage':<40} | {'ours':>12} | {'paper (Table S2, 4090)':>22} | {'Scen
 print(f"| {'-'*40} | {'-'*12}: | {'-'*22}: | {'-'*16}: |")
 row = lambda a, b, c="", d="": print(f"| {a:<40} | {b:>12} | {c:>22} | {d:>16} |")
 row("voxelization, ms/model (64^3, 1 thread)", m.group(1) if m else "?", "", "")
+blk = {j["what"]: j["us_per_block"] for j in
+       (json.loads(l) for l in open(f"{w}/blocks.txt") if l.startswith("{"))}
+us = lambda k: f"{blk[k]:.0f}" if k in blk else "?"
+row("block cache us/block (K=32) ext/enc/dec",
+    f"{us('extract (SDF included)')}/{us('encode')}/{us('decode')}", "", "")
 for room, rooms, paper in (("shelf", "shelves", True), ("bedroom", "bedrooms", False)):
     g = json.load(open(f"{w}/gen_{room}.json"))
     r = json.load(open(f"{w}/ret_{room}.json"))

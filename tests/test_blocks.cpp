@@ -1,6 +1,5 @@
 #include <catch2/catch.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -368,9 +367,9 @@ TEST_CASE("voxscene blocks: CLI smoke, then a clear error for a bad --rooms", "[
   CHECK_THAT(bad.output, Catch::Contains("nowhere"));
 }
 
-TEST_CASE("blocks: timing of extraction, SDF, encode, decode at K = 32 (prints)", "[blocks][.slow]") {
-  ScratchDir scratch("blocks_bench");
-  const fs::path& root = scratch.path;
+// The K = 32 block of bench/blocks_bench.cpp (which times these steps): what can be
+// asserted of them without a clock.
+TEST_CASE("blocks at K = 32: extraction, SDF, encode and decode agree", "[blocks][io]") {
   InstanceGrid g = emptyGrid();
   fill(g, {0, 0, 0}, {40, 1, 40}, -1, 2);
   fill(g, {8, 1, 8}, {30, 9, 32}, 1, 0);
@@ -378,22 +377,22 @@ TEST_CASE("blocks: timing of extraction, SDF, encode, decode at K = 32 (prints)"
   const Box box = boxOf({8, 1, 8}, {30, 9, 32});
   LocalBlockOptions opt;
   opt.size = 32;
-  const int n = 200;
-  using clk = std::chrono::steady_clock;
-  auto t = clk::now();
-  LocalBlock b;
-  for (int i = 0; i < n; ++i) b = extractLocalBlock(g, box, 0, opt);
-  const double extract = std::chrono::duration<double, std::micro>(clk::now() - t).count() / n;
-  t = clk::now();
-  for (int i = 0; i < n; ++i) b.sdf_sq = targetSignedSquaredDistance(b.state, 32, 4);
-  const double sdf = std::chrono::duration<double, std::micro>(clk::now() - t).count() / n;
-  t = clk::now();
-  std::string rec;
-  for (int i = 0; i < n; ++i) rec = encodeBlock(b);
-  const double enc = std::chrono::duration<double, std::micro>(clk::now() - t).count() / n;
-  t = clk::now();
-  for (int i = 0; i < n; ++i) b = decodeBlock(rec.data(), rec.size(), "bench");
-  const double dec = std::chrono::duration<double, std::micro>(clk::now() - t).count() / n;
-  WARN("K=32 per block: extract " << extract << " us (of which SDF " << sdf << " us), encode " << enc
-                                  << " us, decode " << dec << " us, record " << rec.size() << " bytes");
+  const LocalBlock b = extractLocalBlock(g, box, 0, opt);
+  REQUIRE(b.size == 32);
+  REQUIRE(b.voxels() == 32u * 32u * 32u);
+  CHECK(b.count(kBlockTarget) == 22u * 8u * 24u);  // the whole box fits the 3.2 m block
+  CHECK(b.count(kBlockContext) > 0);                // floor and the nightstand
+  CHECK(b.sdf_sq == targetSignedSquaredDistance(b.state, 32, 4));
+  const LocalBlock again = extractLocalBlock(g, box, 0, opt);
+  CHECK(again.state == b.state);
+  CHECK(again.sdf_sq == b.sdf_sq);
+  const std::string rec = encodeBlock(b);
+  CHECK(rec.size() < 2 * 32 * 32 * 32 / 4);  // run-length coded: under a quarter of the raw 2 bytes a voxel
+  const LocalBlock d = decodeBlock(rec.data(), rec.size(), "k32");
+  CHECK(d.size == 32);
+  CHECK(d.state == b.state);
+  CHECK(d.cls == b.cls);
+  CHECK(d.instance == b.instance);
+  CHECK(d.sdf_sq == b.sdf_sq);
+  CHECK(encodeBlock(d) == rec);
 }
