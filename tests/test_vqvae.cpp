@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 
 #include "test_scratch.h"
 #include "voxscene/blocks/block_shard.h"
@@ -183,6 +184,33 @@ TEST_CASE("trainVqvae: checkpoints, resume continues, another model config is re
   CHECK((e.target_iou >= 0 && e.target_iou <= 1));
   CHECK((e.context_accuracy >= 0 && e.context_accuracy <= 1));
   CHECK(std::isfinite(e.sdf_l1));
-  CHECK(e.perplexity >= 1.0);
+  // The numbers are those of the trained checkpoint: its own reconstruction of the two
+  // val blocks, loaded into a fresh model, gives the same IoU, accuracy and code usage.
+  {
+    const BlockDataset ds = BlockDataset::open(data);
+    std::vector<LocalBlock> val;
+    for (std::size_t i : ds.indicesOfSplit("val")) val.push_back(ds.read(i));
+    const VqvaeBatch vb = makeVqvaeBatch(val);
+    VqvaeModel trained(opt.config.vqvae, 8, 4, "cpu", 123);
+    trained.load(run / "checkpoint.pt");
+    const VqvaeReconstruction r = trained.reconstruct(vb);
+    double inter = 0, uni = 0, ok = 0;
+    for (std::size_t v = 0; v < vb.state.size(); ++v) {
+      inter += vb.state[v] == 2 && r.state[v] == 2;
+      uni += vb.state[v] == 2 || r.state[v] == 2;
+      ok += vb.state[v] == r.state[v];
+    }
+    std::map<int, double> use;
+    for (auto c : r.codes) use[c] += 1;
+    double h = 0;
+    for (const auto& [c, u] : use) h -= u / r.codes.size() * std::log(u / r.codes.size());
+    INFO("codes used " << use.size() << " of " << r.codes.size() << " cells");
+    CHECK(e.target_iou == Approx(inter / uni));
+    CHECK(e.state_accuracy == Approx(ok / vb.state.size()));
+    CHECK(e.perplexity == Approx(std::exp(h)));
+    // Two blocks whose target cubes differ, 16 latent cells: after these 5 steps they
+    // use 6 codes (perplexity 4.9); a collapsed codebook (one code) gives 1.
+    CHECK(e.perplexity > 2.0);
+  }
   CHECK_THROWS_AS(evalVqvae(run, data, "nosuch"), ConfigError);
 }
