@@ -4,6 +4,9 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
 
 #include "test_scratch.h"
 #include "voxscene/blocks/block_shard.h"
@@ -90,7 +93,26 @@ TEST_CASE("LDM pipeline on the tiny fixture: train, resume, refuse, evaluate, ge
   other = lt;
   other.config.ldm.anchor_shift = false;
   CHECK_THROWS_WITH(trainLdm(other), Catch::Contains("ldm.anchor_shift"));
-
+  // Training learns: a fresh run of 200 steps on these blocks ends with a mean loss of
+  // its last 50 steps below that of its first 50 (log.jsonl, one line per 50). Seeds are
+  // fixed; measured 0.77 -> 0.66 (seeds 1, 2: 0.74 -> 0.62, 0.79 -> 0.65).
+  {
+    LdmTrainOptions fit = lt;
+    fit.resume = false;
+    fit.out = root / "ldm_fit";
+    fit.steps = 200;
+    fit.config.ldm.learning_rate = 2e-3f;
+    fit.config.ldm.log_every = 50;
+    fit.config.ldm.checkpoint_every = 1000;
+    const LdmTrainResult f = trainLdm(fit);
+    std::vector<double> losses;
+    std::ifstream log(root / "ldm_fit" / "log.jsonl");
+    for (std::string line; std::getline(log, line);) losses.push_back(parseJson(line, "log.jsonl").at("loss").get<double>());
+    REQUIRE(losses.size() == 4);
+    INFO("mean loss per 50 steps: " << losses[0] << ", " << losses[1] << ", " << losses[2] << ", " << losses[3]);
+    CHECK(f.loss == Approx(losses.back()));
+    CHECK(losses.back() < 0.95 * losses.front());
+  }
   LdmEvalOptions eo;
   eo.run = root / "ldm";
   eo.data = root / "blocks";
