@@ -30,5 +30,5 @@ target_link_libraries(voxscene_bench_models PRIVATE voxscene_core ${TORCH_LIBRAR
 
 # The block cache: extraction, SDF, encode, decode per block at K = 32 (bench/blocks.sh).
 add_executable(voxscene_bench_blocks blocks_bench.cpp)
-target_compile_options(voxscene_bench_blocks PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(voxscene_bench_blocks PRIVATE voxscene_warnings)
 target_link_libraries(voxscene_bench_blocks PRIVATE voxscene_core CLI11::CLI11 nlohmann_json::nlohmann_json)

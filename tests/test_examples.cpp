@@ -155,7 +155,7 @@ TEST_CASE("every shipped model loads and generates an example object inside its 
     REQUIRE(!scene->objects.empty());
 
     const LdmRun run = LdmRun::load(pkg);
-    const LdmGenerator model(run, "ddim", 10);
+    const LdmGenerator model(run, Sampler::kDdim, 10);
     const FirstObjectOnly first(model);
     GenerateOptions opt;
     opt.attempts = 1;

@@ -191,7 +191,7 @@ TEST_CASE("trainVqvae: checkpoints, resume continues, another model config is re
     std::vector<LocalBlock> val;
     for (std::size_t i : ds.indicesOfSplit("val")) val.push_back(ds.read(i));
     const VqvaeBatch vb = makeVqvaeBatch(val);
-    VqvaeModel trained(opt.config.vqvae, 8, 4, "cpu", 123);
+    VqvaeModel trained(opt.config.vqvae, 8, 4, Device::kCpu, 123);
     trained.load(run / "checkpoint.pt");
     const VqvaeReconstruction r = trained.reconstruct(vb);
     double inter = 0, uni = 0, ok = 0;
