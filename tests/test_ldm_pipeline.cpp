@@ -124,6 +124,13 @@ TEST_CASE("LDM pipeline on the tiny fixture: train, resume, refuse, evaluate, ge
   CHECK(er.empty_rate <= 1.0);
   CHECK(er.gt_iou >= 0.0);
   CHECK(er.context_overlap <= 1.0);
+  // What eval-ldm and train-ldm print: one key a field, the sampler by name.
+  const Json ej = toJson(er);
+  CHECK(ej.at("objects").get<std::size_t>() == er.objects);
+  CHECK(ej.at("profile") == "exact");
+  CHECK(ej.at("sampler") == samplerName(er.sampler));
+  CHECK(ej.at("gt_iou").get<double>() == er.gt_iou);
+  CHECK(toJson(a).at("latent_scale").get<float>() == a.latent_scale);
   eo.profile = "no-such-profile";
   eo.noise_profiles = fs::path(VOXSCENE_SOURCE_DIR) / "configs" / "noise_profiles.json";
   CHECK_THROWS_AS(evalLdm(eo), ConfigError);

@@ -25,19 +25,9 @@ Action setupEvalLdm(CLI::App& sub, const CommonOptions& common) {
     opt->device = common.device;
     opt->seed = common.seed;
     const LdmEvalResult r = evalLdm(*opt);
-    std::cout << nlohmann::json{{"split", opt->split},
-                                {"profile", r.profile},
-                                {"objects", r.objects},
-                                {"gt_iou", r.gt_iou},
-                                {"gt_iou_pooled", r.gt_iou_pooled},
-                                {"empty_rate", r.empty_rate},
-                                {"context_overlap", r.context_overlap},
-                                {"sampler", samplerName(r.sampler)},
-                                {"steps", r.steps},
-                                {"seconds", r.seconds},
-                                {"seconds_per_object", r.seconds_per_object}}
-                     .dump()
-              << "\n";
+    Json out = toJson(r);
+    out["split"] = opt->split;
+    std::cout << out.dump() << "\n";
   };
 }
 

@@ -22,16 +22,9 @@ Action setupEvalVqvae(CLI::App& sub, const CommonOptions& common) {
       ->check(CLI::Range(0, 1000000000));
   return [opt, &common] {
     const VqvaeEvalResult r = evalVqvae(opt->model, opt->data, opt->split, common.device, opt->batch, opt->max_blocks);
-    std::cout << nlohmann::json{{"split", opt->split},
-                                {"blocks", r.blocks},
-                                {"target_iou", r.target_iou},
-                                {"context_accuracy", r.context_accuracy},
-                                {"state_accuracy", r.state_accuracy},
-                                {"sdf_l1", r.sdf_l1},
-                                {"perplexity", r.perplexity},
-                                {"seconds", r.seconds}}
-                     .dump()
-              << "\n";
+    Json out = toJson(r);
+    out["split"] = opt->split;
+    std::cout << out.dump() << "\n";
   };
 }
 

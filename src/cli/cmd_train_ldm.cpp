@@ -32,14 +32,9 @@ Action setupTrainLdm(CLI::App& sub, const CommonOptions& common) {
     SigintGuard sigint;
     opt->stop = sigint.flag();
     const LdmTrainResult r = trainLdm(*opt);
-    std::cout << nlohmann::json{{"out", opt->out.string()},     {"first_step", r.first_step},
-                                {"last_step", r.last_step},     {"interrupted", r.interrupted},
-                                {"train_blocks", r.train_blocks}, {"parameters", r.parameters},
-                                {"seconds", r.seconds},         {"steps_per_s", r.steps_per_s},
-                                {"samples_per_s", r.samples_per_s}, {"loss", r.loss},
-                                {"val_loss", r.val_loss},       {"latent_scale", r.latent_scale}}
-                     .dump()
-              << "\n";
+    Json out = toJson(r);
+    out["out"] = opt->out.string();
+    std::cout << out.dump() << "\n";
   };
 }
 

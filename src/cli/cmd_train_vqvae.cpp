@@ -30,22 +30,9 @@ Action setupTrainVqvae(CLI::App& sub, const CommonOptions& common) {
     SigintGuard sigint;
     opt->stop = sigint.flag();
     const VqvaeTrainResult r = trainVqvae(*opt);
-    std::cout << nlohmann::json{{"out", opt->out.string()},
-                                {"first_step", r.first_step},
-                                {"last_step", r.last_step},
-                                {"interrupted", r.interrupted},
-                                {"train_blocks", r.train_blocks},
-                                {"parameters", r.parameters},
-                                {"seconds", r.seconds},
-                                {"steps_per_s", r.steps_per_s},
-                                {"samples_per_s", r.samples_per_s},
-                                {"loss", r.last.loss},
-                                {"accuracy", r.last.accuracy},
-                                {"sdf_l1", r.last.sdf_l1},
-                                {"perplexity", r.last.perplexity},
-                                {"codebook_perplexity", r.codebook_perplexity}}
-                     .dump()
-              << "\n";
+    Json out = toJson(r);
+    out["out"] = opt->out.string();
+    std::cout << out.dump() << "\n";
   };
 }
 

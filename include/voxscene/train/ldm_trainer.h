@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "voxscene/config.h"
+#include "voxscene/io/json_io.h"
 #include "voxscene/util/device.h"
 
 namespace voxscene {
@@ -55,6 +56,8 @@ struct LdmTrainResult {
 };
 
 LdmTrainResult trainLdm(const LdmTrainOptions& opt);
+// The result as train-ldm prints it (one key a field).
+Json toJson(const LdmTrainResult& r);
 
 struct LdmEvalOptions {
   std::filesystem::path run;            // LDM run folder
@@ -89,5 +92,7 @@ struct LdmEvalResult {
 // frame, a seeded context mask, one sample, decoded, compared with the object's own
 // voxels in that block.
 LdmEvalResult evalLdm(const LdmEvalOptions& opt);
+// The result as eval-ldm prints it (one key a field; the sampler by name).
+Json toJson(const LdmEvalResult& r);
 
 }  // namespace voxscene

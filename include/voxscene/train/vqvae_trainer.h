@@ -19,6 +19,7 @@
 #include <string>
 
 #include "voxscene/config.h"
+#include "voxscene/io/json_io.h"
 #include "voxscene/model/vqvae.h"
 #include "voxscene/util/device.h"
 
@@ -49,6 +50,9 @@ struct VqvaeTrainResult {
 // Throws ConfigError when the data has no train blocks, or when resuming from a
 // checkpoint whose model config differs (naming the key).
 VqvaeTrainResult trainVqvae(const VqvaeTrainOptions& opt);
+// The result as train-vqvae prints it (the last step's stats as loss, accuracy, sdf_l1,
+// perplexity).
+Json toJson(const VqvaeTrainResult& r);
 
 struct VqvaeEvalResult {
   std::size_t blocks = 0;
@@ -64,5 +68,7 @@ struct VqvaeEvalResult {
 VqvaeEvalResult evalVqvae(const std::filesystem::path& run, const std::filesystem::path& data,
                           const std::string& split = "val", Device device = Device::kCpu, int batch = 16,
                           std::size_t max_blocks = 0);
+// The result as eval-vqvae prints it (one key a field).
+Json toJson(const VqvaeEvalResult& r);
 
 }  // namespace voxscene
