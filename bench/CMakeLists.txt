@@ -30,5 +30,7 @@ target_link_libraries(voxscene_bench_models PRIVATE voxscene_core ${TORCH_LIBRAR
 
 # The block cache: extraction, SDF, encode, decode per block at K = 32 (bench/blocks.sh).
 add_executable(voxscene_bench_blocks blocks_bench.cpp)
+# The hand-made grids it times are the block tests' fixture.
+target_include_directories(voxscene_bench_blocks PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(voxscene_bench_blocks PRIVATE voxscene_warnings)
 target_link_libraries(voxscene_bench_blocks PRIVATE voxscene_core CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "test_block_fixture.h"
 #include "voxscene/blocks/block_shard.h"
 #include "voxscene/blocks/local_block.h"
 #include "voxscene/util/runtime.h"
@@ -23,22 +24,10 @@ using namespace voxscene;
 
 namespace {
 
-constexpr float kS = 0.1f;
+using block_fixture::kS;
 
-void fill(InstanceGrid& g, glm::ivec3 lo, glm::ivec3 hi, std::int32_t id, std::int16_t cls) {
-  for (int z = lo.z; z < hi.z; ++z)
-    for (int y = lo.y; y < hi.y; ++y)
-      for (int x = lo.x; x < hi.x; ++x) g.set({x, y, z}, id, cls);
-}
-
-// The box of the voxels [lo, hi) of the lattice (angle 0).
-Box boxOf(glm::ivec3 lo, glm::ivec3 hi) {
-  Box b;
-  b.position = 0.5f * glm::vec3(lo + hi) * kS;
-  b.size = 0.5f * glm::vec3(hi - lo) * kS;
-  b.category = "double_bed";
-  return b;
-}
+using block_fixture::boxOf;
+using block_fixture::fill;
 
 using Clock = std::chrono::steady_clock;
 

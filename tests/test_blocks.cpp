@@ -6,6 +6,7 @@
 #include <fstream>
 
 
+#include "test_block_fixture.h"
 #include "test_cli_run.h"
 #include "test_scratch.h"
 #include "voxscene/blocks/block_shard.h"
@@ -20,7 +21,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr float kS = 0.1f;
+using block_fixture::kS;
 const std::vector<std::string> kClasses = {"double_bed", "nightstand", "structure"};
 
 InstanceGrid emptyGrid() {
@@ -31,20 +32,8 @@ InstanceGrid emptyGrid() {
   return g;
 }
 
-void fill(InstanceGrid& g, glm::ivec3 lo, glm::ivec3 hi, std::int32_t id, std::int16_t cls) {
-  for (int z = lo.z; z < hi.z; ++z)
-    for (int y = lo.y; y < hi.y; ++y)
-      for (int x = lo.x; x < hi.x; ++x) g.set({x, y, z}, id, cls);
-}
-
-// The box of the voxels [lo, hi) of the lattice (angle 0).
-Box boxOf(glm::ivec3 lo, glm::ivec3 hi) {
-  Box b;
-  b.position = 0.5f * glm::vec3(lo + hi) * kS;
-  b.size = 0.5f * glm::vec3(hi - lo) * kS;
-  b.category = "double_bed";
-  return b;
-}
+using block_fixture::boxOf;
+using block_fixture::fill;
 
 // A room folder of `voxscene voxelize` by hand: grid.vdb + objects.json.
 void writeRoom(const fs::path& dir, const std::string& id, const InstanceGrid& g, const std::vector<Box>& boxes) {

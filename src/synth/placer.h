@@ -113,13 +113,8 @@ class Placer {
       ++plan_.rejected;
       return -1;
     }
-    Placement pl;
-    pl.model = &m;
-    pl.model_id = m.id;
-    pl.cls = m.cls;
-    pl.k = k;
-    pl.pos = glm::vec3(i * s, static_cast<float>(j * static_cast<double>(s) + res * 1e-5), kz * s);
-    pl.box = placementBox(m.bounds, k, pl.pos, m.cls);
+    Placement pl =
+        placementOf(m, k, glm::vec3(i * s, static_cast<float>(j * static_cast<double>(s) + res * 1e-5), kz * s));
     pl.support_y = support;
     world_->add(*occ, shift, count() + 1);
     plan_.objects.push_back(pl);
@@ -146,15 +141,8 @@ class Placer {
       ++plan_.rejected;
       return -1;
     }
-    Placement pl;
-    pl.model = &m;
-    pl.model_id = m.id;
-    pl.cls = m.cls;
-    pl.k = k;
-    pl.pos = pos;
-    pl.box = box;
     contact_->add(item);
-    plan_.objects.push_back(pl);
+    plan_.objects.push_back(placementOf(m, k, pos));
     return count() - 1;
   }
   int placeOnFloor(const ModelEntry& m, int k, glm::vec2 centre) { return place(m, k, centre, -m.bounds.lo.y); }
@@ -213,6 +201,18 @@ class Placer {
   float height() const { return plan_.height; }
 
  private:
+  // The placed object: model `m` turned by k quarters with its origin at `pos`.
+  static Placement placementOf(const ModelEntry& m, int k, const glm::vec3& pos) {
+    Placement pl;
+    pl.model = &m;
+    pl.model_id = m.id;
+    pl.cls = m.cls;
+    pl.k = k;
+    pl.pos = pos;
+    pl.box = placementBox(m.bounds, k, pos, m.cls);
+    return pl;
+  }
+
   struct WallSlot {
     int wall = 0;
     float t = 0, half_x = 0;
