@@ -29,6 +29,16 @@ TEST_CASE("doctor prints the runtime settings", "[cli]") {
   CHECK_THAT(r.output, Catch::Contains("M_MMAP_MAX=0"));
 }
 
+TEST_CASE("--device and --sampler take their enums' names only", "[cli]") {
+  const CliResult bad_device = runVoxscene("--device tpu doctor");
+  CHECK(bad_device.code == 1);
+  CHECK_THAT(bad_device.output, Catch::Contains("--device: 'tpu' is neither cpu nor cuda"));
+  CHECK(runVoxscene("--device cpu doctor").code == 0);
+  const CliResult bad_sampler = runVoxscene("generate --anchors nowhere.json --out nowhere --sampler ddpx");
+  CHECK(bad_sampler.code == 1);
+  CHECK_THAT(bad_sampler.output, Catch::Contains("--sampler: 'ddpx' is neither ddim nor ddpm"));
+}
+
 TEST_CASE("voxelize writes one folder per room and resumes", "[cli]") {
   ScratchDir scratch("cli_voxelize");
   const fs::path& out = scratch.path;

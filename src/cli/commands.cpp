@@ -39,8 +39,7 @@ CLI::Validator positive(double hi) { return numberCheck(0, hi, true); }
 
 void addSamplerOption(CLI::App& sub, std::optional<Sampler>& out, const std::string& help) {
   sub.add_option_function<std::string>(
-         "--sampler", [&out](const std::string& name) { out = parseSampler(name, "--sampler"); }, help)
-      ->check(CLI::IsMember({"ddim", "ddpm"}));
+      "--sampler", [&out](const std::string& name) { out = parseSampler(name, "--sampler"); }, help);
 }
 
 const std::vector<Command>& commandTable() {

@@ -2,7 +2,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
-#include <map>
 #include <new>
 
 #include <unistd.h>
@@ -55,8 +54,8 @@ int main(int argc, char** argv) {
   app.add_option("--threads", common.threads, "Worker threads (0 = one per hardware thread)")
       ->check(CLI::Range(0, 1024));
   app.add_option("--seed", common.seed, "Random seed");
-  app.add_option("--device", common.device, "cpu or cuda")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, Device>{{"cpu", Device::kCpu}, {"cuda", Device::kCuda}}));
+  app.add_option_function<std::string>(
+      "--device", [&common](const std::string& name) { common.device = parseDevice(name, "--device"); }, "cpu or cuda");
   app.add_option("--config", common.config, "Config file (configs/*.json)");
   app.add_option("--log-level", common.log_level, "trace|debug|info|warn|error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));

@@ -10,6 +10,4 @@ Device parseDevice(const std::string& name, const std::string& where) {
   throw ConfigError(where + ": '" + name + "' is neither cpu nor cuda");
 }
 
-const char* deviceName(Device device) { return device == Device::kCuda ? "cuda" : "cpu"; }
-
 }  // namespace voxscene

@@ -9,6 +9,5 @@ enum class Device { kCpu, kCuda };
 
 // "cpu" | "cuda". Throws ConfigError naming `where` and the value otherwise.
 Device parseDevice(const std::string& name, const std::string& where = "device");
-const char* deviceName(Device device);  // "cpu" | "cuda"
 
 }  // namespace voxscene
