@@ -12,6 +12,7 @@
 
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/util/random.h"
 
 namespace voxscene {
 namespace fs = std::filesystem;
@@ -20,14 +21,6 @@ namespace {
 constexpr char kMagic[4] = {'V', 'X', 'B', 'K'};
 constexpr std::uint16_t kVersion = 1;
 
-std::uint32_t fnv1a(const char* p, std::size_t n) {
-  std::uint32_t h = 2166136261u;
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= static_cast<unsigned char>(p[i]);
-    h *= 16777619u;
-  }
-  return h;
-}
 
 template <class T>
 void put(std::string& out, T v) {
@@ -210,7 +203,7 @@ std::string encodeBlock(const LocalBlock& block) {
   std::vector<std::uint8_t> sdf(n);
   std::memcpy(sdf.data(), block.sdf_sq.data(), n);
   putChannel(out, sdf);
-  put<std::uint32_t>(out, fnv1a(out.data(), out.size()));
+  put<std::uint32_t>(out, fnv1a32(out.data(), out.size()));
   return out;
 }
 
@@ -237,7 +230,7 @@ LocalBlock decodeBlock(const char* data, std::size_t n, const std::string& where
   const auto sdf = cur.channel(voxels, "sdf");
   const std::size_t body = cur.pos();
   const auto sum = cur.get<std::uint32_t>("checksum");
-  if (sum != fnv1a(data, body)) cur.fail("checksum mismatch");
+  if (sum != fnv1a32(data, body)) cur.fail("checksum mismatch");
   b.state.resize(voxels);
   b.cls.resize(voxels);
   b.instance.resize(voxels);

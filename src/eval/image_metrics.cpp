@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <random>
 #include <set>
 #include <utility>
 
@@ -18,6 +17,7 @@
 
 #include "voxscene/error.h"
 #include "voxscene/util/progress.h"
+#include "voxscene/util/random.h"
 #include "util/torch_device.h"
 
 namespace voxscene {
@@ -146,18 +146,8 @@ torch::Tensor sqrtPsd(const torch::Tensor& s) {
   return (vectors * cleanEigenvalues(values).sqrt().unsqueeze(0)).matmul(vectors.t());
 }
 
-// Uniform integer in [0, n) from the raw 64-bit stream (std distributions differ
-// between standard libraries; this keeps KID identical everywhere for a seed).
-std::uint64_t uniformBelow(std::mt19937_64& rng, std::uint64_t n) {
-  const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % n;
-  std::uint64_t r;
-  do r = rng();
-  while (r >= limit);
-  return r % n;
-}
-
 // m distinct indices out of [0, n): the first m of a partial Fisher–Yates shuffle.
-torch::Tensor sampleWithoutReplacement(std::mt19937_64& rng, long n, long m) {
+torch::Tensor sampleWithoutReplacement(Rng& rng, long n, long m) {
   std::vector<long> idx(n);
   for (long i = 0; i < n; ++i) idx[i] = i;
   for (long i = 0; i < m; ++i) std::swap(idx[i], idx[i + uniformBelow(rng, n - i)]);
@@ -309,7 +299,7 @@ double kernelInceptionDistance(const FeatureRows& a, const FeatureRows& b, int s
   // Subsets that are the whole of both sets are all the same (sums do not depend on
   // order): one suffices.
   const int runs = (m == xa.size(0) && m == xb.size(0)) ? 1 : subsets;
-  std::mt19937_64 rng(seed);
+  Rng rng(seed);
   double total = 0;
   for (int s = 0; s < runs; ++s) {
     // clean-fid's order: x from b, then y from a.

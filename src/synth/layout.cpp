@@ -18,19 +18,19 @@ namespace {
 Polygon2 makeFloor(Rng& rng, double w, double d, double l_shape_prob) {
   Polygon2 p;
   if (chance(rng, l_shape_prob)) {
-    const double a = w * uniform(rng, 0.3, 0.5), b = d * uniform(rng, 0.3, 0.5);
+    const double a = w * uniformIn(rng, 0.3, 0.5), b = d * uniformIn(rng, 0.3, 0.5);
     p = {{0, 0}, {w, 0}, {w, d - b}, {w - a, d - b}, {w - a, d}, {0, d}};
   } else {
     p = {{0, 0}, {w, 0}, {w, d}, {0, d}};
   }
-  const int k = uniformInt(rng, 0, 3);
+  const int k = uniformIntMod(rng, 0, 3);
   for (auto& v : p) v = rotateQuarter(k, v - glm::vec2(w / 2, d / 2));
   return normalisePolygon(p);
 }
 
 float roomHeight(Rng& rng, float s) {
   // (n + 1/2) voxels, so a ceiling lamp's top voxel is the top layer of the room grid.
-  const double h = uniform(rng, 2.6, 3.0);
+  const double h = uniformIn(rng, 2.6, 3.0);
   return static_cast<float>((std::round(h / s - 0.5) + 0.5) * s);
 }
 
@@ -41,7 +41,7 @@ float roomHeight(Rng& rng, float s) {
 // chairs: from a random 15–40 % of its depth under the edge out to 4 cm clear of it.
 int tuckedChair(Placer& p, const ModelEntry& chair, int ck, glm::vec2 edge, glm::vec2 out) {
   const float hz = chair.half().z;
-  for (float tuck = static_cast<float>(uniform(p.rng(), 0.3, 0.8)) * hz; tuck >= -0.041f; tuck -= 0.02f) {
+  for (float tuck = static_cast<float>(uniformIn(p.rng(), 0.3, 0.8)) * hz; tuck >= -0.041f; tuck -= 0.02f) {
     const int idx = p.placeOnFloor(chair, ck, edge + out * (hz - tuck));
     if (idx >= 0) return idx;
   }
@@ -95,7 +95,7 @@ void deskSet(Placer& p, const std::string& chair_cls, int max_objects) {
 void lampAbove(Placer& p, glm::vec2 where, int max_objects) {
   if (p.count() >= max_objects) return;
   const ModelEntry* lamp = p.pickAny({"pendant_lamp", "ceiling_lamp"});
-  if (lamp) p.placeFromCeiling(*lamp, uniformInt(p.rng(), 0, 3), where);
+  if (lamp) p.placeFromCeiling(*lamp, uniformIntMod(p.rng(), 0, 3), where);
 }
 
 void againstWalls(Placer& p, const std::vector<std::pair<std::string, double>>& items, int max_objects) {
@@ -159,7 +159,7 @@ int sofaSet(Placer& p, const std::vector<std::string>& sofa_classes, const std::
 }
 
 glm::vec2 roomCentre(Placer& p, double spread) {
-  return {static_cast<float>(uniform(p.rng(), -spread, spread)), static_cast<float>(uniform(p.rng(), -spread, spread))};
+  return {static_cast<float>(uniformIn(p.rng(), -spread, spread)), static_cast<float>(uniformIn(p.rng(), -spread, spread))};
 }
 
 // The models a room is built around, picked before its floor is drawn so that the floor
@@ -178,13 +178,13 @@ const std::vector<std::string> kLivingSofas = {"multi_seat_sofa", "multi_seat_so
 Core pickCore(const ModelPool& pool, Rng& rng, bool test, const std::string& room_type) {
   Core c;
   auto any = [&](std::vector<std::string> classes) -> const ModelEntry* {
-    std::shuffle(classes.begin(), classes.end(), rng);
+    libstdcxx::shuffle(classes.begin(), classes.end(), rng);
     for (const auto& cls : classes)
       if (const ModelEntry* m = pool.pick(cls, rng, test)) return m;
     return nullptr;
   };
   if (room_type == "bedroom") {
-    const double r = uniform(rng, 0, 1);
+    const double r = uniformIn(rng, 0, 1);
     c.bed = pool.pick(r < 0.6 ? "double_bed" : (r < 0.8 ? "single_bed" : "kids_bed"), rng, test);
     if (!c.bed) c.bed = any({"double_bed", "single_bed", "kids_bed"});
     c.nightstand = pool.pick("nightstand", rng, test);
@@ -220,7 +220,7 @@ glm::dvec2 floorSides(Rng& rng, const std::string& room_type, const Core& c) {
     across = t.z + ring;
     slack_lo = 0.2, slack_hi = 1.5, lo = 3.5, hi = 8.0;
   }
-  glm::dvec2 sides(along + uniform(rng, slack_lo, slack_hi), across + uniform(rng, slack_lo, slack_hi));
+  glm::dvec2 sides(along + uniformIn(rng, slack_lo, slack_hi), across + uniformIn(rng, slack_lo, slack_hi));
   if (chance(rng, 0.5)) std::swap(sides.x, sides.y);
   return glm::clamp(sides, glm::dvec2(lo), glm::dvec2(hi));
 }
@@ -234,11 +234,11 @@ bool layoutBedroom(Placer& p, int max_objects, const Core& core) {
   int bi = -1, wall = -1;
   float t = 0;
   for (int i = 0; i < 24 && bi < 0; ++i) {
-    const int wi = uniformInt(p.rng(), 0, static_cast<int>(p.walls().size()) - 1);
+    const int wi = uniformIntMod(p.rng(), 0, static_cast<int>(p.walls().size()) - 1);
     const Wall& w = p.walls()[wi];
     if (w.len < (i < 12 ? want : 2 * bed->half().x + 0.1f)) continue;
     const float margin = (w.len - 2 * bed->half().x) / 2 - 0.05f;
-    t = w.len / 2 + static_cast<float>(uniform(p.rng(), -0.6, 0.6)) * std::max(0.f, margin);
+    t = w.len / 2 + static_cast<float>(uniformIn(p.rng(), -0.6, 0.6)) * std::max(0.f, margin);
     bi = p.atWall(*bed, w, t);
     wall = wi;
   }
@@ -294,7 +294,7 @@ bool layoutLiving(Placer& p, int max_objects, const Core& core) {
   // A dining corner in larger rooms.
   if (chance(p.rng(), 0.35)) {
     for (int i = 0; i < 6; ++i)
-      if (diningSet(p, "dining_table", "dining_chair", roomCentre(p, 1.5), uniformInt(p.rng(), 0, 1), max_objects) >= 0)
+      if (diningSet(p, "dining_table", "dining_chair", roomCentre(p, 1.5), uniformIntMod(p.rng(), 0, 1), max_objects) >= 0)
         break;
   }
   againstWalls(p, {{"bookshelf", 0.4}, {"shelf", 0.3}, {"cabinet", 0.35}, {"wine_cabinet", 0.2},
@@ -311,7 +311,7 @@ bool layoutLiving(Placer& p, int max_objects, const Core& core) {
 bool layoutDining(Placer& p, int max_objects, const Core& core) {
   int ti = -1;
   for (int i = 0; i < 10 && ti < 0; ++i)
-    ti = diningSet(p, "dining_table", "dining_chair", roomCentre(p, i < 5 ? 0.4 : 1.2), uniformInt(p.rng(), 0, 1),
+    ti = diningSet(p, "dining_table", "dining_chair", roomCentre(p, i < 5 ? 0.4 : 1.2), uniformIntMod(p.rng(), 0, 1),
                    max_objects, core.table, core.chair);
   if (ti < 0) return false;
   if (chance(p.rng(), 0.8)) lampAbove(p, xz(p.at(ti).box.position), max_objects);

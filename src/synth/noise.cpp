@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <set>
 
 #include "voxscene/error.h"
 #include "voxscene/io/json_io.h"
+#include "voxscene/util/random.h"
 
 namespace voxscene {
 
@@ -68,19 +68,16 @@ float supportRadius(const Box& b, const glm::vec2& d) {
   return b.size.x * std::abs(d.x * c - d.y * s) + b.size.z * std::abs(d.x * s + d.y * c);
 }
 
-// The variates of one applyNoise call. The standard distributions are not specified
-// bit for bit, so profiles with a pull use the generator's bits directly (53-bit
-// uniforms, Box–Muller Gaussians); the older profiles keep the standard ones, which
-// made the anchors files that exist (see noise.h).
+// The variates of one applyNoise call. Profiles with a pull use voxscene's own 53-bit
+// uniforms and Box–Muller Gaussians; the older profiles keep libstdc++'s algorithms,
+// which made the anchors files that exist (see noise.h). Both are portable
+// (util/random.h).
 class Variates {
  public:
-  Variates(std::uint64_t seed, bool portable) : rng_(seed), portable_(portable) {}
-  double uniform() {
-    if (!portable_) return uni_(rng_);
-    return static_cast<double>(rng_() >> 11) * (1.0 / 9007199254740992.0);
-  }
+  Variates(std::uint64_t seed, bool own) : rng_(seed), own_(own) {}
+  double uniform() { return own_ ? unitUniform(rng_) : libstdcxx::canonical(rng_); }
   double normal() {
-    if (!portable_) return normal_(rng_);
+    if (!own_) return std_normal_(rng_);
     if (has_spare_) {
       has_spare_ = false;
       return spare_;
@@ -93,10 +90,9 @@ class Variates {
   }
 
  private:
-  std::mt19937_64 rng_;
-  bool portable_;
-  std::normal_distribution<double> normal_{0.0, 1.0};
-  std::uniform_real_distribution<double> uni_{0.0, 1.0};
+  Rng rng_;
+  bool own_;
+  libstdcxx::NormalVariate std_normal_;
   bool has_spare_ = false;
   double spare_ = 0;
 };

@@ -77,7 +77,7 @@ class Placer {
   }
   // First class of `classes` (in a shuffled order) that has a model.
   const ModelEntry* pickAny(std::vector<std::string> classes) {
-    std::shuffle(classes.begin(), classes.end(), rng_);
+    libstdcxx::shuffle(classes.begin(), classes.end(), rng_);
     for (const auto& c : classes)
       if (const ModelEntry* m = pick(c)) return m;
     return nullptr;
@@ -166,7 +166,7 @@ class Placer {
       std::vector<WallSlot> rows;
       for (const auto& a : at_wall_)
         if (isCase(at(a.index).cls)) rows.push_back(a);
-      std::shuffle(rows.begin(), rows.end(), rng_);
+      libstdcxx::shuffle(rows.begin(), rows.end(), rng_);
       for (const auto& a : rows)
         for (float side : {1.f, -1.f}) {
           const float t = a.t + side * (a.half_x + kSideGap + h.x);
@@ -179,15 +179,15 @@ class Placer {
         }
     }
     for (int i = 0; i < tries; ++i) {
-      const int wi = uniformInt(rng_, 0, static_cast<int>(walls_.size()) - 1);
+      const int wi = uniformIntMod(rng_, 0, static_cast<int>(walls_.size()) - 1);
       const Wall& w = walls_[wi];
       if (w.len < 2 * h.x + 0.1f) continue;
       // Corners are popular: a third of the tries hug one end of the wall.
       float t;
-      const double r = uniform(rng_, 0, 1);
+      const double r = uniformIn(rng_, 0, 1);
       if (r < 0.17) t = h.x + kWallGap;
       else if (r < 0.33) t = w.len - h.x - kWallGap;
-      else t = static_cast<float>(uniform(rng_, h.x + 0.05, w.len - h.x - 0.05));
+      else t = static_cast<float>(uniformIn(rng_, h.x + 0.05, w.len - h.x - 0.05));
       const int idx = atWall(m, w, t);
       if (idx >= 0) {
         if (wall_out) *wall_out = wi;

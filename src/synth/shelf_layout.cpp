@@ -35,13 +35,13 @@ struct Bay {
 // front +Z), every board top on the lattice; its mesh is a list of closed boxes.
 std::shared_ptr<Mesh> parametricShelf(Rng& rng, float s, std::vector<Bay>& bays) {
   auto snap = [s](double v) { return static_cast<float>(std::max(1.0, std::round(v / s)) * s); };
-  const float W = snap(uniform(rng, 0.6, 1.2)), D = snap(uniform(rng, 0.28, 0.4));
+  const float W = snap(uniformIn(rng, 0.6, 1.2)), D = snap(uniformIn(rng, 0.28, 0.4));
   const float side = s, back = s, board = s;
-  const int boards = uniformInt(rng, 2, 5);
+  const int boards = uniformIntMod(rng, 2, 5);
   const float x0 = -W / 2, x1 = W / 2, z0 = -D / 2, z1 = D / 2;
   float y = snap(0.06);  // plinth top: the lowest board
   for (int i = 0; i < boards; ++i) {
-    const float clearance = snap(uniform(rng, 0.24, 0.38));
+    const float clearance = snap(uniformIn(rng, 0.24, 0.38));
     Bay b;
     b.y = y;
     b.clearance = clearance;
@@ -217,21 +217,21 @@ bool layoutShelf(const LayoutContext& ctx, Rng& rng, Plan& plan) {
       {"bottle", "jar", "can", "cup", "wineglass", "foodbox", "foodbag"},
       {"bowl", "plate", "pot", "pan", "cup", "jar"},
       {"natureshelftrinkets", "jar", "bowl", "hardware", "bookstack"}};
-  const int target = uniformInt(rng, 3, 20);
+  const int target = uniformIntMod(rng, 3, 20);
   std::vector<int> order(bays.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-  std::shuffle(order.begin(), order.end(), rng);
+  libstdcxx::shuffle(order.begin(), order.end(), rng);
   for (int pass = 0; pass < 2 && p.count() < target; ++pass)
     for (int bi : order) {
       if (p.count() >= target) break;
       const Bay& bay = bays[static_cast<std::size_t>(bi)];
-      const auto& theme = themes[static_cast<std::size_t>(uniformInt(rng, 0, static_cast<int>(themes.size()) - 1))];
+      const auto& theme = themes[static_cast<std::size_t>(uniformIntMod(rng, 0, static_cast<int>(themes.size()) - 1))];
       float cursor = bay.x0;
       int fails = 0;
       while (p.count() < target && fails < 6) {
-        const std::string& cls = theme[static_cast<std::size_t>(uniformInt(rng, 0, static_cast<int>(theme.size()) - 1))];
+        const std::string& cls = theme[static_cast<std::size_t>(uniformIntMod(rng, 0, static_cast<int>(theme.size()) - 1))];
         const bool book = cls == "bookcolumn" || cls == "bookstack";
-        const int k = book ? 0 : uniformInt(rng, 0, 3);
+        const int k = book ? 0 : uniformIntMod(rng, 0, 3);
         const ModelEntry* item = p.pick(cls, [&](const ModelEntry& e) {
           const glm::vec3 h = e.half();
           const float hx = k % 2 ? h.z : h.x, hz = k % 2 ? h.x : h.z;
@@ -243,10 +243,10 @@ bool layoutShelf(const LayoutContext& ctx, Rng& rng, Plan& plan) {
         }
         const glm::vec3 h = item->half();
         const float hx = k % 2 ? h.z : h.x, hz = k % 2 ? h.x : h.z;
-        const float x = cursor + static_cast<float>(uniform(rng, 0.0, book ? 0.01 : 0.06)) + hx;
+        const float x = cursor + static_cast<float>(uniformIn(rng, 0.0, book ? 0.01 : 0.06)) + hx;
         if (x + hx > bay.x1) break;  // the board is full
         const float z = book ? bay.z0 + hz
-                             : static_cast<float>(uniform(rng, bay.z0 + hz, std::max(bay.z0 + hz, bay.z1 - hz)));
+                             : static_cast<float>(uniformIn(rng, bay.z0 + hz, std::max(bay.z0 + hz, bay.z1 - hz)));
         const int idx = p.place(*item, k, {x, z}, bay.y - item->bounds.lo.y, bay.contact, bay.y);
         if (idx >= 0) {
           cursor = x + hx;

@@ -32,12 +32,6 @@ using namespace synth;
 
 constexpr float kContactPitch = 0.01f;  // metres; meshes never interpenetrate by more than ~1.3 pitches
 
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
-
 double r6(double v) { return std::round(v * 1e6) / 1e6; }
 
 const char* rawTypeOf(const std::string& room_type) {
@@ -182,8 +176,8 @@ void linkModel(const fs::path& from, const fs::path& to) {
 void checkSynthOptions(const SynthOptions& opt) {
   const std::vector<std::string> types = {"bedroom", "livingroom", "diningroom", "shelf"};
   if (std::find(types.begin(), types.end(), opt.room_type) == types.end())
-    throw ConfigError("synth: --room-type '" + opt.room_type + "' is not one of bedroom, livingroom, diningroom, shelf");
-  if (opt.count < 1) throw ConfigError("synth: --count must be at least 1");
+    throw ConfigError("synth: room_type '" + opt.room_type + "' is not one of bedroom, livingroom, diningroom, shelf");
+  if (opt.count < 1) throw ConfigError("synth: count must be at least 1");
   for (float share : {opt.holdout_share, opt.val_share, opt.test_share})
     if (!(share >= 0.f && share < 1.f)) throw ConfigError("synth: shares must be in [0, 1)");
   if (opt.val_share + opt.test_share >= 1.f) throw ConfigError("synth: val_share + test_share must be below 1");
@@ -224,8 +218,8 @@ Json holdOutModels(ModelPool& pool, const SynthOptions& opt) {
     held = std::min(held, n - 1);
     std::vector<int> order(static_cast<std::size_t>(n));
     std::iota(order.begin(), order.end(), 0);
-    Rng rng(mixSeed(opt.seed, fnv1a("holdout/" + cls)));
-    std::shuffle(order.begin(), order.end(), rng);
+    Rng rng(mixSeed(opt.seed, fnv1a64("holdout/" + cls)));
+    libstdcxx::shuffle(order.begin(), order.end(), rng);
     Json ids = Json::array();
     for (int i = 0; i < held; ++i) models[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])].held_out = true;
     for (const auto& m : models)
@@ -262,8 +256,8 @@ std::vector<std::string> assignSplits(const SynthOptions& opt) {
   std::vector<std::string> split(static_cast<std::size_t>(opt.count), "train");
   std::vector<int> perm(static_cast<std::size_t>(opt.count));
   std::iota(perm.begin(), perm.end(), 0);
-  Rng rng(mixSeed(opt.seed, fnv1a("splits")));
-  std::shuffle(perm.begin(), perm.end(), rng);
+  Rng rng(mixSeed(opt.seed, fnv1a64("splits")));
+  libstdcxx::shuffle(perm.begin(), perm.end(), rng);
   int n_test = static_cast<int>(std::lround(opt.test_share * opt.count));
   int n_val = static_cast<int>(std::lround(opt.val_share * opt.count));
   if (opt.count >= 3 && opt.test_share > 0.f) n_test = std::max(n_test, 1);
@@ -297,7 +291,7 @@ std::vector<Plan> layoutScenes(const LayoutContext& ctx, const std::vector<std::
       plan.house_id = buf;
       plan.room_instance = plan.raw_type + "-" + std::to_string(i);
       Rng rng(mixSeed(opt.seed, i));
-      plan.house_offset = glm::vec3(uniformInt(rng, -40, 40) * 0.5f, 0.f, uniformInt(rng, -40, 40) * 0.5f);
+      plan.house_offset = glm::vec3(uniformIntMod(rng, -40, 40) * 0.5f, 0.f, uniformIntMod(rng, -40, 40) * 0.5f);
       bool ok = false;
       try {
         for (plan.attempts = 1; plan.attempts <= 40 && !ok; ++plan.attempts)
@@ -495,7 +489,7 @@ SynthResult runSynth(const SynthOptions& opt) {
     for (const auto& prof : profiles)
       noisy[prof.name].push_back(
           anchorsOf(p, applyNoise(boxes, prof, mixSeed(mixSeed(opt.seed, static_cast<std::uint64_t>(p.index)),
-                                                        fnv1a("noise/" + prof.name)))));
+                                                        fnv1a64("noise/" + prof.name)))));
     rules.add(p);
     if (p.index < opt.ascii_views) result.ascii += shelf ? asciiFront(p) : asciiView(p);
   }

@@ -11,25 +11,6 @@ namespace voxscene {
 
 namespace synth {
 
-std::uint64_t mixSeed(std::uint64_t a, std::uint64_t b) {
-  // splitmix64 of a combination: well spread, the same on every platform.
-  std::uint64_t z = a * 0x9E3779B97F4A7C15ull + b + 0x632BE59BD9B4E019ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-// Own distributions: the standard ones are not specified bit for bit across libraries.
-double uniform(Rng& rng, double lo, double hi) {
-  const double u = static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0);
-  return lo + (hi - lo) * u;
-}
-bool chance(Rng& rng, double p) { return uniform(rng, 0, 1) < p; }
-int uniformInt(Rng& rng, int lo, int hi) {
-  if (hi <= lo) return lo;
-  return lo + static_cast<int>(rng() % static_cast<std::uint64_t>(hi - lo + 1));
-}
-
 bool ModelPool::has(const std::string& cls) const {
   auto it = by_class.find(cls);
   return it != by_class.end() && !it->second.empty();

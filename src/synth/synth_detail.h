@@ -7,7 +7,6 @@
 #include <map>
 #include <memory>
 #include <mutex>
-#include <random>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -17,17 +16,11 @@
 #include "voxscene/geometry/mesh.h"
 #include "voxscene/geometry/polygon.h"
 #include "voxscene/io/future_db.h"
+#include "voxscene/util/random.h"
 #include "voxscene/voxel/dense_grid.h"
 #include "voxscene/voxel/voxelizer.h"
 
 namespace voxscene::synth {
-
-using Rng = std::mt19937_64;
-
-std::uint64_t mixSeed(std::uint64_t a, std::uint64_t b);
-double uniform(Rng& rng, double lo, double hi);
-bool chance(Rng& rng, double p);
-int uniformInt(Rng& rng, int lo, int hi);  // inclusive
 
 struct ModelEntry {
   std::string id;
@@ -54,7 +47,7 @@ class ModelPool {
     const bool take_held = test_split && !held.empty() && (seen.empty() || chance(rng, 0.5));
     const auto& from = take_held ? held : seen;
     if (from.empty()) return nullptr;
-    return from[static_cast<std::size_t>(uniformInt(rng, 0, static_cast<int>(from.size()) - 1))];
+    return from[static_cast<std::size_t>(uniformIntMod(rng, 0, static_cast<int>(from.size()) - 1))];
   }
   const ModelEntry* pick(const std::string& cls, Rng& rng, bool test_split) const {
     return pick(cls, rng, test_split, [](const ModelEntry&) { return true; });

@@ -38,11 +38,11 @@ struct NoiseProfile {
 std::vector<NoiseProfile> loadNoiseProfiles(const std::filesystem::path& path);
 
 // The noisy copy of `boxes` (room frame). Deterministic in (boxes, profile, seed);
-// an exact profile returns `boxes` unchanged. Categories are kept. Profiles with a
-// pull (pull_fraction > 0) draw from the generator's raw bits through the project's own
-// uniform and Box–Muller Gaussian, so their anchors are the same with every standard
-// library; the older profiles keep std::normal_distribution / uniform_real_distribution
-// so that the anchors files already made from them stay reproducible.
+// an exact profile returns `boxes` unchanged. Categories are kept. The same on every
+// platform (util/random.h): profiles with a pull (pull_fraction > 0) draw voxscene's own
+// uniforms and Box–Muller Gaussians; the older profiles draw libstdc++'s uniform and
+// normal algorithms, written out, so the anchors files already made from them stay the
+// same.
 std::vector<Box> applyNoise(const std::vector<Box>& boxes, const NoiseProfile& profile, std::uint64_t seed);
 
 }  // namespace voxscene
