@@ -5,7 +5,9 @@
 # Data goes to data/gen/<name>, runs to runs/<name>; every step resumes, so a stopped
 # run continues where it was. Times on 2 cores: bedroom ~1 h 45 min, livingdining
 # ~1 h 15 min (its VQ-VAE starts from the bedroom one), shelf ~1 h.
-# Env: VOXSCENE (binary, default build/voxscene), THREADS (default 2).
+# Env: VOXSCENE (binary, default build/voxscene), THREADS (default 2), VQ_START (for
+# livingdining: a model package whose VQ-VAE stands in for the bedroom run, e.g.
+# data/models/bedroom: its float16 weights with a fresh optimizer, ~30 min saved).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 which=${1:-all}
@@ -33,15 +35,22 @@ train() {
     --validation "runs/val_$name/eval_vqvae.json" --validation "runs/val_$name/eval_ldm_jitter.json"
 }
 
-if [[ $which == bedroom || $which == all || $which == livingdining ]]; then
+# livingdining needs the bedroom blocks for its VQ-VAE's start, unless VQ_START gives one.
+if [[ $which == bedroom || $which == all || ($which == livingdining && -z ${VQ_START:-}) ]]; then
   bash scripts/make_blocks.sh bedroom 1200 data/gen/bedroom
   [[ $which == livingdining ]] || train bedroom configs/room_cpu.json bedroom 2200 5000
 fi
 if [[ $which == livingdining || $which == all ]]; then
   bash scripts/make_blocks.sh livingroom+diningroom 600 data/gen/livingdining
-  # The VQ-VAE fine-tunes the bedroom one (train it first: 2200 steps).
-  $B --threads "$T" --config configs/room_cpu.json train-vqvae --data data/gen/bedroom/blocks --out runs/vq_bedroom \
-    --steps 2200 --resume
+  # The VQ-VAE fine-tunes the bedroom one (train it first: 2200 steps), or VQ_START's.
+  if [[ -n ${VQ_START:-} ]]; then
+    if [[ ! -f runs/vq_bedroom/checkpoint.pt ]]; then
+      mkdir -p runs/vq_bedroom && cp "$VQ_START"/vqvae.pt runs/vq_bedroom/checkpoint.pt && : > runs/vq_bedroom/log.jsonl
+    fi
+  else
+    $B --threads "$T" --config configs/room_cpu.json train-vqvae --data data/gen/bedroom/blocks --out runs/vq_bedroom \
+      --steps 2200 --resume
+  fi
   train livingdining configs/room_cpu.json livingroom+diningroom 3000 3000 runs/vq_bedroom
 fi
 if [[ $which == shelf || $which == all ]]; then
