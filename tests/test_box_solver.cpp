@@ -6,6 +6,7 @@
 
 #include <random>
 
+#include "test_boxes.h"
 #include "test_cli_run.h"
 #include "test_scratch.h"
 #include "voxscene/error.h"
@@ -20,14 +21,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-Box box(const std::string& category, glm::vec3 position, glm::vec3 size, float angle = 0.f) {
-  Box b;
-  b.category = category;
-  b.position = position;
-  b.size = size;
-  b.angle = angle;
-  return b;
-}
+using testbox::box;
 
 AnchorScene room(Polygon2 floor, std::vector<Box> objects) {
   AnchorScene s;

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "test_boxes.h"
 #include "voxscene/eval/geometry_metrics.h"
 #include "voxscene/eval/gt_metrics.h"
 #include "voxscene/generate/generator.h"
@@ -16,14 +17,7 @@ using namespace voxscene;
 
 namespace {
 
-Box makeBox(const std::string& cat, glm::vec3 pos, glm::vec3 half, float angle = 0.f) {
-  Box b;
-  b.category = cat;
-  b.position = pos;
-  b.size = half;
-  b.angle = angle;
-  return b;
-}
+using testbox::box;
 
 // A stand-in for the LDM that "generates" what the voxelizer makes of the target's box
 // mesh: every block voxel whose centre lies within the surface band of the box (the
@@ -83,7 +77,7 @@ TEST_CASE("calibration: a cube anchor gives a box of the cube's size", "[fit]") 
   const float s = gen.voxelSize();
   // Off-lattice centres and sizes: the conversion must not rely on alignment.
   for (const glm::vec3 half : {glm::vec3(0.3f), glm::vec3(0.23f, 0.27f, 0.41f), glm::vec3(0.6f, 0.35f, 0.9f)}) {
-    const Box cube = makeBox("nightstand", {0.31f, half.y + 0.2f, -0.17f}, half);  // hangs: no floor rule
+    const Box cube = box("nightstand", {0.31f, half.y + 0.2f, -0.17f}, half);  // hangs: no floor rule
     const GeneratedScene g = generateScene(roomWith({cube}), gen, {});
     REQUIRE(g.placed == 1);
     const Box b = g.result.objects[0].box.value();
@@ -96,8 +90,8 @@ TEST_CASE("calibration: a cube anchor gives a box of the cube's size", "[fit]") 
 
 TEST_CASE("fit: a model stretched one voxel too far per side shrinks back onto its voxels", "[fit]") {
   const float s = 0.075f;
-  const Box truth = makeBox("nightstand", {0.02f, 0.3f, -0.04f}, {0.25f, 0.3f, 0.2f});
-  const Mesh cube = boxMesh(makeBox("", {0.f, 0.5f, 0.f}, {0.5f, 0.5f, 0.5f}));  // raw model: a 1 m cube
+  const Box truth = box("nightstand", {0.02f, 0.3f, -0.04f}, {0.25f, 0.3f, 0.2f});
+  const Mesh cube = boxMesh(box("", {0.f, 0.5f, 0.f}, {0.5f, 0.5f, 0.5f}));  // raw model: a 1 m cube
   Mesh placed_truth = boxMesh(truth);
   VoxelizeOptions vox;
   const OccupancyGrid occ = voxelizeMesh(placed_truth, Lattice{s, glm::vec3(0.f)}, vox);
@@ -125,10 +119,10 @@ TEST_CASE("fit: a model fitted into an L-shaped voxel set does not cover the not
   for (int z = 4; z < 11; ++z)
     for (int y = 0; y < 8; ++y)
       for (int x = 4; x < 11; ++x) grid.set({x, y, z}, 2, 0);
-  const Mesh cube = boxMesh(makeBox("", {0.f, 0.5f, 0.f}, {0.5f, 0.5f, 0.5f}));
+  const Mesh cube = boxMesh(box("", {0.f, 0.5f, 0.f}, {0.5f, 0.5f, 0.5f}));
   const FineSolid solid(cube, s, VoxelizeOptions{});
   // Stretched to the voxels' bounding box (the paper): it fills the notch.
-  const Box bbox = makeBox("desk", {4 * s, 2 * s, 4 * s}, {4 * s - 0.37f * s, 2 * s - 0.37f * s, 4 * s - 0.37f * s});
+  const Box bbox = box("desk", {4 * s, 2 * s, 4 * s}, {4 * s - 0.37f * s, 2 * s - 0.37f * s, 4 * s - 0.37f * s});
   const VoxelFit f = fitToVoxels(solid, {0.f, 0.5f, 0.f}, glm::vec3(0.5f), grid, 1, bbox, 0.87f, true);
   CHECK(f.collisions == 0);
   // The fitted box leaves the notch's interior: its far corner does not reach the centres
@@ -140,8 +134,8 @@ TEST_CASE("fit: a model fitted into an L-shaped voxel set does not cover the not
 }
 
 TEST_CASE("settle: two overlapping cubes end apart, within the bound", "[settle]") {
-  const Box a = makeBox("cabinet", {0.f, 0.25f, 0.f}, {0.25f, 0.25f, 0.25f});
-  const Box b = makeBox("cabinet", {0.46f, 0.25f, 0.03f}, {0.25f, 0.25f, 0.25f});  // 4 cm into a
+  const Box a = box("cabinet", {0.f, 0.25f, 0.f}, {0.25f, 0.25f, 0.25f});
+  const Box b = box("cabinet", {0.46f, 0.25f, 0.03f}, {0.25f, 0.25f, 0.25f});  // 4 cm into a
   const Polygon2 floor = {{-2.f, -2.f}, {2.f, -2.f}, {2.f, 2.f}, {-2.f, 2.f}};
   SettleOptions opt;
   opt.contact_ok = false;  // apart: not even the surface layers of the solids meet
@@ -166,8 +160,8 @@ TEST_CASE("settle: two overlapping cubes end apart, within the bound", "[settle]
 }
 
 TEST_CASE("settle: no object moves further than the bound, however deep the collision", "[settle]") {
-  const Box a = makeBox("wardrobe", {0.f, 0.5f, 0.f}, {0.5f, 0.5f, 0.3f});
-  const Box b = makeBox("wardrobe", {0.5f, 0.5f, 0.f}, {0.5f, 0.5f, 0.3f});  // half inside a
+  const Box a = box("wardrobe", {0.f, 0.5f, 0.f}, {0.5f, 0.5f, 0.3f});
+  const Box b = box("wardrobe", {0.5f, 0.5f, 0.f}, {0.5f, 0.5f, 0.3f});  // half inside a
   SettleOptions opt;
   opt.max_move = 0.04f;
   opt.max_shrink = 0.02f;
@@ -182,8 +176,8 @@ TEST_CASE("settle: no object moves further than the bound, however deep the coll
 
 TEST_CASE("settle: an object through a wall comes back inside the floor; lamps never drop", "[settle]") {
   const Polygon2 floor = {{-1.f, -1.f}, {1.f, -1.f}, {1.f, 1.f}, {-1.f, 1.f}};
-  const Box a = makeBox("wardrobe", {0.72f, 0.5f, 0.f}, {0.3f, 0.5f, 0.3f});  // 2 cm through x = 1
-  const Box lamp = makeBox("pendant_lamp", {0.7f, 2.2f, 0.f}, {0.2f, 0.1f, 0.2f});
+  const Box a = box("wardrobe", {0.72f, 0.5f, 0.f}, {0.3f, 0.5f, 0.3f});  // 2 cm through x = 1
+  const Box lamp = box("pendant_lamp", {0.7f, 2.2f, 0.f}, {0.2f, 0.1f, 0.2f});
   const std::vector<SettleObject> objs = {{boxMesh(a), a}, {boxMesh(lamp), lamp}};
   const auto moves = settleObjects(objs, floor, {}, SettleOptions{});
   CHECK(moves[0].cost_before > 0);
@@ -200,7 +194,7 @@ TEST_CASE("settle: an object through a wall comes back inside the floor; lamps n
 
 TEST_CASE("fit: anchor first keeps a free anchor's box and fits a colliding one to its voxels", "[fit]") {
   const float s = 0.075f;
-  const Mesh cube = boxMesh(makeBox("", {0.f, 0.5f, 0.f}, {0.5f, 0.5f, 0.5f}));
+  const Mesh cube = boxMesh(box("", {0.f, 0.5f, 0.f}, {0.5f, 0.5f, 0.5f}));
   const FineSolid solid(cube, s, VoxelizeOptions{});
   InstanceGrid grid = emptyGrid(s, {-20, -2, -20}, {40, 20, 40});
   // Object 1's voxels: a cube of 6 voxels a side on the floor at x in [0, 6s).
@@ -211,9 +205,9 @@ TEST_CASE("fit: anchor first keeps a free anchor's box and fits a colliding one 
   for (int z = 0; z < 6; ++z)
     for (int y = 0; y < 6; ++y)
       for (int x = -8; x < -1; ++x) grid.set({x, y, z}, 2, 0);
-  const Box voxel_box = makeBox("cabinet", {3 * s, 3 * s, 3 * s}, {2.6f * s, 3 * s, 2.6f * s});
+  const Box voxel_box = box("cabinet", {3 * s, 3 * s, 3 * s}, {2.6f * s, 3 * s, 2.6f * s});
   // A free anchor, off the voxels by a voxel: kept as it is (on the floor).
-  const Box free_anchor = makeBox("cabinet", {4 * s, 3 * s, 3 * s}, {2.5f * s, 3 * s, 2.5f * s});
+  const Box free_anchor = box("cabinet", {4 * s, 3 * s, 3 * s}, {2.5f * s, 3 * s, 2.5f * s});
   const VoxelFit kept =
       fitToVoxels(solid, {0.f, 0.5f, 0.f}, glm::vec3(0.5f), grid, 1, voxel_box, 0.87f, true, {}, &free_anchor);
   CHECK(kept.placement == FitPlacement::kAnchor);
@@ -221,7 +215,7 @@ TEST_CASE("fit: anchor first keeps a free anchor's box and fits a colliding one 
   CHECK(kept.box.size == free_anchor.size);
   // An anchor 3 voxels deep in object 2: shifted out of its interior (or fitted to the
   // voxels), free of object 2.
-  const Box bad_anchor = makeBox("cabinet", {-1 * s, 3 * s, 3 * s}, {3 * s, 3 * s, 3 * s});
+  const Box bad_anchor = box("cabinet", {-1 * s, 3 * s, 3 * s}, {3 * s, 3 * s, 3 * s});
   const VoxelFit moved =
       fitToVoxels(solid, {0.f, 0.5f, 0.f}, glm::vec3(0.5f), grid, 1, voxel_box, 0.87f, true, {}, &bad_anchor);
   CHECK(moved.placement != FitPlacement::kAnchor);
@@ -231,8 +225,8 @@ TEST_CASE("fit: anchor first keeps a free anchor's box and fits a colliding one 
 }
 
 TEST_CASE("settle: furniture standing flush is contact, not a collision, and stays", "[settle]") {
-  const Box a = makeBox("nightstand", {0.f, 0.25f, 0.f}, {0.25f, 0.25f, 0.25f});
-  const Box b = makeBox("double_bed", {1.25f, 0.25f, 0.f}, {1.f, 0.25f, 1.f});  // touching a's +x side
+  const Box a = box("nightstand", {0.f, 0.25f, 0.f}, {0.25f, 0.25f, 0.25f});
+  const Box b = box("double_bed", {1.25f, 0.25f, 0.f}, {1.f, 0.25f, 1.f});  // touching a's +x side
   const std::vector<SettleObject> objs = {{boxMesh(a), a}, {boxMesh(b), b}};
   const auto solids = solidVoxelSets({objs[0].mesh, objs[1].mesh}, 0.02f, 1);
   REQUIRE(intersectionCount(solids[0], solids[1]) > 0);  // the evaluation's solids share their surface layers

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <set>
 
+#include "test_boxes.h"
 #include "test_scratch.h"
 #include "voxscene/error.h"
 #include "voxscene/generate/generate_job.h"
@@ -62,14 +63,7 @@ class OracleGenerator : public ObjectGenerator {
   std::vector<std::string> names_;
 };
 
-Box box(const std::string& cat, glm::vec3 pos, glm::vec3 half, float angle = 0.f) {
-  Box b;
-  b.category = cat;
-  b.position = pos;
-  b.size = half;
-  b.angle = angle;
-  return b;
-}
+using testbox::box;
 
 AnchorScene room(const std::string& id, std::vector<Box> objects) {
   AnchorScene a;

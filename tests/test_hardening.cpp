@@ -178,15 +178,15 @@ TEST_CASE("4. sizes that would need absurd memory are refused before allocating"
   }
   const fs::path tall = anchorsFile(tmp.path, "tall.json", [](Json& s) { s["height"] = 1e6; });
   CHECK_THROWS_WITH(readAnchors(tall), Catch::Contains("height"));
-  // A 1e6 m mesh at 1 cm: refused by the memory budget, naming the flag that raises it.
+  // A 1e6 m mesh at 1 cm: refused by the memory budget, naming the limit that raises it.
   Lattice lat;
   lat.voxel_size = 0.01f;
   CHECK_THROWS_WITH(voxelizeMesh(testmesh::box({0, 0, 0}, {1e6f, 1, 1}), lat, VoxelizeOptions{}),
-                    Catch::Contains("--max-memory-gb"));
+                    Catch::Contains("max_memory_gb"));
   const fs::path mesh = tmp.path / "cube.obj";
   writeObj(mesh, testmesh::box({0, 0, 0}, {1, 1, 1}));
   checkRefused("voxelize-mesh " + q(mesh) + " --voxel-size 1e-5 --out " + q(tmp.path / "c.vdb"), "cube.obj");
-  checkRefused("voxelize-mesh " + q(mesh) + " --resolution 1500 --out " + q(tmp.path / "c.vdb"), "--max-memory-gb");
+  checkRefused("voxelize-mesh " + q(mesh) + " --resolution 1500 --out " + q(tmp.path / "c.vdb"), "max_memory_gb");
   CHECK_FALSE(fs::exists(tmp.path / "c.vdb"));
 }
 

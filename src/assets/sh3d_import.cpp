@@ -13,6 +13,7 @@
 #include "voxscene/io/atomic_file.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/obj_io.h"
+#include "voxscene/util/text.h"
 
 namespace voxscene {
 namespace fs = std::filesystem;
@@ -56,8 +57,7 @@ Mesh compacted(const Mesh& in) {
 }
 
 bool isAttributionLicence(const std::string& licence) {
-  std::string l = licence;
-  std::transform(l.begin(), l.end(), l.begin(), [](unsigned char c) { return std::tolower(c); });
+  const std::string l = asciiLower(licence);
   return l.find("attribution") != std::string::npos || l.find("cc-by") != std::string::npos ||
          l.find("cc by") != std::string::npos;
 }

@@ -121,7 +121,7 @@ BlocksJobResult runBlocksJob(const BlocksJobOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   opt.config.validate("config");
   if (!fs::is_directory(opt.rooms)) throw IoError(opt.rooms.string() + ": not a folder of room folders");
-  if (opt.blocks_per_shard < 1) throw ConfigError("blocks: --blocks-per-shard must be at least 1");
+  if (opt.blocks_per_shard < 1) throw ConfigError("blocks: blocks_per_shard must be at least 1");
 
   std::map<std::string, std::string> split_of;
   std::string split_names;  // for messages and index.json
@@ -285,6 +285,26 @@ BlocksJobResult runBlocksJob(const BlocksJobOptions& opt) {
                                                    {"blocks", all_blocks}});
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
+}
+
+Json toJson(const BlocksJobResult& r) {
+  const double vox = static_cast<double>(r.voxels_free + r.voxels_context + r.voxels_target);
+  return Json{{"rooms", r.rooms},
+              {"rooms_read", r.rooms_read},
+              {"blocks", r.blocks},
+              {"blocks_written", r.blocks_written},
+              {"objects_empty_skipped", r.objects_empty},
+              {"blocks_clipped", r.blocks_clipped},
+              {"shards", r.shards},
+              {"shards_written", r.shards_written},
+              {"shards_kept", r.shards_kept},
+              {"mb", static_cast<double>(r.bytes) / 1e6},
+              {"bytes_per_block", r.blocks ? static_cast<double>(r.bytes) / r.blocks : 0.0},
+              {"seconds", r.seconds},
+              {"blocks_per_s", r.seconds > 0 ? r.blocks_written / r.seconds : 0.0},
+              {"share_free", vox > 0 ? r.voxels_free / vox : 0.0},
+              {"share_context", vox > 0 ? r.voxels_context / vox : 0.0},
+              {"share_target", vox > 0 ? r.voxels_target / vox : 0.0}};
 }
 
 }  // namespace voxscene

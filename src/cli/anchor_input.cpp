@@ -24,7 +24,7 @@ std::vector<AnchorScene> readAnchorInput(AnchorInputFlags& f) {
     const float w = f.room_size[0] / 2, d = f.room_size[1] / 2;
     f.upstream.floor = {{-w, -d}, {w, -d}, {w, d}, {-w, d}};
   }
-  return readUpstreamAnchors(f.anchors, parseAnchorFormat(f.format), f.upstream);
+  return readUpstreamAnchors(f.anchors, parseAnchorFormat(f.format, "--anchor-format"), f.upstream);
 }
 
 }  // namespace voxscene::cli

@@ -68,11 +68,11 @@ Action setupAssets(CLI::App& sub, const CommonOptions& common) {
       AssetIndexBuildReport rep;
       const AssetIndex index = AssetIndex::build(db, cfg, common.threads, &rep);
       index.save(*index_out);
-      std::cout << nlohmann::json{{"out", *index_out}, {"models", rep.models}, {"indexed", rep.indexed},
-                                  {"unclassified", rep.unclassified}, {"failed", rep.failed},
-                                  {"resolution", index.resolution()}, {"key", index.key()},
-                                  {"seconds", rep.seconds}}.dump()
-                << "\n";
+      Json j = toJson(rep);
+      j["out"] = *index_out;
+      j["resolution"] = index.resolution();
+      j["key"] = index.key();
+      std::cout << j.dump() << "\n";
     }
   };
 }

@@ -24,27 +24,9 @@ Action setupBlocks(CLI::App& sub, const CommonOptions& common) {
     opt->config = resolveConfig(common);
     spdlog::info("config: {}", configToJson(opt->config).dump());
     const BlocksJobResult r = runBlocksJob(*opt);
-    const double mb = static_cast<double>(r.bytes) / 1e6;
-    const double vox = static_cast<double>(r.voxels_free + r.voxels_context + r.voxels_target);
-    std::cout << nlohmann::json{{"out", opt->out.string()},
-                                {"rooms", r.rooms},
-                                {"rooms_read", r.rooms_read},
-                                {"blocks", r.blocks},
-                                {"blocks_written", r.blocks_written},
-                                {"objects_empty_skipped", r.objects_empty},
-                                {"blocks_clipped", r.blocks_clipped},
-                                {"shards", r.shards},
-                                {"shards_written", r.shards_written},
-                                {"shards_kept", r.shards_kept},
-                                {"mb", mb},
-                                {"bytes_per_block", r.blocks ? static_cast<double>(r.bytes) / r.blocks : 0.0},
-                                {"seconds", r.seconds},
-                                {"blocks_per_s", r.seconds > 0 ? r.blocks_written / r.seconds : 0.0},
-                                {"share_free", vox > 0 ? r.voxels_free / vox : 0.0},
-                                {"share_context", vox > 0 ? r.voxels_context / vox : 0.0},
-                                {"share_target", vox > 0 ? r.voxels_target / vox : 0.0}}
-                     .dump()
-              << "\n";
+    Json j = toJson(r);
+    j["out"] = opt->out.string();
+    std::cout << j.dump() << "\n";
   };
 }
 

@@ -79,28 +79,15 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
                    o->split_file.string());
       scenes = std::move(kept);
     }
-    std::tie(o->job.shard_index, o->job.shard_count) = parseShard(o->shard);
+    std::tie(o->job.shard_index, o->job.shard_count) = parseShard(o->shard, "--shard");
     prepareOutputFolder(o->job.out, "--out");  // after the inputs are read, before the long work
-    o->job.generate.order = parseAnchorOrder(o->order);
+    o->job.generate.order = parseAnchorOrder(o->order, "--order");
     o->job.generate.seed = common.seed;
     o->job.device = common.device;
     const GenerateJobResult r = runGenerateJob(scenes, o->job);
-    std::cout << nlohmann::json{{"out", o->job.out.string()},
-                                {"scenes", r.scenes},
-                                {"generated", r.generated},
-                                {"skipped", r.skipped},
-                                {"objects", r.objects},
-                                {"placed", r.placed},
-                                {"empty", r.empty},
-                                {"rejected", r.rejected},
-                                {"resampled", r.resampled},
-                                {"from_anchor", r.from_anchor},
-                                {"seconds", r.seconds},
-                                {"seconds_per_object", r.seconds_per_object},
-                                {"seconds_per_scene", r.seconds_per_scene},
-                                {"wall_seconds_per_object", r.wall_seconds_per_object}}
-                     .dump()
-              << "\n";
+    Json j = toJson(r);
+    j["out"] = o->job.out.string();
+    std::cout << j.dump() << "\n";
   };
 }
 

@@ -42,7 +42,7 @@ Action setupRender(CLI::App& sub, const CommonOptions& common) {
   sub.add_flag("--no-boxes", a->no_boxes, "Result folders: skip objects without an asset (default: draw their box)");
   return [a, &common] {
     prepareOutputFile(a->out, "--out");
-    const RenderView view = parseRenderView(a->view);
+    const RenderView view = parseRenderView(a->view, "--view");
     RenderOptions ro;
     ro.palette = a->palette.empty() ? Palette::load() : Palette::load(a->palette);
     const int size = a->size > 0 ? a->size : (view == RenderView::kPersp ? 512 : 256);

@@ -95,29 +95,12 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
         failed.push_back(d.string());
       }
     }
-    const double per =
-        total.placed ? (total.ms_query + total.ms_retrieve + total.ms_fit + total.ms_settle) / total.placed : 0.0;
-    nlohmann::json j = {{"folders", dirs.size()},
-                        {"method", a->method},
-                        {"distance", a->distance},
-                        {"style_cluster", opt.style_cluster},
-                        {"objects", total.objects},
-                        {"placed", total.placed},
-                        {"retrieved", total.retrieved},
-                        {"fallbacks", total.fallbacks},
-                        {"no_model", total.no_model},
-                        {"clustered", total.clustered},
-                        {"index_load_ms", ms_load},
-                        {"ms_per_object", per},
-                        {"ms_query_per_object", total.placed ? total.ms_query / total.placed : 0.0},
-                        {"ms_rank_per_object", total.placed ? total.ms_retrieve / total.placed : 0.0},
-                        {"ms_fit_per_object", total.placed ? total.ms_fit / total.placed : 0.0},
-                        {"ms_settle_per_object", total.placed ? total.ms_settle / total.placed : 0.0}};
-    if (total.gt_known) {
-      j["gt_known"] = total.gt_known;
-      j["gt_top1"] = total.gt_top1;
-      j["gt_top1_rate"] = static_cast<double>(total.gt_top1) / total.gt_known;
-    }
+    Json j = toJson(total);
+    j["folders"] = dirs.size();
+    j["method"] = a->method;
+    j["distance"] = a->distance;
+    j["style_cluster"] = opt.style_cluster;
+    j["index_load_ms"] = ms_load;
     j["failed"] = failed;
     std::cout << j.dump() << "\n";
     if (!failed.empty())

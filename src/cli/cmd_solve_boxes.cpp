@@ -34,20 +34,9 @@ Action setupSolveBoxes(CLI::App& sub, const CommonOptions&) {
     std::vector<AnchorScene> scenes = readAnchorInput(o->input);
     const BoxSolverStats st = solveBoxes(scenes, o->solver);
     writeAnchors(o->out, scenes);
-    std::cout << nlohmann::json{{"out", o->out.string()},
-                                {"scenes", st.scenes},
-                                {"objects", st.objects},
-                                {"converged", st.converged},
-                                {"passes", st.passes},
-                                {"overlaps_before", st.overlaps_before},
-                                {"overlaps_after", st.overlaps_after},
-                                {"outside_before", st.outside_before},
-                                {"outside_after", st.outside_after},
-                                {"moved", st.moved},
-                                {"mean_move", st.mean_move},
-                                {"max_move", st.max_move}}
-                     .dump()
-              << "\n";
+    Json j = toJson(st);
+    j["out"] = o->out.string();
+    std::cout << j.dump() << "\n";
   };
 }
 

@@ -88,21 +88,12 @@ Action setupVoxelizeMesh(CLI::App& sub, const CommonOptions& common) {
       throw LimitError(a->mesh + ": " + e.what() + "; a larger --voxel-size or a smaller --resolution needs less");
     }
     writeOccupancyVdb(a->out, occ, lat);
-    std::cout << nlohmann::json{{"mesh", a->mesh},
-                                {"out", a->out},
-                                {"voxel_size", lat.voxel_size},
-                                {"dims", {occ.dims.x, occ.dims.y, occ.dims.z}},
-                                {"triangles", st.triangles},
-                                {"surface_voxels", st.surface_voxels},
-                                {"enclosed_voxels", st.enclosed_voxels},
-                                {"parity_voxels", st.parity_voxels},
-                                {"solid_voxels", st.solid_voxels},
-                                {"ms_band", st.ms_band},
-                                {"ms_fill", st.ms_fill},
-                                {"ms_parity", st.ms_parity},
-                                {"ms", st.ms_band + st.ms_fill + st.ms_parity}}
-                     .dump()
-              << "\n";
+    Json j = toJson(st);
+    j["mesh"] = a->mesh;
+    j["out"] = a->out;
+    j["voxel_size"] = lat.voxel_size;
+    j["dims"] = {occ.dims.x, occ.dims.y, occ.dims.z};
+    std::cout << j.dump() << "\n";
   };
 }
 

@@ -39,7 +39,7 @@ fs::path ensureCad(const DemoOptions& opt) {
   if (catalogs.empty())
     throw ConfigError("demo: no CAD folder at " + cad.string() +
                       " and no Sweet Home 3D catalogs in /usr/share/sweethome3d/furniture to import "
-                      "(install sweethome3d-furniture, or pass --cad DIR)");
+                      "(install sweethome3d-furniture, or give a CAD folder)");
   spdlog::info("demo: importing {} Sweet Home 3D catalogs into {}", catalogs.size(), cad.string());
   Sh3dImportOptions io;
   io.out_dir = cad;
@@ -100,7 +100,7 @@ DemoResult runDemo(const DemoOptions& opt) {
     std::vector<fs::path> kept;
     for (const auto& f : files)
       if (std::find(opt.only.begin(), opt.only.end(), f.stem().string()) != opt.only.end()) kept.push_back(f);
-    if (kept.empty()) throw ConfigError("demo: --only matches none of the examples in " + examples.string());
+    if (kept.empty()) throw ConfigError("demo: only matches none of the examples in " + examples.string());
     files = kept;
   }
   // Fail before any work when a room type has no model.

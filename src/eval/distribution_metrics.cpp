@@ -57,7 +57,7 @@ Json distributionMetrics(const std::vector<fs::path>& results, const std::vector
   } else if (!gt.empty()) {
     real = renderTopdowns(gt, opt.renders / "real", opt.image_size, opt.threads);
   } else {
-    throw ConfigError("evaluate --inception: the real images come from --fid-real DIR or --gt DIR; neither given");
+    throw ConfigError("evaluate: FID with an Inception network needs real images, from real_pngs or the ground truth; neither given");
   }
   const std::vector<fs::path> fake = renderTopdowns(results, opt.renders / "generated", opt.image_size, opt.threads);
   spdlog::info("evaluate: Inception features of {} generated and {} real top-down renders", fake.size(), real.size());

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "voxscene/error.h"
+#include "voxscene/io/json_io.h"
 
 namespace voxscene {
 namespace {
@@ -313,6 +314,20 @@ BoxSolverStats solveBoxes(std::vector<AnchorScene>& scenes, const BoxSolverOptio
   BoxSolverStats total;
   for (auto& s : scenes) total += solveBoxes(s, opt);
   return total;
+}
+
+Json toJson(const BoxSolverStats& s) {
+  return Json{{"scenes", s.scenes},
+              {"objects", s.objects},
+              {"converged", s.converged},
+              {"passes", s.passes},
+              {"overlaps_before", s.overlaps_before},
+              {"overlaps_after", s.overlaps_after},
+              {"outside_before", s.outside_before},
+              {"outside_after", s.outside_after},
+              {"moved", s.moved},
+              {"mean_move", s.mean_move},
+              {"max_move", s.max_move}};
 }
 
 }  // namespace voxscene

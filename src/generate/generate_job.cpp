@@ -13,6 +13,7 @@
 
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/io/json_io.h"
 #include "voxscene/io/result_folder.h"
 #include "voxscene/model/model_package.h"
 #include "voxscene/render/image.h"
@@ -39,13 +40,13 @@ void writeGeneratedScene(const GeneratedScene& gs, const fs::path& dir) {
 
 std::vector<std::size_t> shardScenes(std::size_t n, int index, int count) {
   if (count < 1 || index < 0 || index >= count)
-    throw ConfigError("--shard " + std::to_string(index) + "/" + std::to_string(count) + ": needs 0 <= i < n");
+    throw ConfigError("shard " + std::to_string(index) + "/" + std::to_string(count) + ": needs 0 <= i < n");
   std::vector<std::size_t> out;
   for (std::size_t i = static_cast<std::size_t>(index); i < n; i += static_cast<std::size_t>(count)) out.push_back(i);
   return out;
 }
 
-std::pair<int, int> parseShard(const std::string& s) {
+std::pair<int, int> parseShard(const std::string& s, const std::string& where) {
   const auto slash = s.find('/');
   try {
     if (slash != std::string::npos) {
@@ -55,7 +56,7 @@ std::pair<int, int> parseShard(const std::string& s) {
     }
   } catch (const std::exception&) {
   }
-  throw ConfigError("--shard '" + s + "': expected i/n with 0 <= i < n (e.g. 0/4)");
+  throw ConfigError(where + " '" + s + "': expected i/n with 0 <= i < n (e.g. 0/4)");
 }
 
 // Generates scenes[todo] with one model, adding to `res` and `object_seconds`.
@@ -129,7 +130,7 @@ GenerateJobResult runGenerateJob(const std::vector<AnchorScene>& scenes, const G
     const ResultFolderCheck found = inspectResultFolder(dir, scenes[i].scene_id);
     if (found.state == ResultFolderState::kForeign)
       throw IoError(dir.string() + " " + found.detail + "; move it away" +
-                    (opt.overwrite ? "" : " or pass --overwrite"));
+                    (opt.overwrite ? "" : " or set overwrite"));
     if (!opt.overwrite && found.state == ResultFolderState::kComplete) {
       ++res.skipped;
       continue;
@@ -138,7 +139,7 @@ GenerateJobResult runGenerateJob(const std::vector<AnchorScene>& scenes, const G
       spdlog::warn("{}: an incomplete result ({}); generating it again", dir.string(), found.detail);
     todo.push_back(i);
   }
-  if (res.skipped) spdlog::info("generate: {} scenes already done in {} (--overwrite redoes them)", res.skipped,
+  if (res.skipped) spdlog::info("generate: {} scenes already done in {} (overwrite redoes them)", res.skipped,
                                 opt.out.string());
   if (todo.empty()) return res;
   double object_seconds = 0;
@@ -158,6 +159,22 @@ GenerateJobResult runGenerateJob(const std::vector<AnchorScene>& scenes, const G
   res.seconds_per_scene = res.generated ? object_seconds / res.generated : 0;
   res.wall_seconds_per_object = res.objects ? res.seconds / res.objects : 0;
   return res;
+}
+
+Json toJson(const GenerateJobResult& r) {
+  return Json{{"scenes", r.scenes},
+              {"generated", r.generated},
+              {"skipped", r.skipped},
+              {"objects", r.objects},
+              {"placed", r.placed},
+              {"empty", r.empty},
+              {"rejected", r.rejected},
+              {"resampled", r.resampled},
+              {"from_anchor", r.from_anchor},
+              {"seconds", r.seconds},
+              {"seconds_per_object", r.seconds_per_object},
+              {"seconds_per_scene", r.seconds_per_scene},
+              {"wall_seconds_per_object", r.wall_seconds_per_object}};
 }
 
 }  // namespace voxscene

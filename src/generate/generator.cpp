@@ -7,22 +7,21 @@
 #include <memory>
 #include <numeric>
 #include <optional>
-#include <random>
 
 #include "voxscene/error.h"
 #include "voxscene/io/class_table.h"
 #include "voxscene/io/obj_io.h"
 #include "voxscene/scene/room_scene.h"
+#include "voxscene/util/random.h"
 #include "voxscene/voxel/room_voxelizer.h"
 
 namespace voxscene {
 
-
-AnchorOrder parseAnchorOrder(const std::string& s) {
+AnchorOrder parseAnchorOrder(const std::string& s, const std::string& where) {
   if (s == "given") return AnchorOrder::kGiven;
   if (s == "largest") return AnchorOrder::kLargestFirst;
   if (s == "random") return AnchorOrder::kRandom;
-  throw ConfigError("--order: '" + s + "' is not one of given, largest, random");
+  throw ConfigError(where + ": '" + s + "' is not one of given, largest, random");
 }
 
 const char* toString(AnchorOrder o) {
@@ -38,13 +37,6 @@ const char* toString(AnchorOrder o) {
 }
 
 namespace {
-
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
 
 // The structure of an anchor scene as a RoomScene without objects.
 RoomScene structureScene(const AnchorScene& a) {
@@ -77,8 +69,8 @@ std::vector<std::size_t> generationOrder(const AnchorScene& a, AnchorOrder order
     std::stable_sort(o.begin(), o.end(),
                      [&](std::size_t x, std::size_t y) { return a.objects[x].volume() > a.objects[y].volume(); });
   } else if (order == AnchorOrder::kRandom) {
-    std::mt19937_64 rng(seed);
-    std::shuffle(o.begin(), o.end(), rng);
+    Rng rng(seed);
+    libstdcxx::shuffle(o.begin(), o.end(), rng);
   }
   return o;
 }
@@ -282,7 +274,7 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
   for (const auto& st : scene.structure) r.structure.push_back(ResultStructure{st.box, st.mesh});
   r.objects.resize(scene.objects.size());
 
-  const std::uint64_t scene_seed = splitmix(opt.seed ^ std::hash<std::string>{}(scene.scene_id));
+  const std::uint64_t scene_seed = splitmix64(opt.seed ^ libstdcxx::stringHash(scene.scene_id));
   const std::vector<std::size_t> order = generationOrder(scene, opt.order, scene_seed);
   LocalBlockOptions lo;
   lo.size = K;
@@ -317,7 +309,7 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
     std::string reason;
     bool placed = false, was_empty = true;  // was_empty: the last draw left no free voxel
     for (int attempt = 0; attempt < std::max(1, opt.attempts) && !placed; ++attempt) {
-      const std::uint64_t seed = splitmix(scene_seed + 1000003ull * (k + 1) + static_cast<std::uint64_t>(attempt));
+      const std::uint64_t seed = splitmix64(scene_seed + 1000003ull * (k + 1) + static_cast<std::uint64_t>(attempt));
       const ObjectSample sm = model.sample(block, target, pending, seed);
       const WriteBack wb = collectWriteBack(g, anchor, sm.state, K, grow);
       if (attempt > 0) ++out.resampled;

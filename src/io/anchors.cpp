@@ -85,7 +85,7 @@ void validateAnchorScene(const AnchorScene& s, const std::vector<std::string>* v
   requireSafeName(s.scene_id, origin + ": scene_id");  // it names the scene's result folder
   const float max_extent = resourceLimits().max_extent;
   auto tooFar = [&](float v) { return !(std::abs(v) <= max_extent); };
-  const std::string limit_hint = " (more than --max-extent " + shown(max_extent) + " m)";
+  const std::string limit_hint = " (more than max_extent " + shown(max_extent) + " m)";
   if (!isRoomType(s.room_type))
     throw FormatError(where + ": room_type '" + s.room_type +
                       "' is not one of bedroom, livingroom, diningroom, library, shelf");

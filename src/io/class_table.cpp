@@ -7,6 +7,7 @@
 
 #include "voxscene/error.h"
 #include "voxscene/io/json_io.h"
+#include "voxscene/util/text.h"
 
 namespace voxscene {
 
@@ -32,23 +33,8 @@ fs::path configsDir() {
   return fs::path(VOXSCENE_SOURCE_DIR "/configs");
 }
 
-namespace {
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
-}  // namespace
-
 std::string normaliseCategory(const std::string& category) {
-  std::string s = lower(trim(category));
+  std::string s = asciiLower(trimmed(category));
   std::string out;
   out.reserve(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -63,7 +49,7 @@ std::string normaliseCategory(const std::string& category) {
 }
 
 bool roomTypeMatches(const std::string& dataset_type, const std::string& room_type) {
-  const std::string t = lower(dataset_type);
+  const std::string t = asciiLower(dataset_type);
   const char* key = nullptr;
   if (room_type == "bedroom") key = "bed";
   else if (room_type == "livingroom") key = "living";

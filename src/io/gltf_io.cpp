@@ -12,6 +12,7 @@
 
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/util/text.h"
 
 namespace voxscene {
 namespace fs = std::filesystem;
@@ -307,8 +308,7 @@ std::vector<GltfNode> readGltf(const fs::path& path) {
   loader.SetImageLoader(&skipImage, nullptr);
   tinygltf::Model model;
   std::string err, warn;
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  const std::string ext = asciiLower(path.extension().string());
   const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, path.string())
                                 : loader.LoadASCIIFromFile(&model, &err, &warn, path.string());
   if (!ok) throw FormatError(path.string() + ": cannot parse glTF: " + (err.empty() ? warn : err));

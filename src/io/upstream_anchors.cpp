@@ -8,16 +8,15 @@
 
 namespace voxscene {
 namespace fs = std::filesystem;
-using upstream::lower;
 
-AnchorFormat parseAnchorFormat(const std::string& name) {
-  const std::string n = lower(name);
+AnchorFormat parseAnchorFormat(const std::string& name, const std::string& where) {
+  const std::string n = asciiLower(name);
   if (n == "native") return AnchorFormat::kNative;
   if (n == "atiss" || n == "diffuscene") return AnchorFormat::kAtiss;
   if (n == "physcene") return AnchorFormat::kPhyScene;
   if (n == "layoutgpt") return AnchorFormat::kLayoutGpt;
   if (n == "m3dlayout") return AnchorFormat::kM3dLayout;
-  throw ConfigError("--anchor-format: unknown format '" + name +
+  throw ConfigError(where + ": unknown format '" + name +
                     "'; expected one of native, atiss, diffuscene, physcene, layoutgpt, m3dlayout");
 }
 
@@ -48,7 +47,7 @@ std::vector<AnchorScene> readUpstreamAnchors(const fs::path& file, AnchorFormat 
     for (auto& s : v) out.push_back(std::move(s));
   };
 
-  if (lower(file.extension().string()) == ".npz") {
+  if (asciiLower(file.extension().string()) == ".npz") {
     if (fmt == AnchorFormat::kLayoutGpt) throw FormatError(ctx.origin + ": LayoutGPT object lists are JSON, not .npz");
     append(upstream::arrayScenes(ctx, upstream::readNpz(file), 0, stem));
   } else {

@@ -184,7 +184,7 @@ fs::path defaultModelFor(const std::string& room_type, const fs::path& dir_in) {
   throw ConfigError(dir.string() + ": no shipped model for room type '" + room_type + "'" +
                     (served.empty() ? " (no packages here; train one, see README 'How to train')"
                                     : "; packages: " + joined(served)) +
-                    "; pass --model RUN");
+                    "; name a model (a package or a train-ldm run)");
 }
 
 Json summariseTrainingLog(const fs::path& log_jsonl) {
@@ -226,7 +226,7 @@ Json summariseTrainingLog(const fs::path& log_jsonl) {
 }
 
 Json exportModelPackage(const ExportModelOptions& opt) {
-  if (opt.room_types.empty()) throw ConfigError("export-model: --room-type is required (the room types it serves)");
+  if (opt.room_types.empty()) throw ConfigError("export-model: room_types is empty (give the room types the package serves)");
   const fs::path ldm_ckpt = opt.ldm_run / "checkpoint.pt";
   const Json ldm_extra = parseJson(LdmModel::readCheckpointExtra(ldm_ckpt), ldm_ckpt.string());
   const fs::path vq_run = opt.vqvae_run.empty() ? fs::path(requireKey(ldm_extra, "vqvae", ldm_ckpt.string() + ": extra")

@@ -139,7 +139,7 @@ std::vector<RenderScene> loadRenderScenes(const fs::path& path, const RenderInpu
       ao.check_categories = false;  // an unknown class is drawn grey, not refused
       const std::vector<AnchorScene> scenes = readAnchors(path, ao);
       if (opt.room >= static_cast<int>(scenes.size()))
-        throw ConfigError("render: --room " + std::to_string(opt.room) + " out of range: " + path.string() + " has " +
+        throw ConfigError("render: room " + std::to_string(opt.room) + " out of range: " + path.string() + " has " +
                           std::to_string(scenes.size()) + " scenes");
       for (std::size_t i = 0; i < scenes.size(); ++i)
         if (opt.room < 0 || static_cast<int>(i) == opt.room) out.push_back(anchorScene(scenes[i], path));
@@ -149,8 +149,8 @@ std::vector<RenderScene> loadRenderScenes(const fs::path& path, const RenderInpu
       out.push_back(gridScene(fs::is_directory(path) ? gridFileIn(path) : path, opt.grid));
       break;
     case RenderInputKind::kFrontHouse: {
-      if (opt.future.empty()) throw ConfigError("render: a 3D-FRONT house needs --future (the 3D-FUTURE folder)");
-      if (opt.room_type.empty()) throw ConfigError("render: a 3D-FRONT house needs --room-type");
+      if (opt.future.empty()) throw ConfigError("render: a 3D-FRONT house needs future (the 3D-FUTURE folder)");
+      if (opt.room_type.empty()) throw ConfigError("render: a 3D-FRONT house needs room_type");
       const FutureDatabase db = FutureDatabase::open(opt.future);
       const ClassTable table = ClassTable::load(opt.room_type);
       FrontReadOptions fo;
@@ -158,7 +158,7 @@ std::vector<RenderScene> loadRenderScenes(const fs::path& path, const RenderInpu
       std::vector<RoomScene> rooms = readFrontHouse(path, db, table, fo);
       if (rooms.empty()) throw Error(path.string() + ": no room of type " + opt.room_type);
       if (opt.room >= static_cast<int>(rooms.size()))
-        throw ConfigError("render: --room " + std::to_string(opt.room) + " out of range: " + path.string() + " has " +
+        throw ConfigError("render: room " + std::to_string(opt.room) + " out of range: " + path.string() + " has " +
                           std::to_string(rooms.size()) + " " + opt.room_type + " rooms");
       for (std::size_t i = 0; i < rooms.size(); ++i)
         if (opt.room < 0 || static_cast<int>(i) == opt.room) out.push_back(renderSceneFromRoom(rooms[i]));

@@ -147,11 +147,11 @@ const char* toString(RenderView v) {
   return "?";
 }
 
-RenderView parseRenderView(const std::string& s) {
+RenderView parseRenderView(const std::string& s, const std::string& where) {
   if (s == "top") return RenderView::kTop;
   if (s == "front") return RenderView::kFront;
   if (s == "persp") return RenderView::kPersp;
-  throw ConfigError("render: unknown view '" + s + "' (top|front|persp)");
+  throw ConfigError(where + ": unknown view '" + s + "' (top|front|persp)");
 }
 
 RenderOptions defaultRenderOptions() {
@@ -166,38 +166,44 @@ std::string toString(const RenderOptions& o) {
          " classes=" + std::to_string(o.palette.classes().size());
 }
 
-Image renderTop(const RenderScene& scene, const RenderOptions& opt) {
-  checkSize(opt);
+// One orthographic ray a pixel along `dir`, from origin(u, v) with (u, v) the pixel's
+// centre in window `w`; v grows down the image when `v_down` (the top view's z) and up
+// otherwise (the front view's y). A pixel whose ray misses takes miss(u, v).
+template <class Origin, class Miss>
+Image castOrtho(const RenderScene& scene, const RenderOptions& opt, const OrthoWindow& w, bool v_down,
+                const glm::vec3& dir, const Origin& origin, const Miss& miss) {
   const Bvh bvh(scene);
   const std::vector<Rgb8> colours = classColours(scene, opt.palette);
-  const Aabb geo = scene.bounds();
-  Aabb view = scene.floor.empty() ? geo : floorBounds(scene);
-  if (view.empty()) view.add(glm::vec3(0.f));
-  const OrthoWindow w = squareWindow(view.lo.x, view.hi.x, view.lo.z, view.hi.z, opt);
-  const float top = std::max(geo.empty() ? 0.f : geo.hi.y, scene.height) + 1.f;
   Image img(opt.width, opt.height);
   forRows(opt.height, opt.threads, [&](int row) {
-    const float z = w.v0 + (static_cast<float>(row) + 0.5f - 0.5f * opt.height) * w.px;
+    const float dv = (static_cast<float>(row) + 0.5f - 0.5f * opt.height) * w.px;
+    const float v = v_down ? w.v0 + dv : w.v0 - dv;
     for (int col = 0; col < opt.width; ++col) {
-      const float x = w.u0 + (static_cast<float>(col) + 0.5f - 0.5f * opt.width) * w.px;
-      const Bvh::Hit h = bvh.intersect({x, top, z}, {0.f, -1.f, 0.f});
-      Rgb8 c;
-      if (h.hit)
-        c = colours[scene.triangle_class[h.prim]];
-      else if (!scene.floor.empty() && pointInPolygon(scene.floor, {x, z}))
-        c = opt.palette.floor();
-      else
-        c = opt.palette.background();
-      img.set(col, row, c);
+      const float u = w.u0 + (static_cast<float>(col) + 0.5f - 0.5f * opt.width) * w.px;
+      const Bvh::Hit h = bvh.intersect(origin(u, v), dir);
+      img.set(col, row, h.hit ? colours[scene.triangle_class[h.prim]] : miss(u, v));
     }
   });
   return img;
 }
 
+Image renderTop(const RenderScene& scene, const RenderOptions& opt) {
+  checkSize(opt);
+  const Aabb geo = scene.bounds();
+  Aabb view = scene.floor.empty() ? geo : floorBounds(scene);
+  if (view.empty()) view.add(glm::vec3(0.f));
+  const OrthoWindow w = squareWindow(view.lo.x, view.hi.x, view.lo.z, view.hi.z, opt);
+  const float top = std::max(geo.empty() ? 0.f : geo.hi.y, scene.height) + 1.f;
+  return castOrtho(
+      scene, opt, w, true, {0.f, -1.f, 0.f}, [&](float x, float z) { return glm::vec3(x, top, z); },
+      [&](float x, float z) {
+        return !scene.floor.empty() && pointInPolygon(scene.floor, {x, z}) ? opt.palette.floor()
+                                                                           : opt.palette.background();
+      });
+}
+
 Image renderFront(const RenderScene& scene, const RenderOptions& opt) {
   checkSize(opt);
-  const Bvh bvh(scene);
-  const std::vector<Rgb8> colours = classColours(scene, opt.palette);
   Aabb view = scene.bounds();
   if (!scene.floor.empty()) {
     const Aabb f = floorBounds(scene);
@@ -211,22 +217,9 @@ Image renderFront(const RenderScene& scene, const RenderOptions& opt) {
   if (!(side > 0.f)) side = 1.f;
   w.v0 = view.lo.y + 0.5f * side;
   const float front = view.hi.z + 1.f;
-  Image img(opt.width, opt.height);
-  forRows(opt.height, opt.threads, [&](int row) {
-    // Row 0 is the top of the image: the largest y.
-    const float y = w.v0 - (static_cast<float>(row) + 0.5f - 0.5f * opt.height) * w.px;
-    for (int col = 0; col < opt.width; ++col) {
-      const float x = w.u0 + (static_cast<float>(col) + 0.5f - 0.5f * opt.width) * w.px;
-      const Bvh::Hit h = bvh.intersect({x, y, front}, {0.f, 0.f, -1.f});
-      Rgb8 c = opt.palette.background();
-      if (h.hit)
-        c = colours[scene.triangle_class[h.prim]];
-      else if (!scene.floor.empty() && y < 0.f)
-        c = opt.palette.floor();
-      img.set(col, row, c);
-    }
-  });
-  return img;
+  return castOrtho(
+      scene, opt, w, false, {0.f, 0.f, -1.f}, [&](float x, float y) { return glm::vec3(x, y, front); },
+      [&](float, float y) { return !scene.floor.empty() && y < 0.f ? opt.palette.floor() : opt.palette.background(); });
 }
 
 Image renderPersp(const RenderScene& scene, const RenderOptions& opt) {

@@ -20,6 +20,7 @@
 #include "voxscene/io/safe_name.h"
 #include "voxscene/util/checksum.h"
 #include "voxscene/util/progress.h"
+#include "voxscene/util/random.h"
 #include "voxscene/voxel/room_voxelizer.h"
 
 namespace voxscene {
@@ -31,15 +32,6 @@ constexpr char kMagic[8] = {'V', 'O', 'X', 'S', 'I', 'D', 'X', '1'};
 // preamble and itself, so a flipped byte in the header or the grids is caught.
 constexpr int kIndexVersion = 2;
 constexpr std::size_t kDigestChars = 64;
-
-std::uint64_t fnv1a(const std::string& bytes) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
 
 std::string hex(std::uint64_t v) { return fmt::format("{:016x}", v); }
 
@@ -64,10 +56,10 @@ std::string assetIndexKey(const ProjectConfig& cfg) {
   const VoxelizeOptions o = voxelizeOptions(cfg.voxel);
   const std::string what = fmt::format("asset_resolution={};surface_band={};parity={};hole_fill={}",
                                        cfg.retrieve.asset_resolution, o.surface_band, o.parity, o.hole_fill);
-  return hex(fnv1a(what));
+  return hex(fnv1a64(what));
 }
 
-std::string fileHash(const fs::path& path) { return hex(fnv1a(readFileBytes(path))); }
+std::string fileHash(const fs::path& path) { return hex(fnv1a64(readFileBytes(path))); }
 
 std::string assetClass(const IndexedAsset& a, const std::string& room_type) {
   auto it = a.classes.find(room_type);
@@ -199,8 +191,7 @@ void AssetIndex::save(const fs::path& path) const {
 AssetIndex AssetIndex::load(const fs::path& path, const ProjectConfig& cfg) {
   const std::string where = "asset index " + path.string();
   if (!fs::exists(path))
-    throw IoError(where + ": no such file (build it with `voxscene assets index --future DIR --out " + path.string() +
-                  "`)");
+    throw IoError(where + ": no such file (build it from a CAD folder: `voxscene assets index`)");
   const std::string bytes = readFileBytes(path);
   if (bytes.size() < 16 || std::memcmp(bytes.data(), kMagic, 8) != 0)
     throw FormatError(where + ": not an asset index (bad magic)");
@@ -275,6 +266,11 @@ AssetIndex AssetIndex::load(const fs::path& path, const ProjectConfig& cfg) {
     idx.assets_.push_back(std::move(a));
   }
   return idx;
+}
+
+Json toJson(const AssetIndexBuildReport& r) {
+  return Json{{"models", r.models}, {"indexed", r.indexed}, {"unclassified", r.unclassified},
+              {"failed", r.failed}, {"seconds", r.seconds}};
 }
 
 }  // namespace voxscene

@@ -310,4 +310,24 @@ int gtResultFromRoomFolder(const fs::path& room_dir, const fs::path& out, const 
   return static_cast<int>(objects.size());
 }
 
+Json toJson(const ResultRetrievalStats& s) {
+  Json j = {{"objects", s.objects},
+            {"placed", s.placed},
+            {"retrieved", s.retrieved},
+            {"fallbacks", s.fallbacks},
+            {"no_model", s.no_model},
+            {"clustered", s.clustered},
+            {"ms_per_object", s.placed ? (s.ms_query + s.ms_retrieve + s.ms_fit + s.ms_settle) / s.placed : 0.0},
+            {"ms_query_per_object", s.placed ? s.ms_query / s.placed : 0.0},
+            {"ms_rank_per_object", s.placed ? s.ms_retrieve / s.placed : 0.0},
+            {"ms_fit_per_object", s.placed ? s.ms_fit / s.placed : 0.0},
+            {"ms_settle_per_object", s.placed ? s.ms_settle / s.placed : 0.0}};
+  if (s.gt_known) {
+    j["gt_known"] = s.gt_known;
+    j["gt_top1"] = s.gt_top1;
+    j["gt_top1_rate"] = static_cast<double>(s.gt_top1) / s.gt_known;
+  }
+  return j;
+}
+
 }  // namespace voxscene

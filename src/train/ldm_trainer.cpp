@@ -7,7 +7,6 @@
 #include <fstream>
 #include <map>
 #include <numeric>
-#include <random>
 
 #include <spdlog/spdlog.h>
 
@@ -21,6 +20,7 @@
 #include "voxscene/model/vqvae.h"
 #include "voxscene/synth/noise.h"
 #include "voxscene/util/progress.h"
+#include "voxscene/util/random.h"
 #include "voxscene/voxel/room_voxelizer.h"
 
 namespace voxscene {
@@ -63,9 +63,9 @@ LocalBlock shiftBlock(const LocalBlock& b, const glm::ivec3& d) {
   return o;
 }
 
-glm::ivec3 uniformShift(std::mt19937_64& rng, const glm::ivec3& E) {
+glm::ivec3 uniformShift(Rng& rng, const glm::ivec3& E) {
   glm::ivec3 d;
-  for (int a = 0; a < 3; ++a) d[a] = std::uniform_int_distribution<int>(-E[a], E[a])(rng);
+  for (int a = 0; a < 3; ++a) d[a] = libstdcxx::uniformInt(rng, -E[a], E[a]);
   return d;
 }
 
@@ -83,7 +83,7 @@ struct TrainingItem {
 };
 
 TrainingItem makeTrainingItem(const BlockDataset& data, const SceneObjects& scenes, std::size_t index,
-                              const ProjectConfig& cfg, const LdmClasses& classes, std::mt19937_64& rng) {
+                              const ProjectConfig& cfg, const LdmClasses& classes, Rng& rng) {
   const BlockRecord& rec = data.record(index);
   const LdmConfig& lc = cfg.ldm;
   const glm::ivec3 E = cfg.block.shift_extent;
@@ -101,11 +101,10 @@ TrainingItem makeTrainingItem(const BlockDataset& data, const SceneObjects& scen
   in.cls = &item.block.cls;
   in.instance = &item.block.instance;
   std::map<std::int32_t, bool> generated;
-  std::bernoulli_distribution pending(lc.mask_prob);
   const auto& objs = scenes.at(rec.scene_id);
   for (const auto& [obj, r] : objs) {
     if (obj == rec.object) continue;
-    const bool is_pending = pending(rng);
+    const bool is_pending = libstdcxx::bernoulli(rng, lc.mask_prob);
     generated[obj + 1] = !is_pending;
     if (is_pending && lc.pending) in.pending.push_back(ClassBox{r->box, r->cls});
   }
@@ -130,7 +129,7 @@ Batch makeBatch(const BlockDataset& data, const SceneObjects& scenes, const std:
   Batch b;
   std::vector<LocalBlock> blocks;
   for (std::size_t j = 0; j < idx.size(); ++j) {
-    std::mt19937_64 rng(rng_seed * 0x9E3779B97F4A7C15ull + j);
+    Rng rng(rng_seed * 0x9E3779B97F4A7C15ull + j);
     TrainingItem it = makeTrainingItem(data, scenes, idx[j], cfg, classes, rng);
     b.cond.push_back(std::move(it.cond));
     blocks.push_back(std::move(it.block));
@@ -168,8 +167,8 @@ LdmTrainResult trainLdm(const LdmTrainOptions& opt) {
   const Json key = modelKey(opt.config, bc, classes.names, vq.config().code_dim);
   LdmShape shape{bc.size, vq.config().code_dim, classes.objectClasses()};
   LdmModel model(lc, shape, opt.device, opt.seed);
-  if (opt.resume) resumeFromCheckpoint(model, ckpt, key);
-  saveResolvedConfig(opt.config, opt.out);
+  LdmTrainResult res;
+  startRun(model, res, opt.resume, ckpt, key, opt.config, opt.out, train.size());
   const Json extra{{"model", key},
                    {"config", configToJson(opt.config)},
                    {"data", fs::absolute(opt.data).lexically_normal().string()},
@@ -177,10 +176,6 @@ LdmTrainResult trainLdm(const LdmTrainOptions& opt) {
                    {"seed", opt.seed}};
   const std::string extra_s = extra.dump();
 
-  LdmTrainResult res;
-  res.first_step = model.step();
-  res.train_blocks = train.size();
-  res.parameters = model.parameterCount();
   const std::size_t N = train.size();
   if (model.latentScale() <= 0.f) {
     // Unit variance for the diffusion: the std of z_q over one batch of the stream.
@@ -216,8 +211,7 @@ LdmTrainResult trainLdm(const LdmTrainOptions& opt) {
 
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  std::int64_t cached_epoch = -1;
-  std::vector<std::size_t> order;
+  SampleStream stream(train, opt.seed);
   Progress progress("train-ldm steps", static_cast<std::size_t>(std::max<std::int64_t>(0, steps - res.first_step)), 5.0);
   double sum_loss = 0;
   int n_loss = 0;
@@ -227,17 +221,7 @@ LdmTrainResult trainLdm(const LdmTrainOptions& opt) {
       spdlog::warn("stopped at step {}: saving", model.step());
       break;
     }
-    std::vector<std::size_t> idx;
-    for (int j = 0; j < B; ++j) {
-      const std::uint64_t s = static_cast<std::uint64_t>(model.step()) * B + j;
-      const std::int64_t epoch = static_cast<std::int64_t>(s / N);
-      if (epoch != cached_epoch) {
-        order = epochOrder(train, opt.seed, epoch);
-        cached_epoch = epoch;
-      }
-      idx.push_back(order[s % N]);
-    }
-    const Batch b = makeBatch(data, scenes, idx, opt.config, classes, vq,
+    const Batch b = makeBatch(data, scenes, stream.batch(model.step(), B), opt.config, classes, vq,
                               opt.seed * 1000003ull + static_cast<std::uint64_t>(model.step()));
     sum_loss += model.trainStep(b.cond, b.z0).loss;
     ++n_loss;
@@ -290,7 +274,7 @@ LdmEvalResult evalLdm(const LdmEvalOptions& opt) {
     if (!found) throw ConfigError(opt.noise_profiles.string() + ": no noise profile '" + opt.profile + "'");
   }
   const fs::path rooms = opt.rooms.empty() ? data.roomsDir() : opt.rooms;
-  if (rooms.empty()) throw ConfigError(opt.data.string() + "/index.json names no rooms folder: pass --rooms");
+  if (rooms.empty()) throw ConfigError(opt.data.string() + "/index.json names no rooms folder: give rooms (the voxelized rooms the blocks came from)");
   std::vector<std::size_t> idx = data.indicesOfSplit(opt.split);
   if (idx.empty()) throw ConfigError(opt.data.string() + ": no blocks of split '" + opt.split + "'");
   if (opt.max_blocks > 0 && idx.size() > opt.max_blocks) idx.resize(opt.max_blocks);
@@ -337,20 +321,19 @@ LdmEvalResult evalLdm(const LdmEvalOptions& opt) {
     const RoomBlockSource room = readRoomBlockSource(folder);
     std::vector<Box> boxes;
     for (const auto& o : room.objects) boxes.push_back(o.box);
-    const std::vector<Box> noisy = applyNoise(boxes, profile, opt.seed * 7919ull + std::hash<std::string>{}(scene));
+    const std::vector<Box> noisy = applyNoise(boxes, profile, opt.seed * 7919ull + libstdcxx::stringHash(scene));
     ++scene_no;
     for (int obj : objs) {
       std::size_t i = 0;
       while (i < room.objects.size() && room.objects[i].index != obj) ++i;
       if (i == room.objects.size())
         throw FormatError((folder / "objects.json").string() + ": no object " + std::to_string(obj));
-      std::mt19937_64 rng(opt.seed * 0x9E3779B97F4A7C15ull + std::hash<std::string>{}(scene) * 31 + obj);
-      std::bernoulli_distribution pend(cfg.ldm.mask_prob);
+      Rng rng(opt.seed * 0x9E3779B97F4A7C15ull + libstdcxx::stringHash(scene) * 31 + obj);
       std::vector<std::int32_t> generated;
       std::vector<ClassBox> pending;
       for (std::size_t j = 0; j < room.objects.size(); ++j) {
         if (j == i) continue;
-        const bool p = pend(rng);
+        const bool p = libstdcxx::bernoulli(rng, cfg.ldm.mask_prob);
         if (!p) generated.push_back(room.objects[j].index + 1);
         else if (cfg.ldm.pending)
           pending.push_back(ClassBox{noisy[j], classes.classOf(room.objects[j].category)});

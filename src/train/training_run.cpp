@@ -1,19 +1,39 @@
 #include "voxscene/train/training_run.h"
 
-#include <algorithm>
-#include <random>
+#include <utility>
 
 #include <spdlog/spdlog.h>
 
 #include "voxscene/error.h"
+#include "voxscene/util/random.h"
 
 namespace voxscene {
 
 std::vector<std::size_t> epochOrder(const std::vector<std::size_t>& idx, std::uint64_t seed, std::int64_t epoch) {
   std::vector<std::size_t> o = idx;
-  std::mt19937_64 rng(seed * 1000003ull + static_cast<std::uint64_t>(epoch));
-  std::shuffle(o.begin(), o.end(), rng);
+  Rng rng(seed * 1000003ull + static_cast<std::uint64_t>(epoch));
+  libstdcxx::shuffle(o.begin(), o.end(), rng);
   return o;
+}
+
+SampleStream::SampleStream(std::vector<std::size_t> idx, std::uint64_t seed) : idx_(std::move(idx)), seed_(seed) {
+  VOX_CHECK(!idx_.empty());
+}
+
+std::vector<std::size_t> SampleStream::batch(std::int64_t step, int batch_size) {
+  std::vector<std::size_t> out;
+  out.reserve(static_cast<std::size_t>(batch_size));
+  const std::size_t N = idx_.size();
+  for (int j = 0; j < batch_size; ++j) {
+    const std::uint64_t s = static_cast<std::uint64_t>(step) * static_cast<std::uint64_t>(batch_size) + j;
+    const std::int64_t epoch = static_cast<std::int64_t>(s / N);
+    if (epoch != epoch_) {
+      order_ = epochOrder(idx_, seed_, epoch);
+      epoch_ = epoch;
+    }
+    out.push_back(order_[s % N]);
+  }
+  return out;
 }
 
 Json withoutKeys(Json section, std::initializer_list<const char*> run_only) {
@@ -40,7 +60,7 @@ void compare(const Json& saved, const Json& now, const std::string& prefix, cons
 }  // namespace
 
 void warnNoCheckpoint(const std::filesystem::path& checkpoint) {
-  spdlog::warn("--resume: {} does not exist, starting from scratch", checkpoint.string());
+  spdlog::warn("resume: {} does not exist, starting from scratch", checkpoint.string());
 }
 
 void logResumed(const std::filesystem::path& checkpoint, std::int64_t step) {

@@ -48,16 +48,12 @@ VqvaeTrainResult trainVqvae(const VqvaeTrainOptions& opt) {
   const fs::path ckpt = opt.out / "checkpoint.pt";
   const Json key = modelKey(opt.config, bc);
   VqvaeModel model(vc, bc.size, bc.sdf_truncation, opt.device, opt.seed);
-  if (opt.resume) resumeFromCheckpoint(model, ckpt, key);
-  saveResolvedConfig(opt.config, opt.out);
+  VqvaeTrainResult res;
+  startRun(model, res, opt.resume, ckpt, key, opt.config, opt.out, train.size());
   const Json extra{{"model", key}, {"config", configToJson(opt.config)}, {"data", opt.data.string()},
                    {"seed", opt.seed}};
   const std::string extra_s = extra.dump();
 
-  VqvaeTrainResult res;
-  res.first_step = model.step();
-  res.train_blocks = train.size();
-  res.parameters = model.parameterCount();
   spdlog::info("VQ-VAE: {} parameters, K = {} -> {}^3 x {}, {} codes; {} train blocks, batch {}, steps {} -> {}",
                res.parameters, bc.size, model.latentSize(), vc.code_dim, vc.codebook_size, train.size(), B,
                res.first_step, steps);
@@ -67,9 +63,7 @@ VqvaeTrainResult trainVqvae(const VqvaeTrainOptions& opt) {
 
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  std::int64_t cached_epoch = -1;
-  std::vector<std::size_t> order;
-  const std::size_t N = train.size();
+  SampleStream stream(train, opt.seed);
   Progress progress("train-vqvae steps", static_cast<std::size_t>(std::max<std::int64_t>(0, steps - res.first_step)),
                     5.0);
   double ema_loss = -1;
@@ -81,15 +75,7 @@ VqvaeTrainResult trainVqvae(const VqvaeTrainOptions& opt) {
     }
     std::vector<LocalBlock> blocks;
     blocks.reserve(B);
-    for (int j = 0; j < B; ++j) {
-      const std::uint64_t s = static_cast<std::uint64_t>(model.step()) * B + j;
-      const std::int64_t epoch = static_cast<std::int64_t>(s / N);
-      if (epoch != cached_epoch) {
-        order = epochOrder(train, opt.seed, epoch);
-        cached_epoch = epoch;
-      }
-      blocks.push_back(data.read(order[s % N]));
-    }
+    for (std::size_t i : stream.batch(model.step(), B)) blocks.push_back(data.read(i));
     res.last = model.trainStep(makeVqvaeBatch(blocks));
     progress.step();
     ema_loss = ema_loss < 0 ? res.last.loss : 0.95 * ema_loss + 0.05 * res.last.loss;

@@ -15,10 +15,10 @@ void checkMemoryBudget(double bytes, const std::string& what) {
   if (std::isfinite(bytes) && bytes <= budget) return;
   char buf[160];
   if (std::isfinite(bytes) && bytes < 1e18)
-    std::snprintf(buf, sizeof buf, " would need %.3g GB, over the memory budget of %g GB (--max-memory-gb raises it)",
+    std::snprintf(buf, sizeof buf, " would need %.3g GB, over the memory budget of %g GB (max_memory_gb raises it)",
                   bytes / 1e9, resourceLimits().max_memory_gb);
   else
-    std::snprintf(buf, sizeof buf, " would need more memory than exists (budget %g GB, --max-memory-gb)",
+    std::snprintf(buf, sizeof buf, " would need more memory than exists (budget %g GB, max_memory_gb)",
                   resourceLimits().max_memory_gb);
   throw LimitError(what + buf);
 }

@@ -12,6 +12,7 @@
 
 #include "util/embree_device.h"
 #include "voxscene/error.h"
+#include "voxscene/io/json_io.h"
 #include "voxscene/util/limits.h"
 
 namespace voxscene {
@@ -394,6 +395,18 @@ OccupancyGrid voxelizeMesh(const Mesh& mesh, const Lattice& lattice, const Voxel
   st.solid_voxels = st.surface_voxels + st.enclosed_voxels + st.parity_voxels;
   if (stats) *stats = st;
   return solid;
+}
+
+Json toJson(const VoxelizeStats& s) {
+  return Json{{"triangles", s.triangles},
+              {"surface_voxels", s.surface_voxels},
+              {"enclosed_voxels", s.enclosed_voxels},
+              {"parity_voxels", s.parity_voxels},
+              {"solid_voxels", s.solid_voxels},
+              {"ms_band", s.ms_band},
+              {"ms_fill", s.ms_fill},
+              {"ms_parity", s.ms_parity},
+              {"ms", s.ms_band + s.ms_fill + s.ms_parity}};
 }
 
 }  // namespace voxscene

@@ -19,6 +19,7 @@
 
 #include "voxscene/blocks/local_block.h"
 #include "voxscene/config.h"
+#include "voxscene/io/json_fwd.h"
 #include "voxscene/voxel/instance_grid.h"
 
 namespace voxscene {
@@ -66,5 +67,8 @@ struct BlocksJobResult {
 };
 
 BlocksJobResult runBlocksJob(const BlocksJobOptions& opt);
+
+// The counts, MB, rates and voxel shares `voxscene blocks` prints.
+Json toJson(const BlocksJobResult& r);
 
 }  // namespace voxscene

@@ -53,6 +53,7 @@
 #include "voxscene/geometry/box.h"
 #include "voxscene/geometry/polygon.h"
 #include "voxscene/io/anchors.h"
+#include "voxscene/io/json_fwd.h"
 
 namespace voxscene {
 
@@ -75,6 +76,8 @@ struct BoxSolverStats {
 
   BoxSolverStats& operator+=(const BoxSolverStats& o);
 };
+
+Json toJson(const BoxSolverStats& s);
 
 // Moves the objects of one scene as described above. Room types other than "shelf" are
 // rooms; a room without a floor gets no bounds step. Throws ConfigError when

@@ -11,6 +11,7 @@
 #include "voxscene/generate/generator.h"
 #include "voxscene/retrieve/retriever.h"
 #include "voxscene/io/anchors.h"
+#include "voxscene/io/json_fwd.h"
 #include "voxscene/util/device.h"
 
 namespace voxscene {
@@ -24,7 +25,7 @@ void writeGeneratedScene(const GeneratedScene& g, const std::filesystem::path& d
 // index, so the shards of one file partition it and each gets a mix of the file.
 std::vector<std::size_t> shardScenes(std::size_t n, int index, int count);
 // "i/n" with 0 <= i < n; ConfigError naming --shard otherwise.
-std::pair<int, int> parseShard(const std::string& s);
+std::pair<int, int> parseShard(const std::string& s, const std::string& where = "shard");
 
 struct GenerateJobOptions {
   std::filesystem::path out;        // one folder per scene_id
@@ -52,5 +53,7 @@ struct GenerateJobResult {
 };
 
 GenerateJobResult runGenerateJob(const std::vector<AnchorScene>& scenes, const GenerateJobOptions& opt);
+
+Json toJson(const GenerateJobResult& r);
 
 }  // namespace voxscene

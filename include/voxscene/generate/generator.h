@@ -33,7 +33,7 @@ namespace voxscene {
 
 enum class AnchorOrder { kGiven, kLargestFirst, kRandom };
 // "given" | "largest" | "random"; ConfigError otherwise.
-AnchorOrder parseAnchorOrder(const std::string& s);
+AnchorOrder parseAnchorOrder(const std::string& s, const std::string& where = "order");
 const char* toString(AnchorOrder o);
 
 struct GenerateOptions {

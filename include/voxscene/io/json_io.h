@@ -7,9 +7,9 @@
 #include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
 
-namespace voxscene {
+#include "voxscene/io/json_fwd.h"
 
-using Json = nlohmann::json;
+namespace voxscene {
 
 // Parses a JSON file. Throws IoError if unreadable, FormatError naming the file,
 // line and column on a syntax error.

@@ -49,7 +49,7 @@ enum class AnchorFormat { kNative, kAtiss, kPhyScene, kLayoutGpt, kM3dLayout };
 
 // "native" | "atiss" | "diffuscene" (= atiss) | "physcene" | "layoutgpt" | "m3dlayout"
 // (case-insensitive). Throws ConfigError naming the value and listing the names otherwise.
-AnchorFormat parseAnchorFormat(const std::string& name);
+AnchorFormat parseAnchorFormat(const std::string& name, const std::string& where = "anchor format");
 // The canonical name ("native", "atiss", "physcene", "layoutgpt", "m3dlayout").
 std::string anchorFormatName(AnchorFormat fmt);
 

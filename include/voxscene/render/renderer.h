@@ -25,7 +25,7 @@ namespace voxscene {
 enum class RenderView { kTop, kFront, kPersp };
 const char* toString(RenderView v);
 // "top" | "front" | "persp"; throws ConfigError otherwise.
-RenderView parseRenderView(const std::string& s);
+RenderView parseRenderView(const std::string& s, const std::string& where = "view");
 
 struct RenderOptions {
   int width = 256, height = 256;  // pixels (top/front are square views: width used for both scales)

@@ -50,6 +50,8 @@ struct AssetIndexBuildReport {
   double seconds = 0;
 };
 
+Json toJson(const AssetIndexBuildReport& r);
+
 // The identity of what shaped the stored grids: K_A and the voxeliser options.
 std::string assetIndexKey(const ProjectConfig& cfg);
 // FNV-1a 64 of a file's bytes, hex. Throws IoError naming the file.

@@ -32,6 +32,10 @@ struct ResultRetrievalStats {
   ResultRetrievalStats& operator+=(const ResultRetrievalStats& o);
 };
 
+// The counts, the per-object times (ms, over placed objects) and, where objects name
+// their true model, the top-1 rate.
+Json toJson(const ResultRetrievalStats& s);
+
 // Fills `asset` {model_id, path (absolute), score} and `matrix` (row-major 4x4) of every
 // placed object of the result folder `dir` and rewrites objects.json atomically. The
 // chamfer method uses each object's `box` (else its anchor) and its voxels in

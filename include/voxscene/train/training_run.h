@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "voxscene/config.h"
 #include "voxscene/io/json_io.h"
 
 namespace voxscene {
@@ -16,6 +17,19 @@ namespace voxscene {
 // shuffled by a generator seeded with (seed, epoch), so a resumed run continues the
 // very same stream.
 std::vector<std::size_t> epochOrder(const std::vector<std::size_t>& idx, std::uint64_t seed, std::int64_t epoch);
+
+// That stream read a batch at a time: batch(step, B) is samples step*B .. step*B + B - 1
+// (the current epoch's order kept between calls). One trainer's, one thread.
+class SampleStream {
+ public:
+  SampleStream(std::vector<std::size_t> idx, std::uint64_t seed);
+  std::vector<std::size_t> batch(std::int64_t step, int batch_size);
+
+ private:
+  std::vector<std::size_t> idx_, order_;
+  std::uint64_t seed_;
+  std::int64_t epoch_ = -1;
+};
 
 // `section` of the resolved config without the keys that only steer a run.
 Json withoutKeys(Json section, std::initializer_list<const char*> run_only);
@@ -42,5 +56,18 @@ void resumeFromCheckpoint(Model& model, const std::filesystem::path& checkpoint,
   checkSameModelKey(saved.at("model"), key, checkpoint);
   model.load(checkpoint);
   logResumed(checkpoint, model.step());
+}
+
+// Every trainer's start, once its model is built: --resume when `resume`
+// (resumeFromCheckpoint), the resolved config saved in `out`, and in `res` the step the
+// run starts from, its train blocks and the model's parameter count.
+template <class Model, class Result>
+void startRun(Model& model, Result& res, bool resume, const std::filesystem::path& checkpoint, const Json& key,
+              const ProjectConfig& config, const std::filesystem::path& out, std::size_t train_blocks) {
+  if (resume) resumeFromCheckpoint(model, checkpoint, key);
+  saveResolvedConfig(config, out);
+  res.first_step = model.step();
+  res.train_blocks = train_blocks;
+  res.parameters = model.parameterCount();
 }
 }  // namespace voxscene

@@ -17,6 +17,7 @@
 #include <cstddef>
 
 #include "voxscene/geometry/mesh.h"
+#include "voxscene/io/json_fwd.h"
 #include "voxscene/voxel/dense_grid.h"
 
 namespace voxscene {
@@ -36,6 +37,9 @@ struct VoxelizeStats {
   double ms_band = 0, ms_fill = 0, ms_parity = 0;  // phases (parity includes the BVH)
   double ms_bvh = 0;                                 // Embree BVH build, part of ms_parity
 };
+
+// The counts and phase times ("ms": their sum, BVH build inside parity).
+Json toJson(const VoxelizeStats& s);
 
 // Voxelises `mesh` (vertices in metres, any frame aligned with the lattice) on
 // `lattice`. The result covers the mesh's bounds plus a margin of one voxel, so its

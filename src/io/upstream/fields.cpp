@@ -17,11 +17,6 @@ const ClassTable& Context::table(const std::string& room_type) {
   return it->second;
 }
 
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-
 std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", v);
@@ -128,7 +123,7 @@ std::string resolveRoomType(const Fields& f, const UpstreamOptions& opt, const s
   for (const char* key : {"room_type", "scene_type"}) {
     const std::optional<std::string> name = textField(f, key, where);
     if (!name) continue;
-    const std::string r = lower(*name);
+    const std::string r = asciiLower(*name);
     if (isRoomType(r)) return r;
     std::vector<std::string> hits;
     for (const auto& t : roomTypes())
@@ -136,9 +131,9 @@ std::string resolveRoomType(const Fields& f, const UpstreamOptions& opt, const s
     if (hits.size() == 1) return hits[0];
     throw ConfigError(where + ": " + key + " '" + *name + "' names " +
                       (hits.empty() ? std::string("no room type") : "several room types") +
-                      " of bedroom, livingroom, diningroom, library, shelf; give the room type (--room-type)");
+                      " of bedroom, livingroom, diningroom, library, shelf; give the room type (room_type)");
   }
-  throw ConfigError(where + ": the file names no room type; give it (--room-type)");
+  throw ConfigError(where + ": the file names no room type; give it (room_type)");
 }
 
 void checkFinite(const NdArray& a, const std::string& where) {

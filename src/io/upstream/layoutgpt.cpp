@@ -25,7 +25,7 @@ double layoutNumber(const Json& v, const std::string& where) {
     const std::string s = v.get<std::string>();
     char* end = nullptr;
     d = std::strtod(s.c_str(), &end);
-    std::string rest = lower(std::string(end));
+    std::string rest = asciiLower(std::string(end));
     rest.erase(std::remove_if(rest.begin(), rest.end(), [](unsigned char c) { return std::isspace(c); }), rest.end());
     if (end == s.c_str() || !(rest.empty() || rest == "px" || rest == "deg" || rest == "degree" || rest == "degrees"))
       throw FormatError(where + ": expected a number (optionally with px or degrees), got " + v.dump());
@@ -83,7 +83,7 @@ AnchorScene layoutGptScene(Context& ctx, const Json& sj, std::size_t k, const st
   }
   if (!(ppm > 0) || !std::isfinite(ppm))
     throw ConfigError(where +
-                      ": LayoutGPT pixels need a scale: give --px-per-metre, or px_per_metre or room_size "
+                      ": LayoutGPT pixels need a scale: give px_per_metre (option or file), or room_size "
                       "(with a floor) in the file");
   if (s.floor.empty() && room_px) {
     const float hx = static_cast<float>(room_px->x / ppm / 2), hz = static_cast<float>(room_px->y / ppm / 2);
@@ -93,7 +93,7 @@ AnchorScene layoutGptScene(Context& ctx, const Json& sj, std::size_t k, const st
   if (s.floor.empty())
     throw ConfigError(where +
                       ": LayoutGPT positions are measured from the floor's min corner, but the scene has "
-                      "no floor: give the room (--room-size) or room_size / floor in the file");
+                      "no floor: give the room (room_size, option or file) or a floor in the file");
   glm::vec2 lo = s.floor[0];
   for (const auto& p : s.floor) lo = glm::min(lo, p);
 

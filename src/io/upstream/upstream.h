@@ -16,6 +16,7 @@
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/npy.h"
 #include "voxscene/io/upstream_anchors.h"
+#include "voxscene/util/text.h"
 
 namespace voxscene::upstream {
 
@@ -41,8 +42,7 @@ struct Context {
   const ClassTable& table(const std::string& room_type);
 };
 
-// Lower case (ASCII); a number as printf's %g writes it.
-std::string lower(std::string s);
+// A number as printf's %g writes it.
 std::string num(double v);
 
 // The scene keys of a .npz (a zip of "<key>.npy" entries).
