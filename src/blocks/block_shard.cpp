@@ -21,7 +21,6 @@ namespace {
 constexpr char kMagic[4] = {'V', 'X', 'B', 'K'};
 constexpr std::uint16_t kVersion = 1;
 
-
 template <class T>
 void put(std::string& out, T v) {
   char b[sizeof(T)];
