@@ -70,9 +70,11 @@ file(GLOB_RECURSE VOXSCENE_CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER VOXSCENE_CORE_SOURCES EXCLUDE REGEX "/src/cli/")
 add_library(voxscene_core STATIC ${VOXSCENE_CORE_SOURCES})
 target_include_directories(voxscene_core PUBLIC include PRIVATE src)
-target_compile_definitions(voxscene_core PUBLIC
-  VOXSCENE_VERSION="${PROJECT_VERSION}"
-  VOXSCENE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(voxscene_core PUBLIC VOXSCENE_VERSION="${PROJECT_VERSION}")
+# The source tree is named in one file (util/data_dir.cpp): the other objects do not
+# depend on where the clone is, so ccache serves them across clones.
+set_source_files_properties(src/util/data_dir.cpp PROPERTIES
+  COMPILE_DEFINITIONS VOXSCENE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(voxscene_core
   PUBLIC glm::glm nlohmann_json::nlohmann_json spdlog::spdlog
   PRIVATE voxscene_warnings ${TORCH_LIBRARIES} OpenVDB::openvdb TBB::tbb embree TinyGLTF::TinyGLTF
@@ -84,6 +86,14 @@ file(GLOB VOXSCENE_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(voxscene ${VOXSCENE_CLI_SOURCES})
 target_include_directories(voxscene PRIVATE src)
 target_link_libraries(voxscene PRIVATE voxscene_core CLI11::CLI11 voxscene_warnings)
+
+# `cmake --install build --prefix P`: P/bin/voxscene finds the shipped files in
+# P/share/voxscene (util/data_dir.h), with or without the source and build folders.
+include(GNUInstallDirs)
+install(TARGETS voxscene RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY configs DESTINATION ${CMAKE_INSTALL_DATADIR}/voxscene)
+install(DIRECTORY data/models data/examples DESTINATION ${CMAKE_INSTALL_DATADIR}/voxscene/data)
+install(FILES docs/formats.md README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/voxscene/docs)
 
 option(VOXSCENE_BUILD_TESTS "Build the Catch2 suite" ON)
 if(VOXSCENE_BUILD_TESTS)

@@ -25,6 +25,8 @@ target_include_directories(voxscene_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
 # torch: test_image_metrics.cpp writes a TorchScript file.
 target_link_libraries(voxscene_tests PRIVATE voxscene_core Catch2::Catch2WithMain voxscene_warnings ${TORCH_LIBRARIES})
 target_compile_definitions(voxscene_tests PRIVATE
+  VOXSCENE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  VOXSCENE_BUILD_DIR="${CMAKE_BINARY_DIR}"
   VOXSCENE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   VOXSCENE_BINARY="$<TARGET_FILE:voxscene>")
 add_dependencies(voxscene_tests voxscene)

@@ -1,7 +1,9 @@
 // Smoke tests of the real binary on the tiny fixtures: exit codes, outputs, messages.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -125,4 +127,83 @@ TEST_CASE("voxelize-mesh writes an occupancy VDB and prints its counts", "[cli]"
                                 (dir / "n.vdb").string());
   CHECK(missing.code == 1);
   CHECK_THAT(missing.output, Catch::Contains("nope.obj"));
+}
+
+// LayoutGPT's released structure through the real binary: nothing but the format.
+TEST_CASE("generate reads LayoutGPT's released files as they are", "[cli]") {
+  ScratchDir tmp("cli_layoutgpt");
+  const std::string up = std::string(VOXSCENE_SOURCE_DIR) + "/tests/data/upstream/";
+  const CliResult r = runVoxscene("--threads 1 generate --anchor-format layoutgpt --steps 4 --anchors " + up +
+                                  "layoutgpt_release_bedroom.json --out " + (tmp.path / "bed").string());
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  const std::size_t line = r.output.rfind("\n{");  // the summary: the last line
+  REQUIRE(line != std::string::npos);
+  const Json summary = Json::parse(r.output.substr(line + 1));
+  CHECK(summary.at("generated") == 2);
+  CHECK(summary.at("objects") == 7);
+  CHECK(summary.at("dropped") == 1);
+  const Json objects =
+      readJsonFile(tmp.path / "bed" / "00000000-0000-4000-8000-000000000001_Bedroom-1" / "objects.json");
+  const Json& lamp = objects.at("objects").back();
+  CHECK(lamp.at("category") == "floor_lamp");
+  CHECK(lamp.at("status") == "rejected");
+  CHECK_THAT(lamp.at("reason").get<std::string>(), Catch::Contains("no bedroom class"));
+  // Living rooms are normalised: without a scale, one line saying it is missing.
+  const std::string living = up + "layoutgpt_release_livingroom.json";
+  const CliResult no_scale = runVoxscene("generate --anchor-format layoutgpt --anchors " + living + " --out " +
+                                         (tmp.path / "liv").string());
+  CHECK(no_scale.code == 1);
+  CHECK_THAT(no_scale.output, Catch::Contains("scale is missing"));
+  CHECK(std::count(no_scale.output.begin(), no_scale.output.end(), '\n') == 1);
+  CHECK_FALSE(fs::exists(tmp.path / "liv"));
+  const CliResult strict = runVoxscene("generate --anchor-format layoutgpt --unknown-category error --anchors " + up +
+                                       "layoutgpt_release_bedroom.json --out " + (tmp.path / "strict").string());
+  CHECK(strict.code == 1);
+  CHECK_THAT(strict.output, Catch::Contains("object_list[2]") && Catch::Contains("floor_lamp"));
+}
+
+// `cmake --install` into a temporary prefix: the installed binary finds its configs,
+// models and examples under P/share/voxscene, run from another folder, and the demo
+// runs there (its CAD imported into the prefix or the user's cache, not the source tree).
+TEST_CASE("the installed binary runs the demo from any folder on its own files", "[cli][install]") {
+  ScratchDir tmp("cli_install");
+  const fs::path prefix = tmp.path / "prefix", work = tmp.path / "work";
+  fs::create_directories(work);
+  const std::string install = "cmake --install " + std::string(VOXSCENE_BUILD_DIR) + " --prefix " + prefix.string() +
+                              " > " + (tmp.path / "install.log").string() + " 2>&1";
+  REQUIRE(std::system(install.c_str()) == 0);
+  const fs::path share = prefix / "share" / "voxscene";
+  CHECK(fs::is_regular_file(share / "configs" / "room_cpu.json"));
+  CHECK(fs::is_regular_file(share / "configs" / "upstream" / "layoutgpt.json"));
+  CHECK(fs::is_regular_file(share / "data" / "models" / "bedroom" / "ldm.pt"));
+  CHECK(fs::is_regular_file(share / "data" / "examples" / "bedroom.json"));
+  // Nothing of the environment points back at the source tree; XDG_CACHE_HOME keeps a CAD
+  // import out of the user's home.
+  const std::string run = "cd " + work.string() +
+                          " && env -u VOXSCENE_DATA_DIR -u VOXSCENE_MODELS -u VOXSCENE_CONFIGS XDG_CACHE_HOME=" +
+                          (tmp.path / "cache").string() + " " + (prefix / "bin" / "voxscene").string() + " ";
+  auto sh = [](const std::string& cmd) {
+    CliResult r;
+    FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+    REQUIRE(p);
+    char buf[4096];
+    std::size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+    const int status = pclose(p);
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+  };
+  const CliResult doctor = sh(run + "doctor");
+  INFO(doctor.output);
+  REQUIRE(doctor.code == 0);
+  CHECK_THAT(doctor.output, Catch::Contains("data: " + share.string()));
+  CHECK_THAT(doctor.output, !Catch::Contains(std::string(VOXSCENE_SOURCE_DIR) + "/configs"));
+  const CliResult demo = sh(run + "--threads 1 demo --only bedroom --out demo");
+  INFO(demo.output);
+  REQUIRE(demo.code == 0);
+  bool glb = false;
+  for (const auto& e : fs::recursive_directory_iterator(work / "demo")) glb = glb || e.path().filename() == "scene.glb";
+  CHECK(glb);
+  CHECK_THAT(demo.output, !Catch::Contains(std::string(VOXSCENE_SOURCE_DIR) + "/data"));
 }

@@ -131,6 +131,33 @@ TEST_CASE("generate: overlapping anchors, both placed, no shared voxel, the earl
   CHECK(o3.seeds == o4.seeds);
 }
 
+TEST_CASE("generate: a planner's objects of no class are listed as rejected, never generated", "[generate]") {
+  AnchorScene a = room("dropped", {box("double_bed", {0.f, 0.3f, 0.f}, {0.8f, 0.3f, 1.0f})});
+  DroppedAnchor d;
+  d.name = "floor_lamp";
+  d.box = box("floor_lamp", {1.2f, 0.6f, 1.2f}, {0.1f, 0.6f, 0.1f});
+  d.reason = "object_list[1]: category 'floor_lamp' has no bedroom class";
+  a.dropped.push_back(d);
+  const OracleGenerator oracle(OracleGenerator::kBox);
+  const GeneratedScene g = generateScene(a, oracle, GenerateOptions{});
+  CHECK(oracle.seeds.size() == 1);  // only the bed was sampled
+  CHECK(g.placed == 1);
+  CHECK(g.rejected == 1);
+  CHECK(g.dropped == 1);
+  REQUIRE(g.result.objects.size() == 2);
+  const ResultObject& ro = g.result.objects[1];
+  CHECK(ro.index == 1);
+  CHECK(ro.category == "floor_lamp");
+  CHECK(ro.status == ResultStatus::kRejected);
+  CHECK(ro.reason == d.reason);
+  CHECK(ro.anchor.position.x == Approx(1.2f));
+  CHECK(g.grid.count(2) == 0);
+  // The result folder's JSON keeps it (and reads back).
+  const ResultScene back = resultSceneFromJson(resultSceneToJson(g.result), "test");
+  REQUIRE(back.objects.size() == 2);
+  CHECK(back.objects[1].reason == d.reason);
+}
+
 TEST_CASE("generate: an object whose anchor stands on the floor stands on it (legs not generated)", "[generate]") {
   // A table anchor on the floor and a ceiling lamp; the oracle generates only the upper
   // half of each (a table top without its legs).

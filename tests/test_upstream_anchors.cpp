@@ -235,13 +235,18 @@ TEST_CASE("upstream anchors: LayoutGPT object lists in pixels", "[anchors]") {
   CHECK(bed.position.z == Approx(0.0f).margin(1e-6));
   CHECK(bed.angle == Approx(M_PI / 2));
   CHECK(out[0].objects[1].category == "double_bed");  // a 3D-FUTURE alias
-  REQUIRE(out[1].objects.size() == 1);
-  const Box& ns = out[1].objects[0];
-  CHECK(ns.category == "nightstand");  // snapped, with a warning
-  CHECK(ns.size.x == Approx(0.2f));
-  CHECK(ns.position.x == Approx(-1.8f));
-  CHECK(ns.position.z == Approx(1.8f));
-  CHECK(ns.angle == Approx(-M_PI / 2));
+  // A near miss by spelling is not snapped: no table names "Nightstands", so it is
+  // dropped where it stood, with the nearest class named in the reason.
+  CHECK(out[1].objects.empty());
+  REQUIRE(out[1].dropped.size() == 1);
+  const DroppedAnchor& ns = out[1].dropped[0];
+  CHECK(ns.name == "Nightstands");
+  CHECK_THAT(ns.reason, Catch::Contains("object_list[0]") && Catch::Contains("unknown category 'Nightstands'") &&
+                            Catch::Contains("'nightstand'"));
+  CHECK(ns.box.size.x == Approx(0.2f));
+  CHECK(ns.box.position.x == Approx(-1.8f));
+  CHECK(ns.box.position.z == Approx(1.8f));
+  CHECK(ns.box.angle == Approx(-M_PI / 2));
   CHECK(signedArea(out[1].floor) == Approx(16.0));
 
   // Without the user's floor, the same; the option's scale wins over the file's.
@@ -260,12 +265,18 @@ TEST_CASE("upstream anchors: LayoutGPT object lists in pixels", "[anchors]") {
   // No scale and no floor to infer one from.
   writeText(dir.path / "two.json", scenes[1].dump());
   CHECK_THROWS_AS(readUpstreamAnchors(dir.path / "two.json", AnchorFormat::kLayoutGpt, bare), ConfigError);
-  // A name like no class is an error, not a snap.
+  // A name like no class is dropped, or with the error policy an error.
   Json far = scenes[0];
   far["object_list"][1][0] = "spaceship";
   writeText(dir.path / "far.json", far.dump());
+  const auto dropped = readUpstreamAnchors(dir.path / "far.json", AnchorFormat::kLayoutGpt, bare);
+  REQUIRE(dropped[0].objects.size() == 1);
+  REQUIRE(dropped[0].dropped.size() == 1);
+  CHECK_THAT(dropped[0].dropped[0].reason, !Catch::Contains("nearest"));
+  bare.unknown_category = UnknownCategory::kError;
   CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / "far.json", AnchorFormat::kLayoutGpt, bare),
                     Catch::Contains("object_list[1]") && Catch::Contains("unknown category 'spaceship'"));
+  bare.unknown_category = UnknownCategory::kDrop;
   // A bad extent names the object and the field.
   Json bad = scenes[0];
   bad["object_list"][1][1]["width"] = 0;
@@ -293,10 +304,23 @@ TEST_CASE("upstream anchors: M3DLayout class names", "[anchors]") {
   CHECK(scenes[0].objects[1].angle == Approx(-0.5f));
   CHECK(signedArea(scenes[0].floor) == Approx(16.0));
 
+  // configs/upstream/m3dlayout.json: a dresser is a cabinet; a floor lamp no bedroom
+  // class (dropped); an unknown name dropped too, or with the error policy an error.
+  s["class_names"] = Json::array({"dresser", "floor_lamp"});
+  writeText(dir.path / "m3d.json", s.dump());
+  const auto syn = readUpstreamAnchors(dir.path / "m3d.json", AnchorFormat::kM3dLayout);
+  REQUIRE(syn[0].objects.size() == 1);
+  CHECK(syn[0].objects[0].category == "cabinet");
+  REQUIRE(syn[0].dropped.size() == 1);
+  CHECK(syn[0].dropped[0].name == "floor_lamp");
+  CHECK(syn[0].dropped[0].box.position.x == Approx(1.f));
+  CHECK_THAT(syn[0].dropped[0].reason, Catch::Contains("class_names[1]") && Catch::Contains("m3dlayout.json"));
   s["class_names"][1] = "spaceship";
   writeText(dir.path / "m3d.json", s.dump());
+  UpstreamOptions strict;
+  strict.unknown_category = UnknownCategory::kError;
   CHECK_THROWS_WITH(
-      readUpstreamAnchors(dir.path / "m3d.json", AnchorFormat::kM3dLayout),
+      readUpstreamAnchors(dir.path / "m3d.json", AnchorFormat::kM3dLayout, strict),
       Catch::Contains("m3d-1") && Catch::Contains("class_names[1]") && Catch::Contains("unknown category 'spaceship'"));
 }
 
@@ -371,4 +395,99 @@ TEST_CASE("upstream anchors: errors name the file, scene and field", "[anchors]"
   writeText(dir.path / "junk.json", "{\"translations\": [");
   CHECK_THROWS_AS(readUpstreamAnchors(dir.path / "junk.json", AnchorFormat::kAtiss, opt), FormatError);
   CHECK_THROWS_AS(readUpstreamAnchors(dir.path / "missing.json", AnchorFormat::kAtiss, opt), IoError);
+}
+
+// LayoutGPT's released files (llm_output/3D/gpt4.<room>.k-similar.k_<K>.px_regular.json,
+// written by run_layoutgpt_3d.py): tests/data/upstream holds files of exactly that
+// structure (a list of {iter, object_list, prompt, query_id}, json.dump indent 4, sorted
+// keys, integer-valued floats) with invented rooms.
+const fs::path kUpstreamData = fs::path(VOXSCENE_SOURCE_DIR) / "tests" / "data" / "upstream";
+
+TEST_CASE("upstream anchors: LayoutGPT's released bedroom file, room type, size and scale from the prompt",
+          "[anchors]") {
+  const auto out = readUpstreamAnchors(kUpstreamData / "layoutgpt_release_bedroom.json", AnchorFormat::kLayoutGpt);
+  REQUIRE(out.size() == 2);
+  const AnchorScene& a = out[0];
+  CHECK(a.scene_id == "00000000-0000-4000-8000-000000000001_Bedroom-1");
+  CHECK(a.room_type == "bedroom");
+  // 256 px = 3.5 m: "max length 256px, max width 219px" is 3.5 x 2.994 m.
+  const double ppm = 256.0 / 3.5;
+  CHECK(signedArea(a.floor) == Approx(3.5 * (219 / ppm)).epsilon(1e-5));
+  REQUIRE(a.objects.size() == 4);  // the floor lamp dropped
+  const Box& bed = a.objects[0];
+  CHECK(bed.category == "double_bed");
+  CHECK(bed.size.x == Approx(150 / ppm / 2));
+  CHECK(bed.size.z == Approx(160 / ppm / 2));
+  CHECK(bed.size.y == Approx(60 / ppm / 2));
+  // left/top from the floor's min corner (-1.75, -219/ppm/2); depth the centre height.
+  CHECK(bed.position.x == Approx(-1.75 + 128 / ppm).margin(1e-5));
+  CHECK(bed.position.z == Approx(-219 / ppm / 2 + 80 / ppm));
+  CHECK(bed.position.y == Approx(30 / ppm));
+  CHECK(a.objects[2].category == "cabinet");  // "dresser", configs/upstream/layoutgpt.json
+  CHECK(std::abs(a.objects[2].angle) == Approx(M_PI));  // -180 degrees
+  CHECK(a.objects[3].category == "pendant_lamp");
+  REQUIRE(a.dropped.size() == 1);
+  CHECK(a.dropped[0].name == "floor_lamp");
+  CHECK_THAT(a.dropped[0].reason, Catch::Contains("object_list[2]") && Catch::Contains("no bedroom class") &&
+                                      Catch::Contains("layoutgpt.json"));
+  CHECK(a.dropped[0].box.position.y == Approx(60 / ppm));
+  CHECK(out[1].objects.size() == 2);
+  CHECK(out[1].objects[1].angle == Approx(-M_PI / 2));
+  // The error policy stops at the floor lamp.
+  UpstreamOptions strict;
+  strict.unknown_category = UnknownCategory::kError;
+  CHECK_THROWS_WITH(
+      readUpstreamAnchors(kUpstreamData / "layoutgpt_release_bedroom.json", AnchorFormat::kLayoutGpt, strict),
+      Catch::Contains("Bedroom-1") && Catch::Contains("object_list[2]") && Catch::Contains("floor_lamp"));
+  // A prompt without a parsable size names the prompt.
+  Json j = readJsonFile(kUpstreamData / "layoutgpt_release_bedroom.json");
+  j[0]["prompt"] = "Condition:\nRoom Type: bedroom\nRoom Size: about 3 by 4 metres\n";
+  ScratchDir dir("layoutgpt_release");
+  writeText(dir.path / "bad.json", j.dump());
+  CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / "bad.json", AnchorFormat::kLayoutGpt),
+                    Catch::Contains("Bedroom-1") && Catch::Contains("prompt") && Catch::Contains("Room Size"));
+  j[0]["prompt"] = "Condition:\nRoom Type: attic\nRoom Size: max length 256px, max width 219px\n";
+  writeText(dir.path / "bad.json", j.dump());
+  CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / "bad.json", AnchorFormat::kLayoutGpt),
+                    Catch::Contains("Room Type 'attic'"));
+}
+
+TEST_CASE("upstream anchors: LayoutGPT's released living-room file needs the scale, from a room size or floors",
+          "[anchors]") {
+  const fs::path file = kUpstreamData / "layoutgpt_release_livingroom.json";
+  // Normalised pixels (shorter side 256 px): without a scale, one message saying so.
+  CHECK_THROWS_WITH(readUpstreamAnchors(file, AnchorFormat::kLayoutGpt),
+                    Catch::Contains("LivingDiningRoom-3") && Catch::Contains("scale is missing"));
+  // A room size (the user's floor): 256 px over 4 m, so 64 px/m.
+  UpstreamOptions sized;
+  sized.floor = {{-2.f, -3.125f}, {2.f, -3.125f}, {2.f, 3.125f}, {-2.f, 3.125f}};
+  ScratchDir dir("layoutgpt_living");
+  Json j = readJsonFile(file);
+  writeText(dir.path / "first.json", Json::array({j[0]}).dump());
+  const auto one = readUpstreamAnchors(dir.path / "first.json", AnchorFormat::kLayoutGpt, sized);
+  REQUIRE(one.size() == 1);
+  CHECK(one[0].room_type == "livingroom");  // "living room & dining room"
+  CHECK(signedArea(one[0].floor) == Approx(4.0 * 6.25));
+  REQUIRE(one[0].objects.size() == 3);
+  CHECK(one[0].objects[0].size.x == Approx(160 / 64.0 / 2));
+  CHECK(one[0].objects[2].position.z == Approx(-3.125 + 320 / 64.0));
+  CHECK(one[0].dropped.size() == 1);
+  // A floor per scene: each scene its own scale (the floor's x extent over the prompt's length).
+  UpstreamOptions floors;
+  floors.floors["00000000-0000-4000-8000-000000000003_LivingDiningRoom-3"] = sized.floor;
+  floors.floors["00000000-0000-4000-8000-000000000004_LivingRoom-4"] = {{0.f, 0.f}, {6.f, 0.f}, {6.f, 5.12f}, {0.f, 5.12f}};
+  const auto both = readUpstreamAnchors(file, AnchorFormat::kLayoutGpt, floors);
+  REQUIRE(both.size() == 2);
+  CHECK(both[1].room_type == "livingroom");
+  CHECK(signedArea(both[1].floor) == Approx(6.0 * 5.12));
+  const Box& tv = both[1].objects[0];  // 300 px over 6 m: 50 px/m, from the floor's min corner (0, 0)
+  CHECK(tv.size.x == Approx(1.5f));
+  CHECK(tv.position.x == Approx(3.f));
+  CHECK(tv.position.z == Approx(0.3f));
+  // The floors file as the CLI reads it.
+  writeText(dir.path / "floors.json",
+            Json{{"a", Json::array({Json::array({0, 0}), Json::array({4, 0}), Json::array({4, 3})})}}.dump());
+  CHECK(readFloors(dir.path / "floors.json").at("a").size() == 3);
+  writeText(dir.path / "floors.json", Json{{"a", Json::array({Json::array({0, 0})})}}.dump());
+  CHECK_THROWS_WITH(readFloors(dir.path / "floors.json"), Catch::Contains("floors.json") && Catch::Contains("a:"));
 }

@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include "voxscene/error.h"
+#include "voxscene/io/class_table.h"
 #include "voxscene/io/atomic_file.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/obj_io.h"
@@ -115,7 +116,7 @@ Sh3dClassTable readSh3dClassTable(const fs::path& path) {
   return table;
 }
 
-fs::path defaultSh3dClassTablePath() { return fs::path(VOXSCENE_SOURCE_DIR) / "configs" / "sh3d_classes.json"; }
+fs::path defaultSh3dClassTablePath() { return configsDir() / "sh3d_classes.json"; }
 
 std::vector<fs::path> defaultSh3dCatalogs() {
   std::vector<fs::path> out;

@@ -16,7 +16,14 @@ void addAnchorInputFlags(CLI::App& sub, AnchorInputFlags& f) {
       ->check(positive(1e5));
   sub.add_option("--height", f.upstream.height, "Room height (m) for upstream scenes without one")
       ->check(positive(1e5));
+  sub.add_option("--floors", f.floors,
+                 "JSON {\"<scene_id>\": [[x, z], ...]} (metres): a floor per upstream scene that gives none; "
+                 "LayoutGPT living rooms take their scale from it");
   sub.add_option("--px-per-metre", f.upstream.px_per_metre, "LayoutGPT: pixels per metre")->check(positive(1e7));
+  sub.add_option("--unknown-category", f.unknown_category,
+                 "drop (listed as rejected, with the reason) | error: a planner's category that "
+                 "configs/upstream/<format>.json maps to no class")
+      ->capture_default_str();
 }
 
 std::vector<AnchorScene> readAnchorInput(AnchorInputFlags& f) {
@@ -24,6 +31,8 @@ std::vector<AnchorScene> readAnchorInput(AnchorInputFlags& f) {
     const float w = f.room_size[0] / 2, d = f.room_size[1] / 2;
     f.upstream.floor = {{-w, -d}, {w, -d}, {w, d}, {-w, d}};
   }
+  if (!f.floors.empty()) f.upstream.floors = readFloors(f.floors);
+  f.upstream.unknown_category = parseUnknownCategory(f.unknown_category, "--unknown-category");
   return readUpstreamAnchors(f.anchors, parseAnchorFormat(f.format, "--anchor-format"), f.upstream);
 }
 

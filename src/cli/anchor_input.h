@@ -18,6 +18,8 @@ struct AnchorInputFlags {
   std::filesystem::path anchors;
   std::string format = "native";
   std::vector<float> room_size;  // W D, metres
+  std::filesystem::path floors;  // {"<scene_id>": [[x, z], ...]}, metres
+  std::string unknown_category = "drop";
   UpstreamOptions upstream;
 };
 

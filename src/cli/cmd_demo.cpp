@@ -11,9 +11,9 @@ namespace voxscene::cli {
 Action setupDemo(CLI::App& sub, const CommonOptions& common) {
   auto opt = std::make_shared<DemoOptions>();
   sub.add_option("--out", opt->out, "Output folder (one folder an example, one a scene)")->required();
-  sub.add_option("--examples", opt->examples, "Folder of anchors files (default data/examples)");
+  sub.add_option("--examples", opt->examples, "Folder of anchors files (default the shipped data/examples)");
   sub.add_option("--models", opt->models, "Folder of model packages (default data/models)");
-  sub.add_option("--cad", opt->cad, "CAD folder (default data/cad, imported from the installed catalogs if missing)");
+  sub.add_option("--cad", opt->cad, "CAD folder (default the shipped data/cad or ~/.cache/voxscene/cad, imported from the installed catalogs if missing)");
   sub.add_option("--only", opt->only, "Only these examples (file stems: bedroom, shelf, ...)");
   return [opt, &common] {
     prepareOutputFolder(opt->out, "--out");

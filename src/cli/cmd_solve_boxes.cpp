@@ -35,6 +35,9 @@ Action setupSolveBoxes(CLI::App& sub, const CommonOptions&) {
     const BoxSolverStats st = solveBoxes(scenes, o->solver);
     writeAnchors(o->out, scenes);
     Json j = toJson(st);
+    std::size_t dropped = 0;  // no class: not in the anchors file (native anchors have no place for them)
+    for (const auto& s : scenes) dropped += s.dropped.size();
+    j["dropped"] = dropped;
     j["out"] = o->out.string();
     std::cout << j.dump() << "\n";
   };

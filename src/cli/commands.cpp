@@ -44,7 +44,7 @@ void addSamplerOption(CLI::App& sub, std::optional<Sampler>& out, const std::str
 
 const std::vector<Command>& commandTable() {
   static const std::vector<Command> table = {
-      {"doctor", "Print the version and the runtime settings in force (threads, BLAS, malloc)", setupDoctor},
+      {"doctor", "Print the version, the runtime settings in force (threads, BLAS, malloc) and the data folders", setupDoctor},
       {"assets", "CAD database tools: import-sh3d", setupAssets},
       {"voxelize", "Voxelize 3D-FRONT rooms into OpenVDB instance grids", setupVoxelize},
       {"synth", "Synthetic 3D-FRONT scenes and anchors furnished from a CAD folder", setupSynth},

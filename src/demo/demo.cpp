@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 
+#include <unistd.h>
+
 #include <spdlog/spdlog.h>
 
 #include "voxscene/assets/sh3d_import.h"
@@ -19,6 +21,7 @@
 #include "voxscene/render/render_input.h"
 #include "voxscene/render/renderer.h"
 #include "voxscene/retrieve/asset_index.h"
+#include "voxscene/util/data_dir.h"
 
 namespace voxscene {
 
@@ -33,7 +36,14 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 // The CAD folder: the given one, else data/cad, imported from the installed Sweet Home
 // 3D catalogs the first time (about 6 s).
 fs::path ensureCad(const DemoOptions& opt) {
-  const fs::path cad = opt.cad.empty() ? fs::path(VOXSCENE_SOURCE_DIR "/data/cad") : opt.cad;
+  fs::path cad = opt.cad;
+  if (cad.empty()) {
+    const fs::path shipped = dataDir() / "data" / "cad", cached = cacheDir() / "cad";
+    if (fs::is_regular_file(shipped / "model_info.json")) return shipped;
+    if (fs::is_regular_file(cached / "model_info.json")) return cached;
+    // An installed, read-only share/voxscene: the import goes to the user's cache.
+    cad = access((dataDir() / "data").c_str(), W_OK) == 0 ? shipped : cached;
+  }
   if (fs::is_regular_file(cad / "model_info.json")) return cad;
   const auto catalogs = defaultSh3dCatalogs();
   if (catalogs.empty())
@@ -94,7 +104,7 @@ std::vector<fs::path> nativeExampleFiles(const fs::path& dir) {
 DemoResult runDemo(const DemoOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   DemoResult res;
-  const fs::path examples = opt.examples.empty() ? fs::path(VOXSCENE_SOURCE_DIR "/data/examples") : opt.examples;
+  const fs::path examples = opt.examples.empty() ? dataDir() / "data" / "examples" : opt.examples;
   std::vector<fs::path> files = nativeExampleFiles(examples);
   if (!opt.only.empty()) {
     std::vector<fs::path> kept;

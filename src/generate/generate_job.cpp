@@ -86,12 +86,13 @@ void generateWith(const fs::path& model_path, const std::vector<AnchorScene>& sc
         std::lock_guard<std::mutex> lock(mu);
         if (index) retrieveResultFolder(dir, *index, runs.front()->config, opt.retrieve);
         ++res.generated;
-        res.objects += scene.objects.size();
+        res.objects += scene.objects.size() + scene.dropped.size();
         res.placed += g.placed;
         res.empty += g.empty;
         res.rejected += g.rejected;
         res.resampled += g.resampled;
         res.from_anchor += static_cast<std::size_t>(g.from_anchor);
+        res.dropped += static_cast<std::size_t>(g.dropped);
         object_seconds += g.seconds;
         progress.step();
       } catch (...) {
@@ -155,9 +156,10 @@ GenerateJobResult runGenerateJob(const std::vector<AnchorScene>& scenes, const G
     }
   }
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  res.seconds_per_object = res.objects ? object_seconds / res.objects : 0;
+  const std::size_t sampled = res.objects - res.dropped;  // the dropped cost no time
+  res.seconds_per_object = sampled ? object_seconds / sampled : 0;
   res.seconds_per_scene = res.generated ? object_seconds / res.generated : 0;
-  res.wall_seconds_per_object = res.objects ? res.seconds / res.objects : 0;
+  res.wall_seconds_per_object = sampled ? res.seconds / sampled : 0;
   return res;
 }
 
@@ -171,6 +173,7 @@ Json toJson(const GenerateJobResult& r) {
               {"rejected", r.rejected},
               {"resampled", r.resampled},
               {"from_anchor", r.from_anchor},
+              {"dropped", r.dropped},
               {"seconds", r.seconds},
               {"seconds_per_object", r.seconds_per_object},
               {"seconds_per_scene", r.seconds_per_scene},

@@ -351,6 +351,19 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
       spdlog::warn("{}: object {} ({}) {}: {}", scene.scene_id, k, anchor.category, toString(ro.status), reason);
     }
   }
+  // Objects of the planner's file that are no class: listed, never generated.
+  for (const DroppedAnchor& d : scene.dropped) {
+    ResultObject ro;
+    ro.index = static_cast<int>(r.objects.size());
+    ro.category = d.name;
+    ro.anchor = d.box;
+    ro.status = ResultStatus::kRejected;
+    ro.reason = d.reason;
+    ro.voxels = 0;
+    r.objects.push_back(std::move(ro));
+    ++out.rejected;
+    ++out.dropped;
+  }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

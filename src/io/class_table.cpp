@@ -7,6 +7,7 @@
 
 #include "voxscene/error.h"
 #include "voxscene/io/json_io.h"
+#include "voxscene/util/data_dir.h"
 #include "voxscene/util/text.h"
 
 namespace voxscene {
@@ -30,7 +31,7 @@ namespace fs = std::filesystem;
 fs::path configsDir() {
   const char* env = std::getenv("VOXSCENE_CONFIGS");
   if (env && *env) return fs::path(env);
-  return fs::path(VOXSCENE_SOURCE_DIR "/configs");
+  return dataDir() / "configs";
 }
 
 std::string normaliseCategory(const std::string& category) {
@@ -59,9 +60,6 @@ bool roomTypeMatches(const std::string& dataset_type, const std::string& room_ty
   return key && t.find(key) != std::string::npos;
 }
 
-namespace {
-
-// Lower case, runs of anything but letters and digits -> one '_', no '_' at the ends.
 std::string snakeCase(const std::string& s) {
   std::string out;
   bool sep = false;
@@ -76,6 +74,8 @@ std::string snakeCase(const std::string& s) {
   }
   return out;
 }
+
+namespace {
 
 std::set<std::string> tokens(const std::string& snake) {
   std::set<std::string> out;

@@ -36,11 +36,37 @@ std::string anchorFormatName(AnchorFormat fmt) {
   return "?";
 }
 
+UnknownCategory parseUnknownCategory(const std::string& name, const std::string& where) {
+  const std::string n = asciiLower(name);
+  if (n == "drop") return UnknownCategory::kDrop;
+  if (n == "error") return UnknownCategory::kError;
+  throw ConfigError(where + ": unknown policy '" + name + "'; expected drop or error");
+}
+
+std::map<std::string, Polygon2> readFloors(const fs::path& file) {
+  const Json j = readJsonFile(file);
+  const std::string w = file.string();
+  if (!j.is_object()) throw FormatError(w + ": expected {\"<scene_id>\": [[x, z], ...], ...}");
+  std::map<std::string, Polygon2> out;
+  for (const auto& [id, pts] : j.items()) {
+    const NdArray a = upstream::arrayFromJson(pts, w + ": " + id);
+    upstream::checkFinite(a, w + ": " + id);
+    if (a.rank() != 2 || a.shape[1] != 2 || a.shape[0] < 3)
+      throw FormatError(w + ": " + id + ": expected [V,2] (x, z) vertices in metres, V >= 3, got shape " +
+                        a.shapeString());
+    Polygon2 poly;
+    for (std::size_t i = 0; i < a.shape[0]; ++i)
+      poly.emplace_back(static_cast<float>(a.num[2 * i]), static_cast<float>(a.num[2 * i + 1]));
+    out[id] = normalisePolygon(poly);
+  }
+  return out;
+}
+
 std::vector<AnchorScene> readUpstreamAnchors(const fs::path& file, AnchorFormat fmt, const UpstreamOptions& opt) {
   if (fmt == AnchorFormat::kNative) return readAnchors(file);
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) throw IoError(file.string() + ": no such file");
-  upstream::Context ctx{file.string(), fmt, &opt, {}};
+  upstream::Context ctx{file.string(), fmt, &opt, {}, std::nullopt};
   const std::string stem = file.stem().string();
   std::vector<AnchorScene> out;
   auto append = [&](std::vector<AnchorScene> v) {

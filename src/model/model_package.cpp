@@ -18,6 +18,7 @@
 #include "voxscene/model/ldm_sampling.h"
 #include "voxscene/model/vqvae.h"
 #include "voxscene/util/checksum.h"
+#include "voxscene/util/data_dir.h"
 
 namespace voxscene {
 
@@ -71,7 +72,7 @@ ModelFiles resolveModelFiles(const fs::path& model, const fs::path& vqvae) {
 fs::path modelsDir() {
   const char* env = std::getenv("VOXSCENE_MODELS");
   if (env && *env) return fs::path(env);
-  return fs::path(VOXSCENE_SOURCE_DIR "/data/models");
+  return dataDir() / "data" / "models";
 }
 
 namespace {

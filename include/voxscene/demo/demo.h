@@ -16,10 +16,11 @@ namespace voxscene {
 
 struct DemoOptions {
   std::filesystem::path out;
-  std::filesystem::path examples;  // empty: <source tree>/data/examples
+  std::filesystem::path examples;  // empty: dataDir()/data/examples (util/data_dir.h)
   std::filesystem::path models;    // empty: modelsDir()
-  std::filesystem::path cad;       // empty: <source tree>/data/cad, imported from the
-                                   // installed catalogs when missing
+  // Empty: dataDir()/data/cad, else cacheDir()/cad; imported from the installed Sweet
+  // Home 3D catalogs when neither has one (into the data folder where it is writable).
+  std::filesystem::path cad;
   std::vector<std::string> only;   // example stems to run (empty: all native examples)
   std::uint64_t seed = 0;
   int threads = 0;

@@ -47,6 +47,7 @@ struct GenerateJobResult {
   std::size_t scenes = 0, generated = 0, skipped = 0;
   std::size_t objects = 0, placed = 0, empty = 0, rejected = 0, resampled = 0;
   std::size_t from_anchor = 0;  // placed in their anchor's box after the model failed
+  std::size_t dropped = 0;      // the planner's objects of no class, rejected unread (in `rejected` too)
   double seconds = 0;                     // wall clock of the run
   double seconds_per_object = 0, seconds_per_scene = 0;  // generation time (latency), per worker
   double wall_seconds_per_object = 0;     // throughput: wall clock / objects

@@ -52,6 +52,7 @@ struct GeneratedScene {
   InstanceGrid grid;           // layout: 0 free, -1 structure, index + 1
   int placed = 0, empty = 0, rejected = 0, resampled = 0;
   int from_anchor = 0;         // placed in the anchor's box (anchor_fallback)
+  int dropped = 0;             // AnchorScene::dropped, listed as rejected (in `rejected` too)
   double seconds = 0;
 };
 

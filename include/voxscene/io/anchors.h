@@ -23,6 +23,14 @@ struct AnchorStructure {
   Box box;  // box.category == category
 };
 
+// An object of a planner's file that is no class of the room type (an unknown
+// category): not generated, but kept so that the result lists it as rejected.
+struct DroppedAnchor {
+  std::string name;    // the category as the file writes it
+  Box box;             // where the file puts it (room frame; box.category = name)
+  std::string reason;  // why, naming the entry and the table consulted
+};
+
 struct AnchorScene {
   std::string scene_id;
   std::string room_type;  // bedroom | livingroom | diningroom | library | shelf
@@ -30,6 +38,9 @@ struct AnchorScene {
   float height = 2.8f;    // metres
   std::vector<AnchorStructure> structure;
   std::vector<Box> objects;  // Box::category = class of the room type's vocabulary
+  // Upstream files only (never written to an anchors file): objects whose category the
+  // room type has no class for; `generate` lists them as rejected after the objects.
+  std::vector<DroppedAnchor> dropped;
 };
 
 struct AnchorReadOptions {

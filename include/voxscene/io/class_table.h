@@ -13,8 +13,8 @@
 
 namespace voxscene {
 
-// The project's configs folder: $VOXSCENE_CONFIGS if set (and not empty), else the
-// source tree's `configs/` (VOXSCENE_SOURCE_DIR, defined by CMake).
+// The project's configs folder: $VOXSCENE_CONFIGS if set (and not empty), else
+// dataDir()/configs (util/data_dir.h: the installed share/voxscene or the source tree).
 std::filesystem::path configsDir();
 
 // Every room type the readers and commands know (docs/formats.md §4), in this order:
@@ -27,6 +27,10 @@ std::string roomTypeList();
 // The form a 3D-FUTURE category is looked up in: trimmed, lower-cased, " / " -> "/"
 // ("Lounge Chair / Cafe Chair / Office Chair" -> "lounge chair/cafe chair/office chair").
 std::string normaliseCategory(const std::string& category);
+
+// Lower case, runs of anything but ASCII letters and digits -> one '_', no '_' at the
+// ends: "Double Bed" -> "double_bed", "floor-lamp" -> "floor_lamp".
+std::string snakeCase(const std::string& s);
 
 // Room-type selection by substring of the lower-cased dataset type (docs/formats.md §2):
 // bedroom <- "bed", livingroom <- "living", diningroom <- "dining", library <- "library",

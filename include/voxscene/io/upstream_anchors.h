@@ -20,7 +20,14 @@
 //    orientation}], ...]: full extents along X (length), Z (width), Y (height) in
 //    pixels; left/top the centre in x/z from the floor's min corner; depth the centre
 //    height; orientation degrees. Numbers may be strings with a unit ("92px", "90 degrees").
-//    Metres = px / px_per_metre.
+//    Metres = px / px_per_metre. The released files (run_layoutgpt_3d.py: a list of
+//    {iter, object_list, prompt, query_id}) state the room only in `prompt`:
+//    "Room Type: bedroom\nRoom Size: max length 270px, max width 252px" (length along x,
+//    width along z); query_id is the scene id. The scale: px_per_metre (option, then
+//    file), else metres where the prompt's unit is "m", else the release's fixed scale
+//    of the room type (configs/upstream/layoutgpt.json: bedrooms 256 px = 3.5 m), else
+//    the room size against the user's floor (floors[scene_id], else `floor`). Living
+//    rooms are normalised (shorter side 256 px) and have no fixed scale.
 //
 // A JSON file holds one scene object, a list of them, or {"scenes": [...]} (keys of the
 // outer object other than "scenes" are inherited by every scene that lacks them). Arrays
@@ -37,6 +44,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -53,6 +61,14 @@ AnchorFormat parseAnchorFormat(const std::string& name, const std::string& where
 // The canonical name ("native", "atiss", "physcene", "layoutgpt", "m3dlayout").
 std::string anchorFormatName(AnchorFormat fmt);
 
+// What to do with a planner's category that no table maps to a class.
+enum class UnknownCategory {
+  kDrop,   // keep it out of generation, listed in the result as rejected with the reason
+  kError,  // FormatError naming the file, scene and object
+};
+// "drop" | "error"; ConfigError naming `where` otherwise.
+UnknownCategory parseUnknownCategory(const std::string& name, const std::string& where = "unknown category");
+
 // The room as the user gives it, for what a file leaves out.
 struct UpstreamOptions {
   // Room type of every scene; wins over the file's room_type / scene_type. Required when
@@ -68,18 +84,26 @@ struct UpstreamOptions {
   // [-L/2, L/2] x [-W/2, W/2] / px_per_metre (the file's room wins); positions are
   // measured from the floor's min corner, so a LayoutGPT scene needs one or the other.
   Polygon2 floor;
+  // Floors by scene id ([x, z] metres), for files whose scenes give none; wins over `floor`.
+  std::map<std::string, Polygon2> floors;
   float height = 2.8f;  // metres, for scenes whose file gives none
+  UnknownCategory unknown_category = UnknownCategory::kDrop;
 };
+
+// A floors file: {"<scene_id>": [[x, z], ...], ...} in metres (docs/formats.md §4).
+// Throws IoError when unreadable, FormatError naming the file and scene otherwise.
+std::map<std::string, Polygon2> readFloors(const std::filesystem::path& file);
 
 // Reads `file` in format `fmt` (kNative: readAnchors). Categories come out as classes of
 // the room type's vocabulary; angles wrapped to [-pi, pi); floors normalised (CCW); each
 // scene checked with validateAnchorScene. A scene without objects is valid.
-// LayoutGPT categories that are no class (after lower-casing, spaces/hyphens -> '_', and
-// the class table's 3D-FUTURE aliases) snap to the nearest class (token overlap plus
-// normalised edit distance against class names and aliases, in [0, 2]) with a spdlog
-// warning naming the scene, the object and both names; a name scoring under 0.5 (no word
-// in common and under half the letters alike, e.g. "spaceship") is an unknown category.
-// Other formats throw on any unknown category.
+// Category names (LayoutGPT, M3DLayout) go by table, never by spelling: a class of the
+// room type (as written or snake_case, or a 3D-FUTURE alias of the class table), else
+// the planner's synonyms (configs/upstream/<planner>.json: a class, or null for "no
+// class of this room type"), else unknown. A name that maps to no class is dropped into
+// AnchorScene::dropped with its reason and a warning, or with UnknownCategory::kError a
+// FormatError. (A one-hot row whose argmax is past the vocabulary, DiffuScene's
+// "end"/"empty" columns, is an empty slot, not an object: skipped with a warning.)
 // Throws IoError when the file is unreadable; FormatError naming the file, the scene and
 // the object / field for malformed content (bad JSON or zip, bad .npy header, unsupported
 // dtype or fortran order, missing keys, arrays of mismatched lengths, NaN/inf, sizes

@@ -31,7 +31,7 @@ ModelFiles resolveModelFiles(const std::filesystem::path& model, const std::file
 // A VQ-VAE run folder or checkpoint file -> the checkpoint file.
 std::filesystem::path vqvaeCheckpoint(const std::filesystem::path& run_or_file);
 
-// The shipped packages: $VOXSCENE_MODELS, else <source tree>/data/models.
+// The shipped packages: $VOXSCENE_MODELS, else dataDir()/data/models (util/data_dir.h).
 std::filesystem::path modelsDir();
 
 // The package of `dir` (modelsDir() when empty) whose model.json lists `room_type`.

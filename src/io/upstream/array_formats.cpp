@@ -79,12 +79,7 @@ AnchorScene arrayScene(Context& ctx, const Fields& f, const std::string& scene_i
     // Class of the slot.
     std::string cls;
     if (use_names) {
-      const std::string& name = cl.text[i];
-      auto c = table.matchClass(name);
-      if (!c)
-        throw FormatError(where + ": class_names" + slot + ": unknown category '" + name + "' for room type " +
-                          s.room_type);
-      cls = *c;
+      cls = cl.text[i];  // a planner's name until the box is read, then its class
     } else if (cl.rank() == 1) {
       const double k = cl.num[i];
       if (!std::isfinite(k) || k < 0 || k >= static_cast<double>(classes.size()) || k != std::floor(k))
@@ -136,6 +131,11 @@ AnchorScene arrayScene(Context& ctx, const Fields& f, const std::string& scene_i
     }
     if (!std::isfinite(angle)) throw FormatError(obj_where + ": angles" + slot + " is not finite");
     b.angle = wrapAngle(static_cast<float>(angle));
+    if (use_names) {
+      const std::optional<std::string> c = ctx.classOrDrop(table, cls, b, where, "class_names" + slot, s);
+      if (!c) continue;
+      b.category = *c;
+    }
     s.objects.push_back(std::move(b));
   }
   validateAnchorScene(s, &classes, ctx.origin);

@@ -1,3 +1,5 @@
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -15,6 +17,27 @@ const ClassTable& Context::table(const std::string& room_type) {
   auto it = tables.find(room_type);
   if (it == tables.end()) it = tables.emplace(room_type, ClassTable::load(room_type)).first;
   return it->second;
+}
+
+const PlannerVocabulary& Context::vocabulary() {
+  if (!planner_names) planner_names = PlannerVocabulary::load(anchorFormatName(fmt));
+  return *planner_names;
+}
+
+std::optional<std::string> Context::classOrDrop(const ClassTable& table, const std::string& name, const Box& box,
+                                                const std::string& where, const std::string& entry,
+                                                AnchorScene& scene) {
+  const CategoryMatch m = vocabulary().match(table, name);
+  if (m.cls) return m.cls;
+  if (opt->unknown_category == UnknownCategory::kError) throw FormatError(where + " " + entry + ": " + m.reason);
+  spdlog::warn("{} {}: {}; dropped (listed as rejected)", where, entry, m.reason);
+  DroppedAnchor d;
+  d.name = name;
+  d.box = box;
+  d.box.category = name;
+  d.reason = entry + ": " + m.reason;
+  scene.dropped.push_back(std::move(d));
+  return std::nullopt;
 }
 
 std::string num(double v) {

@@ -5,6 +5,8 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <optional>
+#include <regex>
 
 #include "io/upstream/upstream.h"
 #include "voxscene/error.h"
@@ -38,6 +40,48 @@ double layoutNumber(const Json& v, const std::string& where) {
   return d;
 }
 
+// The room as a released file's prompt states it (run_layoutgpt_3d.py):
+// "Condition:\nRoom Type: bedroom\nRoom Size: max length 270px, max width 252px\n".
+struct PromptRoom {
+  std::optional<std::string> type;   // as written ("living room & dining room")
+  std::optional<glm::dvec2> size;    // (length along x, width along z), in `unit`
+  bool metres = false;               // the unit is "m" (else pixels)
+};
+
+PromptRoom parsePrompt(const std::string& prompt, const std::string& where) {
+  PromptRoom r;
+  std::size_t b = 0;
+  while (b <= prompt.size()) {
+    std::size_t e = prompt.find('\n', b);
+    if (e == std::string::npos) e = prompt.size();
+    const std::string line = trimmed(prompt.substr(b, e - b));
+    b = e + 1;
+    const std::string lower = asciiLower(line);
+    if (lower.rfind("room type:", 0) == 0) {
+      r.type = trimmed(line.substr(10));
+    } else if (lower.rfind("room size:", 0) == 0) {
+      static const std::regex re(
+          R"(room size:\s*max length\s*([0-9]+(?:\.[0-9]*)?)\s*(px|m)?\s*,\s*max width\s*([0-9]+(?:\.[0-9]*)?)\s*(px|m)?\s*)");
+      std::smatch m;
+      if (!std::regex_match(lower, m, re) || m[2] != m[4])
+        throw FormatError(where + ": prompt: expected \"Room Size: max length <L>px, max width <W>px\" (or m), got \"" +
+                          line + "\"");
+      r.size = glm::dvec2(std::stod(m[1]), std::stod(m[3]));
+      r.metres = m[2] == "m";
+      if (!(r.size->x > 0) || !(r.size->y > 0))
+        throw FormatError(where + ": prompt: Room Size must be positive, got \"" + line + "\"");
+    }
+  }
+  return r;
+}
+
+// x and z extent of a polygon.
+glm::vec2 extent(const Polygon2& p) {
+  glm::vec2 lo = p[0], hi = p[0];
+  for (const auto& q : p) lo = glm::min(lo, q), hi = glm::max(hi, q);
+  return hi - lo;
+}
+
 }  // namespace
 
 AnchorScene layoutGptScene(Context& ctx, const Json& sj, std::size_t k, const std::string& stem) {
@@ -53,13 +97,32 @@ AnchorScene layoutGptScene(Context& ctx, const Json& sj, std::size_t k, const st
   AnchorScene s;
   s.scene_id = id && !id->empty() ? *id : stem + "_" + std::to_string(k);
   const std::string where = ctx.origin + ": scene '" + s.scene_id + "'";
-  s.room_type = resolveRoomType(f, *ctx.opt, where);
+  PromptRoom prompt;
+  const bool has_prompt = sj.contains("prompt") && !sj["prompt"].is_null();
+  if (has_prompt) {
+    if (!sj["prompt"].is_string()) throw FormatError(where + ": prompt: expected a string");
+    prompt = parsePrompt(sj["prompt"].get<std::string>(), where);
+  }
+  // The room type: the option, the file's keys, else the prompt's Room Type.
+  if (ctx.opt->room_type.empty() && !f.count("room_type") && !f.count("scene_type") && prompt.type) {
+    const std::optional<std::string> t = ctx.vocabulary().roomType(*prompt.type);
+    if (!t)
+      throw ConfigError(where + ": prompt: Room Type '" + *prompt.type + "' is not in " +
+                        ctx.vocabulary().file.string() + " (room_types); give the room type (room_type)");
+    s.room_type = *t;
+  } else {
+    s.room_type = resolveRoomType(f, *ctx.opt, where);
+  }
   s.height = static_cast<float>(numberField(f, "height", where).value_or(ctx.opt->height));
-  // The file's room (its floor, else its room size at the scale) before the user's floor.
+  // The floors known besides the room size: the file's, the user's for this scene, the user's for all.
   s.floor = floorField(f, where).value_or(Polygon2{});
-  const Polygon2& known_floor = s.floor.empty() ? ctx.opt->floor : s.floor;
+  Polygon2 user_floor;
+  if (auto it = ctx.opt->floors.find(s.scene_id); it != ctx.opt->floors.end()) user_floor = normalisePolygon(it->second);
+  const bool per_scene_floor = !user_floor.empty();
+  if (user_floor.empty() && !ctx.opt->floor.empty()) user_floor = normalisePolygon(ctx.opt->floor);
+  const Polygon2& known_floor = s.floor.empty() ? user_floor : s.floor;
 
-  // Room size in pixels, if stated.
+  // Room size in pixels: the file's room_size, else the prompt's.
   std::optional<glm::dvec2> room_px;
   if (auto it = f.find("room_size"); it != f.end()) {
     const NdArray& a = it->second;
@@ -67,29 +130,51 @@ AnchorScene layoutGptScene(Context& ctx, const Json& sj, std::size_t k, const st
     if (a.count() != 2 || !(a.num[0] > 0) || !(a.num[1] > 0))
       throw FormatError(where + ": room_size: expected [length, width] > 0 in pixels, got shape " + a.shapeString());
     room_px = glm::dvec2(a.num[0], a.num[1]);
+  } else if (prompt.size) {
+    room_px = prompt.size;
   }
-  // The scale: the option, the file's key, or the room size against the floor.
+  // The scale: the option, the file's key, metres in the prompt, the release's fixed
+  // scale for the room type, else the room size against a floor the user gave.
   double ppm = ctx.opt->px_per_metre;
+  std::string scale_from = "px_per_metre";
   if (!(ppm > 0)) {
     const std::optional<double> in_file = numberField(f, "px_per_metre", where);
     if (in_file && !(*in_file > 0 && *in_file < 1e7))
       throw FormatError(where + ": px_per_metre: must be a positive number of pixels per metre, got " + num(*in_file));
     ppm = in_file.value_or(0.0);
   }
-  if (!(ppm > 0) && room_px && !known_floor.empty()) {
-    float lo = known_floor[0].x, hi = known_floor[0].x;
-    for (const auto& p : known_floor) lo = std::min(lo, p.x), hi = std::max(hi, p.x);
-    if (hi > lo) ppm = room_px->x / (hi - lo);
+  if (!(ppm > 0) && has_prompt && prompt.metres) ppm = 1.0, scale_from = "the prompt's metres";
+  if (!(ppm > 0) && has_prompt && !f.count("room_size")) {
+    if (const auto fixed = ctx.vocabulary().fixedScale(s.room_type)) ppm = *fixed, scale_from = "the release's scale";
   }
-  if (!(ppm > 0) || !std::isfinite(ppm))
+  if (!(ppm > 0) && room_px && !known_floor.empty()) {
+    const glm::vec2 ext = extent(known_floor);
+    if (ext.x > 0) {
+      ppm = room_px->x / ext.x;
+      scale_from = "the floor";
+      const double z_m = room_px->y / ppm;
+      if (std::abs(z_m - ext.y) > 0.05 * ext.y)
+        spdlog::warn("{}: the room is {} x {} px; at the scale of the floor's x extent ({:.3f} m, {:.2f} px/m) its z "
+                     "extent is {:.3f} m, the floor's {:.3f} m",
+                     where, num(room_px->x), num(room_px->y), ext.x, ppm, z_m, ext.y);
+    }
+  }
+  if (!(ppm > 0) || !std::isfinite(ppm)) {
+    if (has_prompt && room_px)
+      throw ConfigError(where + ": the absolute scale is missing: LayoutGPT's " + s.room_type +
+                        " pixels are normalised (the room's shorter side is 256 px); give the scale "
+                        "(px_per_metre), a floor per scene (floors) or the room's floor (floor, e.g. a room size)");
     throw ConfigError(where +
                       ": LayoutGPT pixels need a scale: give px_per_metre (option or file), or room_size "
                       "(with a floor) in the file");
+  }
+  spdlog::debug("{}: {} px per metre, from {}", where, num(ppm), scale_from);
+  if (s.floor.empty() && per_scene_floor) s.floor = user_floor;
   if (s.floor.empty() && room_px) {
     const float hx = static_cast<float>(room_px->x / ppm / 2), hz = static_cast<float>(room_px->y / ppm / 2);
     s.floor = {{-hx, -hz}, {hx, -hz}, {hx, hz}, {-hx, hz}};
   }
-  if (s.floor.empty() && !ctx.opt->floor.empty()) s.floor = normalisePolygon(ctx.opt->floor);
+  if (s.floor.empty()) s.floor = user_floor;
   if (s.floor.empty())
     throw ConfigError(where +
                       ": LayoutGPT positions are measured from the floor's min corner, but the scene has "
@@ -101,24 +186,13 @@ AnchorScene layoutGptScene(Context& ctx, const Json& sj, std::size_t k, const st
   const Json& list = requireKey(sj, "object_list", where);
   if (!list.is_array()) throw FormatError(where + ": object_list: expected a list");
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string ow = where + " object_list[" + std::to_string(i) + "]";
+    const std::string entry = "object_list[" + std::to_string(i) + "]";
+    const std::string ow = where + " " + entry;
     const Json& e = list[i];
     if (!e.is_array() || e.size() != 2 || !e[0].is_string() || !e[1].is_object())
       throw FormatError(ow + ": expected [category, {length, width, height, left, top, depth, orientation}], got " +
                         e.dump());
     const std::string name = e[0].get<std::string>();
-    std::string cls;
-    if (auto c = table.matchClass(name)) {
-      cls = *c;
-    } else {
-      const auto [nearest, score] = table.nearestClass(name);
-      if (score < ClassTable::kMinSimilarity)
-        throw FormatError(ow + ": unknown category '" + name + "' for room type " + s.room_type +
-                          " (the nearest class, '" + nearest + "', is too far: similarity " + num(score) + " of 2)");
-      spdlog::warn("{}: category '{}' is no {} class; snapped to the nearest, '{}' (similarity {:.2f} of 2)", ow, name,
-                   s.room_type, nearest, score);
-      cls = nearest;
-    }
     const Json& a = e[1];
     auto field = [&](const char* key) {
       return layoutNumber(requireKey(a, key, ow + " (" + name + ")"), ow + " (" + name + ")." + key);
@@ -130,12 +204,14 @@ AnchorScene layoutGptScene(Context& ctx, const Json& sj, std::size_t k, const st
     for (const auto& [key, v] : extents)
       if (!(v > 0)) throw FormatError(ow + " (" + name + ")." + key + ": must be a positive extent, got " + num(v));
     Box b;
-    b.category = cls;
     b.size = glm::vec3(static_cast<float>(length / ppm / 2), static_cast<float>(height / ppm / 2),
                        static_cast<float>(width / ppm / 2));
     b.position = glm::vec3(lo.x + static_cast<float>(left / ppm), static_cast<float>(depth / ppm),
                            lo.y + static_cast<float>(top / ppm));
     b.angle = wrapAngle(static_cast<float>(orient * M_PI / 180.0));
+    const std::optional<std::string> cls = ctx.classOrDrop(table, name, b, where, entry, s);
+    if (!cls) continue;
+    b.category = *cls;
     s.objects.push_back(std::move(b));
   }
   validateAnchorScene(s, &table.classes(), ctx.origin);

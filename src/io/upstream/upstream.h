@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "io/upstream/planner_vocabulary.h"
 #include "voxscene/geometry/polygon.h"
 #include "voxscene/io/class_table.h"
 #include "voxscene/io/json_io.h"
@@ -38,8 +39,16 @@ struct Context {
   AnchorFormat fmt;
   const UpstreamOptions* opt;
   std::map<std::string, ClassTable> tables;
+  std::optional<PlannerVocabulary> planner_names;
 
   const ClassTable& table(const std::string& room_type);
+  // The format's configs/upstream/<format>.json, loaded once.
+  const PlannerVocabulary& vocabulary();
+  // The class of object `name`, entry `entry` ("object_list[5]") of the scene at
+  // `where`; nullopt when it has none: then scene.dropped gets it (at `box`) and a
+  // warning is logged, or with UnknownCategory::kError a FormatError is thrown.
+  std::optional<std::string> classOrDrop(const ClassTable& table, const std::string& name, const Box& box,
+                                         const std::string& where, const std::string& entry, AnchorScene& scene);
 };
 
 // A number as printf's %g writes it.
