@@ -12,8 +12,9 @@
 #     (configs/shelf_cpu.json) and with the paper's 64^3 settings
 #     (configs/paper_shelf.json: 4 steps of batch 4, the paper's), peak RSS and s/step.
 #   bench/run.sh [N scenes per room type (default 10)] [WORK (default /tmp/voxscene_bench_run)]
-# Env: BUILD_DIR (build/), THREADS (torch threads; default: all cores), SKIP_PAPER=1
-# skips the 64^3 training rows. Run it on an idle machine: timings are noisy under load.
+# Env: BUILD_DIR (build/), THREADS (torch threads; default: all cores, and for generate the sampling policy), SKIP_PAPER=1
+# skips the 64^3 training rows, SKIP_LOAD=1 the rows of generation beside a load (bench/load.sh).
+# Run it on an idle machine: timings are noisy under load (except where load is the point).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${BUILD_DIR:-$root/build}"
@@ -116,3 +117,6 @@ print("Paper rows: Table S2 (M3D-Shelf, 200 scenes, 1,617 objects, one RTX 4090)
 print("(batch 4 at 64^3, as our paper rows); SceneWeaver: Table S3 (shelf population only). CPU-default rows")
 print("use the configs' batches (VQ-VAE 8, LDM 16).")
 PY
+
+# Generation beside a load: alone and beside two busy processes, in this same run.
+[[ -n "${SKIP_LOAD:-}" ]] || { echo; bash "$root/bench/load.sh" 4 "$work/load"; }

@@ -5,6 +5,7 @@
 #include "cli/command.h"
 #include "voxscene/demo/demo.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/util/runtime.h"
 
 namespace voxscene::cli {
 
@@ -18,7 +19,8 @@ Action setupDemo(CLI::App& sub, const CommonOptions& common) {
   return [opt, &common] {
     prepareOutputFolder(opt->out, "--out");
     opt->seed = common.seed;
-    opt->threads = common.threads;
+    opt->threads = common.threads;  // the index and the renders
+    applyRuntimeSettings(samplingThreads(common.threads, 1).torch_threads);  // sampling: one scene at a time
     opt->device = common.device;
     const DemoResult r = runDemo(*opt);
     std::printf("\n%-12s %-40s %8s %8s  %s\n", "example", "scene", "placed", "seconds", "outputs");

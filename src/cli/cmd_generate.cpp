@@ -12,6 +12,7 @@
 #include "voxscene/io/atomic_file.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/upstream_anchors.h"
+#include "voxscene/util/runtime.h"
 
 namespace voxscene::cli {
 
@@ -44,7 +45,9 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--retrieve", o->job.retrieve_index, "Asset index (`voxscene assets index`): retrieve too");
   sub.add_option("--split-file", o->split_file, "splits.json of `voxscene synth`: generate only the scenes of --split");
   sub.add_option("--split", o->split, "Split of --split-file (train | val | test)");
-  sub.add_option("--jobs", o->job.jobs, "Scenes generated at once (one model copy each; split --threads between them)")
+  CLI::Option* jobs = sub.add_option("--jobs", o->job.jobs,
+                 "Scenes generated at once, one model copy each (default: one a core; with --threads unset each "
+                 "scene samples on one torch thread, which holds its speed beside other processes)")
       ->check(CLI::Range(1, 1024));
   sub.add_flag("--no-fit", [o](std::int64_t) { o->job.retrieve.fit_to_voxels = false; },
                "With --retrieve: stretch each model to its voxels' bounding box (the paper) instead of fitting it");
@@ -61,7 +64,7 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
                  "Settle: the largest shrink per axis, a share of the extent (default 0.05)")
       ->check(finiteIn(0, 0.5));
   sub.add_flag("--overwrite", o->job.overwrite, "Redo scenes that already have a result folder");
-  return [o, &common] {
+  return [o, &common, jobs] {
     std::vector<AnchorScene> scenes = readAnchorInput(o->input);
     if (!o->split_file.empty()) {
       const nlohmann::json sj = readJsonFile(o->split_file);
@@ -84,6 +87,10 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
     o->job.generate.order = parseAnchorOrder(o->order, "--order");
     o->job.generate.seed = common.seed;
     o->job.device = common.device;
+    const SamplingThreads st = samplingThreads(common.threads, jobs->count() ? o->job.jobs : 0);
+    applyRuntimeSettings(st.torch_threads);
+    o->job.jobs = st.jobs;
+    spdlog::debug("generate: {} scenes at once, {} torch threads each", st.jobs, st.torch_threads);
     const GenerateJobResult r = runGenerateJob(scenes, o->job);
     Json j = toJson(r);
     j["out"] = o->job.out.string();

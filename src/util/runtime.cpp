@@ -7,6 +7,7 @@
 #include <ATen/Parallel.h>
 #include <ATen/Context.h>
 
+#include <algorithm>
 #include <climits>
 #include <cstdlib>
 #include <sstream>
@@ -37,6 +38,14 @@ void applyRuntimeSettings(int threads) {
   int n = threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
   if (n < 1) n = 1;
   at::set_num_threads(n);
+}
+
+SamplingThreads samplingThreads(int threads, int jobs) {
+  SamplingThreads s;
+  s.torch_threads = threads > 0 ? threads : 1;
+  const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  s.jobs = jobs > 0 ? jobs : std::max(1, hw / s.torch_threads);
+  return s;
 }
 
 RuntimeReport runtimeReport() {
