@@ -93,6 +93,7 @@ include(GNUInstallDirs)
 install(TARGETS voxscene RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY configs DESTINATION ${CMAKE_INSTALL_DATADIR}/voxscene)
 install(DIRECTORY data/models data/examples DESTINATION ${CMAKE_INSTALL_DATADIR}/voxscene/data)
+install(DIRECTORY data/web DESTINATION ${CMAKE_INSTALL_DATADIR}/voxscene/data OPTIONAL)  # setup.sh: npm's three
 install(FILES docs/formats.md README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/voxscene/docs)
 
 option(VOXSCENE_BUILD_TESTS "Build the Catch2 suite" ON)

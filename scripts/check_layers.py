@@ -18,7 +18,7 @@ LAYERS = [
     ["retrieve", "model"],          # CAD retrieval, fit, settle; the VQ-VAE and the LDM
     ["eval", "train"],              # the paper's metrics; trainers and their evaluation
     ["generate"],                   # sequential generation and the generate job
-    ["demo"],                       # the demo job
+    ["demo", "report"],             # the demo job; the HTML report
     ["cli"],                        # the voxscene binary
 ]
 RANK = {m: i for i, layer in enumerate(LAYERS) for m in layer}

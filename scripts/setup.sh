@@ -15,6 +15,7 @@ PACKAGES=(
   libopenimageio-dev openimageio-tools libopencv-core-dev
   nlohmann-json3-dev catch2 libcli11-dev libspdlog-dev libzip-dev libssl-dev
   sweethome3d-furniture
+  nodejs npm chromium
   clang-14 libclang-rt-14-dev llvm-14
 )
 
@@ -49,3 +50,19 @@ else
   ninja -C build -j"${VOXSCENE_JOBS:-2}"
 fi
 echo "setup: built build/voxscene"
+
+# The viewer of `voxscene report`: npm's three 0.147 (the last release with classic
+# scripts, which load from file:// pages) into data/web/three.
+web=data/web/three
+if [[ ! -f $web/OrbitControls.js ]]; then
+  tmp=$(mktemp -d)
+  if (cd "$tmp" && npm install --silent --no-audit --no-fund three@0.147.0 >npm.log 2>&1); then
+    mkdir -p "$web"
+    cp "$tmp/node_modules/three/build/three.min.js" "$tmp/node_modules/three/examples/js/loaders/GLTFLoader.js" \
+       "$tmp/node_modules/three/examples/js/controls/OrbitControls.js" "$tmp/node_modules/three/LICENSE" "$web/"
+    echo "setup: three.js 0.147.0 in $web (for voxscene report)"
+  else
+    echo "setup: warning: npm install three failed ($tmp/npm.log): voxscene report will not run"
+  fi
+  rm -rf "$tmp"
+fi

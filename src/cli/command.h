@@ -72,6 +72,7 @@ Action setupEvalLdm(CLI::App& sub, const CommonOptions& common);
 Action setupGenerate(CLI::App& sub, const CommonOptions& common);
 Action setupExportModel(CLI::App& sub, const CommonOptions& common);
 Action setupDemo(CLI::App& sub, const CommonOptions& common);
+Action setupReport(CLI::App& sub, const CommonOptions& common);
 Action setupSolveBoxes(CLI::App& sub, const CommonOptions& common);
 
 }  // namespace voxscene::cli

@@ -63,6 +63,8 @@ const std::vector<Command>& commandTable() {
       {"export-model", "Pack a trained LDM and its VQ-VAE into a compact model package (data/models/)",
        setupExportModel},
       {"demo", "Generate, retrieve and render the shipped example anchors with the shipped models", setupDemo},
+      {"report", "A static HTML page over result folders: metrics table, renders, a 3D viewer of each scene.glb",
+       setupReport},
       {"eval-ldm", "Evaluate an LDM run at exact or noisy anchors (GT IoU, empty rate, context overlap)", setupEvalLdm},
   };
   return table;
