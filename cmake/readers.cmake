@@ -18,7 +18,7 @@ set(VOXSCENE_READER_SOURCES
   io/npy.cpp io/zip_archive.cpp io/class_table.cpp io/json_io.cpp io/atomic_file.cpp
   io/obj_io.cpp io/result_folder.cpp io/future_db.cpp io/front_reader.cpp io/safe_name.cpp
   geometry/box.cpp geometry/mesh.cpp geometry/polygon.cpp
-  util/error.cpp io/config.cpp util/progress.cpp util/embree_device.cpp util/limits.cpp util/checksum.cpp util/random.cpp util/data_dir.cpp
+  util/error.cpp io/config.cpp util/progress.cpp util/embree_device.cpp util/limits.cpp util/checksum.cpp util/random.cpp util/data_dir.cpp util/cores.cpp
   retrieve/asset_index.cpp retrieve/unit_shape.cpp
   voxel/voxelizer.cpp voxel/room_voxelizer.cpp voxel/distance_transform.cpp voxel/instance_grid.cpp scene/room_scene.cpp)
 list(TRANSFORM VOXSCENE_READER_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/src/)

@@ -15,9 +15,13 @@ PACKAGES=(
   libopenimageio-dev openimageio-tools libopencv-core-dev
   nlohmann-json3-dev catch2 libcli11-dev libspdlog-dev libzip-dev libssl-dev
   sweethome3d-furniture
-  nodejs npm chromium
+  chromium
   clang-14 libclang-rt-14-dev llvm-14
 )
+
+# npm (for the report's three.js) only where there is none: a node from elsewhere
+# (NodeSource) brings its own npm and conflicts with Debian's.
+command -v npm >/dev/null || PACKAGES+=(npm)
 
 missing=()
 for p in "${PACKAGES[@]}"; do

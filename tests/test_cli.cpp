@@ -207,3 +207,43 @@ TEST_CASE("the installed binary runs the demo from any folder on its own files",
   CHECK(glb);
   CHECK_THAT(demo.output, !Catch::Contains(std::string(VOXSCENE_SOURCE_DIR) + "/data"));
 }
+
+// scripts/slurm/*.sbatch through scripts/run_shards_local.sh (the stand-in without Slurm):
+// three scenes over two shards into one folder, then one merged evaluate.
+TEST_CASE("the Slurm batch run as local processes: sharded generate and retrieve, one merged evaluate", "[cli]") {
+  ScratchDir tmp("cli_shards");
+  const std::string src = VOXSCENE_SOURCE_DIR;
+  Json a = readJsonFile(src + "/data/examples/bedroom.json");
+  const Json scene = a["scenes"][0];
+  a["scenes"] = Json::array();
+  for (int k = 0; k < 3; ++k) {
+    Json s = scene;
+    s["scene_id"] = "room-" + std::to_string(k);
+    a["scenes"].push_back(s);
+  }
+  std::ofstream(tmp.path / "anchors.json") << a.dump();
+  const std::string index = (tmp.path / "cad.vsidx").string();
+  REQUIRE(runVoxscene("--quiet assets index --future " + kData + "/front_tiny/future --config " + kConfigs +
+                      "/room_cpu.json --out " + index)
+              .code == 0);
+  const fs::path out = tmp.path / "out";
+  const std::string env = "N=2 ANCHORS=" + (tmp.path / "anchors.json").string() + " OUT=" + out.string() +
+                          " INDEX=" + index + " GENERATE_FLAGS='--steps 4' VOXSCENE=" + VOXSCENE_BINARY + " ";
+  std::string output;
+  FILE* p = popen((env + "bash " + src + "/scripts/run_shards_local.sh 2>&1").c_str(), "r");
+  REQUIRE(p);
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) output.append(buf, n);
+  const int status = pclose(p);
+  INFO(output);
+  REQUIRE(WIFEXITED(status));
+  REQUIRE(WEXITSTATUS(status) == 0);
+  const Json merged = Json::parse(output.substr(output.rfind("{\"shards\"")));
+  CHECK(merged.at("shards") == 2);
+  CHECK(merged.at("generate").at("generated") == 3);
+  CHECK(merged.at("generate").at("scenes") == 3);  // 2 + 1: the shards split the scenes
+  for (int k = 0; k < 3; ++k) CHECK(fs::is_regular_file(out / ("room-" + std::to_string(k)) / "objects.json"));
+  const Json metrics = readJsonFile(out / "metrics.json");
+  CHECK(metrics.at("summary").at("scenes_found") == 3);
+}

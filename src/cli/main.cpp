@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
     const bool plain = !a.empty() && a.find_first_of(" \t'\"$\\") == std::string::npos;
     common.command_line += (i ? " " : "") + (plain ? a : "'" + a + "'");
   }
-  app.add_option("--threads", common.threads, "Worker threads (default 0: one per hardware thread; generate and demo sample each scene on one)")
+  app.add_option("--threads", common.threads, "Worker threads (default 0: one per available core; generate and demo sample each scene on one)")
       ->check(CLI::Range(0, 1024));
   app.add_option("--seed", common.seed, "Random seed");
   app.add_option_function<std::string>(

@@ -19,6 +19,7 @@
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/safe_name.h"
 #include "voxscene/util/checksum.h"
+#include "voxscene/util/cores.h"
 #include "voxscene/util/progress.h"
 #include "voxscene/util/random.h"
 #include "voxscene/voxel/room_voxelizer.h"
@@ -113,7 +114,7 @@ AssetIndex AssetIndex::build(const FutureDatabase& db, const ProjectConfig& cfg,
   std::vector<char> ok(todo.size(), 0);
   Progress progress("assets index", todo.size());
   {
-    const int n = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int n = threadsOr(threads);
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n));
     tbb::parallel_for(std::size_t(0), todo.size(), [&](std::size_t i) {
       IndexedAsset& a = todo[i];

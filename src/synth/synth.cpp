@@ -22,6 +22,7 @@
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/obj_io.h"
 #include "voxscene/synth/noise.h"
+#include "voxscene/util/cores.h"
 #include "voxscene/util/progress.h"
 
 namespace voxscene {
@@ -277,7 +278,7 @@ std::vector<Plan> layoutScenes(const LayoutContext& ctx, const std::vector<std::
   Progress progress("synth " + opt.room_type, plans.size());
   {
     const int nthreads =
-        opt.threads > 0 ? opt.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+        threadsOr(opt.threads);
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(nthreads));
     tbb::parallel_for(std::size_t(0), plans.size(), [&](std::size_t i) {
       Plan& plan = plans[i];

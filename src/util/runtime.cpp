@@ -1,5 +1,7 @@
 #include "voxscene/util/runtime.h"
 
+#include "voxscene/util/cores.h"
+
 #include <dlfcn.h>
 #include <link.h>
 #include <malloc.h>
@@ -35,15 +37,14 @@ void applyRuntimeSettings(int threads) {
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
     g_malloc_tuned = true;
   }
-  int n = threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
-  if (n < 1) n = 1;
+  const int n = threadsOr(threads);
   at::set_num_threads(n);
 }
 
 SamplingThreads samplingThreads(int threads, int jobs) {
   SamplingThreads s;
   s.torch_threads = threads > 0 ? threads : 1;
-  const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int hw = availableCores();
   s.jobs = jobs > 0 ? jobs : std::max(1, hw / s.torch_threads);
   return s;
 }

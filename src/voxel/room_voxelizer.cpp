@@ -10,6 +10,7 @@
 #include <tbb/parallel_for.h>
 
 #include "voxscene/error.h"
+#include "voxscene/util/cores.h"
 #include "voxscene/util/limits.h"
 
 namespace voxscene {
@@ -119,7 +120,7 @@ RoomGrid voxelizeRoom(const RoomScene& scene, const VoxelConfig& cfg, const std:
   }
   std::vector<OccupancyGrid> occ(n);
   {
-    const int nthreads = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int nthreads = threadsOr(threads);
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(nthreads));
     tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) { occ[i] = voxelizeMesh(object_meshes[i], lattice, opt); });
   }

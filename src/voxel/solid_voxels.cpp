@@ -6,6 +6,7 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include "voxscene/util/cores.h"
 #include "voxscene/voxel/voxelizer.h"
 
 namespace voxscene {
@@ -15,7 +16,7 @@ std::vector<OccupancyGrid> solidVoxelSets(const std::vector<Mesh>& meshes, float
   VoxelizeOptions opt;  // surface band + hole filling, as the paper evaluates
   opt.parity = false;
   std::vector<OccupancyGrid> out(meshes.size());
-  const int n = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int n = threadsOr(threads);
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n));
   tbb::parallel_for(std::size_t(0), meshes.size(), [&](std::size_t i) { out[i] = voxelizeMesh(meshes[i], lattice, opt); });
   return out;

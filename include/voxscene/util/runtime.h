@@ -18,15 +18,16 @@ struct RuntimeReport {
   std::string toString() const;
 };
 
-// Applies the settings; `threads` <= 0 means one per hardware thread. Idempotent.
+// Applies the settings; `threads` <= 0 means one per available core (util/cores.h: the
+// process's CPU affinity, so a Slurm allocation, not the node). Idempotent.
 void applyRuntimeSettings(int threads = 0);
 
 // The threads policy of sequential sampling (generate, demo), measured by bench/load.sh:
 // batch-1 steps on small latents hardly feed two threads, and fork-join threads
 // collapse beside other processes (a bedroom: 8.5 s alone, 271 s beside two busy
 // processes at 2 threads; 11.2 s and 14.8 s at 1). So one torch thread a scene and
-// scenes in parallel: `threads` <= 0 gives 1; `jobs` <= 0 gives one a hardware thread
-// left over (hardware threads / torch threads, at least 1). Given values are kept.
+// scenes in parallel: `threads` <= 0 gives 1; `jobs` <= 0 gives one a core left over
+// (availableCores() / torch threads, at least 1). Given values are kept.
 struct SamplingThreads {
   int torch_threads = 1;
   int jobs = 1;
