@@ -491,3 +491,37 @@ TEST_CASE("upstream anchors: LayoutGPT's released living-room file needs the sca
   writeText(dir.path / "floors.json", Json{{"a", Json::array({Json::array({0, 0})})}}.dump());
   CHECK_THROWS_WITH(readFloors(dir.path / "floors.json"), Catch::Contains("floors.json") && Catch::Contains("a:"));
 }
+
+// PhyScene's saved results (scripts/eval/calc_ckl.py, evaluation.generate_result_json):
+// one JSON of [S, Nmax, .] lists, raw class scores with a last "empty" column, empty
+// slots kept (objectness >= 0), `scene_ids`; no room type and no floor in the file.
+TEST_CASE("upstream anchors: PhyScene's saved results JSON, empty slots dropped, ids from scene_ids", "[anchors]") {
+  const fs::path file = kUpstreamData / "physcene_release_bedroom.json";
+  CHECK_THROWS_WITH(readUpstreamAnchors(file, AnchorFormat::kPhyScene), Catch::Contains("names no room type"));
+  UpstreamOptions opt;
+  opt.room_type = "bedroom";
+  CHECK_THROWS_WITH(readUpstreamAnchors(file, AnchorFormat::kPhyScene, opt),
+                    Catch::Contains("Bedroom-1001") && Catch::Contains("floor is empty"));
+  opt.floor = square(2.f);
+  opt.floors["SecondBedroom-1002"] = square(1.5f);
+  const auto out = readUpstreamAnchors(file, AnchorFormat::kPhyScene, opt);
+  REQUIRE(out.size() == 2);
+  CHECK(out[0].scene_id == "Bedroom-1001");
+  CHECK(out[1].scene_id == "SecondBedroom-1002");
+  REQUIRE(out[0].objects.size() == 2);
+  CHECK(out[0].objects[0].category == "double_bed");
+  CHECK(out[0].objects[1].category == "nightstand");
+  CHECK(std::abs(out[0].objects[1].angle) == Approx(M_PI).epsilon(1e-5));
+  CHECK(out[0].objects[0].size.x == Approx(0.9f));
+  CHECK(signedArea(out[0].floor) == Approx(16.0));
+  REQUIRE(out[1].objects.size() == 1);
+  CHECK(out[1].objects[0].category == "wardrobe");
+  CHECK(signedArea(out[1].floor) == Approx(9.0));  // its own floor (floors)
+  // A scene_ids list of the wrong length names the key.
+  Json j = readJsonFile(file);
+  j["scene_ids"] = Json::array({"only-one"});
+  ScratchDir dir("physcene_release");
+  writeText(dir.path / "bad.json", j.dump());
+  CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / "bad.json", AnchorFormat::kPhyScene, opt),
+                    Catch::Contains("scene_ids") && Catch::Contains("expected 2 strings"));
+}

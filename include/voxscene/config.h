@@ -7,7 +7,8 @@
 #include <string>
 
 #include <glm/glm.hpp>
-#include <nlohmann/json.hpp>
+
+#include "voxscene/io/json_fwd.h"
 
 namespace voxscene {
 
@@ -198,9 +199,9 @@ struct ProjectConfig {
 // for unknown keys, wrong types and out-of-range values.
 ProjectConfig loadConfig(const std::filesystem::path& path);
 // Same, from JSON already parsed; `origin` names it in errors.
-ProjectConfig configFromJson(const nlohmann::json& j, const std::string& origin);
+ProjectConfig configFromJson(const Json& j, const std::string& origin);
 // The resolved config as JSON (every field, defaults included).
-nlohmann::json configToJson(const ProjectConfig& cfg);
+Json configToJson(const ProjectConfig& cfg);
 // Writes the resolved config into `dir`/config.json atomically.
 void saveResolvedConfig(const ProjectConfig& cfg, const std::filesystem::path& dir);
 

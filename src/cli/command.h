@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "voxscene/config.h"
+#include "voxscene/io/json_io.h"  // every command prints JSON
 #include "voxscene/util/device.h"
 
 namespace voxscene::cli {

@@ -41,7 +41,8 @@ AnchorScene arrayScene(Context& ctx, const Fields& f, const std::string& scene_i
   s.scene_id = scene_id;
   s.room_type = resolveRoomType(f, *ctx.opt, where);
   s.height = static_cast<float>(numberField(f, "height", where).value_or(ctx.opt->height));
-  s.floor = floorField(f, where).value_or(ctx.opt->floor);
+  const auto user = ctx.opt->floors.find(scene_id);
+  s.floor = floorField(f, where).value_or(user != ctx.opt->floors.end() ? user->second : ctx.opt->floor);
   if (!s.floor.empty()) s.floor = normalisePolygon(s.floor);
   const ClassTable& table = ctx.table(s.room_type);
   const auto& classes = table.classes();
@@ -88,14 +89,17 @@ AnchorScene arrayScene(Context& ctx, const Fields& f, const std::string& scene_i
       cls = classes[static_cast<std::size_t>(k)];
     } else {
       const std::size_t c = cl.shape[1];
-      std::size_t arg = 0;
+      // One-hot rows (ATISS) or raw network scores (PhyScene's saved JSON): the argmax.
+      std::size_t arg = 0, low = 0;
       for (std::size_t k = 0; k < c; ++k) {
         const double x = cl.num[i * c + k];
         if (!std::isfinite(x))
           throw FormatError(where + ": class_labels" + slot + "[" + std::to_string(k) + "] is not finite");
         if (x > cl.num[i * c + arg]) arg = k;
+        if (x < cl.num[i * c + low]) low = k;
       }
-      if (!(cl.num[i * c + arg] > 0)) throw FormatError(where + ": class_labels" + slot + ": no class set (all zero)");
+      if (!(cl.num[i * c + arg] > cl.num[i * c + low]))
+        throw FormatError(where + ": class_labels" + slot + ": no class set (all columns equal)");
       if (arg >= classes.size()) {
         spdlog::warn(
             "{}: class_labels{}: argmax at column {}, past the {} classes of {} (a 'start'/'end' column); "
@@ -175,8 +179,19 @@ std::vector<AnchorScene> arrayScenes(Context& ctx, const Fields& f, std::size_t 
   const auto parts = splitBatch(f, ctx.origin + ": scene '" + base + "'");
   std::vector<AnchorScene> out;
   const bool batch = f.count("translations") && f.at("translations").rank() == 3;
+  // A batch's own ids (PhyScene's `scene_ids`: one 3D-FRONT room id a batch entry); the
+  // same room sampled twice gets "_<b>" after its id.
+  std::vector<std::string> ids;
+  if (auto it = f.find("scene_ids"); batch && it != f.end()) {
+    if (!it->second.is_text || it->second.count() != parts.size())
+      throw FormatError(where + ": scene_ids: expected " + std::to_string(parts.size()) +
+                        " strings (one a batch entry), got shape " + it->second.shapeString());
+    ids = it->second.text;
+    for (std::size_t b = 0; b < ids.size(); ++b)
+      if (std::count(ids.begin(), ids.end(), ids[b]) > 1) ids[b] += "_" + std::to_string(b);
+  }
   for (std::size_t b = 0; b < parts.size(); ++b)
-    out.push_back(arrayScene(ctx, parts[b], batch ? base + "_" + std::to_string(b) : base));
+    out.push_back(arrayScene(ctx, parts[b], !ids.empty() ? ids[b] : batch ? base + "_" + std::to_string(b) : base));
   return out;
 }
 

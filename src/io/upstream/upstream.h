@@ -27,7 +27,7 @@ using Fields = std::map<std::string, NdArray>;  // one scene's arrays, by key
 inline const std::vector<std::string> kSceneKeys = {"class_labels",     "class_names",  "translations", "sizes",
                                              "angles",           "objectness",   "scene_id",     "room_type",
                                              "scene_type",       "height",       "floor",        "floor_plan_vertices",
-                                             "floor_plan_faces", "px_per_metre", "room_size"};
+                                             "floor_plan_faces", "px_per_metre", "room_size",    "scene_ids"};
 // Per-slot keys: split along with `translations` when a scene is a batch.
 inline const std::set<std::string> kSlotKeys = {"class_labels", "class_names", "translations",
                                          "sizes",        "angles",      "objectness"};
