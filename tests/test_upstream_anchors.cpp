@@ -525,3 +525,48 @@ TEST_CASE("upstream anchors: PhyScene's saved results JSON, empty slots dropped,
   CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / "bad.json", AnchorFormat::kPhyScene, opt),
                     Catch::Contains("scene_ids") && Catch::Contains("expected 2 strings"));
 }
+
+// ATISS and DiffuScene save no box file; their generate scripts hold the boxes as
+// `bbox_params_t` ([1, N(+2), C+7]) before rendering, which users np.save.
+TEST_CASE("upstream anchors: ATISS / DiffuScene bbox_params_t saved as .npy", "[anchors]") {
+  ScratchDir dir("bbox_params");
+  auto rows = [](std::size_t c, const std::vector<std::pair<int, std::vector<float>>>& slots) {
+    std::vector<float> v;
+    for (const auto& [cls, box] : slots) {
+      for (std::size_t k = 0; k < c; ++k) v.push_back(static_cast<int>(k) == cls ? 1.f : 0.f);
+      v.insert(v.end(), box.begin(), box.end());
+    }
+    return v;
+  };
+  const int bed = bedroomIndex("double_bed"), stand = bedroomIndex("nightstand");
+  // ATISS: 21 classes + start + end; rows start, bed, nightstand, end.
+  const std::vector<float> atiss = rows(23, {{21, {0, 0, 0, 0.1f, 0.1f, 0.1f, 0}},
+                                             {bed, {0.5f, 0.3f, -0.2f, 0.9f, 0.3f, 1.0f, 1.5707964f}},
+                                             {stand, {1.5f, 0.25f, 1.2f, 0.2f, 0.25f, 0.2f, 0}},
+                                             {22, {0, 0, 0, 0.1f, 0.1f, 0.1f, 0}}});
+  std::ofstream(dir.path / "atiss.npy", std::ios::binary) << npy("<f4", {1, 4, 30}, atiss);
+  UpstreamOptions opt;
+  opt.room_type = "bedroom";
+  opt.floor = square(2.f);
+  const auto a = readUpstreamAnchors(dir.path / "atiss.npy", AnchorFormat::kAtiss, opt);
+  REQUIRE(a.size() == 1);
+  CHECK(a[0].scene_id == "atiss");
+  REQUIRE(a[0].objects.size() == 2);
+  CHECK(a[0].objects[0].category == "double_bed");
+  CHECK(a[0].objects[0].angle == Approx(M_PI / 2));
+  CHECK(a[0].objects[1].position.z == Approx(1.2f));
+  // DiffuScene: raw scores over the 21 classes, two scenes.
+  std::vector<float> diffu = rows(21, {{bed, {0, 0.3f, 0, 0.9f, 0.3f, 1.f, 0}}, {stand, {1, 0.25f, 1, 0.2f, 0.25f, 0.2f, 0}}});
+  diffu.insert(diffu.end(), diffu.begin(), diffu.end());
+  std::ofstream(dir.path / "diffu.npy", std::ios::binary) << npy("<f4", {2, 2, 28}, diffu);
+  const auto d = readUpstreamAnchors(dir.path / "diffu.npy", AnchorFormat::kAtiss, opt);
+  REQUIRE(d.size() == 2);
+  CHECK(d[1].scene_id == "diffu_1");
+  CHECK(d[1].objects.size() == 2);
+  // Another shape, or another format, names what it expects.
+  std::ofstream(dir.path / "flat.npy", std::ios::binary) << npy("<f4", {4}, std::vector<float>{1, 2, 3, 4});
+  CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / "flat.npy", AnchorFormat::kAtiss, opt),
+                    Catch::Contains("bbox_params_t") && Catch::Contains("[4]"));
+  CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / "atiss.npy", AnchorFormat::kPhyScene, opt),
+                    Catch::Contains("anchor format atiss"));
+}

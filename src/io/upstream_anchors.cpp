@@ -4,6 +4,7 @@
 
 #include "io/upstream/upstream.h"
 #include "voxscene/error.h"
+#include "voxscene/io/atomic_file.h"
 #include "voxscene/io/json_io.h"
 
 namespace voxscene {
@@ -73,7 +74,12 @@ std::vector<AnchorScene> readUpstreamAnchors(const fs::path& file, AnchorFormat 
     for (auto& s : v) out.push_back(std::move(s));
   };
 
-  if (asciiLower(file.extension().string()) == ".npz") {
+  const std::string ext = asciiLower(file.extension().string());
+  if (ext == ".npy") {
+    if (fmt != AnchorFormat::kAtiss)
+      throw FormatError(ctx.origin + ": a .npy is read as ATISS / DiffuScene bbox_params_t (anchor format atiss)");
+    append(upstream::boxParamScenes(ctx, parseNpy(readFileBytes(file), ctx.origin), stem));
+  } else if (ext == ".npz") {
     if (fmt == AnchorFormat::kLayoutGpt) throw FormatError(ctx.origin + ": LayoutGPT object lists are JSON, not .npz");
     append(upstream::arrayScenes(ctx, upstream::readNpz(file), 0, stem));
   } else {

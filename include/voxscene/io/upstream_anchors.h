@@ -12,7 +12,9 @@
 //      sizes        [N,3] half extents, metres,
 //      angles       [N,1] or [N] yaw, radians, or [N,2] (cos, sin),
 //    from a `.npz` (zip of `.npy`; descr <f4 <f8 <f2 <i1..<i8 <u1..<u8 |b1, and <U for
-//    strings; C order only) or a JSON file with the same keys.
+//    strings; C order only) or a JSON file with the same keys; or one `.npy` of the
+//    generate scripts' `bbox_params_t` [B, N, C+7] / [N, C+7] (class scores, translation,
+//    half size, angle a row).
 //  - kPhyScene: as kAtiss, plus `objectness` [N] or [N,1]: a slot is an object where
 //    objectness < 0; the other slots are skipped unread.
 //  - kM3dLayout: as kAtiss with `class_names` [N] strings in place of class_labels.

@@ -195,4 +195,31 @@ std::vector<AnchorScene> arrayScenes(Context& ctx, const Fields& f, std::size_t 
   return out;
 }
 
+std::vector<AnchorScene> boxParamScenes(Context& ctx, const NdArray& a, const std::string& stem) {
+  const std::string where = ctx.origin;
+  checkFinite(a, where);
+  if ((a.rank() != 2 && a.rank() != 3) || a.shape.back() < 8)
+    throw FormatError(where + ": expected ATISS / DiffuScene bbox_params_t of shape [B, N, C+7] or [N, C+7] "
+                      "(class scores, translation 3, half size 3, angle 1), got " + a.shapeString());
+  const std::size_t d = a.shape.back(), c = d - 7;
+  const std::size_t batches = a.rank() == 3 ? a.shape[0] : 1, n = a.shape[a.rank() - 2];
+  std::vector<AnchorScene> out;
+  for (std::size_t b = 0; b < batches; ++b) {
+    Fields f;
+    auto column = [&](std::size_t from, std::size_t width) {
+      NdArray x;
+      x.shape = {n, width};
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t k = 0; k < width; ++k) x.num.push_back(a.num[(b * n + i) * d + from + k]);
+      return x;
+    };
+    f["class_labels"] = column(0, c);
+    f["translations"] = column(c, 3);
+    f["sizes"] = column(c + 3, 3);
+    f["angles"] = column(c + 6, 1);
+    out.push_back(arrayScene(ctx, f, batches == 1 ? stem : stem + "_" + std::to_string(b)));
+  }
+  return out;
+}
+
 }  // namespace voxscene::upstream

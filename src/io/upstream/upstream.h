@@ -79,6 +79,11 @@ std::optional<Polygon2> floorField(const Fields& f, const std::string& where);
 // The adapters. Array formats (ATISS / DiffuScene, PhyScene, M3DLayout): the scenes of
 // one Fields (several when its arrays are a batch); scene `k` of a file named `stem`.
 std::vector<AnchorScene> arrayScenes(Context& ctx, const Fields& f, std::size_t k, const std::string& stem);
+// ATISS / DiffuScene `bbox_params_t` as a user saves it from generate_scenes.py /
+// generate_diffusion.py (`np.save`): [B, N, C+7] or [N, C+7], per row the class scores
+// (ATISS: one-hot with start/end columns, whose rows are skipped), translation, half
+// size, angle; scene `<stem>` (or `<stem>_<b>` for B > 1).
+std::vector<AnchorScene> boxParamScenes(Context& ctx, const NdArray& bbox_params, const std::string& stem);
 // LayoutGPT: one scene object.
 AnchorScene layoutGptScene(Context& ctx, const Json& scene, std::size_t k, const std::string& stem);
 
