@@ -183,23 +183,12 @@ TEST_CASE("the installed binary runs the demo from any folder on its own files",
   const std::string run = "cd " + work.string() +
                           " && env -u VOXSCENE_DATA_DIR -u VOXSCENE_MODELS -u VOXSCENE_CONFIGS XDG_CACHE_HOME=" +
                           (tmp.path / "cache").string() + " " + (prefix / "bin" / "voxscene").string() + " ";
-  auto sh = [](const std::string& cmd) {
-    CliResult r;
-    FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-    REQUIRE(p);
-    char buf[4096];
-    std::size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-    const int status = pclose(p);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-  };
-  const CliResult doctor = sh(run + "doctor");
+  const CliResult doctor = runCommand(run + "doctor");
   INFO(doctor.output);
   REQUIRE(doctor.code == 0);
   CHECK_THAT(doctor.output, Catch::Contains("data: " + share.string()));
   CHECK_THAT(doctor.output, !Catch::Contains(std::string(VOXSCENE_SOURCE_DIR) + "/configs"));
-  const CliResult demo = sh(run + "--threads 1 demo --only bedroom --out demo");
+  const CliResult demo = runCommand(run + "--threads 1 demo --only bedroom --out demo");
   INFO(demo.output);
   REQUIRE(demo.code == 0);
   bool glb = false;
@@ -229,16 +218,10 @@ TEST_CASE("the Slurm batch run as local processes: sharded generate and retrieve
   const fs::path out = tmp.path / "out";
   const std::string env = "N=2 ANCHORS=" + (tmp.path / "anchors.json").string() + " OUT=" + out.string() +
                           " INDEX=" + index + " GENERATE_FLAGS='--steps 4' VOXSCENE=" + VOXSCENE_BINARY + " ";
-  std::string output;
-  FILE* p = popen((env + "bash " + src + "/scripts/run_shards_local.sh 2>&1").c_str(), "r");
-  REQUIRE(p);
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) output.append(buf, n);
-  const int status = pclose(p);
+  const CliResult r = runCommand(env + "bash " + src + "/scripts/run_shards_local.sh");
+  const std::string& output = r.output;
   INFO(output);
-  REQUIRE(WIFEXITED(status));
-  REQUIRE(WEXITSTATUS(status) == 0);
+  REQUIRE(r.code == 0);
   const Json merged = Json::parse(output.substr(output.rfind("{\"shards\"")));
   CHECK(merged.at("shards") == 2);
   CHECK(merged.at("generate").at("generated") == 3);

@@ -13,8 +13,9 @@ struct CliResult {
   std::string output;   // stdout and stderr together
 };
 
-inline CliResult runVoxscene(const std::string& args) {
-  const std::string cmd = std::string(VOXSCENE_BINARY) + " " + args + " 2>&1";
+// Runs a shell command line, stdout and stderr together.
+inline CliResult runCommand(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   CliResult r;
   FILE* p = popen(cmd.c_str(), "r");
   REQUIRE(p);
@@ -25,3 +26,5 @@ inline CliResult runVoxscene(const std::string& args) {
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
+
+inline CliResult runVoxscene(const std::string& args) { return runCommand(std::string(VOXSCENE_BINARY) + " " + args); }

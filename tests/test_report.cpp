@@ -9,8 +9,7 @@
 #include <regex>
 #include <sstream>
 
-#include <sys/wait.h>
-
+#include "test_cli_run.h"
 #include "test_meshes.h"
 #include "test_scratch.h"
 #include "voxscene/io/obj_io.h"
@@ -64,17 +63,6 @@ std::string readText(const fs::path& p) {
   return ss.str();
 }
 
-std::string run(const std::string& cmd) {
-  std::string out;
-  FILE* p = popen((cmd + " 2>/dev/null").c_str(), "r");
-  REQUIRE(p);
-  char buf[4096];
-  std::size_t k;
-  while ((k = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, k);
-  pclose(p);
-  return out;
-}
-
 }  // namespace
 
 TEST_CASE("report: every scene in the table, its renders, and a viewer that draws it in Chromium", "[report]") {
@@ -113,7 +101,7 @@ TEST_CASE("report: every scene in the table, its renders, and a viewer that draw
                               " && timeout 120 chromium --headless --no-sandbox --disable-gpu --enable-unsafe-swiftshader "
                               "--use-angle=swiftshader --virtual-time-budget=10000 --window-size=1000,1400 ";
   const std::string url = "file://" + (opt.out / "index.html").string();
-  const std::string dom = run(browser + "--dump-dom " + url);
+  const std::string dom = runCommand(browser + "--dump-dom " + url + " 2>/dev/null").output;
   INFO(dom.substr(0, 2000));
   std::smatch m;
   REQUIRE(std::regex_search(dom, m, std::regex("data-viewer-pixels=\"([0-9]+)\"")));
@@ -121,6 +109,6 @@ TEST_CASE("report: every scene in the table, its renders, and a viewer that draw
   CHECK(std::stoi(m[1]) > 5000);
   CHECK_THAT(dom, !Catch::Contains("data-viewer-error"));
   CHECK_THAT(dom, Catch::Contains("data-scene=\"0\"") && Catch::Contains("data-scene=\"1\""));
-  (void)run(browser + "--screenshot=" + (tmp.path / "report.png").string() + " " + url);
+  (void)runCommand(browser + "--screenshot=" + (tmp.path / "report.png").string() + " " + url);
   CHECK(fs::file_size(tmp.path / "report.png") > 10000);
 }

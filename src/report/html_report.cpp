@@ -11,12 +11,11 @@
 
 #include "voxscene/error.h"
 #include "voxscene/eval/evaluate.h"
-#include "voxscene/io/anchors.h"
 #include "voxscene/io/atomic_file.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/result_folder.h"
 #include "voxscene/render/image.h"
-#include "voxscene/render/render_input.h"
+#include "voxscene/render/render_scene.h"
 #include "voxscene/render/renderer.h"
 #include "voxscene/util/data_dir.h"
 
@@ -86,20 +85,16 @@ std::string readBytes(const fs::path& p) {
   return ss.str();
 }
 
-// The anchors of a result (the planner's boxes, as `generate` got them) as a scene to render.
-AnchorScene anchorsOf(const ResultScene& r) {
-  AnchorScene a;
-  a.scene_id = r.scene_id;
-  a.room_type = r.room_type;
-  a.floor = r.floor;
-  a.height = r.height;
-  for (const auto& st : r.structure) a.structure.push_back(AnchorStructure{st.box.category, st.mesh, st.box});
-  for (const auto& o : r.objects) {
-    Box b = o.anchor;
-    b.category = o.category;
-    a.objects.push_back(b);
-  }
-  return a;
+// The anchors of a result (the planner's boxes, as `generate` got them), drawn as boxes.
+RenderScene anchorScene(const ResultScene& r) {
+  RenderScene rs;
+  rs.scene_id = r.scene_id;
+  rs.room_type = r.room_type;
+  rs.floor = r.floor;
+  rs.height = r.height;
+  for (const auto& st : r.structure) rs.addBox(st.box, st.box.category);
+  for (const auto& o : r.objects) rs.addBox(o.anchor, o.category);
+  return rs;
 }
 
 struct SceneRow {
@@ -220,11 +215,7 @@ ReportResult writeHtmlReport(const ReportOptions& opt) {
       }
       res.metrics_failed += !row.metrics;
       // Anchors and result from above, the result in perspective.
-      const fs::path anchors = dir / "scenes" / (key + "_anchors.json");
-      writeAnchors(anchors, {anchorsOf(rs)});
-      const auto anchor_scenes = loadRenderScenes(anchors, RenderInputOptions{});
-      fs::remove(anchors);
-      writePng(dir / "scenes" / (key + "_anchors.png"), renderTop(anchor_scenes.front(), ro));
+      writePng(dir / "scenes" / (key + "_anchors.png"), renderTop(anchorScene(rs), ro));
       const RenderScene result = renderSceneFromResult(folder);
       writePng(dir / "scenes" / (key + "_result.png"), renderTop(result, ro));
       writePng(dir / "scenes" / (key + "_persp.png"), renderPersp(result, ro));
