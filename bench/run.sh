@@ -25,7 +25,7 @@ vs="$build/voxscene"
 cad="$root/data/cad"
 [[ -x "$vs" ]] || { echo "bench/run.sh: $vs missing: run scripts/setup.sh" >&2; exit 1; }
 [[ -f "$cad/model_info.json" ]] || "$vs" --quiet assets import-sh3d --out "$cad" >&2
-ninja -C "$build" voxscene_bench_voxelize voxscene_bench_blocks >&2
+ninja -C "$build" voxscene_bench_voxelize voxscene_bench_blocks voxscene_bench_models >&2
 rm -rf "$work" && mkdir -p "$work"
 tm() { /usr/bin/time -f "%M %e" -o "$1" "${@:2}"; }  # peak RSS KiB, wall seconds
 
@@ -59,6 +59,10 @@ train_rows() {  # name config steps [batch]
 }
 train_rows cpu "$root/configs/shelf_cpu.json" 10
 [[ -n "${SKIP_PAPER:-}" ]] || train_rows paper "$root/configs/paper_shelf.json" 4 4  # the paper's batch
+# Sampling at the paper's 3D-FRONT resolution (3.75 cm, K = 64; untrained weights: speed
+# only), one thread: the threads policy runs one scene a core, so two cores do twice that.
+[[ -n "${SKIP_PAPER:-}" ]] || "$build/bench/voxscene_bench_models" --config "$root/configs/paper_3dfront.json" \
+  --threads 1 --reps 1 --classes 21 --json > "$work/paper_sampling.txt"
 
 python3 - "$work" "$n" <<'PY'
 import json, os, re, sys
@@ -101,6 +105,12 @@ for room, rooms, paper in (("shelf", "shelves", True), ("bedroom", "bedrooms", F
     row(f"{rooms}: end to end s/object", f"{e2e * sc / obj:.2f}", "5.37" if paper else "", "107.58" if paper else "")
     row(f"{rooms}: generate peak RSS", f"{grss:.0f} MiB", "", "")
     row(f"{rooms}: placed / empty / rejected", f"{g['placed']}/{g['empty']}/{g['rejected']}", "", "")
+if os.path.exists(f"{w}/paper_sampling.txt"):
+    for line in open(f"{w}/paper_sampling.txt"):
+        if line.startswith("{") and json.loads(line)["what"].startswith("LDM DDIM") and "(batch 1)" in line:
+            t = json.loads(line)["rate"]
+            row("64^3 (paper_3dfront) DDIM s/object, 1 thread", f"{t:.2f}", "", "")
+            row("64^3 DDIM s/object, 2 cores (--jobs 2)", f"{t / 2:.2f}", "2.86", "")
 for name, label in (("cpu", "CPU defaults (32^3 blocks)"), ("paper", "paper settings (64^3 blocks)")):
     d = f"{w}/train_{name}"
     if not os.path.exists(f"{d}/ldm.time"):
