@@ -183,6 +183,10 @@ TEST_CASE("the installed binary runs the demo from any folder on its own files",
   const std::string run = "cd " + work.string() +
                           " && env -u VOXSCENE_DATA_DIR -u VOXSCENE_MODELS -u VOXSCENE_CONFIGS XDG_CACHE_HOME=" +
                           (tmp.path / "cache").string() + " " + (prefix / "bin" / "voxscene").string() + " ";
+  // Nothing it loads lives in the build folder (which a user deletes after installing).
+  const CliResult libs = runCommand("ldd " + (prefix / "bin" / "voxscene").string());
+  CHECK(libs.code == 0);
+  CHECK_THAT(libs.output, !Catch::Contains(std::string(VOXSCENE_BUILD_DIR)) && !Catch::Contains("not found"));
   const CliResult doctor = runCommand(run + "doctor");
   INFO(doctor.output);
   REQUIRE(doctor.code == 0);
