@@ -198,6 +198,7 @@ TEST_CASE("the installed binary runs the demo from any folder on its own files",
   bool glb = false;
   for (const auto& e : fs::recursive_directory_iterator(work / "demo")) glb = glb || e.path().filename() == "scene.glb";
   CHECK(glb);
+  CHECK(fs::is_regular_file(work / "demo" / "report" / "index.html"));  // with the installed three.js
   CHECK_THAT(demo.output, !Catch::Contains(std::string(VOXSCENE_SOURCE_DIR) + "/data"));
 }
 

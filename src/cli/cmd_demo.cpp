@@ -2,9 +2,13 @@
 #include <cstdio>
 #include <iostream>
 
+#include <spdlog/spdlog.h>
+
 #include "cli/command.h"
 #include "voxscene/demo/demo.h"
+#include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/report/html_report.h"
 #include "voxscene/util/runtime.h"
 
 namespace voxscene::cli {
@@ -32,6 +36,18 @@ Action setupDemo(CLI::App& sub, const CommonOptions& common) {
     std::printf("\n%zu scenes in %.1f s (set-up: CAD folder and asset index %.1f s). Open the scene.glb files in "
                 "any glTF viewer (e.g. Blender, https://gltf-viewer.donmccurdy.com).\n",
                 r.scenes.size(), r.seconds, r.setup_seconds);
+    // The page to look at it all: `voxscene report` over the demo's folders.
+    ReportOptions ro;
+    ro.results = opt->out;
+    ro.out = opt->out / "report";
+    ro.threads = common.threads;
+    try {
+      const ReportResult rep = writeHtmlReport(ro);
+      std::printf("Report: %s (open it in a browser: metrics, renders and a 3D viewer of each scene)\n",
+                  rep.index.string().c_str());
+    } catch (const Error& e) {
+      spdlog::warn("demo: no report ({})", e.what());
+    }
   };
 }
 
