@@ -18,6 +18,12 @@ double signedArea(const Polygon2& p) {
   return 0.5 * a;
 }
 
+PolygonBounds polygonBounds(const Polygon2& p) {
+  PolygonBounds b{p.at(0), p.at(0)};
+  for (const auto& q : p) b.lo = glm::min(b.lo, q), b.hi = glm::max(b.hi, q);
+  return b;
+}
+
 Polygon2 normalisePolygon(const Polygon2& in) {
   Polygon2 p = in;
   if (p.size() > 1 && p.front() == p.back()) p.pop_back();

@@ -109,12 +109,12 @@ void validateAnchorScene(const AnchorScene& s, const std::vector<std::string>* v
     if (!(std::abs(signedArea(s.floor)) >= 0.01))
       throw FormatError(where + ": floor has no area (" + std::to_string(s.floor.size()) +
                         " vertices on a line or a point)");
-    glm::vec2 lo(s.floor[0]), hi(s.floor[0]);
-    for (const auto& p : s.floor) lo = glm::min(lo, p), hi = glm::max(hi, p);
-    if (tooFar(hi.x - lo.x) || tooFar(hi.y - lo.y))
-      throw LimitError(where + ": floor spans " + shown(hi.x - lo.x) + " x " + shown(hi.y - lo.y) +
-                       " m, an implausible room" + limit_hint);
-    centre = 0.5f * (lo + hi);
+    const PolygonBounds fb = polygonBounds(s.floor);
+    const glm::vec2 span = fb.extent();
+    if (tooFar(span.x) || tooFar(span.y))
+      throw LimitError(where + ": floor spans " + shown(span.x) + " x " + shown(span.y) + " m, an implausible room" +
+                       limit_hint);
+    centre = 0.5f * (fb.lo + fb.hi);
   }
   auto checkPlausible = [&](const Box& b, const std::string& w) {
     for (int k = 0; k < 3; ++k) {

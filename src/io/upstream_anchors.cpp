@@ -50,15 +50,12 @@ std::map<std::string, Polygon2> readFloors(const fs::path& file) {
   if (!j.is_object()) throw FormatError(w + ": expected {\"<scene_id>\": [[x, z], ...], ...}");
   std::map<std::string, Polygon2> out;
   for (const auto& [id, pts] : j.items()) {
-    const NdArray a = upstream::arrayFromJson(pts, w + ": " + id);
-    upstream::checkFinite(a, w + ": " + id);
-    if (a.rank() != 2 || a.shape[1] != 2 || a.shape[0] < 3)
-      throw FormatError(w + ": " + id + ": expected [V,2] (x, z) vertices in metres, V >= 3, got shape " +
-                        a.shapeString());
-    Polygon2 poly;
-    for (std::size_t i = 0; i < a.shape[0]; ++i)
-      poly.emplace_back(static_cast<float>(a.num[2 * i]), static_cast<float>(a.num[2 * i + 1]));
-    out[id] = normalisePolygon(poly);
+    const std::string where = w + ": " + id;
+    // The scene's `floor` key, read as any file's: [V,2] (x, z), finite, normalised.
+    const Polygon2 poly = *upstream::floorField({{"floor", upstream::arrayFromJson(pts, where)}}, where);
+    if (poly.size() < 3)
+      throw FormatError(where + ": expected at least 3 (x, z) vertices in metres, got " + std::to_string(poly.size()));
+    out[id] = poly;
   }
   return out;
 }

@@ -77,14 +77,6 @@ std::string fixed(double v, int digits) {
   return buf;
 }
 
-std::string readBytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw IoError(p.string() + ": cannot read");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // The anchors of a result (the planner's boxes, as `generate` got them), drawn as boxes.
 RenderScene anchorScene(const ResultScene& r) {
   RenderScene rs;
@@ -222,7 +214,7 @@ ReportResult writeHtmlReport(const ReportOptions& opt) {
       if (fs::is_regular_file(folder / "scene.glb")) {
         std::ofstream(dir / "scenes" / (key + "_glb.js"))
             << "(window.VOXSCENE_GLB = window.VOXSCENE_GLB || {})[" << k << "] = \""
-            << base64(readBytes(folder / "scene.glb")) << "\";\n";
+            << base64(readFileBytes(folder / "scene.glb")) << "\";\n";
         row.glb = true;
         ++res.with_viewer;
       }

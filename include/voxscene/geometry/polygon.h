@@ -12,6 +12,12 @@ using Polygon2 = std::vector<glm::vec2>;  // [N] (x, z), no repeated closing ver
 
 // Signed area (positive when counter-clockwise in the x–z plane).
 double signedArea(const Polygon2& poly);
+// The axis-aligned bounds of the vertices; `poly` must not be empty.
+struct PolygonBounds {
+  glm::vec2 lo, hi;
+  glm::vec2 extent() const { return hi - lo; }
+};
+PolygonBounds polygonBounds(const Polygon2& poly);
 // Returns a copy oriented counter-clockwise, with a repeated closing vertex removed.
 Polygon2 normalisePolygon(const Polygon2& poly);
 // Even-odd point-in-polygon test; points on the boundary may go either way.

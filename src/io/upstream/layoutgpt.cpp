@@ -75,13 +75,6 @@ PromptRoom parsePrompt(const std::string& prompt, const std::string& where) {
   return r;
 }
 
-// x and z extent of a polygon.
-glm::vec2 extent(const Polygon2& p) {
-  glm::vec2 lo = p[0], hi = p[0];
-  for (const auto& q : p) lo = glm::min(lo, q), hi = glm::max(hi, q);
-  return hi - lo;
-}
-
 }  // namespace
 
 AnchorScene layoutGptScene(Context& ctx, const Json& sj, std::size_t k, const std::string& stem) {
@@ -148,7 +141,7 @@ AnchorScene layoutGptScene(Context& ctx, const Json& sj, std::size_t k, const st
     if (const auto fixed = ctx.vocabulary().fixedScale(s.room_type)) ppm = *fixed, scale_from = "the release's scale";
   }
   if (!(ppm > 0) && room_px && !known_floor.empty()) {
-    const glm::vec2 ext = extent(known_floor);
+    const glm::vec2 ext = polygonBounds(known_floor).extent();
     if (ext.x > 0) {
       ppm = room_px->x / ext.x;
       scale_from = "the floor";
@@ -179,8 +172,7 @@ AnchorScene layoutGptScene(Context& ctx, const Json& sj, std::size_t k, const st
     throw ConfigError(where +
                       ": LayoutGPT positions are measured from the floor's min corner, but the scene has "
                       "no floor: give the room (room_size, option or file) or a floor in the file");
-  glm::vec2 lo = s.floor[0];
-  for (const auto& p : s.floor) lo = glm::min(lo, p);
+  const glm::vec2 lo = polygonBounds(s.floor).lo;
 
   const ClassTable& table = ctx.table(s.room_type);
   const Json& list = requireKey(sj, "object_list", where);

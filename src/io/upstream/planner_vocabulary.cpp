@@ -20,9 +20,10 @@ const Json& objectKey(const Json& j, const char* key, const std::string& where) 
 
 PlannerVocabulary PlannerVocabulary::load(const std::string& planner) {
   PlannerVocabulary v;
-  v.file = configsDir() / "upstream" / (planner + ".json");
+  const fs::path file = configsDir() / "upstream" / (planner + ".json");
   std::error_code ec;
-  if (!fs::exists(v.file, ec)) return v;  // a planner without its own names
+  if (!fs::exists(file, ec)) return v;  // a planner without its own names
+  v.file = file;
   const std::string w = v.file.string();
   const Json j = readJsonFile(v.file);
   if (!j.is_object()) throw ConfigError(w + ": expected an object");
