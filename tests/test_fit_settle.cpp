@@ -155,6 +155,9 @@ TEST_CASE("settle: two overlapping cubes end apart, within the bound", "[settle]
   }
   CHECK(moves[0].cost_before > 0);
   CHECK(moves[0].cost_after + moves[1].cost_after == 0);
+  // Both give way (a step a round each), not one alone.
+  CHECK(moves[0].translation.x < 0.f);
+  CHECK(moves[1].translation.x > 0.f);
   const auto solids = solidVoxelSets(after, opt.pitch, 1);
   CHECK(intersectionCount(solids[0], solids[1]) == 0);
 }
@@ -224,22 +227,83 @@ TEST_CASE("fit: anchor first keeps a free anchor's box and fits a colliding one 
   CHECK(glm::length(moved.box.position - bad_anchor.position) <= 0.15f + 1e-4f);
 }
 
-TEST_CASE("settle: furniture standing flush is contact, not a collision, and stays", "[settle]") {
+TEST_CASE("settle: furniture standing flush gets a pitch of air, both giving way; contact_ok leaves it", "[settle]") {
   const Box a = box("nightstand", {0.f, 0.25f, 0.f}, {0.25f, 0.25f, 0.25f});
   const Box b = box("double_bed", {1.25f, 0.25f, 0.f}, {1.f, 0.25f, 1.f});  // touching a's +x side
   const std::vector<SettleObject> objs = {{boxMesh(a), a}, {boxMesh(b), b}};
   const auto solids = solidVoxelSets({objs[0].mesh, objs[1].mesh}, 0.02f, 1);
   REQUIRE(intersectionCount(solids[0], solids[1]) > 0);  // the evaluation's solids share their surface layers
+  // By default the shared voxels are a collision (the evaluation counts them): the two
+  // part by a step along x, and share nothing after.
   const auto moves = settleObjects(objs, {}, {}, SettleOptions{});
-  for (const auto& m : moves) {
+  CHECK(moves[0].cost_before > 0);
+  CHECK(moves[0].translation.x <= 0.f);
+  CHECK(moves[1].translation.x >= 0.f);
+  CHECK(moves[1].translation.x - moves[0].translation.x > 0.f);
+  std::vector<Mesh> after;
+  for (std::size_t i = 0; i < 2; ++i) {
+    CHECK(glm::length(moves[i].translation) <= 0.02f + 1e-5f);
+    Mesh m = objs[i].mesh;
+    m.transform(moves[i].matrix(objs[i].box));
+    after.push_back(m);
+  }
+  const auto parted = solidVoxelSets(after, 0.02f, 1);
+  CHECK(intersectionCount(parted[0], parted[1]) == 0);
+  // With contact_ok only cores collide: flush is left alone, 3 cm deep is settled.
+  SettleOptions contact;
+  contact.contact_ok = true;
+  for (const auto& m : settleObjects(objs, {}, {}, contact)) {
     CHECK(m.cost_before == 0);
     CHECK(m.translation == glm::vec3(0.f));
     CHECK(m.scale == glm::vec3(1.f));
   }
-  // 3 cm into the bed is a collision: settled.
   Box c = a;
   c.position.x += 0.03f;
-  const auto deep = settleObjects({{boxMesh(c), c}, {boxMesh(b), b}}, {}, {}, SettleOptions{});
+  const auto deep = settleObjects({{boxMesh(c), c}, {boxMesh(b), b}}, {}, {}, contact);
   CHECK(deep[0].cost_before + deep[1].cost_before > 0);
   CHECK(deep[0].cost_after + deep[1].cost_after == 0);
+}
+
+TEST_CASE("settle: a yaw a few degrees off a wall is squared with it instead of moving away", "[settle]") {
+  const Polygon2 floor = {{-2.f, -2.f}, {2.f, -2.f}, {2.f, 2.f}, {-2.f, 2.f}};
+  // A sofa 2 m long, its back 1 cm from the wall x = 2, turned 4 degrees: its corners
+  // reach ~6 cm through the wall.
+  Box sofa = box("sofa", {1.55f, 0.4f, 0.f}, {0.44f, 0.4f, 1.f});
+  sofa.angle = 4.f * static_cast<float>(M_PI / 180.0);
+  const auto moves = settleObjects({{boxMesh(sofa), sofa}}, floor, {}, SettleOptions{});
+  REQUIRE(moves.size() == 1);
+  CHECK(moves[0].cost_before > 0);
+  CHECK(moves[0].cost_after == 0);
+  CHECK(std::abs(moves[0].yaw + sofa.angle) < 1e-4f);  // square with the walls
+  CHECK(glm::length(moves[0].translation) <= 0.02f + 1e-5f);
+  // Without turns it has to move away from the wall by the corner's reach.
+  SettleOptions no_turn;
+  no_turn.max_turn_deg = 0.f;
+  const auto away = settleObjects({{boxMesh(sofa), sofa}}, floor, {}, no_turn);
+  CHECK(away[0].yaw == 0.f);
+  CHECK(away[0].translation.x < -0.03f);
+  // The turned placement keeps the object on the floor, inside it.
+  Mesh m = boxMesh(sofa);
+  m.transform(moves[0].matrix(sofa));
+  const FloorMetrics fm = floorMetrics(solidVoxelSets({m}, 0.02f, 1), Lattice{0.02f, glm::vec3(0.f)}, floor, 0.02f);
+  CHECK(fm.R_o == 0.0);
+  CHECK(m.bounds().lo.y == Approx(0.f).margin(1e-4));
+}
+
+TEST_CASE("settle: an object shifted off its anchor goes back where the others leave room", "[settle]") {
+  const Polygon2 floor = {{-2.f, -2.f}, {2.f, -2.f}, {2.f, 2.f}, {-2.f, 2.f}};
+  // Placed 6 cm off its anchor in +x; nothing stops it going back.
+  SettleObject o{boxMesh(box("cabinet", {0.06f, 0.3f, 0.f}, {0.3f, 0.3f, 0.3f})),
+                 box("cabinet", {0.06f, 0.3f, 0.f}, {0.3f, 0.3f, 0.3f}), glm::vec2(-0.06f, 0.f)};
+  const auto moves = settleObjects({o}, floor, {}, SettleOptions{});
+  CHECK(moves[0].translation.x == Approx(-0.06f).margin(1e-5));
+  CHECK(moves[0].translation.z == Approx(0.f).margin(1e-5));
+  // A wardrobe standing where the anchor is: it comes back only as far as it is free.
+  const Box w = box("wardrobe", {-0.6f, 0.5f, 0.f}, {0.3f, 0.5f, 0.3f});  // its +x face at -0.3
+  o = SettleObject{boxMesh(box("cabinet", {0.06f, 0.3f, 0.f}, {0.3f, 0.3f, 0.3f})),
+                   box("cabinet", {0.06f, 0.3f, 0.f}, {0.3f, 0.3f, 0.3f}), glm::vec2(-0.1f, 0.f)};
+  const auto blocked = settleObjects({o, {boxMesh(w), w}}, floor, {}, SettleOptions{});
+  CHECK(blocked[0].cost_after == 0);
+  CHECK(blocked[0].translation.x < 0.f);
+  CHECK(blocked[0].translation.x > -0.075f);
 }

@@ -169,6 +169,12 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
       o.mesh = rawMesh(a);
       o.mesh.transform(placed[n].matrix);
       o.box = fits[n] ? fits[n]->box : queries[n].box;
+      // A model shifted off its anchor was moved for the generated voxels of its
+      // neighbours (7.5 cm lattice); where their CAD solids leave room, it goes back.
+      if (fits[n] && fits[n]->placement == FitPlacement::kAnchorShifted) {
+        const Box anchor = boxFromJson(objs[which[n]]["anchor"], w + ".anchor");
+        o.preferred = glm::vec2(anchor.position.x - o.box.position.x, anchor.position.z - o.box.position.z);
+      }
       so.push_back(std::move(o));
       so_of.push_back(n);
     }
@@ -186,6 +192,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     sopt.pitch = opt.settle_pitch > 0 ? opt.settle_pitch : (shelf ? 0.012f : 0.02f);
     sopt.max_move = opt.settle_max_move > 0 ? opt.settle_max_move : requireKey(j, "voxel_size", w).get<float>();
     sopt.max_shrink = opt.settle_max_shrink;
+    sopt.contact_ok = opt.settle_contact_ok;
     const std::vector<SettleMove> moves = settleObjects(so, scene.floor, structure, sopt);
     for (std::size_t k = 0; k < moves.size(); ++k) {
       const std::size_t n = so_of[k];
@@ -230,6 +237,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
       const SettleMove& m = *settled[n];
       o["settle"] = {{"translation", {m.translation.x, m.translation.y, m.translation.z}},
                      {"scale", {m.scale.x, m.scale.y, m.scale.z}},
+                     {"yaw", m.yaw},
                      {"conflicts_before", m.cost_before},
                      {"conflicts_after", m.cost_after}};
     } else {

@@ -10,12 +10,13 @@
 namespace voxscene {
 
 glm::mat4 SettleMove::matrix(const Box& box) const {
-  // x' = c + t + R S (R^T (x - c) - o) + R o, with o the pivot in the box frame (the
-  // bottom centre: y shrinks about the bottom, x and z about the centre).
+  // x' = p + t + T R S R^T (x - p), with p the pivot (the bottom centre: y shrinks about
+  // the bottom, x and z about the centre) and T the turn about the vertical through it.
   const glm::mat3 r = yawMatrix(box.angle);
   const glm::vec3 o(0.f, -box.size.y, 0.f);
-  const glm::mat3 a =
-      r * glm::mat3(glm::vec3(scale.x, 0, 0), glm::vec3(0, scale.y, 0), glm::vec3(0, 0, scale.z)) * glm::transpose(r);
+  const glm::mat3 a = yawMatrix(yaw) * r *
+                      glm::mat3(glm::vec3(scale.x, 0, 0), glm::vec3(0, scale.y, 0), glm::vec3(0, 0, scale.z)) *
+                      glm::transpose(r);
   const glm::vec3 pivot = box.position + r * o;
   glm::mat4 m(a);
   m[3] = glm::vec4(pivot + translation - a * pivot, 1.f);
@@ -32,7 +33,10 @@ struct SolidVoxel {
 struct Move {
   glm::ivec2 step{0};  // translation in lattice steps (x, z)
   glm::vec3 scale{1.f};
+  float yaw = 0;                // turn, radians
+  glm::mat3 turn{1.f};          // yawMatrix(yaw)
   float size = 0;  // how big the move is: smaller moves win ties
+  bool still() const { return scale == glm::vec3(1.f) && yaw == 0.f; }
 };
 
 // Where the solid voxel `p` of an object lands under a move, as a lattice index.
@@ -41,13 +45,35 @@ struct Mapper {
   glm::mat3 r, rt;
   glm::vec3 pivot;  // room frame
   glm::ivec3 operator()(const glm::ivec3& p, const Move& m) const {
-    if (m.scale == glm::vec3(1.f)) return p + glm::ivec3(m.step.x, 0, m.step.y);
+    if (m.still()) return p + glm::ivec3(m.step.x, 0, m.step.y);
     const glm::vec3 w = (glm::vec3(p) + 0.5f) * pitch;
     const glm::vec3 l = rt * (w - pivot);
-    const glm::vec3 q = pivot + r * (l * m.scale) + glm::vec3(m.step.x * pitch, 0.f, m.step.y * pitch);
+    const glm::vec3 q = pivot + m.turn * (r * (l * m.scale)) + glm::vec3(m.step.x * pitch, 0.f, m.step.y * pitch);
     return glm::ivec3(glm::floor(q / pitch));
   }
 };
+
+// The turns that square a box of yaw `angle` with an edge of the floor (its x axis
+// parallel or perpendicular to the edge), within max_turn radians, nearest first.
+std::vector<float> squaringTurns(float angle, const Polygon2& floor, float max_turn) {
+  std::vector<float> turns;
+  if (max_turn <= 0) return turns;
+  const glm::vec3 axis = yawMatrix(angle) * glm::vec3(1.f, 0.f, 0.f);
+  const float phi = std::atan2(axis.z, axis.x);
+  const float quarter = static_cast<float>(M_PI / 2);
+  for (std::size_t k = 0; k < floor.size(); ++k) {
+    const glm::vec2 e = floor[(k + 1) % floor.size()] - floor[k];
+    if (glm::dot(e, e) < 1e-8f) continue;
+    float d = std::atan2(e.y, e.x) - phi;
+    d = d - quarter * std::round(d / quarter);  // the nearest square angle, within ±45°
+    if (std::abs(d) < 1e-4f || std::abs(d) > max_turn) continue;
+    const float yaw = -d;  // yawMatrix(a) takes +x to the direction of angle -a in (x, z)
+    if (std::none_of(turns.begin(), turns.end(), [&](float u) { return std::abs(u - yaw) < 1e-4f; }))
+      turns.push_back(yaw);
+  }
+  std::sort(turns.begin(), turns.end(), [](float a, float b) { return std::abs(a) < std::abs(b); });
+  return turns;
+}
 
 }  // namespace
 
@@ -60,6 +86,7 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
   const std::size_t n = objects.size();
   std::vector<SettleMove> out(n);
   if (n == 0) return out;
+  std::vector<Move> current(n);
 
   // Each object's solid voxels; `core`: all six neighbours solid too (with contact_ok,
   // only cores collide with each other: two surface layers sharing voxels is contact).
@@ -109,7 +136,6 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
   };
 
   std::vector<Mapper> mappers(n);
-  std::vector<Move> current(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Box& b = objects[i].box;
     mappers[i].pitch = pitch;
@@ -134,28 +160,47 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
     return cost;
   };
 
-  // The moves, smallest first.
-  std::vector<Move> moves;
+  // The candidate moves (translations within max_move × shrinks), each object's own list
+  // ordered smallest first, where a move's size is its distance from the place the object
+  // would rather be (its `preferred` offset: the anchor, for a model the fit moved off it)
+  // plus its shrink: equal costs go to the smaller move.
+  std::vector<Move> candidates;
   {
     const int r = static_cast<int>(std::floor(opt.max_move / pitch + 1e-4f));
     const float shrinks[3] = {1.f, 1.f - 0.5f * opt.max_shrink, 1.f - opt.max_shrink};
     const int ns = opt.max_shrink > 0 ? 3 : 1;
     for (int a = -r; a <= r; ++a)
       for (int b = -r; b <= r; ++b) {
-        const float len = pitch * std::sqrt(static_cast<float>(a * a + b * b));
-        if (len > opt.max_move + 1e-5f) continue;
+        if (pitch * std::sqrt(static_cast<float>(a * a + b * b)) > opt.max_move + 1e-5f) continue;
         for (int sx = 0; sx < ns; ++sx)
           for (int sy = 0; sy < ns; ++sy)
             for (int sz = 0; sz < ns; ++sz) {
               Move m;
               m.step = {a, b};
               m.scale = {shrinks[sx], shrinks[sy], shrinks[sz]};
-              const float shrink = (3.f - m.scale.x - m.scale.y - m.scale.z) / std::max(1e-6f, opt.max_shrink);
-              m.size = (opt.max_move > 0 ? len / opt.max_move : 0.f) + shrink;
-              moves.push_back(m);
+              candidates.push_back(m);
             }
       }
-    std::stable_sort(moves.begin(), moves.end(), [](const Move& x, const Move& y) { return x.size < y.size; });
+  }
+  const float max_turn = opt.max_turn_deg * static_cast<float>(M_PI / 180.0);
+  auto sizeOf = [&](std::size_t i, const Move& m) {
+    const glm::vec2 t = glm::vec2(m.step) * pitch - objects[i].preferred;
+    const float shrink = (3.f - m.scale.x - m.scale.y - m.scale.z) / std::max(1e-6f, opt.max_shrink);
+    const float turn = max_turn > 0 ? std::abs(m.yaw) / max_turn : 0.f;
+    return (opt.max_move > 0 ? glm::length(t) / opt.max_move : 0.f) + shrink + turn;
+  };
+  std::vector<std::vector<Move>> moves(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    moves[i] = candidates;
+    for (float yaw : squaringTurns(objects[i].box.angle, floor, max_turn))
+      for (Move m : candidates) {
+        m.yaw = yaw;
+        m.turn = yawMatrix(yaw);
+        moves[i].push_back(m);
+      }
+    for (Move& m : moves[i]) m.size = sizeOf(i, m);
+    std::stable_sort(moves[i].begin(), moves[i].end(), [](const Move& x, const Move& y) { return x.size < y.size; });
+    current[i].size = sizeOf(i, current[i]);
   }
 
   // Danger zones: other solids' bounds, the structure's and the walls, grown by what a
@@ -205,7 +250,8 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
     std::vector<std::size_t> cost(n), order;
     for (std::size_t i = 0; i < n; ++i) {
       cost[i] = fullCost(i);
-      if (cost[i] > 0) order.push_back(i);
+      // Those that collide, and those that could come closer to where they would rather be.
+      if (cost[i] > 0 || current[i].size > moves[i].front().size + 1e-6f) order.push_back(i);
     }
     if (order.empty()) break;
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
@@ -214,8 +260,10 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
       place(i, -1);
       std::size_t best_cost = costOf(i, risky[i], current[i], static_cast<std::size_t>(-1));
       Move best = current[i];
-      for (const Move& m : moves) {
+      for (const Move& m : moves[i]) {
         if (best_cost == 0 && m.size >= best.size) break;
+        // One lattice step a round: two objects that meet both give way, half each.
+        if (std::abs(m.step.x - current[i].step.x) > 1 || std::abs(m.step.y - current[i].step.y) > 1) continue;
         const std::size_t c = costOf(i, risky[i], m, best_cost + 1);
         if (c < best_cost || (c == best_cost && m.size < best.size)) {
           best_cost = c;
@@ -223,7 +271,7 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
           if (c == 0) break;  // moves come smallest first
         }
       }
-      changed |= best.step != current[i].step || best.scale != current[i].scale;
+      changed |= best.step != current[i].step || best.scale != current[i].scale || best.yaw != current[i].yaw;
       current[i] = best;
       place(i, +1);
     }
@@ -233,6 +281,7 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
   for (std::size_t i = 0; i < n; ++i) {
     out[i].translation = glm::vec3(current[i].step.x * pitch, 0.f, current[i].step.y * pitch);
     out[i].scale = current[i].scale;
+    out[i].yaw = current[i].yaw;
     out[i].cost_after = fullCost(i);
   }
   return out;

@@ -166,15 +166,18 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
   out.initial_iou = best.iou;
   if (anchor) {
     Box a = *anchor;
-    // An object on the floor stands on it: the anchor's bottom at y = 0, its top kept.
+    // An object on the floor stands on it: the anchor keeps its centre height and its box
+    // reaches down to y = 0 (a planner's centre height errs less than its height: an
+    // anchor sunk into the floor or floating above it is mostly a wrong size). Only an
+    // anchor that floats higher than its own height keeps that height, set on the floor.
     // On anything else (a board, another object) the anchor's own bottom stays: the
     // support is known only to a voxel there (its voxels reach a band above it).
-    const float bottom = initial.position.y - initial.size.y, top = a.position.y + a.size.y;
+    const float bottom = initial.position.y - initial.size.y;
     if (room && rests && bottom <= 1e-4f) {
-      if (top > bottom + 0.25f * s) {
-        a.position.y = 0.5f * (top + bottom);
-        a.size.y = 0.5f * (top - bottom);
-      }
+      if (a.position.y <= 2.f * a.size.y && a.position.y > 0.25f * s)
+        a.size.y = a.position.y;
+      else
+        a.position.y = a.size.y;
     }
     // The anchor, else the nearest shift of it (x/z, quarter voxels, up to
     // anchor_reach) that collides with nothing.

@@ -89,6 +89,7 @@ struct RetrieveOptions {
   float settle_max_move = 0.f;
   float settle_max_shrink = 0.05f;
   float settle_pitch = 0.f;
+  bool settle_contact_ok = false;  // SettleOptions::contact_ok
 };
 
 // Thread-safety: no state changes after construction; const methods may be called from

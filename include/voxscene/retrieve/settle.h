@@ -8,13 +8,16 @@
 // max_move; objects never move in y, so what rests stays resting and what hangs stays
 // hanging) and a shrink f per canonical axis in [1 − max_shrink, 1] (x and z about the
 // box centre, y about the box bottom). The cost of a move is the number of the object's
-// solid voxels that land in another object's solid (core in core with contact_ok), in
-// the structure's solid, or with their centre outside the floor polygon dilated by
-// `floor_margin`; the smallest move (translation, then shrink) among those of least
-// cost wins. Objects are visited in
-// order of decreasing cost, in `rounds` rounds, each object's move always measured
-// from its original placement: no object ever ends further than max_move from where it
-// was, or smaller than 1 − max_shrink. Deterministic.
+// solid voxels that land in another object's solid (the evaluation's own test: shared
+// voxels; only core in core with contact_ok), in the structure's solid, or with their
+// centre outside the floor polygon dilated by `floor_margin`. Among the moves of least
+// cost the smallest wins, a move's size being its distance from where the object would
+// rather be (`preferred`: the anchor, for a model the fit moved off it) plus its shrink.
+// Objects are visited in order of decreasing cost, in `rounds` rounds, and move at most
+// one lattice step a round: two objects that meet both give way, half each, as a
+// planner's error is as likely in either (it is what brought them together). Every move
+// is measured from the object's original placement: no object ever ends further than
+// max_move from where it was, or smaller than 1 − max_shrink. Deterministic.
 #pragma once
 
 #include <vector>
@@ -29,22 +32,32 @@ struct SettleOptions {
   float pitch = 0.02f;         // metres: the evaluation's s_e
   float max_move = 0.075f;     // metres (default: one layout voxel of the room models)
   float max_shrink = 0.05f;    // share of each extent
+  // A turn that squares the object with a wall (its axes parallel to an edge of the
+  // floor), when within this many degrees: a planner's yaw a few degrees off swings a
+  // long object's corner into the wall it stands against. 0: no turns.
+  float max_turn_deg = 10.f;
   float floor_margin = 0.01f;  // metres: η of the wall test (the evaluation's is 0.02)
-  int rounds = 3;
-  // Contact is not a collision: objects collide where the cores of their solids (the
-  // voxels whose six neighbours are solid too) meet; two surface layers sharing voxels
-  // is furniture standing flush, as in real rooms, and is left alone.
-  bool contact_ok = true;
+  int rounds = 12;             // enough for max_move / pitch steps each way, and back
+  // With contact_ok, contact is not a collision: objects collide only where the cores of
+  // their solids (the voxels whose six neighbours are solid too) meet, and two surface
+  // layers sharing voxels (furniture standing flush) is left alone. Off by default: the
+  // evaluation counts every shared voxel, and a pitch of air between two pieces of
+  // furniture that touch is invisible.
+  bool contact_ok = false;
 };
 
 struct SettleObject {
   Mesh mesh;  // placed, room frame
   Box box;    // the box the mesh stands for (its centre and axes; room frame)
+  // Where the object would rather be, relative to its placement (room frame x/z, metres):
+  // equal costs go to the move nearest it. 0: where it is.
+  glm::vec2 preferred{0.f};
 };
 
 struct SettleMove {
   glm::vec3 translation{0.f};                   // room frame, metres (y = 0)
   glm::vec3 scale{1.f};                         // per canonical axis of the box
+  float yaw = 0;                                // turn about the vertical, radians (yawMatrix)
   std::size_t cost_before = 0, cost_after = 0;  // conflicting solid voxels
   // The settled placement: applied after the object's placement matrix.
   glm::mat4 matrix(const Box& box) const;
