@@ -35,9 +35,12 @@ for room in rooms:
             continue
         tag = f"{room:10s} {p:6s}"
         if p == "jitter":
-            lim_i, lim_o = min(gi + 0.5, base["I_p"]), min(go + 0.5, base["OR"])
-            check(ours["I_p"] <= lim_i, f"{tag} I_p {ours['I_p']:.2f} <= min(gt {gi:.2f} + 0.5, planner {base['I_p']:.2f})")
-            check(ours["OR"] <= lim_o, f"{tag} OR {ours['OR']:.2f} <= min(gt {go:.2f} + 0.5, planner {base['OR']:.2f})")
+            if gi is None:
+                print(f"SKIP {tag} I_p, OR: no base_exact run (the ground truth's own level)")
+            else:
+                lim_i, lim_o = min(gi + 0.5, base["I_p"]), min(go + 0.5, base["OR"])
+                check(ours["I_p"] <= lim_i, f"{tag} I_p {ours['I_p']:.2f} <= min(gt {gi:.2f} + 0.5, planner {base['I_p']:.2f})")
+                check(ours["OR"] <= lim_o, f"{tag} OR {ours['OR']:.2f} <= min(gt {go:.2f} + 0.5, planner {base['OR']:.2f})")
         else:
             check(ours["I_p"] <= 0.2 * base["I_p"], f"{tag} I_p {ours['I_p']:.2f} <= 20% of planner {base['I_p']:.2f}")
             check(ours["OR"] <= 0.2 * base["OR"], f"{tag} OR {ours['OR']:.2f} <= 20% of planner {base['OR']:.2f}")

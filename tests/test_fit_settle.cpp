@@ -307,3 +307,19 @@ TEST_CASE("settle: an object shifted off its anchor goes back where the others l
   CHECK(blocked[0].translation.x < 0.f);
   CHECK(blocked[0].translation.x > -0.075f);
 }
+
+TEST_CASE("settle: an object's own bound holds it (0: it stays), the other gives way alone", "[settle]") {
+  const Box a = box("cabinet", {0.f, 0.25f, 0.f}, {0.25f, 0.25f, 0.25f});
+  const Box b = box("cabinet", {0.44f, 0.25f, 0.f}, {0.25f, 0.25f, 0.25f});  // 6 cm into a
+  SettleOptions opt;
+  opt.max_move = 0.15f;
+  opt.max_shrink = 0.f;
+  opt.rounds = 20;
+  std::vector<SettleObject> objs = {{boxMesh(a), a}, {boxMesh(b), b}};
+  objs[0].max_move = 0.f;
+  const auto moves = settleObjects(objs, {}, {}, opt);
+  CHECK(moves[0].translation == glm::vec3(0.f));
+  CHECK(moves[1].translation.x >= 0.06f);
+  CHECK(glm::length(moves[1].translation) <= 0.15f + 1e-5f);
+  CHECK(moves[1].cost_after == 0);
+}

@@ -40,6 +40,7 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
     bool no_settle = false, settle = false;
     float settle_move = 0.f, settle_shrink = 0.05f;
     bool settle_contact_ok = false;
+    float settle_turn = 10.f;
   };
   auto a = std::make_shared<Args>();
   sub.add_option("--result", a->result, "Result folder, or a folder of them")->required();
@@ -64,6 +65,9 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--settle-shrink", a->settle_shrink,
                  "Settle: the largest shrink per axis, a share of the extent (default 0.05)")
       ->check(finiteIn(0, 0.5));
+  sub.add_option("--settle-turn", a->settle_turn,
+                 "Settle: the largest turn that squares an object with a wall, degrees (default 10; 0: none)")
+      ->check(finiteIn(0, 45));
   sub.add_flag("--settle-contact-ok", a->settle_contact_ok,
                "Settle: surface layers that touch are not a collision (only cores meeting are)");
   return [a, &common] {
@@ -86,6 +90,7 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
     opt.settle_max_move = a->settle_move;
     opt.settle_max_shrink = a->settle_shrink;
     opt.settle_contact_ok = a->settle_contact_ok;
+    opt.settle_max_turn_deg = a->settle_turn;
     ResultRetrievalStats total;
     const auto dirs = foldersWith(a->result, "objects.json");
     // A bad folder does not stop the batch: every good one is done, the bad ones are

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <memory>
@@ -125,6 +126,45 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     return *m;
   };
 
+  // The room's fixed geometry, for the passes at the CAD solids below.
+  const ResultScene scene = resultSceneFromJson(j, w);
+  std::vector<Mesh> structure;
+  bool structure_read = false;
+  auto structureMeshes = [&]() -> const std::vector<Mesh>& {
+    if (!structure_read)
+      for (const auto& s : scene.structure) {
+        if (s.mesh.empty()) continue;
+        const fs::path mp = fs::path(s.mesh).is_absolute() ? fs::path(s.mesh) : dir / s.mesh;
+        Mesh m = readObj(mp);
+        m.transform(boxFitMatrix(m.bounds(), s.box));
+        structure.push_back(std::move(m));
+      }
+    structure_read = true;
+    return structure;
+  };
+  const bool shelf = room_type == "shelf";
+  SettleOptions sopt;
+  sopt.pitch = opt.settle_pitch > 0 ? opt.settle_pitch : (shelf ? 0.012f : 0.02f);
+  sopt.max_move = opt.settle_max_move > 0 ? opt.settle_max_move : requireKey(j, "voxel_size", w).get<float>();
+  sopt.max_shrink = opt.settle_max_shrink;
+  sopt.contact_ok = opt.settle_contact_ok;
+  sopt.max_turn_deg = opt.settle_max_turn_deg;
+  // The placed models as settle objects (those with a model), each standing for `box`.
+  auto settleObjectsOf = [&](const std::vector<Box>& boxes, std::vector<std::size_t>& of) {
+    std::vector<SettleObject> so;
+    of.clear();
+    for (std::size_t n = 0; n < placed.size(); ++n) {
+      if (placed[n].asset < 0) continue;
+      SettleObject o;
+      o.mesh = rawMesh(placed[n].asset);
+      o.mesh.transform(placed[n].matrix);
+      o.box = boxes[n];
+      so.push_back(std::move(o));
+      of.push_back(n);
+    }
+    return so;
+  };
+
   // The chosen models fitted to their voxels (one fine solid per model).
   std::vector<std::optional<VoxelFit>> fits(placed.size());
   if (opt.method == RetrievalMethod::kChamfer && opt.fit_to_voxels && grid_read) {
@@ -139,6 +179,8 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     VoxelFitOptions fit_opt;
     const glm::ivec3 E = cfg.block.shift_extent;
     fit_opt.anchor_reach = static_cast<float>(std::max(1, std::max(E.x, E.z))) * grid.lattice().voxel_size;
+    std::vector<Box> anchor_boxes(placed.size());
+    std::vector<bool> at_anchor(placed.size(), false);
     for (std::size_t n = 0; n < placed.size(); ++n) {
       const int a = placed[n].asset;
       if (a < 0) continue;
@@ -150,7 +192,44 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
       const Box anchor = boxFromJson(o["anchor"], w + ".anchor");
       fits[n] = fitToVoxels(*fs_ptr, asset.centre, asset.half_size, grid, id, queries[n].box, vox.surface_band, room,
                             fit_opt, opt.anchor_first ? &anchor : nullptr);
-      placed[n].matrix = placementMatrix(asset, fits[n]->box);
+      anchor_boxes[n] = fits[n]->box;
+      if (fits[n]->placement == FitPlacement::kAnchor || fits[n]->placement == FitPlacement::kAnchorShifted) {
+        // The anchor's box as the fit made it (on its support), back at the anchor.
+        anchor_boxes[n].position.x = anchor.position.x;
+        anchor_boxes[n].position.z = anchor.position.z;
+        at_anchor[n] = true;
+      }
+      placed[n].matrix = placementMatrix(asset, anchor_boxes[n]);
+    }
+    // Anchor first at the CAD solids: the fit tested each anchor against the others'
+    // generated voxels (a 7.5 cm lattice, where they may not end up); now that every
+    // model is placed, each model kept at its anchor or shifted off it starts from the
+    // anchor again and takes the nearest place within anchor_reach where its solid is
+    // free of the others' solids, the structure and the walls, at the evaluation's
+    // pitch (a step a round: two that meet part half each). Models fitted to their
+    // voxels stay where the fit put them.
+    if (opt.anchor_first && std::count(at_anchor.begin(), at_anchor.end(), true) > 0) {
+      std::vector<std::size_t> of;
+      std::vector<SettleObject> so = settleObjectsOf(anchor_boxes, of);
+      for (std::size_t k = 0; k < so.size(); ++k) so[k].max_move = at_anchor[of[k]] ? fit_opt.anchor_reach : 0.f;
+      SettleOptions shift = sopt;
+      shift.max_move = fit_opt.anchor_reach;
+      shift.max_shrink = 0.f;
+      shift.rounds = 2 * static_cast<int>(std::ceil(shift.max_move / shift.pitch)) + 4;
+      const std::vector<SettleMove> moves = settleObjects(so, scene.floor, structureMeshes(), shift);
+      for (std::size_t k = 0; k < moves.size(); ++k) {
+        const std::size_t n = of[k];
+        if (!at_anchor[n]) continue;
+        fits[n]->box = anchor_boxes[n];
+        fits[n]->box.position += moves[k].translation;
+        fits[n]->box.angle = wrapAngle(fits[n]->box.angle + moves[k].yaw);  // squared with a wall
+        const IndexedAsset& asset = index.assets()[placed[n].asset];
+        fits[n]->iou = voxelIou(*solids[placed[n].asset], asset.centre, asset.half_size, grid,
+                                objs[which[n]]["index"].get<int>() + 1, fits[n]->box, vox.surface_band);
+        fits[n]->placement =
+            glm::length(moves[k].translation) > 1e-6f ? FitPlacement::kAnchorShifted : FitPlacement::kAnchor;
+        placed[n].matrix = placementMatrix(asset, fits[n]->box);
+      }
     }
     st.ms_fit = msSince(t_fit);
   }
@@ -160,42 +239,13 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
   const bool settle = opt.settle && (opt.method == RetrievalMethod::kChamfer || opt.settle_size);
   if (settle) {
     const auto t_settle = Clock::now();
-    std::vector<SettleObject> so;
-    std::vector<std::size_t> so_of;
-    for (std::size_t n = 0; n < placed.size(); ++n) {
-      const int a = placed[n].asset;
-      if (a < 0) continue;
-      SettleObject o;
-      o.mesh = rawMesh(a);
-      o.mesh.transform(placed[n].matrix);
-      o.box = fits[n] ? fits[n]->box : queries[n].box;
-      // A model shifted off its anchor was moved for the generated voxels of its
-      // neighbours (7.5 cm lattice); where their CAD solids leave room, it goes back.
-      if (fits[n] && fits[n]->placement == FitPlacement::kAnchorShifted) {
-        const Box anchor = boxFromJson(objs[which[n]]["anchor"], w + ".anchor");
-        o.preferred = glm::vec2(anchor.position.x - o.box.position.x, anchor.position.z - o.box.position.z);
-      }
-      so.push_back(std::move(o));
-      so_of.push_back(n);
-    }
-    const ResultScene scene = resultSceneFromJson(j, w);
-    std::vector<Mesh> structure;
-    for (const auto& s : scene.structure) {
-      if (s.mesh.empty()) continue;
-      const fs::path mp = fs::path(s.mesh).is_absolute() ? fs::path(s.mesh) : dir / s.mesh;
-      Mesh m = readObj(mp);
-      m.transform(boxFitMatrix(m.bounds(), s.box));
-      structure.push_back(std::move(m));
-    }
-    const bool shelf = room_type == "shelf";
-    SettleOptions sopt;
-    sopt.pitch = opt.settle_pitch > 0 ? opt.settle_pitch : (shelf ? 0.012f : 0.02f);
-    sopt.max_move = opt.settle_max_move > 0 ? opt.settle_max_move : requireKey(j, "voxel_size", w).get<float>();
-    sopt.max_shrink = opt.settle_max_shrink;
-    sopt.contact_ok = opt.settle_contact_ok;
-    const std::vector<SettleMove> moves = settleObjects(so, scene.floor, structure, sopt);
+    std::vector<Box> boxes(placed.size());
+    for (std::size_t n = 0; n < placed.size(); ++n) boxes[n] = fits[n] ? fits[n]->box : queries[n].box;
+    std::vector<std::size_t> of;
+    const std::vector<SettleObject> so = settleObjectsOf(boxes, of);
+    const std::vector<SettleMove> moves = settleObjects(so, scene.floor, structureMeshes(), sopt);
     for (std::size_t k = 0; k < moves.size(); ++k) {
-      const std::size_t n = so_of[k];
+      const std::size_t n = of[k];
       settled[n] = moves[k];
       placed[n].matrix = moves[k].matrix(so[k].box) * placed[n].matrix;
     }

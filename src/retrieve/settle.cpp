@@ -191,9 +191,13 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
   };
   std::vector<std::vector<Move>> moves(n);
   for (std::size_t i = 0; i < n; ++i) {
-    moves[i] = candidates;
+    const float bound = objects[i].max_move < 0 ? opt.max_move : std::min(objects[i].max_move, opt.max_move);
+    for (const Move& m : candidates)
+      if (pitch * glm::length(glm::vec2(m.step)) <= bound + 1e-5f) moves[i].push_back(m);
+    const std::size_t translations = moves[i].size();
     for (float yaw : squaringTurns(objects[i].box.angle, floor, max_turn))
-      for (Move m : candidates) {
+      for (std::size_t k = 0; k < translations; ++k) {
+        Move m = moves[i][k];
         m.yaw = yaw;
         m.turn = yawMatrix(yaw);
         moves[i].push_back(m);

@@ -269,3 +269,37 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
 }
 
 }  // namespace voxscene
+
+namespace voxscene {
+
+double voxelIou(const FineSolid& solid, const glm::vec3& raw_centre, const glm::vec3& raw_half,
+                const InstanceGrid& grid, std::int32_t id, const Box& box, float band) {
+  const Lattice& L = grid.lattice();
+  const float s = L.voxel_size;
+  const glm::vec3 sc = glm::max(box.size, glm::vec3(1e-6f)) / glm::max(raw_half, glm::vec3(1e-6f));
+  const float sc_mean = (sc.x + sc.y + sc.z) / 3.f;
+  std::size_t own_total = 0, model = 0, inter = 0;
+  const glm::ivec3 glo = grid.lo(), ghi = grid.lo() + grid.dims();
+  for (int z = glo.z; z < ghi.z; ++z)
+    for (int y = glo.y; y < ghi.y; ++y)
+      for (int x = glo.x; x < ghi.x; ++x) own_total += grid.id({x, y, z}) == id;
+  Aabb reach;
+  Box big = box;
+  big.size += glm::vec3(2.f * s);
+  for (const auto& c : big.corners()) reach.add(c);
+  const glm::ivec3 lo = glm::max(L.indexOf(reach.lo), glo), hi = glm::min(L.indexOf(reach.hi), ghi - 1);
+  for (int z = lo.z; z <= hi.z; ++z)
+    for (int y = lo.y; y <= hi.y; ++y)
+      for (int x = lo.x; x <= hi.x; ++x) {
+        const std::int32_t o = grid.id({x, y, z});
+        if (o != id && o != InstanceGrid::kFree) continue;  // the others' voxels were never the object's
+        const glm::vec3 p = raw_centre + box.toLocal(L.centre({x, y, z})) / sc;
+        if (solid.distance(p) * sc_mean > band * s) continue;
+        ++model;
+        inter += o == id;
+      }
+  const double uni = static_cast<double>(model + own_total - inter);
+  return uni > 0 ? static_cast<double>(inter) / uni : 0.0;
+}
+
+}  // namespace voxscene

@@ -90,6 +90,7 @@ struct RetrieveOptions {
   float settle_max_shrink = 0.05f;
   float settle_pitch = 0.f;
   bool settle_contact_ok = false;  // SettleOptions::contact_ok
+  float settle_max_turn_deg = 10.f;
 };
 
 // Thread-safety: no state changes after construction; const methods may be called from

@@ -52,6 +52,9 @@ struct SettleObject {
   // Where the object would rather be, relative to its placement (room frame x/z, metres):
   // equal costs go to the move nearest it. 0: where it is.
   glm::vec2 preferred{0.f};
+  // This object's own bound on its translation (at most SettleOptions::max_move; 0:
+  // it stays put); < 0: max_move.
+  float max_move = -1.f;
 };
 
 struct SettleMove {

@@ -93,4 +93,9 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
                      const InstanceGrid& grid, std::int32_t id, const Box& initial, float band, bool room,
                      const VoxelFitOptions& opt = {}, const Box* anchor = nullptr);
 
+// The fit's IoU, |M ∩ V| / |M ∪ V|, of `solid` placed in `box` against the voxels of
+// instance `id` (what VoxelFit::iou records, for a box chosen elsewhere).
+double voxelIou(const FineSolid& solid, const glm::vec3& raw_centre, const glm::vec3& raw_half,
+                const InstanceGrid& grid, std::int32_t id, const Box& box, float band);
+
 }  // namespace voxscene
