@@ -180,7 +180,8 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     const glm::ivec3 E = cfg.block.shift_extent;
     fit_opt.anchor_reach = static_cast<float>(std::max(1, std::max(E.x, E.z))) * grid.lattice().voxel_size;
     std::vector<Box> anchor_boxes(placed.size());
-    std::vector<bool> at_anchor(placed.size(), false);
+    std::vector<bool> at_anchor(placed.size(), false);      // placed at (or shifted off) the anchor
+    std::vector<glm::vec2> to_anchor(placed.size(), glm::vec2(0.f));  // x/z from the start to the anchor
     for (std::size_t n = 0; n < placed.size(); ++n) {
       const int a = placed[n].asset;
       if (a < 0) continue;
@@ -198,6 +199,11 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
         anchor_boxes[n].position.x = anchor.position.x;
         anchor_boxes[n].position.z = anchor.position.z;
         at_anchor[n] = true;
+      } else if (fits[n]->placement == FitPlacement::kAnchorSizeAtVoxels) {
+        // The anchor's box at the voxels: it comes back towards the anchor as far as free.
+        to_anchor[n] = glm::vec2(anchor.position.x - anchor_boxes[n].position.x,
+                                 anchor.position.z - anchor_boxes[n].position.z);
+        at_anchor[n] = true;
       }
       placed[n].matrix = placementMatrix(asset, anchor_boxes[n]);
     }
@@ -206,12 +212,16 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     // model is placed, each model kept at its anchor or shifted off it starts from the
     // anchor again and takes the nearest place within anchor_reach where its solid is
     // free of the others' solids, the structure and the walls, at the evaluation's
-    // pitch (a step a round: two that meet part half each). Models fitted to their
-    // voxels stay where the fit put them.
+    // pitch (a step a round: two that meet part half each); one with the anchor's size
+    // at the voxels moves towards its anchor as far as that is free. Models fitted to
+    // their voxels stay where the fit put them.
     if (opt.anchor_first && std::count(at_anchor.begin(), at_anchor.end(), true) > 0) {
       std::vector<std::size_t> of;
       std::vector<SettleObject> so = settleObjectsOf(anchor_boxes, of);
-      for (std::size_t k = 0; k < so.size(); ++k) so[k].max_move = at_anchor[of[k]] ? fit_opt.anchor_reach : 0.f;
+      for (std::size_t k = 0; k < so.size(); ++k) {
+        so[k].max_move = at_anchor[of[k]] ? fit_opt.anchor_reach : 0.f;
+        so[k].preferred = to_anchor[of[k]];
+      }
       SettleOptions shift = sopt;
       shift.max_move = fit_opt.anchor_reach;
       shift.max_shrink = 0.f;
@@ -226,8 +236,9 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
         const IndexedAsset& asset = index.assets()[placed[n].asset];
         fits[n]->iou = voxelIou(*solids[placed[n].asset], asset.centre, asset.half_size, grid,
                                 objs[which[n]]["index"].get<int>() + 1, fits[n]->box, vox.surface_band);
-        fits[n]->placement =
-            glm::length(moves[k].translation) > 1e-6f ? FitPlacement::kAnchorShifted : FitPlacement::kAnchor;
+        const glm::vec2 off = glm::vec2(moves[k].translation.x, moves[k].translation.z) - to_anchor[n];
+        if (fits[n]->placement != FitPlacement::kAnchorSizeAtVoxels || glm::length(off) < 1e-4f)
+          fits[n]->placement = glm::length(off) > 1e-4f ? FitPlacement::kAnchorShifted : FitPlacement::kAnchor;
         placed[n].matrix = placementMatrix(asset, fits[n]->box);
       }
     }
