@@ -217,9 +217,16 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
     for (int y = 0; y < fixed.dims.y; ++y)
       for (int x = 0; x < fixed.dims.x; ++x)
         if (fixed.data[fixed.offset(x, y, z)]) fixed_bounds.add(glm::vec3(fixed.lo + glm::ivec3(x, y, z)));
+  auto swingOf = [&](std::size_t i) {
+    return 2.f * glm::length(glm::vec2(objects[i].box.size.x, objects[i].box.size.z)) * std::sin(max_turn);
+  };
+  float max_swing = 0.f;
+  for (std::size_t i = 0; i < n; ++i) max_swing = std::max(max_swing, swingOf(i));
   auto atRisk = [&](std::size_t i) {
-    // Both this object and the other may move by max_move.
-    const float grow_m = 2.f * opt.max_move + opt.max_shrink * 2.f * glm::length(objects[i].box.size) + 2.f * pitch;
+    // Both this object and the other may move by max_move, and turn (a corner swings by
+    // less than twice its box's half diagonal times the sine of the turn).
+    const float grow_m = 2.f * opt.max_move + opt.max_shrink * 2.f * glm::length(objects[i].box.size) + swingOf(i) +
+                         max_swing + 2.f * pitch;
     const float g = grow_m / pitch;
     std::vector<SolidVoxel> pts;
     for (const auto& p : points[i]) {
