@@ -70,7 +70,9 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
   if (!fs::exists(objects_path)) throw IoError(objects_path.string() + ": no such file (not a result folder?)");
   Json j = readJsonFile(objects_path);
   const std::string w = objects_path.string();
-  resultSceneFromJson(j, w);  // validation (docs/formats.md §5); the JSON itself is edited below
+  // Validation (docs/formats.md §5); the JSON itself is edited below, the scene's floor
+  // and structure serve the passes at the CAD solids.
+  const ResultScene scene = resultSceneFromJson(j, w);
   if (requireString(j, "format", w) != "voxscene-result")
     throw FormatError(w + ": format is '" + j["format"].get<std::string>() + "', expected voxscene-result");
   const std::string room_type = requireString(j, "room_type", w);
@@ -127,7 +129,6 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
   };
 
   // The room's fixed geometry, for the passes at the CAD solids below.
-  const ResultScene scene = resultSceneFromJson(j, w);
   std::vector<Mesh> structure;
   bool structure_read = false;
   auto structureMeshes = [&]() -> const std::vector<Mesh>& {
@@ -215,7 +216,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     // pitch (a step a round: two that meet part half each); one with the anchor's size
     // at the voxels moves towards its anchor as far as that is free. Models fitted to
     // their voxels stay where the fit put them.
-    if (opt.anchor_first && std::count(at_anchor.begin(), at_anchor.end(), true) > 0) {
+    if (opt.anchor_first && std::any_of(at_anchor.begin(), at_anchor.end(), [](bool b) { return b; })) {
       std::vector<std::size_t> of;
       std::vector<SettleObject> so = settleObjectsOf(anchor_boxes, of);
       for (std::size_t k = 0; k < so.size(); ++k) {
@@ -235,7 +236,8 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
         fits[n]->box.angle = wrapAngle(fits[n]->box.angle + moves[k].yaw);  // squared with a wall
         const IndexedAsset& asset = index.assets()[placed[n].asset];
         fits[n]->iou = voxelIou(*solids[placed[n].asset], asset.centre, asset.half_size, grid,
-                                objs[which[n]]["index"].get<int>() + 1, fits[n]->box, vox.surface_band);
+                                objs[which[n]]["index"].get<int>() + 1, queries[n].box, fits[n]->box,
+                                vox.surface_band, room);
         const glm::vec2 off = glm::vec2(moves[k].translation.x, moves[k].translation.z) - to_anchor[n];
         if (fits[n]->placement != FitPlacement::kAnchorSizeAtVoxels || glm::length(off) < 1e-4f)
           fits[n]->placement = glm::length(off) > 1e-4f ? FitPlacement::kAnchorShifted : FitPlacement::kAnchor;

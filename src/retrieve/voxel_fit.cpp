@@ -67,34 +67,23 @@ struct Score {
   std::size_t collisions = 0;
 };
 
-}  // namespace
+// The layout voxels within `reach` (room frame) that a model's band may take, classified
+// once; `own_total`: the object's voxels among them (all of them, where reach covers its
+// voxels' box).
+struct FitRegion {
+  std::vector<RegionVoxel> voxels;
+  std::size_t own_total = 0;
+};
 
-VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const glm::vec3& raw_half,
-                     const InstanceGrid& grid, std::int32_t id, const Box& initial, float band, bool room,
-                     const VoxelFitOptions& opt, const Box* anchor) {
+FitRegion fitRegion(const InstanceGrid& grid, std::int32_t id, const Aabb& reach, bool room) {
   const Lattice& L = grid.lattice();
-  const float s = L.voxel_size;
-  const glm::vec3 half_raw = glm::max(raw_half, glm::vec3(1e-6f));
-
-  // The region: every layout voxel any candidate's band can reach.
-  Aabb reach;
-  {
-    Box big = initial;
-    big.size = initial.size * opt.max_grow + glm::vec3(2.f * s);
-    for (const auto& c : big.corners()) reach.add(c);
-    if (anchor) {
-      Box a = *anchor;
-      a.size += glm::vec3(2.f * s + opt.anchor_reach);
-      for (const auto& c : a.corners()) reach.add(c);
-    }
-  }
   const glm::ivec3 lo = glm::max(L.indexOf(reach.lo), grid.lo());
   const glm::ivec3 hi = glm::min(L.indexOf(reach.hi), grid.lo() + grid.dims() - 1);
   auto taken = [&](const glm::ivec3& v) {
     const std::int32_t o = grid.id(v, InstanceGrid::kStructure);
     return o != InstanceGrid::kFree && o != id;
   };
-  std::vector<RegionVoxel> region;
+  FitRegion region;
   for (int z = lo.z; z <= hi.z; ++z)
     for (int y = lo.y; y <= hi.y; ++y)
       for (int x = lo.x; x <= hi.x; ++x) {
@@ -116,33 +105,66 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
                                                        glm::ivec3(0, 0, 1), glm::ivec3(0, 0, -1)};
           r.forbidden = std::all_of(n6.begin(), n6.end(), [&](const glm::ivec3& d) { return taken(v + d); });
         }
-        if (r.own || r.allowed || r.forbidden) region.push_back(r);
+        if (r.own || r.allowed || r.forbidden) region.voxels.push_back(r);
+        region.own_total += r.own;
       }
-  std::size_t own_total = 0;
-  for (const auto& r : region) own_total += r.own;
+  return region;
+}
+
+// The model in box `b`: (|M ∩ V| − λ |C ∩ X|) / |M ∪ V| over the region (voxel_fit.h).
+Score scoreBox(const FitRegion& region, const FineSolid& solid, const glm::vec3& raw_centre,
+               const glm::vec3& half_raw, const Box& b, float band_m, float collision_weight) {
+  const glm::vec3 sc = glm::max(b.size, glm::vec3(1e-6f)) / half_raw;
+  const float sc_mean = (sc.x + sc.y + sc.z) / 3.f;
+  std::size_t inter = 0, model = 0, collisions = 0;
+  for (const auto& r : region.voxels) {
+    const glm::vec3 p = raw_centre + b.toLocal(r.centre) / sc;
+    const float d = solid.distance(p) * sc_mean;
+    const bool in_band = d <= band_m;
+    if (r.allowed && in_band) {
+      ++model;
+      inter += r.own;
+    }
+    if (r.forbidden && d == 0.f) ++collisions;
+  }
+  Score out;
+  const double uni = static_cast<double>(model + region.own_total - inter);
+  out.iou = uni > 0 ? static_cast<double>(inter) / uni : 0.0;
+  out.collisions = collisions;
+  out.value = uni > 0 ? (static_cast<double>(inter) - collision_weight * collisions) / uni : -1e30;
+  return out;
+}
+
+// Every layout voxel whose centre the band of a model in `b`, grown by `grow` metres per
+// side, can reach, added to `reach`.
+void addReach(Aabb& reach, Box b, const glm::vec3& grow) {
+  b.size += grow;
+  for (const auto& c : b.corners()) reach.add(c);
+}
+
+}  // namespace
+
+VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const glm::vec3& raw_half,
+                     const InstanceGrid& grid, std::int32_t id, const Box& initial, float band, bool room,
+                     const VoxelFitOptions& opt, const Box* anchor) {
+  const Lattice& L = grid.lattice();
+  const float s = L.voxel_size;
+  const glm::vec3 half_raw = glm::max(raw_half, glm::vec3(1e-6f));
+
+  // The region: every layout voxel any candidate's band can reach.
+  Aabb reach;
+  addReach(reach, initial, initial.size * (opt.max_grow - 1.f) + glm::vec3(2.f * s));
+  if (anchor) addReach(reach, *anchor, glm::vec3(2.f * s + opt.anchor_reach));
+  const FitRegion region = fitRegion(grid, id, reach, room);
+  auto taken = [&](const glm::ivec3& v) {
+    const std::int32_t o = grid.id(v, InstanceGrid::kStructure);
+    return o != InstanceGrid::kFree && o != id;
+  };
 
   const float band_m = band * s;
   // Candidate: faces lo/hi (object frame of `initial`, relative to its centre).
   auto evaluateBox = [&](const Box& b) {
-    const glm::vec3 sc = glm::max(b.size, glm::vec3(1e-6f)) / half_raw;
-    const float sc_mean = (sc.x + sc.y + sc.z) / 3.f;
-    std::size_t inter = 0, model = 0, collisions = 0;
-    for (const auto& r : region) {
-      const glm::vec3 p = raw_centre + b.toLocal(r.centre) / sc;
-      const float d = solid.distance(p) * sc_mean;
-      const bool in_band = d <= band_m;
-      if (r.allowed && in_band) {
-        ++model;
-        inter += r.own;
-      }
-      if (r.forbidden && d == 0.f) ++collisions;
-    }
-    Score sc_out;
-    const double uni = static_cast<double>(model + own_total - inter);
-    sc_out.iou = uni > 0 ? static_cast<double>(inter) / uni : 0.0;
-    sc_out.collisions = collisions;
-    sc_out.value = uni > 0 ? (static_cast<double>(inter) - opt.collision_weight * collisions) / uni : -1e30;
-    return sc_out;
+    return scoreBox(region, solid, raw_centre, half_raw, b, band_m, opt.collision_weight);
   };
   auto evaluate = [&](const glm::vec3& flo, const glm::vec3& fhi) {
     Box b = initial;
@@ -273,33 +295,14 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
 namespace voxscene {
 
 double voxelIou(const FineSolid& solid, const glm::vec3& raw_centre, const glm::vec3& raw_half,
-                const InstanceGrid& grid, std::int32_t id, const Box& box, float band) {
-  const Lattice& L = grid.lattice();
-  const float s = L.voxel_size;
-  const glm::vec3 sc = glm::max(box.size, glm::vec3(1e-6f)) / glm::max(raw_half, glm::vec3(1e-6f));
-  const float sc_mean = (sc.x + sc.y + sc.z) / 3.f;
-  std::size_t own_total = 0, model = 0, inter = 0;
-  const glm::ivec3 glo = grid.lo(), ghi = grid.lo() + grid.dims();
-  for (int z = glo.z; z < ghi.z; ++z)
-    for (int y = glo.y; y < ghi.y; ++y)
-      for (int x = glo.x; x < ghi.x; ++x) own_total += grid.id({x, y, z}) == id;
+                const InstanceGrid& grid, std::int32_t id, const Box& voxels_box, const Box& box, float band,
+                bool room) {
+  const float s = grid.lattice().voxel_size;
   Aabb reach;
-  Box big = box;
-  big.size += glm::vec3(2.f * s);
-  for (const auto& c : big.corners()) reach.add(c);
-  const glm::ivec3 lo = glm::max(L.indexOf(reach.lo), glo), hi = glm::min(L.indexOf(reach.hi), ghi - 1);
-  for (int z = lo.z; z <= hi.z; ++z)
-    for (int y = lo.y; y <= hi.y; ++y)
-      for (int x = lo.x; x <= hi.x; ++x) {
-        const std::int32_t o = grid.id({x, y, z});
-        if (o != id && o != InstanceGrid::kFree) continue;  // the others' voxels were never the object's
-        const glm::vec3 p = raw_centre + box.toLocal(L.centre({x, y, z})) / sc;
-        if (solid.distance(p) * sc_mean > band * s) continue;
-        ++model;
-        inter += o == id;
-      }
-  const double uni = static_cast<double>(model + own_total - inter);
-  return uni > 0 ? static_cast<double>(inter) / uni : 0.0;
+  addReach(reach, voxels_box, glm::vec3(2.f * s));  // every voxel of the object's
+  addReach(reach, box, glm::vec3(2.f * s));
+  const FitRegion region = fitRegion(grid, id, reach, room);
+  return scoreBox(region, solid, raw_centre, glm::max(raw_half, glm::vec3(1e-6f)), box, band * s, 0.f).iou;
 }
 
 }  // namespace voxscene

@@ -94,8 +94,10 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
                      const VoxelFitOptions& opt = {}, const Box* anchor = nullptr);
 
 // The fit's IoU, |M ∩ V| / |M ∪ V|, of `solid` placed in `box` against the voxels of
-// instance `id` (what VoxelFit::iou records, for a box chosen elsewhere).
+// instance `id` (what VoxelFit::iou records, for a box chosen elsewhere); `voxels_box`:
+// a box holding all of the object's voxels (fitToVoxels' `initial`).
 double voxelIou(const FineSolid& solid, const glm::vec3& raw_centre, const glm::vec3& raw_half,
-                const InstanceGrid& grid, std::int32_t id, const Box& box, float band);
+                const InstanceGrid& grid, std::int32_t id, const Box& voxels_box, const Box& box, float band,
+                bool room);
 
 }  // namespace voxscene
