@@ -5,10 +5,6 @@
 #   bench/blocks.sh [--size 32] [--reps 200] [--rounds 5] [--json]
 # BUILD_DIR picks the build folder (default build/, the one scripts/setup.sh makes).
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${BUILD_DIR:-$root/build}"
-if [[ ! -f "$build/build.ninja" ]]; then
-  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-fi
-ninja -C "$build" voxscene_bench_blocks >&2
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+bench_build voxscene_bench_blocks
 exec "$build/bench/voxscene_bench_blocks" "$@"

@@ -6,13 +6,11 @@
 # Env: BUILD_DIR (build/), INDEX (asset index; default: built from data/cad into WORK),
 #      STEPS (DDIM steps; default: the run's), THREADS (torch threads; default all cores).
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${BUILD_DIR:-$root/build}"
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 model="${1:?LDM run folder}"
 anchors="${2:?anchors file}"
 n="${3:-20}"
 work="${4:-/tmp/voxscene_bench_generate}"
-vs="$build/voxscene"
 rm -rf "$work/out" && mkdir -p "$work"
 python3 - "$anchors" "$n" "$work/anchors.json" <<'PY'
 import json, sys

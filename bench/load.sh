@@ -9,14 +9,12 @@
 # Env: BUILD_DIR (build/), STEPS (default 10; fewer than the model's, to keep the
 #      2-thread row beside the load short), BUSY (busy processes, default 2).
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${BUILD_DIR:-$root/build}"
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 n="${1:-4}"
 work="${2:-/tmp/voxscene_bench_load}"
 steps="${STEPS:-10}"
 busy="${BUSY:-2}"
-vs="$build/voxscene"
-[[ -x "$vs" ]] || { echo "bench/load.sh: $vs missing: run scripts/setup.sh" >&2; exit 1; }
+bench_build voxscene
 rm -rf "$work" && mkdir -p "$work"
 python3 - "$root/data/examples/bedroom.json" "$n" "$work/anchors.json" <<'PY'
 import json, sys

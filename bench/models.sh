@@ -3,9 +3,8 @@
 # next to the Conv3d peak measured in the same run, for each CPU config.
 #   bench/models.sh [THREADS (default: all cores)]
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${BUILD_DIR:-$root/build}"
-ninja -C "$build" voxscene_bench_models >&2
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+bench_build voxscene_bench_models
 for cfg in room_cpu shelf_cpu; do
   classes=21; [[ $cfg == shelf_cpu ]] && classes=16
   echo "== configs/$cfg.json"

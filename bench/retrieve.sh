@@ -8,18 +8,13 @@
 # Env: BUILD_DIR (default build/), COUNT scenes to synthesise (150), PROFILE anchor
 # profile for the anchors the size baseline sees (jitter), THREADS for index/voxelize.
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${BUILD_DIR:-$root/build}"
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 cad="${1:-$root/data/cad}"
 work="${2:-/tmp/voxscene_bench_retrieve}"
 count="${COUNT:-150}"
 profile="${PROFILE:-jitter}"
 threads="${THREADS:-0}"
-if [[ ! -f "$build/build.ninja" ]]; then
-  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-fi
-ninja -C "$build" voxscene voxscene_bench_retrieve >&2
-vs="$build/voxscene"
+bench_build voxscene voxscene_bench_retrieve
 cfg="$root/configs/room_cpu.json"
 rm -rf "$work" && mkdir -p "$work/test_houses"
 "$vs" --quiet synth --room-type bedroom --count "$count" --future "$cad" --out "$work/synth" --seed 1 >&2

@@ -16,16 +16,13 @@
 # skips the 64^3 training rows, SKIP_LOAD=1 the rows of generation beside a load (bench/load.sh).
 # Run it on an idle machine: timings are noisy under load (except where load is the point).
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${BUILD_DIR:-$root/build}"
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 n="${1:-10}"
 work="${2:-/tmp/voxscene_bench_run}"
 threads="${THREADS:-0}"
-vs="$build/voxscene"
 cad="$root/data/cad"
-[[ -x "$vs" ]] || { echo "bench/run.sh: $vs missing: run scripts/setup.sh" >&2; exit 1; }
+bench_build voxscene voxscene_bench_voxelize voxscene_bench_blocks voxscene_bench_models
 [[ -f "$cad/model_info.json" ]] || "$vs" --quiet assets import-sh3d --out "$cad" >&2
-ninja -C "$build" voxscene_bench_voxelize voxscene_bench_blocks voxscene_bench_models >&2
 rm -rf "$work" && mkdir -p "$work"
 tm() { /usr/bin/time -f "%M %e" -o "$1" "${@:2}"; }  # peak RSS KiB, wall seconds
 

@@ -5,16 +5,12 @@
 # CAD (default data/cad, made by the README set-up: assets import-sh3d), THREADS (default 2), BUILD_DIR
 # (default build/) and OUT (default a temporary folder, removed) may be set.
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${BUILD_DIR:-$root/build}"
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 count="${1:-100}"
 types="${2:-bedroom livingroom diningroom shelf}"
 cad="${CAD:-$root/data/cad}"
 threads="${THREADS:-2}"
-if [[ ! -f "$build/build.ninja" ]]; then
-  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-fi
-ninja -C "$build" voxscene >&2
+bench_build voxscene
 out="${OUT:-$(mktemp -d)}"
 trap '[[ -z "${OUT:-}" ]] && rm -rf "$out"' EXIT
 for t in $types; do

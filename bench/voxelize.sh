@@ -4,10 +4,6 @@
 #   bench/voxelize.sh [--models 0] [--json out.json] ...
 # BUILD_DIR picks the build folder (default build/, the one scripts/setup.sh makes).
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${BUILD_DIR:-$root/build}"
-if [[ ! -f "$build/build.ninja" ]]; then
-  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-fi
-ninja -C "$build" voxscene_bench_voxelize >&2
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+bench_build voxscene_bench_voxelize
 exec "$build/bench/voxscene_bench_voxelize" "$@"

@@ -24,3 +24,4 @@ endforeach()
 # Seeds the fixtures do not provide (npz, objects.json, an index); a plain program.
 add_executable(make_seeds make_seeds.cpp)
 target_link_libraries(make_seeds PRIVATE voxscene_readers)
+target_include_directories(make_seeds PRIVATE ${CMAKE_SOURCE_DIR}/tests)

@@ -14,6 +14,7 @@
 
 #include "asset_index_fixture.h"
 #include "npz_scene.h"
+#include "result_scene_sample.h"
 #include "voxscene/io/atomic_file.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/result_folder.h"
@@ -46,30 +47,9 @@ void npzSeeds(const fs::path& out) {
 }
 
 void resultSeed(const fs::path& out) {
-  ResultScene s;
-  s.scene_id = "scene-0";
-  s.room_type = "bedroom";
-  s.voxel_size = 0.075f;
-  s.floor = {{-2.f, -1.5f}, {2.f, -1.5f}, {2.f, 1.5f}, {-2.f, 1.5f}};
-  s.height = 2.6f;
+  ResultScene s = testing::sampleResultScene();
+  s.scene_id = "scene-0";  // fuzz_result's folder name
   s.structure.push_back({Box{{1.f, 1.f, 1.f}, {0.5f, 1.f, 0.2f}, 0.f, "largeshelf"}, "shelf_body.obj"});
-  ResultObject placed;
-  placed.index = 0;
-  placed.category = "double_bed";
-  placed.anchor = {{0.f, 0.5f, -0.5f}, {1.f, 0.5f, 1.1f}, 1.5f, ""};
-  placed.voxels = 1234;
-  placed.box = Box{{0.1f, 0.5f, -0.5f}, {0.9f, 0.5f, 1.f}, 1.5f, ""};
-  placed.asset = ResultAsset{"bed-1", "../cad/bed-1/raw_model.obj", 0.83f};
-  glm::mat4 m(1.f);
-  m[3] = glm::vec4(0.1f, 0.f, -0.5f, 1.f);
-  placed.matrix = m;
-  ResultObject empty;
-  empty.index = 1;
-  empty.category = "nightstand";
-  empty.anchor = {{1.5f, 0.25f, 1.2f}, {0.2f, 0.25f, 0.2f}, 0.f, ""};
-  empty.status = ResultStatus::kEmpty;
-  empty.reason = "no voxel survived";
-  s.objects = {placed, empty};
   fs::create_directories(out / "result");
   writeResultObjects(out / "result" / "objects.json", s);
 }

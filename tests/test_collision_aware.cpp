@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "test_boxes.h"
 #include "test_meshes.h"
 #include "test_scratch.h"
 #include "voxscene/io/obj_io.h"
@@ -22,12 +23,6 @@ IndexedAsset assetFromMesh(const std::string& id, const Mesh& m, const fs::path&
   a.half_size = 0.5f * b.extent();
   return a;
 }
-Box boxAt(glm::vec3 c, glm::vec3 half) {
-  Box b;
-  b.position = c;
-  b.size = half;
-  return b;
-}
 }  // namespace
 
 TEST_CASE("collision-aware choice takes the candidate that collides least", "[retrieve]") {
@@ -44,8 +39,8 @@ TEST_CASE("collision-aware choice takes the candidate that collides least", "[re
   // A low cabinet (placed first: larger box) and a table over it; the table's best
   // ranked model is the solid slab, which would fill the cabinet's volume.
   const std::vector<RetrievalObject> objects = {
-      {"cabinet", boxAt({0, 0.25f, 0}, {0.5f, 0.25f, 0.5f}), UnitShape{}},
-      {"table", boxAt({0, 0.375f, 0}, {0.5f, 0.375f, 0.3f}), UnitShape{}}};
+      {"cabinet", testbox::box("", {0, 0.25f, 0}, {0.5f, 0.25f, 0.5f}), UnitShape{}},
+      {"table", testbox::box("", {0, 0.375f, 0}, {0.5f, 0.375f, 0.3f}), UnitShape{}}};
   std::vector<Placement> p(2);
   p[0].asset = 0;
   p[0].top = {{0, 1.0, 1.f}};

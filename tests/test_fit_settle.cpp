@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "test_boxes.h"
+#include "test_stand_in_generator.h"
 #include "voxscene/eval/geometry_metrics.h"
 #include "voxscene/eval/gt_metrics.h"
 #include "voxscene/generate/generator.h"
@@ -22,48 +23,19 @@ using testbox::box;
 // A stand-in for the LDM that "generates" what the voxelizer makes of the target's box
 // mesh: every block voxel whose centre lies within the surface band of the box (the
 // training targets look like this), so a calibrated box conversion returns the anchor.
-class BandedBoxGenerator : public ObjectGenerator {
+class BandedBoxGenerator : public testing::StandInGenerator {
  public:
-  BandedBoxGenerator() {
-    names_ = ClassTable::load("bedroom").classes();
-    names_.push_back(kStructureClass);
-  }
-  const std::vector<std::string>& classNames() const override { return names_; }
-  float voxelSize() const override { return cfg_.voxel.voxel_size; }
-  int blockSize() const override { return cfg_.block.size; }
-  const ProjectConfig& config() const override { return cfg_; }
   ObjectSample sample(const LocalBlock& block, const ClassBox& target, const std::vector<ClassBox>&,
                       std::uint64_t) const override {
-    const int K = block.size;
-    const float s = voxelSize(), b = cfg_.voxel.surface_band * s;
-    ObjectSample out;
-    out.state = block.state;
-    for (int c = 0; c < K; ++c)
-      for (int y = 0; y < K; ++y)
-        for (int a = 0; a < K; ++a) {
-          const glm::vec3 p = (glm::vec3(a, y, c) - glm::vec3(K / 2.f - 0.5f)) * s;
-          const glm::vec3 d = glm::max(glm::abs(p) - target.box.size, glm::vec3(0.f));
-          if (glm::length(d) <= b && out.state[block.offset(a, y, c)] == 0)
-            out.state[block.offset(a, y, c)] = kBlockTarget;
-        }
-    out.target_voxels = static_cast<std::size_t>(std::count(out.state.begin(), out.state.end(), kBlockTarget));
-    return out;
+    const float band = cfg_.voxel.surface_band * voxelSize();
+    return markTarget(block, [&](glm::vec3 p, glm::ivec3, std::uint8_t state) {
+      const glm::vec3 d = glm::max(glm::abs(p) - target.box.size, glm::vec3(0.f));
+      return glm::length(d) <= band && state == kBlockFree;
+    });
   }
-
- private:
-  ProjectConfig cfg_;
-  std::vector<std::string> names_;
 };
 
-AnchorScene roomWith(std::vector<Box> objects) {
-  AnchorScene a;
-  a.scene_id = "fit";
-  a.room_type = "bedroom";
-  a.floor = {{-2.f, -2.f}, {2.f, -2.f}, {2.f, 2.f}, {-2.f, 2.f}};
-  a.height = 2.6f;
-  a.objects = std::move(objects);
-  return a;
-}
+AnchorScene roomWith(std::vector<Box> objects) { return testing::squareBedroom("fit", 2.f, std::move(objects)); }
 
 // A grid of `dims` voxels at lattice origin 0 with the given ids set.
 InstanceGrid emptyGrid(float s, glm::ivec3 lo, glm::ivec3 dims) {

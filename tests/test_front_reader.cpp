@@ -23,6 +23,12 @@ namespace {
 
 const fs::path kTiny = fs::path(VOXSCENE_TEST_DATA) / "front_tiny";
 
+// The rooms of type `opt.room_type` in the tiny house, read with that type's class table.
+std::vector<RoomScene> readTinyHouse(const FutureDatabase& db, const FrontReadOptions& opt,
+                                     FrontReadReport* report = nullptr) {
+  return readFrontHouse(kTiny / "house.json", db, ClassTable::load(opt.room_type), opt, report);
+}
+
 // Writes `text` to dir/name (parents made) and returns that path.
 fs::path writeIn(const fs::path& dir, const std::string& name, const std::string& text) {
   const fs::path p = dir / name;
@@ -247,8 +253,7 @@ TEST_CASE("malformed model_info.json names the entry", "[front]") {
 TEST_CASE("a bedroom is read into the room frame", "[front]") {
   const FutureDatabase db = FutureDatabase::open(kTiny / "future");
   FrontReadReport report;
-  const auto rooms = readFrontHouse(kTiny / "house.json", db, ClassTable::load("bedroom"),
-                                    FrontReadOptions{"bedroom"}, &report);
+  const auto rooms = readTinyHouse(db, FrontReadOptions{"bedroom"}, &report);
   REQUIRE(rooms.size() == 1);
   const RoomScene& s = rooms[0];
   CHECK(s.scene_id == "house-tiny_MasterBedroom-101");
@@ -320,8 +325,7 @@ TEST_CASE("a bedroom is read into the room frame", "[front]") {
 TEST_CASE("living and dining rooms are selected by type", "[front]") {
   const FutureDatabase db = FutureDatabase::open(kTiny / "future");
   FrontReadReport report;
-  const auto living = readFrontHouse(kTiny / "house.json", db, ClassTable::load("livingroom"),
-                                     FrontReadOptions{"livingroom"}, &report);
+  const auto living = readTinyHouse(db, FrontReadOptions{"livingroom"}, &report);
   REQUIRE(living.size() == 1);
   const RoomScene& s = living[0];
   CHECK(s.scene_id == "house-tiny_LivingRoom-202");
@@ -339,16 +343,16 @@ TEST_CASE("living and dining rooms are selected by type", "[front]") {
   CHECK(report.count(FrontSkipReason::kUnknownCategory) == 1);  // the nightstand
 
   const FrontReadOptions dining{"diningroom"};
-  CHECK(readFrontHouse(kTiny / "house.json", db, ClassTable::load("diningroom"), dining, nullptr).empty());
+  CHECK(readTinyHouse(db, dining).empty());
   const FrontReadOptions library{"library"};
-  CHECK(readFrontHouse(kTiny / "house.json", db, ClassTable::load("library"), library, nullptr).empty());
+  CHECK(readTinyHouse(db, library).empty());
 }
 
 TEST_CASE("without meshes the boxes are the same", "[front]") {
   const FutureDatabase db = FutureDatabase::open(kTiny / "future");
   FrontReadOptions opt{"bedroom"};
   opt.load_meshes = false;
-  const auto rooms = readFrontHouse(kTiny / "house.json", db, ClassTable::load("bedroom"), opt, nullptr);
+  const auto rooms = readTinyHouse(db, opt);
   REQUIRE(rooms.size() == 1);
   const SceneObject* bed = objectOf(rooms[0], "double_bed");
   REQUIRE(bed);

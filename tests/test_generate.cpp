@@ -5,6 +5,7 @@
 
 #include "test_boxes.h"
 #include "test_scratch.h"
+#include "test_stand_in_generator.h"
 #include "voxscene/error.h"
 #include "voxscene/generate/generate_job.h"
 #include "voxscene/generate/generator.h"
@@ -20,59 +21,33 @@ namespace {
 // A stand-in for the LDM that makes the loop testable without a trained model: it
 // "generates" the block voxels inside the target box (kind kBox), nothing (kEmpty),
 // or a slab far from the anchor (kFar). Requests are recorded.
-class OracleGenerator : public ObjectGenerator {
+class OracleGenerator : public testing::StandInGenerator {
  public:
   enum Kind { kBox, kEmpty, kFar, kTopHalf };
-  explicit OracleGenerator(Kind kind) : kind_(kind) {
-    names_ = ClassTable::load("bedroom").classes();
-    names_.push_back(kStructureClass);
-  }
-  const std::vector<std::string>& classNames() const override { return names_; }
-  float voxelSize() const override { return cfg_.voxel.voxel_size; }
-  int blockSize() const override { return cfg_.block.size; }
-  const ProjectConfig& config() const override { return cfg_; }
+  explicit OracleGenerator(Kind kind) : kind_(kind) {}
   ObjectSample sample(const LocalBlock& block, const ClassBox& target, const std::vector<ClassBox>& pending,
                       std::uint64_t seed) const override {
     pending_counts.push_back(pending.size());
     seeds.push_back(seed);
     const int K = block.size;
-    const float s = voxelSize();
-    ObjectSample out;
-    out.state = block.state;
-    for (int c = 0; c < K; ++c)
-      for (int b = 0; b < K; ++b)
-        for (int a = 0; a < K; ++a) {
-          const glm::vec3 p = (glm::vec3(a, b, c) - glm::vec3(K / 2.f - 0.5f)) * s;
-          bool on = false;
-          if (kind_ == kBox || kind_ == kTopHalf)
-            on = std::abs(p.x) <= target.box.size.x && std::abs(p.y) <= target.box.size.y &&
-                 std::abs(p.z) <= target.box.size.z && (kind_ == kBox || p.y > 0.f);
-          else if (kind_ == kFar)
-            on = a >= K - 3;  // a slab at the block's +x edge
-          if (on) out.state[block.offset(a, b, c)] = kBlockTarget;
-        }
-    out.target_voxels = static_cast<std::size_t>(std::count(out.state.begin(), out.state.end(), kBlockTarget));
-    return out;
+    return markTarget(block, [&](glm::vec3 p, glm::ivec3 v, std::uint8_t) {
+      if (kind_ == kBox || kind_ == kTopHalf)
+        return std::abs(p.x) <= target.box.size.x && std::abs(p.y) <= target.box.size.y &&
+               std::abs(p.z) <= target.box.size.z && (kind_ == kBox || p.y > 0.f);
+      return kind_ == kFar && v.x >= K - 3;  // kFar: a slab at the block's +x edge
+    });
   }
   mutable std::vector<std::size_t> pending_counts;
   mutable std::vector<std::uint64_t> seeds;
 
  private:
   Kind kind_;
-  ProjectConfig cfg_;
-  std::vector<std::string> names_;
 };
 
 using testbox::box;
 
 AnchorScene room(const std::string& id, std::vector<Box> objects) {
-  AnchorScene a;
-  a.scene_id = id;
-  a.room_type = "bedroom";
-  a.floor = {{-1.5f, -1.5f}, {1.5f, -1.5f}, {1.5f, 1.5f}, {-1.5f, 1.5f}};
-  a.height = 2.6f;
-  a.objects = std::move(objects);
-  return a;
+  return testing::squareBedroom(id, 1.5f, std::move(objects));
 }
 
 std::set<std::size_t> voxelsOf(const InstanceGrid& g, std::int32_t id) {

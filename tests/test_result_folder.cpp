@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "result_scene_sample.h"
 #include "test_scratch.h"
 #include "voxscene/error.h"
 #include "voxscene/io/json_io.h"
@@ -13,38 +14,15 @@ using namespace voxscene;
 
 namespace {
 
-ResultScene sample() {
-  ResultScene s;
-  s.scene_id = "Bedroom-803";
-  s.room_type = "bedroom";
-  s.voxel_size = 0.0375f;
-  s.floor = {{-2.f, -1.5f}, {2.f, -1.5f}, {2.f, 1.5f}, {-2.f, 1.5f}};
-  s.height = 2.6f;
-  ResultObject a;
-  a.index = 0;
-  a.category = "double_bed";
-  a.anchor = {{0.f, 0.5f, -0.5f}, {1.f, 0.5f, 1.1f}, 1.5f, ""};
-  a.voxels = 1234;
-  a.box = Box{{0.1f, 0.5f, -0.5f}, {0.9f, 0.5f, 1.f}, 1.5f, ""};
-  a.asset = ResultAsset{"sh3d-bed1", "/tmp/cad/sh3d-bed1/raw_model.obj", 0.83f};
-  glm::mat4 m(1.f);
-  m[0][0] = 0.f, m[2][0] = 1.f, m[0][2] = -1.f, m[2][2] = 0.f;  // a yaw of 90 degrees
-  m[3] = glm::vec4(0.1f, 0.f, -0.5f, 1.f);
-  a.matrix = m;
-  ResultObject b;
-  b.index = 3;
-  b.category = "nightstand";
-  b.anchor = {{1.5f, 0.25f, -1.f}, {0.25f, 0.25f, 0.2f}, 0.f, ""};
-  b.status = ResultStatus::kRejected;
-  b.reason = "outside the floor";
-  b.voxels = 0;
-  s.objects = {a, b};
-  return s;
-}
+ResultScene sample() { return testing::sampleResultScene(); }
 
 Json sampleJson() { return resultSceneToJson(sample()); }
 
-void checkFails(Json j, const std::string& fragment) {
+// The sample with `edit` applied is refused with a message containing `fragment`.
+template <class Edit>
+void refuses(const std::string& fragment, Edit edit) {
+  Json j = sampleJson();
+  edit(j);
   INFO(j.dump());
   try {
     resultSceneFromJson(j, "objects.json");
@@ -93,62 +71,30 @@ TEST_CASE("result objects.json: write, read back, same fields", "[result]") {
 TEST_CASE("result objects.json: validation names the field", "[result]") {
   ScratchDir scratch("result_validation");
   CHECK_NOTHROW(resultSceneFromJson(sampleJson(), "objects.json"));
-  Json j = sampleJson();
-  j["format"] = "voxscene-anchors";
-  checkFails(j, "format");
-  j = sampleJson();
-  j["version"] = 2;
-  checkFails(j, "version");
-  j = sampleJson();
-  j["room_type"] = "kitchen";
-  checkFails(j, "room_type");
-  j = sampleJson();
-  j["voxel_size"] = 0;
-  checkFails(j, "voxel_size");
-  j = sampleJson();
-  j["floor"] = Json::array({{0, 0}, {1, 1}, {1, 0}, {0, 1}});  // a bow tie
-  checkFails(j, "floor");
-  j = sampleJson();
-  j["floor"] = Json::array();
-  checkFails(j, "floor");
-  j["room_type"] = "shelf";  // shelves may have no floor
-  CHECK_NOTHROW(resultSceneFromJson(j, "objects.json"));
-  j = sampleJson();
-  j["objects"][1].erase("reason");
-  checkFails(j, "objects[1].reason");
-  j = sampleJson();
-  j["objects"][1]["status"] = "lost";
-  checkFails(j, "objects[1].status");
-  j = sampleJson();
-  j["objects"][1]["index"] = 0;
-  checkFails(j, "repeated");
-  j = sampleJson();
-  j["objects"][0]["matrix"][3][3] = 2;
-  checkFails(j, "objects[0].matrix[3]");
-  j = sampleJson();
-  j["objects"][0]["matrix"][1] = Json::array({1, 2, 3});
-  checkFails(j, "objects[0].matrix[1]");
-  j = sampleJson();
-  j["objects"][0].erase("matrix");
-  checkFails(j, "objects[0].matrix");
-  j = sampleJson();
-  j["objects"][0]["anchor"]["size"][1] = -1;
-  checkFails(j, "objects[0].anchor.size");
-  j = sampleJson();
-  j["objects"][0]["anchor"]["angle"] = "north";
-  checkFails(j, "objects[0].anchor.angle");
-  j = sampleJson();
-  j["objects"][0]["voxels"] = -3;
-  checkFails(j, "objects[0].voxels");
-  j = sampleJson();
-  j["objects"][0]["asset"].erase("path");
-  checkFails(j, "objects[0].asset");
-  j = sampleJson();
-  j.erase("structure");
-  checkFails(j, "structure");
-  j = sampleJson();
-  j["structure"] = Json::array({{{"category", "largeshelf"}, {"position", {0, 1, 0}}, {"size", {1, 1}}, {"angle", 0}}});
-  checkFails(j, "structure[0].size");
+  refuses("format", [](Json& j) { j["format"] = "voxscene-anchors"; });
+  refuses("version", [](Json& j) { j["version"] = 2; });
+  refuses("room_type", [](Json& j) { j["room_type"] = "kitchen"; });
+  refuses("voxel_size", [](Json& j) { j["voxel_size"] = 0; });
+  refuses("floor", [](Json& j) { j["floor"] = Json::array({{0, 0}, {1, 1}, {1, 0}, {0, 1}}); });  // a bow tie
+  refuses("floor", [](Json& j) { j["floor"] = Json::array(); });
+  Json shelf = sampleJson();  // shelves may have no floor
+  shelf["floor"] = Json::array();
+  shelf["room_type"] = "shelf";
+  CHECK_NOTHROW(resultSceneFromJson(shelf, "objects.json"));
+  refuses("objects[1].reason", [](Json& j) { j["objects"][1].erase("reason"); });
+  refuses("objects[1].status", [](Json& j) { j["objects"][1]["status"] = "lost"; });
+  refuses("repeated", [](Json& j) { j["objects"][1]["index"] = 0; });
+  refuses("objects[0].matrix[3]", [](Json& j) { j["objects"][0]["matrix"][3][3] = 2; });
+  refuses("objects[0].matrix[1]", [](Json& j) { j["objects"][0]["matrix"][1] = Json::array({1, 2, 3}); });
+  refuses("objects[0].matrix", [](Json& j) { j["objects"][0].erase("matrix"); });
+  refuses("objects[0].anchor.size", [](Json& j) { j["objects"][0]["anchor"]["size"][1] = -1; });
+  refuses("objects[0].anchor.angle", [](Json& j) { j["objects"][0]["anchor"]["angle"] = "north"; });
+  refuses("objects[0].voxels", [](Json& j) { j["objects"][0]["voxels"] = -3; });
+  refuses("objects[0].asset", [](Json& j) { j["objects"][0]["asset"].erase("path"); });
+  refuses("structure", [](Json& j) { j.erase("structure"); });
+  refuses("structure[0].size", [](Json& j) {
+    j["structure"] = Json::array({{{"category", "largeshelf"}, {"position", {0, 1, 0}}, {"size", {1, 1}}, {"angle", 0}}});
+  });
   // Writing checks the same rules.
   ResultScene bad = sample();
   bad.objects[1].reason.clear();

@@ -350,44 +350,29 @@ TEST_CASE("upstream anchors: errors name the file, scene and field", "[anchors]"
   // No room type anywhere.
   CHECK_THROWS_AS(readUpstreamAnchors(dir.path / "zero.json", AnchorFormat::kAtiss), ConfigError);
 
-  // NaN in a .npz.
-  auto entries = atissEntries();
+  // An .npz whose one entry is replaced must be refused with a message naming it.
+  auto refusedWith = [&](const char* zip, const char* entry, const std::string& bytes,
+                         const std::string& a, const std::string& b) {
+    auto entries = atissEntries();
+    replaceEntry(entries, entry, bytes);
+    writeZip(dir.path / zip, entries);
+    CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / zip, AnchorFormat::kAtiss),
+                      Catch::Contains(a) && Catch::Contains(b));
+  };
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  replaceEntry(entries, "translations.npy", npy("<f8", {3, 3}, std::vector<double>{0, nan, 0, 1, 0, 1, 0, 0, 0}));
-  writeZip(dir.path / "nan.npz", entries);
-  CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / "nan.npz", AnchorFormat::kAtiss),
-                    Catch::Contains("Bedroom-803") && Catch::Contains("translations[0][1] is not finite"));
+  refusedWith("nan.npz", "translations.npy", npy("<f8", {3, 3}, std::vector<double>{0, nan, 0, 1, 0, 1, 0, 0, 0}),
+              "Bedroom-803", "translations[0][1] is not finite");
 
   // Bad .npy headers: no magic, fortran order, big-endian, a header that is no dict.
-  entries = atissEntries();
-  replaceEntry(entries, "sizes.npy", "not an npy file at all");
-  writeZip(dir.path / "magic.npz", entries);
-  CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / "magic.npz", AnchorFormat::kAtiss),
-                    Catch::Contains("sizes.npy") && Catch::Contains("bad .npy header"));
   const std::vector<float> nine(9, 0.5f);
-  entries = atissEntries();
-  replaceEntry(entries, "sizes.npy", npy("<f4", {3, 3}, nine, 1, true));
-  writeZip(dir.path / "fortran.npz", entries);
-  CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / "fortran.npz", AnchorFormat::kAtiss),
-                    Catch::Contains("sizes.npy") && Catch::Contains("fortran_order"));
-  entries = atissEntries();
-  replaceEntry(entries, "sizes.npy", npy(">f4", {3, 3}, nine));
-  writeZip(dir.path / "endian.npz", entries);
-  CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / "endian.npz", AnchorFormat::kAtiss),
-                    Catch::Contains("sizes.npy") && Catch::Contains("unsupported dtype '>f4'"));
+  refusedWith("magic.npz", "sizes.npy", "not an npy file at all", "sizes.npy", "bad .npy header");
+  refusedWith("fortran.npz", "sizes.npy", npy("<f4", {3, 3}, nine, 1, true), "sizes.npy", "fortran_order");
+  refusedWith("endian.npz", "sizes.npy", npy(">f4", {3, 3}, nine), "sizes.npy", "unsupported dtype '>f4'");
   std::string broken = npy("<f4", {3, 3}, nine);
   broken[10] = '[';  // the header dict's '{'
-  entries = atissEntries();
-  replaceEntry(entries, "sizes.npy", broken);
-  writeZip(dir.path / "dict.npz", entries);
-  CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / "dict.npz", AnchorFormat::kAtiss),
-                    Catch::Contains("sizes.npy") && Catch::Contains("bad .npy header"));
+  refusedWith("dict.npz", "sizes.npy", broken, "sizes.npy", "bad .npy header");
   // Data shorter than the shape.
-  entries = atissEntries();
-  replaceEntry(entries, "sizes.npy", npy("<f4", {4, 3}, nine));
-  writeZip(dir.path / "short.npz", entries);
-  CHECK_THROWS_WITH(readUpstreamAnchors(dir.path / "short.npz", AnchorFormat::kAtiss),
-                    Catch::Contains("sizes.npy") && Catch::Contains("shorter"));
+  refusedWith("short.npz", "sizes.npy", npy("<f4", {4, 3}, nine), "sizes.npy", "shorter");
 
   // Not a zip; not JSON; no file.
   writeText(dir.path / "junk.npz", "this is no zip");

@@ -32,11 +32,7 @@ fs::path gridFileIn(const fs::path& dir) {
 }
 
 RenderScene anchorScene(const AnchorScene& a, const fs::path& origin) {
-  RenderScene rs;
-  rs.scene_id = a.scene_id;
-  rs.room_type = a.room_type;
-  rs.floor = a.floor;
-  rs.height = a.height;
+  RenderScene rs = emptyRenderScene(a);
   for (std::size_t i = 0; i < a.structure.size(); ++i) {
     const AnchorStructure& s = a.structure[i];
     try {

@@ -54,11 +54,7 @@ Aabb RenderScene::bounds() const {
 }
 
 RenderScene renderSceneFromRoom(const RoomScene& scene) {
-  RenderScene rs;
-  rs.scene_id = scene.scene_id;
-  rs.room_type = scene.room_type;
-  rs.floor = scene.floor;
-  rs.height = scene.height;
+  RenderScene rs = emptyRenderScene(scene);
   auto add = [&](const SceneObject& o) {
     if (o.mesh && !o.mesh->empty())
       rs.addMesh(o.worldMesh(), o.category);
@@ -73,11 +69,7 @@ RenderScene renderSceneFromRoom(const RoomScene& scene) {
 RenderScene renderSceneFromResult(const fs::path& path, const ResultRenderOptions& opt) {
   const fs::path file = fs::is_directory(path) ? path / "objects.json" : path;
   const ResultScene res = readResultObjects(file);
-  RenderScene rs;
-  rs.scene_id = res.scene_id;
-  rs.room_type = res.room_type;
-  rs.floor = res.floor;
-  rs.height = res.height;
+  RenderScene rs = emptyRenderScene(res);
   std::map<fs::path, std::shared_ptr<const Mesh>> cache;
   // A mesh of the folder, read once; nullptr (with a warning) where unreadable.
   auto mesh = [&](const std::string& p, const std::string& what) -> std::shared_ptr<const Mesh> {

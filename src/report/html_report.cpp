@@ -79,11 +79,7 @@ std::string fixed(double v, int digits) {
 
 // The anchors of a result (the planner's boxes, as `generate` got them), drawn as boxes.
 RenderScene anchorScene(const ResultScene& r) {
-  RenderScene rs;
-  rs.scene_id = r.scene_id;
-  rs.room_type = r.room_type;
-  rs.floor = r.floor;
-  rs.height = r.height;
+  RenderScene rs = emptyRenderScene(r);
   for (const auto& st : r.structure) rs.addBox(st.box, st.box.category);
   for (const auto& o : r.objects) rs.addBox(o.anchor, o.category);
   return rs;

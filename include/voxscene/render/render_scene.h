@@ -46,6 +46,18 @@ struct RenderScene {
   Aabb bounds() const;
 };
 
+// A render scene holding only the room of `scene`: any scene type with scene_id,
+// room_type, floor and height (RoomScene, AnchorScene, ResultScene).
+template <class Scene>
+RenderScene emptyRenderScene(const Scene& scene) {
+  RenderScene rs;
+  rs.scene_id = scene.scene_id;
+  rs.room_type = scene.room_type;
+  rs.floor = scene.floor;
+  rs.height = scene.height;
+  return rs;
+}
+
 // Every object and structure mesh of `scene` (objects without a mesh: their box).
 RenderScene renderSceneFromRoom(const RoomScene& scene);
 
