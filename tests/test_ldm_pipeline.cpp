@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "test_scratch.h"
+#include "tiny_blocks_fixture.h"
 #include "voxscene/blocks/block_shard.h"
 #include "voxscene/blocks/blocks_job.h"
 #include "voxscene/error.h"
@@ -29,40 +30,9 @@ TEST_CASE("LDM pipeline on the tiny fixture: train, resume, refuse, evaluate, ge
   applyRuntimeSettings();
   ScratchDir scratch("ldm_pipeline");
   const fs::path& root = scratch.path;
-  const fs::path tiny = fs::path(VOXSCENE_TEST_DATA) / "front_tiny";
 
-  ProjectConfig cfg;
-  cfg.block.size = 16;
-  cfg.vqvae.base_channels = 8;
-  cfg.vqvae.codebook_size = 16;
-  cfg.vqvae.code_dim = 4;
-  cfg.ldm.base_channels = 8;
-  cfg.ldm.levels = 2;
-  cfg.ldm.cond_channels = 8;
-  cfg.ldm.timesteps = 50;
-  cfg.ldm.sample_steps = 3;
-  cfg.ldm.checkpoint_every = 2;
-  cfg.ldm.log_every = 1;
-
-  VoxelizeJobOptions vo;
-  vo.front = tiny / "house.json";
-  vo.future = tiny / "future";
-  vo.out = root / "rooms";
-  vo.config = cfg;
-  REQUIRE(runVoxelizeJob(vo).rooms_written == 1);
-  fs::path room_dir;
-  for (const auto& e : fs::directory_iterator(root / "rooms"))
-    if (e.is_directory()) room_dir = e.path();
-  const RoomBlockSource room = readRoomObjects(room_dir);
-  writeJsonFileAtomic(root / "splits.json", {{"train", {room.scene_id}}});
-  BlocksJobOptions bo;
-  bo.rooms = root / "rooms";
-  bo.out = root / "blocks";
-  bo.split_files = {root / "splits.json"};
-  bo.config = cfg;
-  const BlocksJobResult br = runBlocksJob(bo);
-  REQUIRE(br.blocks >= 2);
-  REQUIRE(BlockDataset::open(root / "blocks").classNames().back() == "structure");
+  const ProjectConfig cfg = testing::tinyModelsConfig();
+  const auto [room, br] = testing::makeTinyBlocks(root, cfg);
 
   VqvaeTrainOptions vt;
   vt.config = cfg;

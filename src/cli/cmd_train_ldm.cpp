@@ -1,6 +1,7 @@
 #include <iostream>
 
 #include "cli/command.h"
+#include "cli/launch_flags.h"
 #include "cli/sigint.h"
 #include "voxscene/io/atomic_file.h"
 #include "voxscene/train/ldm_trainer.h"
@@ -19,16 +20,19 @@ Action setupTrainLdm(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--batch", opt->batch, "Blocks per step (default: ldm.batch_size)")
       ->check(CLI::Range(1, 4096));
   sub.add_flag("--resume", opt->resume, "Continue from RUN/checkpoint.pt");
+  auto launch = std::make_shared<LaunchRequest>();
+  addLaunchFlags(sub, *launch);
   sub.add_flag("--no-anchor-shift", *no_shift, "Train without the anchor shift δ and block shift δ_l (ablation)");
   sub.add_flag("--no-pending", *no_pending, "Train without the pending-anchor condition c_p (ablation)");
-  return [opt, no_shift, no_pending, &common] {
+  return [opt, launch, no_shift, no_pending, &common] {
     prepareOutputFolder(opt->out, "--out");
     opt->config = resolveConfig(common);
     if (*no_shift) opt->config.ldm.anchor_shift = false;
     if (*no_pending) opt->config.ldm.pending = false;
     opt->device = common.device;
     opt->seed = common.seed;
-    recordCommandLine(opt->out, common);
+    opt->parallel = startRank(*launch);
+    if (opt->parallel.rank == 0) recordCommandLine(opt->out, common);
     SigintGuard sigint;
     opt->stop = sigint.flag();
     const LdmTrainResult r = trainLdm(*opt);

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "cli/command.h"
+#include "cli/launch_flags.h"
 #include "cli/sigint.h"
 #include "voxscene/io/atomic_file.h"
 #include "voxscene/train/vqvae_trainer.h"
@@ -19,14 +20,17 @@ Action setupTrainVqvae(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--batch", opt->batch, "Blocks per step (default: vqvae.batch_size)")
       ->check(CLI::Range(1, 4096));
   sub.add_flag("--resume", opt->resume, "Continue from RUN/checkpoint.pt");
+  auto launch = std::make_shared<LaunchRequest>();
+  addLaunchFlags(sub, *launch);
   sub.add_flag("--no-sdf-head", *no_sdf, "Train without the auxiliary SDF head (ablation)");
-  return [opt, no_sdf, &common] {
+  return [opt, launch, no_sdf, &common] {
     prepareOutputFolder(opt->out, "--out");
     opt->config = resolveConfig(common);
     if (*no_sdf) opt->config.vqvae.sdf_head = false;
     opt->device = common.device;
     opt->seed = common.seed;
-    recordCommandLine(opt->out, common);
+    opt->parallel = startRank(*launch);
+    if (opt->parallel.rank == 0) recordCommandLine(opt->out, common);
     SigintGuard sigint;
     opt->stop = sigint.flag();
     const VqvaeTrainResult r = trainVqvae(*opt);

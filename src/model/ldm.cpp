@@ -9,6 +9,8 @@
 
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/util/random.h"
+#include "model/data_parallel_tensors.h"
 #include "model/torch_checkpoint.h"
 #include "util/torch_device.h"
 
@@ -226,6 +228,8 @@ struct LdmModel::Impl {
   mutable UNet net{nullptr};
   mutable UNet ema{nullptr};
   std::unique_ptr<torch::optim::AdamW> opt;
+  const DataParallel* dp = nullptr;
+  std::uint64_t seed = 0;  // with the step, seeds each training step's draws
   std::vector<double> alpha_bar;
   torch::Tensor alpha_bar_t;  // on device, float
   std::int64_t step = 0;
@@ -311,6 +315,7 @@ LdmModel::LdmModel(const LdmConfig& cfg, const LdmShape& shape, Device device, s
   impl_->device = torchDevice(device);
   impl_->cfg = cfg;
   impl_->shape = shape;
+  impl_->seed = seed;
   torch::manual_seed(seed);
   impl_->net = UNet(cfg, shape);
   impl_->ema = UNet(cfg, shape);
@@ -358,18 +363,30 @@ LdmStats LdmModel::trainStep(const std::vector<BlockConditions>& conditions, con
   if (m.net->latent_scale.item<float>() <= 0.f) throw Error("LDM: the latent scale is not set");
   m.net->train();
   const std::int64_t B = static_cast<std::int64_t>(conditions.size());
-  auto t = torch::randint(m.cfg.timesteps, {B}, torch::kLong).to(m.device);
-  auto eps = torch::randn({B, m.shape.latent_channels, m.shape.latentSize(), m.shape.latentSize(),
-                           m.shape.latentSize()})
+  // Timesteps and noise from a generator of (seed, step), so a resumed run draws what
+  // the uninterrupted one would; drawn for the group's N·B samples and this rank's rows
+  // taken, so N ranks draw what one process of batch N·B does.
+  const std::int64_t N = m.dp ? m.dp->worldSize() : 1, r = m.dp ? m.dp->rank() : 0;
+  auto gen = at::make_generator<at::CPUGeneratorImpl>(mixSeed(m.seed, static_cast<std::uint64_t>(m.step)));
+  auto t = torch::randint(m.cfg.timesteps, {N * B}, gen, torch::kLong).slice(0, r * B, (r + 1) * B).to(m.device);
+  auto eps = torch::randn({N * B, m.shape.latent_channels, m.shape.latentSize(), m.shape.latentSize(),
+                           m.shape.latentSize()},
+                          gen, torch::kFloat32)
+                 .slice(0, r * B, (r + 1) * B)
                  .to(m.device);
   auto loss = m.loss(m.net, conditions, z0, t, eps);
   m.opt->zero_grad();
   loss.backward();
+  detail::averageGradients(m.dp, m.net->parameters());
   m.opt->step();
   ++m.step;
   m.emaUpdate();
-  return LdmStats{loss.item<double>()};
+  std::vector<torch::Tensor> mean{loss.detach().reshape({1}).to(torch::kCPU) / static_cast<double>(N)};
+  detail::allReduceSum(m.dp, mean, "the loss all-reduce");
+  return LdmStats{mean[0].item<double>()};
 }
+
+void LdmModel::setDataParallel(const DataParallel* dp) { impl_->dp = dp; }
 
 LdmStats LdmModel::evaluate(const std::vector<BlockConditions>& conditions, const std::vector<float>& z0,
                             std::uint64_t seed) const {

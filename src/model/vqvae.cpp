@@ -4,10 +4,13 @@
 #include <cmath>
 #include <cstring>
 
+#include <ATen/CPUGeneratorImpl.h>
 #include <torch/torch.h>
 
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/util/random.h"
+#include "model/data_parallel_tensors.h"
 #include "model/torch_checkpoint.h"
 #include "util/torch_device.h"
 
@@ -104,7 +107,15 @@ struct VqvaeModel::Impl {
   torch::Device device{torch::kCPU};
   mutable Net net{nullptr};  // forward passes of const queries
   std::unique_ptr<torch::optim::Adam> opt;
+  const DataParallel* dp = nullptr;
+  std::uint64_t seed = 0;
   std::int64_t step = 0;
+
+  // The generator of this step's codebook draws (initialisation, dead-code restarts):
+  // seeded by (seed, step), so a resumed run draws what the uninterrupted one would.
+  at::Generator stepGenerator() const {
+    return at::make_generator<at::CPUGeneratorImpl>(mixSeed(seed, static_cast<std::uint64_t>(step)));
+  }
 
   std::pair<torch::Tensor, torch::Tensor> inputs(const VqvaeBatch& b) const {
     const std::int64_t n = static_cast<std::int64_t>(b.batch) * K * K * K;
@@ -139,10 +150,12 @@ struct VqvaeModel::Impl {
     f.flat = f.z_e.permute({0, 2, 3, 4, 1}).reshape({-1, D});
     if (init_codebook) {
       torch::NoGradGuard ng;
-      auto pick = torch::randint(f.flat.size(0), {cfg.codebook_size}, torch::TensorOptions().dtype(torch::kLong))
+      const auto all = detail::allGatherRows(dp, f.flat.detach(), "the codebook initialisation");
+      auto gen = stepGenerator();
+      auto pick = torch::randint(all.size(0), {cfg.codebook_size}, gen, torch::TensorOptions().dtype(torch::kLong))
                       .to(device);
-      auto rows = f.flat.detach().index_select(0, pick);
-      rows = rows + 0.01 * torch::randn_like(rows);
+      auto rows = all.index_select(0, pick);
+      rows = rows + 0.01 * torch::randn(rows.sizes(), gen, torch::kFloat32).to(device);
       net->embed.copy_(rows);
       net->ema_sum.copy_(rows);
       net->ema_count.fill_(1.0);
@@ -168,15 +181,25 @@ struct VqvaeModel::Impl {
     return f;
   }
 
-  VqvaeStats stats(const Forward& f) const {
+  // The batch's stats; with a group, the group's (the means averaged over the ranks,
+  // the code usage summed).
+  VqvaeStats stats(const Forward& f, const DataParallel* group = nullptr) const {
+    torch::NoGradGuard ng;
+    auto accuracy = (f.logits.argmax(1) == f.target).to(torch::kFloat32).mean();
+    std::vector<torch::Tensor> t{
+        torch::stack({f.loss.detach(), f.ce.detach(), f.commit.detach(), f.sdf_l1.detach(), accuracy}).to(torch::kCPU),
+        torch::bincount(f.idx, {}, cfg.codebook_size).to(torch::kFloat32).to(torch::kCPU)};
+    if (group && group->worldSize() > 1) {
+      detail::allReduceSum(group, t, "the stats all-reduce");
+      t[0].div_(static_cast<double>(group->worldSize()));
+    }
     VqvaeStats s;
-    s.loss = f.loss.item<double>();
-    s.ce = f.ce.item<double>();
-    s.commitment = f.commit.item<double>();
-    s.sdf_l1 = f.sdf_l1.item<double>() * T;
-    s.accuracy = (f.logits.argmax(1) == f.target).to(torch::kFloat32).mean().item<double>();
-    auto counts = torch::bincount(f.idx, {}, cfg.codebook_size).to(torch::kFloat32);
-    auto p = counts / counts.sum();
+    s.loss = t[0][0].item<double>();
+    s.ce = t[0][1].item<double>();
+    s.commitment = t[0][2].item<double>();
+    s.sdf_l1 = t[0][3].item<double>() * T;
+    s.accuracy = t[0][4].item<double>();
+    auto p = t[1] / t[1].sum();
     s.perplexity = std::exp(-(p * torch::log(p + 1e-10f)).sum().item<double>());
     return s;
   }
@@ -187,8 +210,10 @@ struct VqvaeModel::Impl {
     const float decay = cfg.ema_decay;
     auto flat = f.flat.detach();
     auto onehot = torch::one_hot(f.idx, M).to(torch::kFloat32);
-    net->ema_count.mul_(decay).add_(onehot.sum(0), 1.0 - decay);
-    net->ema_sum.mul_(decay).add_(onehot.t().mm(flat), 1.0 - decay);
+    std::vector<torch::Tensor> sums{onehot.sum(0), onehot.t().mm(flat)};
+    detail::allReduceSum(dp, sums, "the codebook statistics all-reduce");
+    net->ema_count.mul_(decay).add_(sums[0], 1.0 - decay);
+    net->ema_sum.mul_(decay).add_(sums[1], 1.0 - decay);
     auto n = net->ema_count.sum();
     const float eps = 1e-5f;
     auto smoothed = (net->ema_count + eps) / (n + M * eps) * n;
@@ -197,8 +222,10 @@ struct VqvaeModel::Impl {
     auto dead = (net->ema_count < cfg.dead_code_threshold).nonzero().squeeze(1);
     const int nd = static_cast<int>(dead.size(0));
     if (nd > 0) {
-      auto pick = torch::randint(flat.size(0), {nd}, torch::TensorOptions().dtype(torch::kLong)).to(device);
-      auto rows = flat.index_select(0, pick);
+      const auto all = detail::allGatherRows(dp, flat, "the dead-code restart");
+      auto gen = stepGenerator();
+      auto pick = torch::randint(all.size(0), {nd}, gen, torch::TensorOptions().dtype(torch::kLong)).to(device);
+      auto rows = all.index_select(0, pick);
       net->embed.index_copy_(0, dead, rows);
       net->ema_sum.index_copy_(0, dead, rows);
       net->ema_count.index_fill_(0, dead, 1.0);
@@ -218,6 +245,7 @@ VqvaeModel::VqvaeModel(const VqvaeConfig& cfg, int block_size, int sdf_truncatio
   impl_->cfg = cfg;
   impl_->K = block_size;
   impl_->T = sdf_truncation;
+  impl_->seed = seed;
   torch::manual_seed(seed);
   impl_->net = Net(cfg);
   impl_->net->to(impl_->device);
@@ -263,12 +291,15 @@ VqvaeStats VqvaeModel::trainStep(const VqvaeBatch& batch) {
   Forward f = m.forward(batch, init);
   m.opt->zero_grad();
   f.loss.backward();
+  detail::averageGradients(m.dp, m.net->parameters());
   m.opt->step();
-  VqvaeStats s = m.stats(f);
+  VqvaeStats s = m.stats(f, m.dp);
   s.dead_restarts = m.emaUpdate(f);
   ++m.step;
   return s;
 }
+
+void VqvaeModel::setDataParallel(const DataParallel* dp) { impl_->dp = dp; }
 
 VqvaeStats VqvaeModel::evaluate(const VqvaeBatch& batch) const {
   torch::NoGradGuard ng;

@@ -119,17 +119,19 @@ TrainingItem makeTrainingItem(const BlockDataset& data, const SceneObjects& scen
   return item;
 }
 
-// Items and latents of a list of block indices; `rng_seed` seeds the policy draws.
+// Items and latents of a list of block indices; `rng_seed` seeds the policy draws,
+// sample j drawing as position first + j of its batch (a rank's share starts there).
 struct Batch {
   std::vector<BlockConditions> cond;
   std::vector<float> z0;
 };
 Batch makeBatch(const BlockDataset& data, const SceneObjects& scenes, const std::vector<std::size_t>& idx,
-                const ProjectConfig& cfg, const LdmClasses& classes, const VqvaeModel& vq, std::uint64_t rng_seed) {
+                const ProjectConfig& cfg, const LdmClasses& classes, const VqvaeModel& vq, std::uint64_t rng_seed,
+                std::size_t first = 0) {
   Batch b;
   std::vector<LocalBlock> blocks;
   for (std::size_t j = 0; j < idx.size(); ++j) {
-    Rng rng(rng_seed * 0x9E3779B97F4A7C15ull + j);
+    Rng rng(rng_seed * 0x9E3779B97F4A7C15ull + first + j);
     TrainingItem it = makeTrainingItem(data, scenes, idx[j], cfg, classes, rng);
     b.cond.push_back(std::move(it.cond));
     blocks.push_back(std::move(it.block));
@@ -158,7 +160,6 @@ LdmTrainResult trainLdm(const LdmTrainOptions& opt) {
   const std::vector<std::size_t> train = splitOrAll(data, "train");
   if (train.empty()) throw ConfigError(opt.data.string() + ": no train blocks");
   std::vector<std::size_t> val = data.indicesOfSplit("val");
-  if (val.size() > static_cast<std::size_t>(4 * B)) val.resize(static_cast<std::size_t>(4 * B));
   const VqvaeModel vq = loadVqvaeRun(opt.vqvae, bc, opt.device);
   const SceneObjects scenes = sceneObjects(data);
 
@@ -166,9 +167,17 @@ LdmTrainResult trainLdm(const LdmTrainOptions& opt) {
   const fs::path ckpt = opt.out / "checkpoint.pt";
   const Json key = modelKey(opt.config, bc, classes.names, vq.config().code_dim);
   LdmShape shape{bc.size, vq.config().code_dim, classes.objectClasses()};
+  const DataParallel group(opt.parallel);
+  const bool main_rank = group.isMain();
+  const int W = group.worldSize(), rank = group.rank();
+  // Validation: four of the group's batches, in batches of the group's size (what one
+  // process of batch W·B sees).
+  const int VB = B * W;
+  if (val.size() > static_cast<std::size_t>(4 * VB)) val.resize(static_cast<std::size_t>(4 * VB));
   LdmModel model(lc, shape, opt.device, opt.seed);
+  model.setDataParallel(&group);
   LdmTrainResult res;
-  startRun(model, res, opt.resume, ckpt, key, opt.config, opt.out, train.size());
+  startRun(model, res, opt.resume, ckpt, key, opt.config, opt.out, train.size(), main_rank);
   const Json extra{{"model", key},
                    {"config", configToJson(opt.config)},
                    {"data", fs::absolute(opt.data).lexically_normal().string()},
@@ -191,18 +200,19 @@ LdmTrainResult trainLdm(const LdmTrainOptions& opt) {
   }
   res.latent_scale = model.latentScale();
   spdlog::info("LDM: {} parameters, {:.2f} GFLOP per U-Net step + {:.2f} condition GFLOP per block; K = {}, "
-               "latent {} x {}^3 (scale {:.3f}), {} classes; {} train blocks, batch {}, steps {} -> {}",
+               "latent {} x {}^3 (scale {:.3f}), {} classes; {} train blocks, batch {}{}, steps {} -> {}",
                res.parameters, model.unetFlops() / 1e9, model.conditionFlops() / 1e9, bc.size, shape.latent_channels,
-               shape.latentSize(), res.latent_scale, shape.num_classes, N, B, res.first_step, steps);
+               shape.latentSize(), res.latent_scale, shape.num_classes, N, B,
+               W > 1 ? fmt::format(" a rank x {} ranks", W) : "", res.first_step, steps);
 
-  std::ofstream log(opt.out / "log.jsonl", std::ios::app);
-  if (!log) throw IoError((opt.out / "log.jsonl").string() + ": cannot open for appending");
+  std::ofstream log;  // the main rank's
+  if (main_rank) openTrainingLog(log, opt.out);
   auto valLoss = [&]() -> double {
     if (val.empty()) return -1;
     double sum = 0;
     int n = 0;
-    for (std::size_t i0 = 0; i0 < val.size(); i0 += B, ++n) {
-      std::vector<std::size_t> idx(val.begin() + i0, val.begin() + std::min(val.size(), i0 + B));
+    for (std::size_t i0 = 0; i0 < val.size(); i0 += VB, ++n) {
+      std::vector<std::size_t> idx(val.begin() + i0, val.begin() + std::min(val.size(), i0 + VB));
       const Batch b = makeBatch(data, scenes, idx, opt.config, classes, vq, 7777 + i0);
       sum += model.evaluate(b.cond, b.z0, 4242 + i0).loss;
     }
@@ -216,13 +226,14 @@ LdmTrainResult trainLdm(const LdmTrainOptions& opt) {
   double sum_loss = 0;
   int n_loss = 0;
   while (model.step() < steps) {
-    if (opt.stop && opt.stop->load()) {
+    if (group.anyRank(opt.stop && opt.stop->load(), "the stop check")) {
       res.interrupted = true;
       spdlog::warn("stopped at step {}: saving", model.step());
       break;
     }
-    const Batch b = makeBatch(data, scenes, stream.batch(model.step(), B), opt.config, classes, vq,
-                              opt.seed * 1000003ull + static_cast<std::uint64_t>(model.step()));
+    const Batch b = makeBatch(data, scenes, stream.share(model.step(), B, rank, W), opt.config, classes, vq,
+                              opt.seed * 1000003ull + static_cast<std::uint64_t>(model.step()),
+                              static_cast<std::size_t>(rank) * B);
     sum_loss += model.trainStep(b.cond, b.z0).loss;
     ++n_loss;
     progress.step();
@@ -231,26 +242,30 @@ LdmTrainResult trainLdm(const LdmTrainOptions& opt) {
     if (st % lc.log_every == 0 || st == steps || ckpt_now) {
       const double el = elapsed();
       res.loss = sum_loss / n_loss;
-      Json line{{"step", st}, {"loss", res.loss}, {"samples_per_s", (st - res.first_step) * B / std::max(el, 1e-9)},
+      Json line{{"step", st}, {"loss", res.loss}, {"samples_per_s", (st - res.first_step) * B * W / std::max(el, 1e-9)},
                 {"elapsed_s", el}};
-      if (ckpt_now) line["val_loss"] = valLoss();
-      log << line.dump() << "\n" << std::flush;
-      spdlog::info("step {}/{}: loss {:.4f}{} ({:.1f} samples/s)", st, steps, res.loss,
-                   ckpt_now ? fmt::format(" val {:.4f}", line["val_loss"].get<double>()) : "",
-                   line["samples_per_s"].get<double>());
+      if (main_rank) {  // the other ranks hold the same weights: one validates and logs
+        if (ckpt_now) line["val_loss"] = valLoss();
+        log << line.dump() << "\n" << std::flush;
+        spdlog::info("step {}/{}: loss {:.4f}{} ({:.1f} samples/s)", st, steps, res.loss,
+                     ckpt_now ? fmt::format(" val {:.4f}", line["val_loss"].get<double>()) : "",
+                     line["samples_per_s"].get<double>());
+      }
       sum_loss = 0;
       n_loss = 0;
     }
-    if (ckpt_now) model.save(ckpt, extra_s);
+    if (main_rank && ckpt_now) model.save(ckpt, extra_s);
   }
-  model.save(ckpt, extra_s);
+  if (main_rank) model.save(ckpt, extra_s);
   progress.done();
   res.last_step = model.step();
   res.seconds = elapsed();
   res.steps_per_s = res.seconds > 0 ? (res.last_step - res.first_step) / res.seconds : 0;
-  res.samples_per_s = res.steps_per_s * B;
-  res.val_loss = valLoss();
-  spdlog::info("saved {} at step {}", ckpt.string(), res.last_step);
+  res.samples_per_s = res.steps_per_s * B * W;
+  if (main_rank) {
+    res.val_loss = valLoss();
+    spdlog::info("saved {} at step {}", ckpt.string(), res.last_step);
+  }
   return res;
 }
 

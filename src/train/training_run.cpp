@@ -36,6 +36,13 @@ std::vector<std::size_t> SampleStream::batch(std::int64_t step, int batch_size) 
   return out;
 }
 
+std::vector<std::size_t> SampleStream::share(std::int64_t step, int per_rank, int rank, int world) {
+  VOX_CHECK(world >= 1 && rank >= 0 && rank < world);
+  if (world == 1) return batch(step, per_rank);
+  const std::vector<std::size_t> all = batch(step, per_rank * world);
+  return std::vector<std::size_t>(all.begin() + rank * per_rank, all.begin() + (rank + 1) * per_rank);
+}
+
 Json withoutKeys(Json section, std::initializer_list<const char*> run_only) {
   for (const char* k : run_only) section.erase(k);
   return section;
@@ -58,6 +65,11 @@ void compare(const Json& saved, const Json& now, const std::string& prefix, cons
 }
 
 }  // namespace
+
+void openTrainingLog(std::ofstream& log, const std::filesystem::path& out) {
+  log.open(out / "log.jsonl", std::ios::app);
+  if (!log) throw IoError((out / "log.jsonl").string() + ": cannot open for appending");
+}
 
 void warnNoCheckpoint(const std::filesystem::path& checkpoint) {
   spdlog::warn("resume: {} does not exist, starting from scratch", checkpoint.string());

@@ -47,19 +47,23 @@ VqvaeTrainResult trainVqvae(const VqvaeTrainOptions& opt) {
   fs::create_directories(opt.out);
   const fs::path ckpt = opt.out / "checkpoint.pt";
   const Json key = modelKey(opt.config, bc);
+  const DataParallel group(opt.parallel);
+  const bool main_rank = group.isMain();
+  const int W = group.worldSize();
   VqvaeModel model(vc, bc.size, bc.sdf_truncation, opt.device, opt.seed);
+  model.setDataParallel(&group);
   VqvaeTrainResult res;
-  startRun(model, res, opt.resume, ckpt, key, opt.config, opt.out, train.size());
+  startRun(model, res, opt.resume, ckpt, key, opt.config, opt.out, train.size(), main_rank);
   const Json extra{{"model", key}, {"config", configToJson(opt.config)}, {"data", opt.data.string()},
                    {"seed", opt.seed}};
   const std::string extra_s = extra.dump();
 
-  spdlog::info("VQ-VAE: {} parameters, K = {} -> {}^3 x {}, {} codes; {} train blocks, batch {}, steps {} -> {}",
+  spdlog::info("VQ-VAE: {} parameters, K = {} -> {}^3 x {}, {} codes; {} train blocks, batch {}{}, steps {} -> {}",
                res.parameters, bc.size, model.latentSize(), vc.code_dim, vc.codebook_size, train.size(), B,
-               res.first_step, steps);
+               W > 1 ? fmt::format(" a rank x {} ranks", W) : "", res.first_step, steps);
 
-  std::ofstream log(opt.out / "log.jsonl", std::ios::app);
-  if (!log) throw IoError((opt.out / "log.jsonl").string() + ": cannot open for appending");
+  std::ofstream log;  // the main rank's
+  if (main_rank) openTrainingLog(log, opt.out);
 
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
@@ -68,21 +72,21 @@ VqvaeTrainResult trainVqvae(const VqvaeTrainOptions& opt) {
                     5.0);
   double ema_loss = -1;
   while (model.step() < steps) {
-    if (opt.stop && opt.stop->load()) {
+    if (group.anyRank(opt.stop && opt.stop->load(), "the stop check")) {
       res.interrupted = true;
       spdlog::warn("stopped at step {}: saving", model.step());
       break;
     }
     std::vector<LocalBlock> blocks;
     blocks.reserve(B);
-    for (std::size_t i : stream.batch(model.step(), B)) blocks.push_back(data.read(i));
+    for (std::size_t i : stream.share(model.step(), B, group.rank(), W)) blocks.push_back(data.read(i));
     res.last = model.trainStep(makeVqvaeBatch(blocks));
     progress.step();
     ema_loss = ema_loss < 0 ? res.last.loss : 0.95 * ema_loss + 0.05 * res.last.loss;
     const std::int64_t st = model.step();
-    if (st % vc.log_every == 0 || st == steps) {
+    if (main_rank && (st % vc.log_every == 0 || st == steps)) {
       const double el = elapsed();
-      const double sps = (st - res.first_step) * B / std::max(el, 1e-9);
+      const double sps = (st - res.first_step) * B * W / std::max(el, 1e-9);
       const Json line{{"step", st},
                       {"loss", res.last.loss},
                       {"ce", res.last.ce},
@@ -99,17 +103,17 @@ VqvaeTrainResult trainVqvae(const VqvaeTrainOptions& opt) {
                    st, steps, res.last.loss, ema_loss, res.last.ce, res.last.sdf_l1, res.last.accuracy,
                    res.last.perplexity, sps);
     }
-    if (st % vc.checkpoint_every == 0) model.save(ckpt, extra_s);
+    if (main_rank && st % vc.checkpoint_every == 0) model.save(ckpt, extra_s);
   }
-  model.save(ckpt, extra_s);
+  if (main_rank) model.save(ckpt, extra_s);
   progress.done();
   res.last_step = model.step();
   res.seconds = elapsed();
   const double done = static_cast<double>(res.last_step - res.first_step);
   res.steps_per_s = res.seconds > 0 ? done / res.seconds : 0;
-  res.samples_per_s = res.steps_per_s * B;
+  res.samples_per_s = res.steps_per_s * B * W;
   res.codebook_perplexity = model.codebookPerplexity();
-  spdlog::info("saved {} at step {}", ckpt.string(), res.last_step);
+  if (main_rank) spdlog::info("saved {} at step {}", ckpt.string(), res.last_step);
   return res;
 }
 

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "voxscene/config.h"
+#include "voxscene/model/data_parallel.h"
 #include "voxscene/model/ldm_conditions.h"
 #include "voxscene/util/device.h"
 
@@ -73,7 +74,14 @@ class LdmModel {
 
   // One AdamW step on B samples: `z0` holds B x latentValues() (unscaled VQ latents,
   // block-major); conditions.size() = B. Updates the EMA weights.
+  // Data parallel (setDataParallel): these are this rank's B of the group's N·B
+  // samples; the timesteps and noise are drawn for all N·B (so the global generator
+  // stays the same on every rank) and this rank's rows taken, the gradients averaged
+  // over the ranks, and the loss returned is the group's mean.
   LdmStats trainStep(const std::vector<BlockConditions>& conditions, const std::vector<float>& z0);
+  // Trains as one rank of `dp` from now on (nullptr: alone). Not owned; it must outlive
+  // the training steps.
+  void setDataParallel(const DataParallel* dp);
   // The same loss without an update, at timesteps and noise drawn from `seed`.
   LdmStats evaluate(const std::vector<BlockConditions>& conditions, const std::vector<float>& z0,
                     std::uint64_t seed) const;

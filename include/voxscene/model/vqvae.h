@@ -21,6 +21,7 @@
 
 #include "voxscene/blocks/local_block.h"
 #include "voxscene/config.h"
+#include "voxscene/model/data_parallel.h"
 #include "voxscene/util/device.h"
 
 namespace voxscene {
@@ -76,7 +77,12 @@ class VqvaeModel {
   double decoderFlops() const;       // decoder and heads
 
   // One Adam step on the batch, then the EMA codebook update and dead-code restarts.
+  // Data parallel (setDataParallel): the batch is this rank's share; the gradients are
+  // averaged, the codebook's EMA statistics summed, its initialisation and dead-code
+  // restarts drawn from every rank's encoder outputs, and the stats are the group's.
   VqvaeStats trainStep(const VqvaeBatch& batch);
+  // Trains as one rank of `dp` from now on (nullptr: alone). Not owned.
+  void setDataParallel(const DataParallel* dp);
   // Losses and metrics without any update (eval mode).
   VqvaeStats evaluate(const VqvaeBatch& batch) const;
   VqvaeReconstruction reconstruct(const VqvaeBatch& batch) const;

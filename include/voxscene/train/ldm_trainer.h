@@ -27,6 +27,7 @@
 
 #include "voxscene/config.h"
 #include "voxscene/io/json_io.h"
+#include "voxscene/model/data_parallel.h"
 #include "voxscene/util/device.h"
 
 namespace voxscene {
@@ -42,6 +43,7 @@ struct LdmTrainOptions {
   Device device = Device::kCpu;
   std::uint64_t seed = 0;
   const std::atomic<bool>* stop = nullptr;
+  DataParallelOptions parallel;  // as VqvaeTrainOptions::parallel; rank 0 also validates
 };
 
 struct LdmTrainResult {

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <initializer_list>
 #include <string>
 #include <vector>
@@ -24,6 +25,10 @@ class SampleStream {
  public:
   SampleStream(std::vector<std::size_t> idx, std::uint64_t seed);
   std::vector<std::size_t> batch(std::int64_t step, int batch_size);
+  // Rank `rank`'s share of the group's batch: the group of `world` ranks of
+  // `per_rank` samples reads batch(step, world * per_rank), rank r its samples
+  // r * per_rank .. (r + 1) * per_rank - 1. One rank: batch(step, per_rank).
+  std::vector<std::size_t> share(std::int64_t step, int per_rank, int rank, int world);
 
  private:
   std::vector<std::size_t> idx_, order_;
@@ -38,6 +43,9 @@ Json withoutKeys(Json section, std::initializer_list<const char*> run_only);
 // nested objects: "ldm.base_channels") whose value differs in `saved`, or that
 // `saved` lacks. Keys only in `saved` are ignored (older checkpoints stored more).
 void checkSameModelKey(const Json& saved, const Json& now, const std::filesystem::path& checkpoint);
+
+// Opens RUN/log.jsonl for appending (IoError naming it where it cannot be).
+void openTrainingLog(std::ofstream& log, const std::filesystem::path& out);
 
 // The log lines of resumeFromCheckpoint (kept out of this header).
 void warnNoCheckpoint(const std::filesystem::path& checkpoint);
@@ -59,13 +67,15 @@ void resumeFromCheckpoint(Model& model, const std::filesystem::path& checkpoint,
 }
 
 // Every trainer's start, once its model is built: --resume when `resume`
-// (resumeFromCheckpoint), the resolved config saved in `out`, and in `res` the step the
-// run starts from, its train blocks and the model's parameter count.
+// (resumeFromCheckpoint; every rank of a group reads the checkpoint), the resolved
+// config saved in `out` (by the main rank only), and in `res` the step the run starts
+// from, its train blocks and the model's parameter count.
 template <class Model, class Result>
 void startRun(Model& model, Result& res, bool resume, const std::filesystem::path& checkpoint, const Json& key,
-              const ProjectConfig& config, const std::filesystem::path& out, std::size_t train_blocks) {
+              const ProjectConfig& config, const std::filesystem::path& out, std::size_t train_blocks,
+              bool main_rank = true) {
   if (resume) resumeFromCheckpoint(model, checkpoint, key);
-  saveResolvedConfig(config, out);
+  if (main_rank) saveResolvedConfig(config, out);
   res.first_step = model.step();
   res.train_blocks = train_blocks;
   res.parameters = model.parameterCount();

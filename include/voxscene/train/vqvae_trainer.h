@@ -35,6 +35,10 @@ struct VqvaeTrainOptions {
   Device device = Device::kCpu;
   std::uint64_t seed = 0;
   const std::atomic<bool>* stop = nullptr;  // set (e.g. by SIGINT): save and return
+  // One rank of a data-parallel group (model/data_parallel.h): `batch` is per rank, every
+  // rank reads its share of each batch of the stream, the main rank writes
+  // checkpoint.pt, config.json and log.jsonl, every rank resumes from checkpoint.pt.
+  DataParallelOptions parallel;
 };
 
 struct VqvaeTrainResult {
