@@ -6,6 +6,7 @@
 //   - LDM: a training step (model only, batch B) and DDIM sampling per object
 //     (batch 1 and batch 8), with the U-Net FLOPs per step.
 // Weights are random (throughput does not depend on them); shapes follow --config.
+// --device cuda times everything on the GPU (a CUDA build of libtorch: scripts/gpu_check.sh).
 // Prints a table and, with --json, one JSON object per line.
 #include <algorithm>
 #include <chrono>
@@ -16,12 +17,14 @@
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <torch/cuda.h>
 #include <torch/torch.h>
 
 #include "voxscene/config.h"
 #include "voxscene/model/ldm.h"
 #include "voxscene/model/ldm_conditions.h"
 #include "voxscene/model/vqvae.h"
+#include "voxscene/util/device.h"
 #include "voxscene/util/runtime.h"
 
 using namespace voxscene;
@@ -30,14 +33,23 @@ namespace {
 
 double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
+torch::Device g_device = torch::kCPU;
+
+// Waits for the GPU's queued work (nothing on the CPU).
+void sync() {
+  if (g_device.is_cuda()) torch::cuda::synchronize();
+}
+
 // Best wall time of `reps` runs after one warm-up.
 template <class F>
 double best(int reps, F&& f) {
   f();
+  sync();
   double b = 1e30;
   for (int i = 0; i < reps; ++i) {
     const double t0 = now();
     f();
+    sync();
     b = std::min(b, now() - t0);
   }
   return b;
@@ -46,7 +58,8 @@ double best(int reps, F&& f) {
 double convPeak(int channels, int res, int reps) {
   torch::NoGradGuard ng;
   auto conv = torch::nn::Conv3d(torch::nn::Conv3dOptions(channels, channels, 3).padding(1));
-  auto x = torch::randn({1, channels, res, res, res});
+  conv->to(g_device);
+  auto x = torch::randn({1, channels, res, res, res}).to(g_device);
   const double t = best(reps, [&] { conv->forward(x); });
   return 2.0 * 27 * channels * channels * std::pow(res, 3) / t / 1e9;
 }
@@ -103,7 +116,9 @@ int main(int argc, char** argv) {
   std::string config;
   int threads = 0, reps = 3, vq_batch = 8, ldm_batch = 16, ddim_steps = 50, classes = 21;
   bool json = false;
+  std::string device_name = "cpu";
   app.add_option("--config", config, "configs/*.json (block size, vqvae, ldm sections)");
+  app.add_option("--device", device_name, "cpu | cuda");
   app.add_option("--threads", threads, "Torch threads (0: all cores)");
   app.add_option("--reps", reps, "Timed repetitions (best is kept)");
   app.add_option("--classes", classes, "Object classes N_c (21: bedroom)");
@@ -111,6 +126,14 @@ int main(int argc, char** argv) {
   app.add_flag("--json", json, "Also print JSON lines");
   CLI11_PARSE(app, argc, argv);
   applyRuntimeSettings(threads);
+  const Device device = parseDevice(device_name, "--device");
+  if (device == Device::kCuda) {
+    if (!torch::cuda::is_available()) {
+      std::fprintf(stderr, "--device cuda: this libtorch sees no CUDA device\n");
+      return 1;
+    }
+    g_device = torch::kCUDA;
+  }
   const ProjectConfig cfg = config.empty() ? ProjectConfig{} : loadConfig(config);
   const int K = cfg.block.size;
   torch::manual_seed(0);
@@ -126,7 +149,7 @@ int main(int argc, char** argv) {
   row("Conv3d 64 ch at 16^3", 0, "", p16, p64);
   row("Conv3d 128 ch at 8^3", 0, "", p8, p64);
 
-  VqvaeModel vq(cfg.vqvae, K, cfg.block.sdf_truncation, Device::kCpu, 0);
+  VqvaeModel vq(cfg.vqvae, K, cfg.block.sdf_truncation, device, 0);
   const VqvaeBatch vb = makeVqvaeBatch(blocks(K, vq_batch));
   const double fwd = vq.encoderFlops() + vq.decoderFlops();
   const double t_train = best(reps, [&] { vq.trainStep(vb); });
@@ -137,7 +160,7 @@ int main(int argc, char** argv) {
       fwd * vq_batch / t_rec / 1e9, p64);
 
   const LdmShape shape{K, cfg.vqvae.code_dim, classes};
-  LdmModel ldm(cfg.ldm, shape, Device::kCpu, 0);
+  LdmModel ldm(cfg.ldm, shape, device, 0);
   ldm.setLatentScale(1.f);
   const BlockConditions c = conditions(K, cfg.voxel.voxel_size, classes, cfg.block.shift_extent);
   std::vector<BlockConditions> cb(ldm_batch, c);
@@ -156,6 +179,7 @@ int main(int argc, char** argv) {
         (ddim_steps * uf + cf) * b / t / 1e9, p64);
   }
 
+  std::printf("%s: ", device_name.c_str());
   std::printf("K = %d, %d threads; VQ-VAE %lld parameters, %.2f GFLOP/block forward; LDM %lld parameters, "
               "%.3f GFLOP per U-Net step, %.3f GFLOP conditions\n",
               K, runtimeReport().torch_threads, static_cast<long long>(vq.parameterCount()), fwd / 1e9,
