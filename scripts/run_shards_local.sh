@@ -5,9 +5,7 @@
 #     bash scripts/run_shards_local.sh
 # VOXSCENE defaults to build/voxscene. Each shard's log: OUT/.shard_<i>.log.
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-export VOXSCENE="${VOXSCENE:-$root/build/voxscene}"
-n="${N:-2}"
+source "$(dirname "${BASH_SOURCE[0]}")/local_processes.sh"
 : "${OUT:?OUT: the result folder}"
 mkdir -p "$OUT"
 pids=()
@@ -16,13 +14,5 @@ for ((i = 0; i < n; ++i)); do
     > "$OUT/.shard_$i.log" 2>&1 &
   pids+=($!)
 done
-failed=0
-for ((i = 0; i < n; ++i)); do
-  if ! wait "${pids[$i]}"; then
-    echo "run_shards_local: shard $i/$n failed:" >&2
-    tail -5 "$OUT/.shard_$i.log" >&2
-    failed=1
-  fi
-done
-((failed == 0)) || exit 1
+wait_all "run_shards_local: shard" "$OUT/.shard_" "${pids[@]}" || exit 1
 bash "$root/scripts/slurm/evaluate.sbatch"

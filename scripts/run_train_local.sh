@@ -6,9 +6,7 @@
 # VOXSCENE defaults to build/voxscene; THREADS (default 1) is each rank's torch threads.
 # Rank i's log: RUN/.rank_<i>.log. Exits non-zero when any rank fails.
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-export VOXSCENE="${VOXSCENE:-$root/build/voxscene}"
-n="${N:-2}"
+source "$(dirname "${BASH_SOURCE[0]}")/local_processes.sh"
 : "${RUN:?RUN: the run folder}"
 mkdir -p "$RUN"
 export MASTER_PORT="${MASTER_PORT:-$((29500 + $$ % 1000))}"
@@ -18,13 +16,5 @@ for ((i = 0; i < n; ++i)); do
     SLURM_CPUS_PER_TASK="${THREADS:-1}" bash "$root/scripts/slurm/train.sbatch" > "$RUN/.rank_$i.log" 2>&1 &
   pids+=($!)
 done
-failed=0
-for ((i = 0; i < n; ++i)); do
-  if ! wait "${pids[$i]}"; then
-    echo "run_train_local: rank $i/$n failed:" >&2
-    tail -5 "$RUN/.rank_$i.log" >&2
-    failed=1
-  fi
-done
-((failed == 0)) || exit 1
+wait_all "run_train_local: rank" "$RUN/.rank_" "${pids[@]}" || exit 1
 tail -1 "$RUN/.rank_0.log"

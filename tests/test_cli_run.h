@@ -8,6 +8,8 @@
 
 #include <sys/wait.h>
 
+#include "voxscene/io/json_io.h"
+
 struct CliResult {
   int code = -1;        // exit status; -1 when the process did not exit normally
   std::string output;   // stdout and stderr together
@@ -28,3 +30,13 @@ inline CliResult runCommand(const std::string& command) {
 }
 
 inline CliResult runVoxscene(const std::string& args) { return runCommand(std::string(VOXSCENE_BINARY) + " " + args); }
+
+// The last line of a command's output that is a JSON object (what the commands print
+// last); fails the test where there is none.
+inline voxscene::Json lastJsonLine(const CliResult& r) {
+  const std::string out = "\n" + r.output;
+  const std::size_t at = out.rfind("\n{");
+  INFO(r.output);
+  REQUIRE(at != std::string::npos);
+  return voxscene::parseJson(out.substr(at + 1, out.find('\n', at + 1) - at - 1), "output");
+}

@@ -19,13 +19,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-Json lastLine(const CliResult& r) {
-  const std::string out = "\n" + r.output;
-  const std::size_t at = out.rfind("\n{");
+// The JSON line of a command that must succeed.
+Json succeeded(const CliResult& r) {
   INFO(r.output);
   REQUIRE(r.code == 0);
-  REQUIRE(at != std::string::npos);
-  return parseJson(out.substr(at + 1, out.find('\n', at + 1) - at - 1), "output");
+  return lastJsonLine(r);
 }
 
 double relDiff(double a, double b) { return std::abs(a - b) / std::max(1.0, std::abs(b)); }
@@ -37,15 +35,14 @@ TEST_CASE("cuda: training and evaluation on the GPU give the CPU's numbers", "[.
   ScratchDir scratch("cuda");
   const fs::path& root = scratch.path;
   const ProjectConfig cfg = testing::tinyModelsConfig();
-  testing::makeTinyBlocks(root, cfg);
-  writeJsonFileAtomic(root / "cfg.json", configToJson(cfg));
+  testing::makeTinyRunInputs(root, cfg);
   const std::string data = " --config " + (root / "cfg.json").string() + " --data " + (root / "blocks").string();
   Json vq[2], ldm[2];
   for (int k = 0; k < 2; ++k) {
     const std::string dev = k == 0 ? "cpu" : "cuda";
     const std::string d = " --device " + dev + " --threads 1 ";
-    vq[k] = lastLine(runVoxscene(d + "train-vqvae" + data + " --steps 3 --batch 2 --out " + (root / ("vq_" + dev)).string()));
-    ldm[k] = lastLine(runVoxscene(d + "train-ldm" + data + " --vqvae " + (root / "vq_cpu").string() +
+    vq[k] = succeeded(runVoxscene(d + "train-vqvae" + data + " --steps 3 --batch 2 --out " + (root / ("vq_" + dev)).string()));
+    ldm[k] = succeeded(runVoxscene(d + "train-ldm" + data + " --vqvae " + (root / "vq_cpu").string() +
                                   " --steps 3 --batch 2 --out " + (root / ("ldm_" + dev)).string()));
   }
   // The same draws (CPU generators) on both: the losses agree to the GPU's rounding.
@@ -53,8 +50,8 @@ TEST_CASE("cuda: training and evaluation on the GPU give the CPU's numbers", "[.
   CHECK(relDiff(ldm[1].at("loss").get<double>(), ldm[0].at("loss").get<double>()) < 1e-2);
   // cuDNN's convolutions sum in another order: close, not equal.
   const std::string eval = " eval-vqvae --data " + (root / "blocks").string() + " --split train --model ";
-  const Json c = lastLine(runVoxscene("--threads 1" + eval + (root / "vq_cpu").string()));
-  const Json g = lastLine(runVoxscene("--threads 1 --device cuda" + eval + (root / "vq_cuda").string()));
+  const Json c = succeeded(runVoxscene("--threads 1" + eval + (root / "vq_cpu").string()));
+  const Json g = succeeded(runVoxscene("--threads 1 --device cuda" + eval + (root / "vq_cuda").string()));
   CHECK(relDiff(g.at("sdf_l1").get<double>(), c.at("sdf_l1").get<double>()) < 1e-2);
   CHECK(relDiff(g.at("state_accuracy").get<double>(), c.at("state_accuracy").get<double>()) < 1e-2);
 }
@@ -64,13 +61,12 @@ TEST_CASE("cuda: two ranks on the GPU train as one process", "[.cuda]") {
   ScratchDir scratch("cuda_parallel");
   const fs::path& root = scratch.path;
   const ProjectConfig cfg = testing::tinyModelsConfig();
-  testing::makeTinyBlocks(root, cfg);
-  writeJsonFileAtomic(root / "cfg.json", configToJson(cfg));
+  testing::makeTinyRunInputs(root, cfg);
   const std::string args = std::string(VOXSCENE_BINARY) + " --device cuda --threads 1 --config " +
                            (root / "cfg.json").string() + " train-vqvae --data " + (root / "blocks").string() +
                            " --steps 3 --out ";
-  const Json one = lastLine(runCommand(args + (root / "one").string() + " --batch 2"));
+  const Json one = succeeded(runCommand(args + (root / "one").string() + " --batch 2"));
   const std::string two = args + (root / "two").string() + " --batch 1 --world-size 2 --master-port 29731";
-  const Json both = lastLine(runCommand("(" + two + " --rank 1 >/dev/null 2>&1 &) ; " + two + " --rank 0"));
+  const Json both = succeeded(runCommand("(" + two + " --rank 1 >/dev/null 2>&1 &) ; " + two + " --rank 0"));
   CHECK(relDiff(both.at("loss").get<double>(), one.at("loss").get<double>()) < 1e-3);
 }

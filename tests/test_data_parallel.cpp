@@ -30,15 +30,6 @@ int freshPort() {
   return next++;
 }
 
-// The JSON line a training command prints last.
-Json lastJson(const CliResult& r) {
-  const std::string out = "\n" + r.output;
-  const std::size_t at = out.rfind("\n{");
-  INFO(r.output);
-  REQUIRE(at != std::string::npos);
-  return parseJson(out.substr(at + 1, out.find('\n', at + 1) - at - 1), "output");
-}
-
 // `args` (one training command) as two ranks of `batch` each, each rank with its own
 // extra flags; rank 0's result.
 CliResult twoRanks(const std::string& args, int batch, const std::string& rank0_extra = "",
@@ -74,8 +65,7 @@ TEST_CASE("data parallel: two ranks of batch 1 train as one process of batch 2, 
   ProjectConfig cfg = testing::tinyModelsConfig();
   cfg.vqvae.log_every = 1;
   // Two blocks: each step's batch of two is one epoch, so the ranks see different blocks.
-  REQUIRE(testing::makeTinyBlocks(root, cfg).blocks.blocks == 2);
-  writeJsonFileAtomic(root / "cfg.json", configToJson(cfg));
+  REQUIRE(testing::makeTinyRunInputs(root, cfg).blocks.blocks == 2);
   const std::string data = " --config " + (root / "cfg.json").string() + " --data " + (root / "blocks").string();
 
   // VQ-VAE: the same losses, and the same weights (eval-vqvae's reconstructions).
@@ -85,15 +75,15 @@ TEST_CASE("data parallel: two ranks of batch 1 train as one process of batch 2, 
   const CliResult two = twoRanks("train-vqvae" + data + " --out " + (root / "vq2").string() + " --steps 3", 1);
   INFO(two.output);
   REQUIRE(two.code == 0);
-  checkClose(lastJson(two).at("loss").get<double>(), lastJson(one).at("loss").get<double>(), 1e-5, "vq loss");
-  CHECK(lastJson(two).at("samples_per_s").get<double>() > 0);
+  checkClose(lastJsonLine(two).at("loss").get<double>(), lastJsonLine(one).at("loss").get<double>(), 1e-5, "vq loss");
+  CHECK(lastJsonLine(two).at("samples_per_s").get<double>() > 0);
   const auto vq1 = stepLosses(root / "vq1"), vq2 = stepLosses(root / "vq2");
   REQUIRE(vq1.size() == 3);
   REQUIRE(vq2.size() == 3);
   for (const auto& [step, loss] : vq1) checkClose(vq2.at(step), loss, 1e-5, "vq step " + std::to_string(step));
   const std::string eval = " eval-vqvae --data " + (root / "blocks").string() + " --split train --model ";
-  const Json e1 = lastJson(runVoxscene("--threads 1" + eval + (root / "vq1").string()));
-  const Json e2 = lastJson(runVoxscene("--threads 1" + eval + (root / "vq2").string()));
+  const Json e1 = lastJsonLine(runVoxscene("--threads 1" + eval + (root / "vq1").string()));
+  const Json e2 = lastJsonLine(runVoxscene("--threads 1" + eval + (root / "vq2").string()));
   checkClose(e2.at("sdf_l1").get<double>(), e1.at("sdf_l1").get<double>(), 1e-4, "vq sdf_l1");
   checkClose(e2.at("state_accuracy").get<double>(), e1.at("state_accuracy").get<double>(), 1e-4, "vq accuracy");
   // Only rank 0 wrote the run folder's files.
@@ -108,7 +98,7 @@ TEST_CASE("data parallel: two ranks of batch 1 train as one process of batch 2, 
   const CliResult resumed = twoRanks(ldm + (root / "ldm2").string() + " --steps 5 --resume", 1);
   INFO(resumed.output);
   REQUIRE(resumed.code == 0);
-  CHECK(lastJson(resumed).at("first_step") == 3);
+  CHECK(lastJsonLine(resumed).at("first_step") == 3);
   const auto l1 = stepLosses(root / "ldm1"), l2 = stepLosses(root / "ldm2");
   REQUIRE(l1.size() == 5);
   REQUIRE(l2.size() == 5);
@@ -119,8 +109,7 @@ TEST_CASE("data parallel: a missing or dying rank stops the others with a messag
   ScratchDir scratch("data_parallel_loss");
   const fs::path& root = scratch.path;
   const ProjectConfig cfg = testing::tinyModelsConfig();
-  testing::makeTinyBlocks(root, cfg);
-  writeJsonFileAtomic(root / "cfg.json", configToJson(cfg));
+  testing::makeTinyRunInputs(root, cfg);
   const std::string train = "--threads 1 --config " + (root / "cfg.json").string() + " train-vqvae --data " +
                             (root / "blocks").string() + " --batch 2 --out ";
   // Rank 1 never comes.
@@ -194,15 +183,14 @@ TEST_CASE("the Slurm training template as local ranks: scripts/run_train_local.s
   ScratchDir scratch("data_parallel_slurm");
   const fs::path& root = scratch.path;
   const ProjectConfig cfg = testing::tinyModelsConfig();
-  testing::makeTinyBlocks(root, cfg);
-  writeJsonFileAtomic(root / "cfg.json", configToJson(cfg));
+  testing::makeTinyRunInputs(root, cfg);
   const std::string vars = "N=2 STAGE=vqvae STEPS=2 BATCH=1 MASTER_PORT=" + std::to_string(freshPort()) +
                            " VOXSCENE=" + VOXSCENE_BINARY + " CONFIG=" + (root / "cfg.json").string() +
                            " DATA=" + (root / "blocks").string() + " RUN=" + (root / "run").string();
   const CliResult r = runCommand(vars + " bash " + VOXSCENE_SOURCE_DIR + "/scripts/run_train_local.sh");
   INFO(r.output);
   REQUIRE(r.code == 0);
-  CHECK(lastJson(r).at("last_step") == 2);
+  CHECK(lastJsonLine(r).at("last_step") == 2);
   CHECK(fs::exists(root / "run" / "checkpoint.pt"));
   CHECK_THAT(readFileBytes(root / "run" / ".rank_0.log"), Catch::Contains("rank 0 of 2"));
 }

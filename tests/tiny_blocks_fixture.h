@@ -61,4 +61,11 @@ inline TinyBlocks makeTinyBlocks(const std::filesystem::path& root, const Projec
   return {room, br};
 }
 
+// makeTinyBlocks, and `cfg` saved as root/cfg.json for the binary's --config.
+inline TinyBlocks makeTinyRunInputs(const std::filesystem::path& root, const ProjectConfig& cfg) {
+  TinyBlocks t = makeTinyBlocks(root, cfg);
+  writeJsonFileAtomic(root / "cfg.json", configToJson(cfg));
+  return t;
+}
+
 }  // namespace voxscene::testing
