@@ -20,6 +20,9 @@ namespace {
 
 using testbox::box;
 
+// A floor wide enough for every grid of these tests.
+const Polygon2 kFloor = {{-5.f, -5.f}, {5.f, -5.f}, {5.f, 5.f}, {-5.f, 5.f}};
+
 // A stand-in for the LDM that "generates" what the voxelizer makes of the target's box
 // mesh: every block voxel whose centre lies within the surface band of the box (the
 // training targets look like this), so a calibrated box conversion returns the anchor.
@@ -73,7 +76,7 @@ TEST_CASE("fit: a model stretched one voxel too far per side shrinks back onto i
   Box grown = truth;
   grown.size += glm::vec3(s);
   grown.position.y = grown.size.y;  // still on the floor
-  const VoxelFit f = fitToVoxels(solid, {0.f, 0.5f, 0.f}, glm::vec3(0.5f), grid, 1, grown, vox.surface_band, true);
+  const VoxelFit f = fitToVoxels(solid, {0.f, 0.5f, 0.f}, glm::vec3(0.5f), grid, 1, grown, vox.surface_band, kFloor);
   CHECK(f.iou > f.initial_iou);
   CHECK(f.iou > 0.9);
   for (int a = 0; a < 3; ++a) CHECK(std::abs(f.box.size[a] - truth.size[a]) <= 0.5f * s);
@@ -95,7 +98,7 @@ TEST_CASE("fit: a model fitted into an L-shaped voxel set does not cover the not
   const FineSolid solid(cube, s, VoxelizeOptions{});
   // Stretched to the voxels' bounding box (the paper): it fills the notch.
   const Box bbox = box("desk", {4 * s, 2 * s, 4 * s}, {4 * s - 0.37f * s, 2 * s - 0.37f * s, 4 * s - 0.37f * s});
-  const VoxelFit f = fitToVoxels(solid, {0.f, 0.5f, 0.f}, glm::vec3(0.5f), grid, 1, bbox, 0.87f, true);
+  const VoxelFit f = fitToVoxels(solid, {0.f, 0.5f, 0.f}, glm::vec3(0.5f), grid, 1, bbox, 0.87f, kFloor);
   CHECK(f.collisions == 0);
   // The fitted box leaves the notch's interior: its far corner does not reach the centres
   // of the voxels at x, z index 5 (the first the other object surrounds).
@@ -184,7 +187,7 @@ TEST_CASE("fit: anchor first keeps a free anchor's box and fits a colliding one 
   // A free anchor, off the voxels by a voxel: kept as it is (on the floor).
   const Box free_anchor = box("cabinet", {4 * s, 3 * s, 3 * s}, {2.5f * s, 3 * s, 2.5f * s});
   const VoxelFit kept =
-      fitToVoxels(solid, {0.f, 0.5f, 0.f}, glm::vec3(0.5f), grid, 1, voxel_box, 0.87f, true, {}, &free_anchor);
+      fitToVoxels(solid, {0.f, 0.5f, 0.f}, glm::vec3(0.5f), grid, 1, voxel_box, 0.87f, kFloor, {}, &free_anchor);
   CHECK(kept.placement == FitPlacement::kAnchor);
   CHECK(kept.box.position == free_anchor.position);
   CHECK(kept.box.size == free_anchor.size);
@@ -192,7 +195,7 @@ TEST_CASE("fit: anchor first keeps a free anchor's box and fits a colliding one 
   // voxels), free of object 2.
   const Box bad_anchor = box("cabinet", {-1 * s, 3 * s, 3 * s}, {3 * s, 3 * s, 3 * s});
   const VoxelFit moved =
-      fitToVoxels(solid, {0.f, 0.5f, 0.f}, glm::vec3(0.5f), grid, 1, voxel_box, 0.87f, true, {}, &bad_anchor);
+      fitToVoxels(solid, {0.f, 0.5f, 0.f}, glm::vec3(0.5f), grid, 1, voxel_box, 0.87f, kFloor, {}, &bad_anchor);
   CHECK(moved.placement != FitPlacement::kAnchor);
   CHECK(moved.collisions == 0);
   CHECK(moved.box.position.x - moved.box.size.x > -3.f * s);  // was -4 s; object 2's interior ends at -2.5 s
@@ -294,4 +297,41 @@ TEST_CASE("settle: an object's own bound holds it (0: it stays), the other gives
   CHECK(moves[1].translation.x >= 0.06f);
   CHECK(glm::length(moves[1].translation) <= 0.15f + 1e-5f);
   CHECK(moves[1].cost_after == 0);
+}
+
+TEST_CASE("fit: an exact anchor on a shelf's board is kept; a wall outside the floor is not entered", "[fit]") {
+  const float s = 0.01f;
+  const Lattice L{s, glm::vec3(0.f)};
+  VoxelizeOptions vox;
+  InstanceGrid grid = emptyGrid(s, {-40, -5, -40}, {80, 40, 80});
+  // A 2 cm board whose top is at y = 0.06 (voxelised with its band, as a shelf's
+  // structure is), a 10 cm cube standing on it (object 1).
+  grid.writeExclusive(voxelizeMesh(boxMesh(box("", {0.f, 0.05f, 0.f}, {0.3f, 0.01f, 0.3f})), L, vox),
+                      InstanceGrid::kStructure, 0);
+  const Box truth = box("jar", {0.013f, 0.11f, -0.021f}, {0.05f, 0.05f, 0.05f});
+  grid.writeExclusive(voxelizeMesh(boxMesh(truth), L, vox), 1, 0);
+  const Mesh cube = boxMesh(box("", {0.f, 0.5f, 0.f}, {0.5f, 0.5f, 0.5f}));
+  const FineSolid solid(cube, s, vox);
+  Box voxel_box = truth;
+  voxel_box.size += glm::vec3(s);
+  // The shelf's floor is its footprint: the board is inside it.
+  const Polygon2 footprint = {{-0.3f, -0.3f}, {0.3f, -0.3f}, {0.3f, 0.3f}, {-0.3f, 0.3f}};
+  const VoxelFit on_board = fitToVoxels(solid, {0.f, 0.5f, 0.f}, glm::vec3(0.5f), grid, 1, voxel_box,
+                                        vox.surface_band, footprint, {}, &truth);
+  CHECK(on_board.placement == FitPlacement::kAnchor);
+  CHECK(on_board.box.size == truth.size);
+  // The same board as a room's wall (outside a floor that ends at x = -0.3): the anchor
+  // box reaching 2 cm past that edge into it is not kept where it is.
+  InstanceGrid room = emptyGrid(s, {-40, -5, -40}, {80, 40, 80});
+  room.writeExclusive(voxelizeMesh(boxMesh(box("", {-0.4f, 0.3f, 0.f}, {0.1f, 0.3f, 0.3f})), L, vox),
+                      InstanceGrid::kStructure, 0);
+  const Box by_wall = box("jar", {-0.27f, 0.05f, 0.f}, {0.05f, 0.05f, 0.05f});
+  room.writeExclusive(voxelizeMesh(boxMesh(box("", {-0.25f, 0.05f, 0.f}, {0.05f, 0.05f, 0.05f})), L, vox), 1, 0);
+  Box near_wall = by_wall;
+  near_wall.position.x = -0.25f;
+  const Polygon2 floor = {{-0.3f, -0.3f}, {0.3f, -0.3f}, {0.3f, 0.3f}, {-0.3f, 0.3f}};
+  const VoxelFit walled =
+      fitToVoxels(solid, {0.f, 0.5f, 0.f}, glm::vec3(0.5f), room, 1, near_wall, vox.surface_band, floor, {}, &by_wall);
+  CHECK(walled.placement != FitPlacement::kAnchor);
+  CHECK(walled.box.position.x - walled.box.size.x >= -0.3f - 0.5f * s);
 }

@@ -170,7 +170,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
   std::vector<std::optional<VoxelFit>> fits(placed.size());
   if (opt.method == RetrievalMethod::kChamfer && opt.fit_to_voxels && grid_read) {
     const auto t_fit = Clock::now();
-    const bool room = !j["floor"].empty();
+    const Polygon2& floor = scene.floor;  // shelves: their footprint
     VoxelizeOptions vox;
     vox.surface_band = cfg.voxel.surface_band;
     vox.parity = cfg.voxel.parity;
@@ -192,7 +192,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
       const Json& o = objs[which[n]];
       const int id = o["index"].get<int>() + 1;
       const Box anchor = boxFromJson(o["anchor"], w + ".anchor");
-      fits[n] = fitToVoxels(*fs_ptr, asset.centre, asset.half_size, grid, id, queries[n].box, vox.surface_band, room,
+      fits[n] = fitToVoxels(*fs_ptr, asset.centre, asset.half_size, grid, id, queries[n].box, vox.surface_band, floor,
                             fit_opt, opt.anchor_first ? &anchor : nullptr);
       anchor_boxes[n] = fits[n]->box;
       if (fits[n]->placement == FitPlacement::kAnchor || fits[n]->placement == FitPlacement::kAnchorShifted) {
@@ -237,7 +237,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
         const IndexedAsset& asset = index.assets()[placed[n].asset];
         fits[n]->iou = voxelIou(*solids[placed[n].asset], asset.centre, asset.half_size, grid,
                                 objs[which[n]]["index"].get<int>() + 1, queries[n].box, fits[n]->box,
-                                vox.surface_band, room);
+                                vox.surface_band, floor);
         const glm::vec2 off = glm::vec2(moves[k].translation.x, moves[k].translation.z) - to_anchor[n];
         if (fits[n]->placement != FitPlacement::kAnchorSizeAtVoxels || glm::length(off) < 1e-4f)
           fits[n]->placement = glm::length(off) > 1e-4f ? FitPlacement::kAnchorShifted : FitPlacement::kAnchor;

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "voxscene/geometry/aabb.h"
+#include "voxscene/geometry/polygon.h"
 #include "voxscene/voxel/distance_transform.h"
 
 namespace voxscene {
@@ -75,7 +76,7 @@ struct FitRegion {
   std::size_t own_total = 0;
 };
 
-FitRegion fitRegion(const InstanceGrid& grid, std::int32_t id, const Aabb& reach, bool room) {
+FitRegion fitRegion(const InstanceGrid& grid, std::int32_t id, const Aabb& reach, const Polygon2& floor) {
   const Lattice& L = grid.lattice();
   const glm::ivec3 lo = glm::max(L.indexOf(reach.lo), grid.lo());
   const glm::ivec3 hi = glm::min(L.indexOf(reach.hi), grid.lo() + grid.dims() - 1);
@@ -93,11 +94,12 @@ FitRegion fitRegion(const InstanceGrid& grid, std::int32_t id, const Aabb& reach
         const std::int32_t o = grid.id(v);
         r.own = o == id;
         r.allowed = o == id || o == InstanceGrid::kFree;
-        // A room's structure is everything outside the floor polygon: a model voxel
-        // there is through a wall. Voxelised structure (a shelf's boards) and other
-        // objects: only their interior (every neighbour taken) is forbidden; their
-        // outer layer is the band of a surface one may touch (a board's top).
-        if (o == InstanceGrid::kStructure && room) {
+        // Outside the floor polygon is forbidden: a room's walls (its structure there),
+        // the air beside a shelf (whose floor is its footprint). Voxelised structure
+        // inside the floor (a shelf's boards, a column) and other objects: only their
+        // interior (every neighbour taken) is forbidden; their outer layer is the band
+        // of a surface one may touch (a board's top).
+        if (!floor.empty() && !pointInPolygon(floor, glm::vec2(r.centre.x, r.centre.z))) {
           r.forbidden = true;
         } else if (o != InstanceGrid::kFree && o != id) {
           static const std::array<glm::ivec3, 6> n6 = {glm::ivec3(1, 0, 0), glm::ivec3(-1, 0, 0),
@@ -145,8 +147,9 @@ void addReach(Aabb& reach, Box b, const glm::vec3& grow) {
 }  // namespace
 
 VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const glm::vec3& raw_half,
-                     const InstanceGrid& grid, std::int32_t id, const Box& initial, float band, bool room,
-                     const VoxelFitOptions& opt, const Box* anchor) {
+                     const InstanceGrid& grid, std::int32_t id, const Box& initial, float band,
+                     const Polygon2& floor, const VoxelFitOptions& opt, const Box* anchor) {
+  const bool room = !floor.empty();
   const Lattice& L = grid.lattice();
   const float s = L.voxel_size;
   const glm::vec3 half_raw = glm::max(raw_half, glm::vec3(1e-6f));
@@ -155,7 +158,7 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
   Aabb reach;
   addReach(reach, initial, initial.size * (opt.max_grow - 1.f) + glm::vec3(2.f * s));
   if (anchor) addReach(reach, *anchor, glm::vec3(2.f * s + opt.anchor_reach));
-  const FitRegion region = fitRegion(grid, id, reach, room);
+  const FitRegion region = fitRegion(grid, id, reach, floor);
   auto taken = [&](const glm::ivec3& v) {
     const std::int32_t o = grid.id(v, InstanceGrid::kStructure);
     return o != InstanceGrid::kFree && o != id;
@@ -296,12 +299,12 @@ namespace voxscene {
 
 double voxelIou(const FineSolid& solid, const glm::vec3& raw_centre, const glm::vec3& raw_half,
                 const InstanceGrid& grid, std::int32_t id, const Box& voxels_box, const Box& box, float band,
-                bool room) {
+                const Polygon2& floor) {
   const float s = grid.lattice().voxel_size;
   Aabb reach;
   addReach(reach, voxels_box, glm::vec3(2.f * s));  // every voxel of the object's
   addReach(reach, box, glm::vec3(2.f * s));
-  const FitRegion region = fitRegion(grid, id, reach, room);
+  const FitRegion region = fitRegion(grid, id, reach, floor);
   return scoreBox(region, solid, raw_centre, glm::max(raw_half, glm::vec3(1e-6f)), box, band * s, 0.f).iou;
 }
 

@@ -15,9 +15,9 @@
 //   (|M ∩ V| − λ · |C ∩ X|) / |M ∪ V|
 // M: the model's banded solid, V: the object's voxels, both over layout voxels that are
 // free or the object's own (voxels of others were never the object's to take);
-// C: the model's core (voxel centres inside its solid); X: a room's structure
-// (outside the floor polygon) and the interior of a voxelised structure (a shelf's
-// boards) and of the other objects (their voxels whose six neighbours are all
+// C: the model's core (voxel centres inside its solid); X: everything outside the
+// floor polygon (a room's walls, the air beside a shelf) and the interior of a
+// voxelised structure (a shelf's boards, inside its footprint) and of the other objects (their voxels whose six neighbours are all
 // occupied by others: the band of a board or of a neighbour that the object only
 // touches is not a collision; the final settle handles what is finer than a voxel).
 // An object that rests on something (the floor, a board, another object: an occupied
@@ -41,6 +41,7 @@
 #include <cstdint>
 
 #include "voxscene/geometry/box.h"
+#include "voxscene/geometry/polygon.h"
 #include "voxscene/geometry/mesh.h"
 #include "voxscene/voxel/instance_grid.h"
 #include "voxscene/voxel/voxelizer.h"
@@ -88,16 +89,20 @@ struct VoxelFit {
 // Fits `solid` to the voxels of instance `id` of `grid`, starting from `initial` (the box
 // the model would be stretched to). The model's raw box (`raw_centre`, `raw_half`: what
 // placementMatrix scales onto a box) maps onto the candidate boxes. `band` is b in
-// voxels (the layout voxelizer's surface band); `room`: y = 0 is a floor to rest on.
+// voxels (the layout voxelizer's surface band). `floor`: the scene's floor polygon (x, z;
+// empty: none). With one, y = 0 is a floor to rest on and every voxel outside it is
+// forbidden (a room's walls, the air beside a shelf: a shelf's floor is its footprint);
+// structure inside it is voxelised meshes (a shelf's boards), forbidden only in its
+// interior, like other objects.
 VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const glm::vec3& raw_half,
-                     const InstanceGrid& grid, std::int32_t id, const Box& initial, float band, bool room,
-                     const VoxelFitOptions& opt = {}, const Box* anchor = nullptr);
+                     const InstanceGrid& grid, std::int32_t id, const Box& initial, float band,
+                     const Polygon2& floor, const VoxelFitOptions& opt = {}, const Box* anchor = nullptr);
 
 // The fit's IoU, |M ∩ V| / |M ∪ V|, of `solid` placed in `box` against the voxels of
 // instance `id` (what VoxelFit::iou records, for a box chosen elsewhere); `voxels_box`:
 // a box holding all of the object's voxels (fitToVoxels' `initial`).
 double voxelIou(const FineSolid& solid, const glm::vec3& raw_centre, const glm::vec3& raw_half,
                 const InstanceGrid& grid, std::int32_t id, const Box& voxels_box, const Box& box, float band,
-                bool room);
+                const Polygon2& floor);
 
 }  // namespace voxscene
