@@ -10,6 +10,7 @@
 #include <torch/cuda.h>
 
 #include "test_cli_run.h"
+#include "test_two_ranks.h"
 #include "test_scratch.h"
 #include "tiny_blocks_fixture.h"
 #include "voxscene/io/json_io.h"
@@ -62,11 +63,9 @@ TEST_CASE("cuda: two ranks on the GPU train as one process", "[.cuda]") {
   const fs::path& root = scratch.path;
   const ProjectConfig cfg = testing::tinyModelsConfig();
   testing::makeTinyRunInputs(root, cfg);
-  const std::string args = std::string(VOXSCENE_BINARY) + " --device cuda --threads 1 --config " +
-                           (root / "cfg.json").string() + " train-vqvae --data " + (root / "blocks").string() +
-                           " --steps 3 --out ";
-  const Json one = succeeded(runCommand(args + (root / "one").string() + " --batch 2"));
-  const std::string two = args + (root / "two").string() + " --batch 1 --world-size 2 --master-port 29731";
-  const Json both = succeeded(runCommand("(" + two + " --rank 1 >/dev/null 2>&1 &) ; " + two + " --rank 0"));
+  const std::string args = "--device cuda --config " + (root / "cfg.json").string() + " train-vqvae --data " +
+                           (root / "blocks").string() + " --steps 3 --out ";
+  const Json one = succeeded(runVoxscene("--threads 1 " + args + (root / "one").string() + " --batch 2"));
+  const Json both = succeeded(twoRanks(args + (root / "two").string(), 1));
   CHECK(relDiff(both.at("loss").get<double>(), one.at("loss").get<double>()) < 1e-3);
 }

@@ -8,10 +8,10 @@
 #include <fstream>
 #include <map>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "test_cli_run.h"
+#include "test_two_ranks.h"
 #include "test_scratch.h"
 #include "tiny_blocks_fixture.h"
 #include "voxscene/error.h"
@@ -23,23 +23,6 @@ using namespace voxscene;
 namespace fs = std::filesystem;
 
 namespace {
-
-// A port of this test process's own, so that parallel suites do not meet.
-int freshPort() {
-  static int next = 20000 + static_cast<int>(getpid() % 2000) * 10;
-  return next++;
-}
-
-// `args` (one training command) as two ranks of `batch` each, each rank with its own
-// extra flags; rank 0's result.
-CliResult twoRanks(const std::string& args, int batch, const std::string& rank0_extra = "",
-                   const std::string& rank1_extra = "") {
-  const std::string port = std::to_string(freshPort());
-  const std::string common = std::string(VOXSCENE_BINARY) + " --threads 1 " + args + " --batch " +
-                             std::to_string(batch) + " --world-size 2 --master-port " + port;
-  return runCommand("(" + common + " --rank 1 " + rank1_extra + " >/dev/null 2>&1 &) ; " + common + " --rank 0 " +
-                    rank0_extra);
-}
 
 // The per-step losses of RUN/log.jsonl, the last line of each step.
 std::map<int, double> stepLosses(const fs::path& run) {

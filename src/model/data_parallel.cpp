@@ -107,11 +107,6 @@ bool DataParallel::anyRank(bool flag, const std::string& what) const {
   return t[0].item<float>() > 0.f;
 }
 
-void DataParallel::barrier(const std::string& what) const {
-  if (!impl_) return;
-  impl_->run(what, [&] { return impl_->group->barrier(); });
-}
-
 namespace detail {
 
 void allReduceSum(const DataParallel* dp, std::vector<torch::Tensor>& t, const std::string& what) {
@@ -125,6 +120,13 @@ void allReduceSum(const DataParallel* dp, std::vector<torch::Tensor>& t, const s
   }
   for (std::size_t i = 0; i < t.size(); ++i)
     if (!t[i].is_same(host[i])) t[i].copy_(host[i]);
+}
+
+torch::Tensor meanOverRanks(const DataParallel* dp, const torch::Tensor& t, const std::string& what) {
+  if (!dp || !dp->impl()) return t;
+  std::vector<torch::Tensor> one{t / static_cast<double>(dp->worldSize())};
+  allReduceSum(dp, one, what);
+  return one[0];
 }
 
 void averageGradients(const DataParallel* dp, const std::vector<torch::Tensor>& params) {

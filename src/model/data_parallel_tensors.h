@@ -13,6 +13,8 @@ namespace voxscene::detail {
 
 // Sums `t` over the ranks, in place.
 void allReduceSum(const DataParallel* dp, std::vector<torch::Tensor>& t, const std::string& what);
+// The mean of `t` (a host tensor, e.g. a batch's loss) over the ranks.
+torch::Tensor meanOverRanks(const DataParallel* dp, const torch::Tensor& t, const std::string& what);
 // The mean over the ranks of each parameter's gradient (an undefined gradient counts as
 // zeros), in place: one flat buffer, one all-reduce.
 void averageGradients(const DataParallel* dp, const std::vector<torch::Tensor>& params);

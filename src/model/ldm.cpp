@@ -381,9 +381,7 @@ LdmStats LdmModel::trainStep(const std::vector<BlockConditions>& conditions, con
   m.opt->step();
   ++m.step;
   m.emaUpdate();
-  std::vector<torch::Tensor> mean{loss.detach().reshape({1}).to(torch::kCPU) / static_cast<double>(N)};
-  detail::allReduceSum(m.dp, mean, "the loss all-reduce");
-  return LdmStats{mean[0].item<double>()};
+  return LdmStats{detail::meanOverRanks(m.dp, loss.detach().to(torch::kCPU), "the loss all-reduce").item<double>()};
 }
 
 void LdmModel::setDataParallel(const DataParallel* dp) { impl_->dp = dp; }

@@ -186,20 +186,19 @@ struct VqvaeModel::Impl {
   VqvaeStats stats(const Forward& f, const DataParallel* group = nullptr) const {
     torch::NoGradGuard ng;
     auto accuracy = (f.logits.argmax(1) == f.target).to(torch::kFloat32).mean();
-    std::vector<torch::Tensor> t{
+    const auto means = detail::meanOverRanks(
+        group,
         torch::stack({f.loss.detach(), f.ce.detach(), f.commit.detach(), f.sdf_l1.detach(), accuracy}).to(torch::kCPU),
-        torch::bincount(f.idx, {}, cfg.codebook_size).to(torch::kFloat32).to(torch::kCPU)};
-    if (group && group->worldSize() > 1) {
-      detail::allReduceSum(group, t, "the stats all-reduce");
-      t[0].div_(static_cast<double>(group->worldSize()));
-    }
+        "the stats all-reduce");
+    std::vector<torch::Tensor> usage{torch::bincount(f.idx, {}, cfg.codebook_size).to(torch::kFloat32).to(torch::kCPU)};
+    detail::allReduceSum(group, usage, "the code usage all-reduce");
     VqvaeStats s;
-    s.loss = t[0][0].item<double>();
-    s.ce = t[0][1].item<double>();
-    s.commitment = t[0][2].item<double>();
-    s.sdf_l1 = t[0][3].item<double>() * T;
-    s.accuracy = t[0][4].item<double>();
-    auto p = t[1] / t[1].sum();
+    s.loss = means[0].item<double>();
+    s.ce = means[1].item<double>();
+    s.commitment = means[2].item<double>();
+    s.sdf_l1 = means[3].item<double>() * T;
+    s.accuracy = means[4].item<double>();
+    auto p = usage[0] / usage[0].sum();
     s.perplexity = std::exp(-(p * torch::log(p + 1e-10f)).sum().item<double>());
     return s;
   }

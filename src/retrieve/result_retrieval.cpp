@@ -170,7 +170,6 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
   std::vector<std::optional<VoxelFit>> fits(placed.size());
   if (opt.method == RetrievalMethod::kChamfer && opt.fit_to_voxels && grid_read) {
     const auto t_fit = Clock::now();
-    const Polygon2& floor = scene.floor;  // shelves: their footprint
     VoxelizeOptions vox;
     vox.surface_band = cfg.voxel.surface_band;
     vox.parity = cfg.voxel.parity;
@@ -183,6 +182,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     std::vector<Box> anchor_boxes(placed.size());
     std::vector<bool> at_anchor(placed.size(), false);      // placed at (or shifted off) the anchor
     std::vector<glm::vec2> to_anchor(placed.size(), glm::vec2(0.f));  // x/z from the start to the anchor
+    std::vector<std::int32_t> ids(placed.size(), 0);                  // instance ids in the layout grid
     for (std::size_t n = 0; n < placed.size(); ++n) {
       const int a = placed[n].asset;
       if (a < 0) continue;
@@ -190,10 +190,10 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
       auto& fs_ptr = solids[a];
       if (!fs_ptr) fs_ptr = std::make_unique<FineSolid>(rawMesh(a), grid.lattice().voxel_size, vox);
       const Json& o = objs[which[n]];
-      const int id = o["index"].get<int>() + 1;
+      const std::int32_t id = ids[n] = o["index"].get<int>() + 1;
       const Box anchor = boxFromJson(o["anchor"], w + ".anchor");
-      fits[n] = fitToVoxels(*fs_ptr, asset.centre, asset.half_size, grid, id, queries[n].box, vox.surface_band, floor,
-                            fit_opt, opt.anchor_first ? &anchor : nullptr);
+      fits[n] = fitToVoxels(*fs_ptr, asset.centre, asset.half_size, grid, id, queries[n].box, vox.surface_band,
+                            scene.floor, fit_opt, opt.anchor_first ? &anchor : nullptr);
       anchor_boxes[n] = fits[n]->box;
       if (fits[n]->placement == FitPlacement::kAnchor || fits[n]->placement == FitPlacement::kAnchorShifted) {
         // The anchor's box as the fit made it (on its support), back at the anchor.
@@ -236,8 +236,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
         fits[n]->box.angle = wrapAngle(fits[n]->box.angle + moves[k].yaw);  // squared with a wall
         const IndexedAsset& asset = index.assets()[placed[n].asset];
         fits[n]->iou = voxelIou(*solids[placed[n].asset], asset.centre, asset.half_size, grid,
-                                objs[which[n]]["index"].get<int>() + 1, queries[n].box, fits[n]->box,
-                                vox.surface_band, floor);
+                                ids[n], queries[n].box, fits[n]->box, vox.surface_band, scene.floor);
         const glm::vec2 off = glm::vec2(moves[k].translation.x, moves[k].translation.z) - to_anchor[n];
         if (fits[n]->placement != FitPlacement::kAnchorSizeAtVoxels || glm::length(off) < 1e-4f)
           fits[n]->placement = glm::length(off) > 1e-4f ? FitPlacement::kAnchorShifted : FitPlacement::kAnchor;

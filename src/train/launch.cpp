@@ -63,10 +63,11 @@ DataParallelOptions resolveLaunch(const LaunchRequest& flags, const EnvLookup& e
       o.master_addr = firstSlurmHost(*nodes);
   }
   o.master_port = fromEnv("MASTER_PORT", 1, 65535, o.master_port);
-  if (flags.world_size >= 0) o.world_size = parseInt(std::to_string(flags.world_size), "world_size", 1, 1 << 20);
+  // The flags' ranges are checked where the group forms (DataParallel's constructor).
+  if (flags.world_size >= 0) o.world_size = flags.world_size;
   if (flags.rank >= 0) o.rank = flags.rank;
   if (!flags.master_addr.empty()) o.master_addr = flags.master_addr;
-  if (flags.master_port >= 0) o.master_port = parseInt(std::to_string(flags.master_port), "master_port", 1, 65535);
+  if (flags.master_port >= 0) o.master_port = flags.master_port;
   if (o.rank >= o.world_size)
     throw ConfigError("rank " + std::to_string(o.rank) + " is outside a world of " + std::to_string(o.world_size) +
                       (torchrun ? " (RANK, WORLD_SIZE)" : slurm ? " (SLURM_PROCID, SLURM_NTASKS)" : ""));

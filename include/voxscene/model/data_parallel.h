@@ -43,8 +43,6 @@ class DataParallel {
   bool isMain() const { return rank() == 0; }  // the rank that writes checkpoints and logs
   // True on every rank when `flag` is true on any (a stop request reaches them all).
   bool anyRank(bool flag, const std::string& what) const;
-  // Waits for every rank (e.g. while rank 0 validates).
-  void barrier(const std::string& what) const;
 
   struct Impl;
   Impl* impl() const { return impl_.get(); }  // nullptr for one process
