@@ -54,8 +54,13 @@ AnchorScene arrayScene(Context& ctx, const Fields& f, const std::string& scene_i
   checkRows(sz, "sizes", n, where, {3});
   const NdArray& an = requireArray(f, "angles", where);
   checkRows(an, "angles", n, where, {1, 2});
-  const bool use_names = ctx.fmt == AnchorFormat::kM3dLayout || ctx.fmt == AnchorFormat::kMiDiffusion;
+  // Classes by the planner's name (class_names), or by one-hot class_labels whose
+  // columns are the classes of the room type or, where the file names them, the
+  // planner's names in class_label_names (MiDiffusion's object types).
+  const bool use_names = ctx.fmt == AnchorFormat::kM3dLayout;
   const NdArray& cl = requireArray(f, use_names ? "class_names" : "class_labels", where);
+  const NdArray* columns = f.count("class_label_names") ? &f.at("class_label_names") : nullptr;
+  const bool by_name = use_names || columns;
   const NdArray* obj = nullptr;
   if (ctx.fmt == AnchorFormat::kPhyScene) {
     obj = &requireArray(f, "objectness", where);
@@ -69,7 +74,10 @@ AnchorScene arrayScene(Context& ctx, const Fields& f, const std::string& scene_i
     checkRows(cl, "class_labels", n, where, {});
     if (n && cl.is_text) throw FormatError(where + ": class_labels: expected numbers (one-hot rows)");
     if (n && cl.rank() > 2) throw FormatError(where + ": class_labels: expected [N,C] or [N], got " + cl.shapeString());
-    if (n && cl.rank() == 2 && cl.shape[1] < classes.size())
+    if (n && columns && (cl.rank() != 2 || cl.shape[1] != columns->text.size()))
+      throw FormatError(where + ": class_labels has shape " + cl.shapeString() + ", expected a column a name of " +
+                        "class_label_names (" + std::to_string(columns->text.size()) + ")");
+    if (n && !columns && cl.rank() == 2 && cl.shape[1] < classes.size())
       throw FormatError(where + ": class_labels has " + std::to_string(cl.shape[1]) + " columns, the " + s.room_type +
                         " vocabulary has " + std::to_string(classes.size()) + " classes");
   }
@@ -100,14 +108,17 @@ AnchorScene arrayScene(Context& ctx, const Fields& f, const std::string& scene_i
       }
       if (!(cl.num[i * c + arg] > cl.num[i * c + low]))
         throw FormatError(where + ": class_labels" + slot + ": no class set (all columns equal)");
-      if (arg >= classes.size()) {
+      if (columns) {
+        cls = columns->text[arg];
+      } else if (arg >= classes.size()) {
         spdlog::warn(
             "{}: class_labels{}: argmax at column {}, past the {} classes of {} (a 'start'/'end' column); "
             "slot dropped",
             where, slot, arg, classes.size(), s.room_type);
         continue;
+      } else {
+        cls = classes[arg];
       }
-      cls = classes[arg];
     }
     // The box.
     Box b;
@@ -137,8 +148,9 @@ AnchorScene arrayScene(Context& ctx, const Fields& f, const std::string& scene_i
     }
     if (!std::isfinite(angle)) throw FormatError(obj_where + ": angles" + slot + " is not finite");
     b.angle = wrapAngle(static_cast<float>(angle));
-    if (use_names) {
-      const std::optional<std::string> c = ctx.classOrDrop(table, cls, b, where, "class_names" + slot, s);
+    if (by_name) {
+      const std::optional<std::string> c =
+          ctx.classOrDrop(table, cls, b, where, (use_names ? "class_names" : "class_labels") + slot, s);
       if (!c) continue;
       b.category = *c;
     }

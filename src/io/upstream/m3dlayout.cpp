@@ -1,7 +1,5 @@
 #include <spdlog/spdlog.h>
 
-#include <cstdio>
-
 #include "io/upstream/upstream.h"
 #include "voxscene/error.h"
 
@@ -50,9 +48,7 @@ std::vector<Json> m3dLayoutResultScenes(const Json& j, const std::string& origin
         (!s["object_count"].is_number_integer() || s["object_count"].get<long long>() != static_cast<long long>(names->size())))
       throw FormatError(w + ".scene.object_count: " + s["object_count"].dump() + ", but class_names has " +
                         std::to_string(names->size()) + " entries");
-    char id[32];
-    std::snprintf(id, sizeof id, "_%04lld", index);
-    s["scene_id"] = prompts + id;
+    s["scene_id"] = fmt::format("{}_{:04d}", prompts, index);
     out.push_back(std::move(s));
   }
   if (failed) spdlog::warn("{}: {} of {} prompts failed in M3DLayout and have no scene", origin, failed, results.size());

@@ -1,7 +1,5 @@
 #include <spdlog/spdlog.h>
 
-#include <cstdio>
-
 #include "io/upstream/upstream.h"
 #include "voxscene/error.h"
 
@@ -71,9 +69,7 @@ std::vector<AnchorScene> miDiffusionScenes(Context& ctx, const PyValue& root) {
     // "<i, 4 digits>_<room id>" (a room is sampled more than once).
     const std::string& tag = tags[static_cast<std::size_t>(idx.i)];
     const std::string room_id = tag.find('_') == std::string::npos ? tag : tag.substr(tag.find('_') + 1);
-    char prefix[32];
-    std::snprintf(prefix, sizeof prefix, "%04zu_", i);
-    const std::string scene_id = prefix + room_id;
+    const std::string scene_id = fmt::format("{:04d}_{}", i, room_id);
 
     const PyValue& lay = *layouts.items[i];
     if (lay.kind != PyValue::kDict) throw FormatError(wl + ": expected a dict of arrays");
@@ -92,16 +88,12 @@ std::vector<AnchorScene> miDiffusionScenes(Context& ctx, const PyValue& root) {
       throw FormatError(wl + ".class_labels: expected [" + std::to_string(n) + "," + std::to_string(types.size()) +
                         "] (a row an object, a column an object type of _test_dataset._object_types), got " +
                         labels.shapeString());
-    NdArray names;
-    names.is_text = true;
-    names.shape = {n};
-    for (std::size_t r = 0; r < n; ++r) {
-      std::size_t arg = 0;
-      for (std::size_t c = 1; c < types.size(); ++c)
-        if (labels.num[r * types.size() + c] > labels.num[r * types.size() + arg]) arg = c;
-      names.text.push_back(types[arg]);
-    }
-    f["class_names"] = names;
+    f["class_labels"] = labels;
+    NdArray columns;
+    columns.is_text = true;
+    columns.shape = {types.size()};
+    columns.text = types;
+    f["class_label_names"] = columns;
     NdArray text;
     text.is_text = true;
     text.text = {scene_id};
