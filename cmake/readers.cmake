@@ -17,7 +17,7 @@ set(VOXSCENE_READER_SOURCES
   io/upstream/planner_vocabulary.cpp io/upstream/m3dlayout.cpp io/upstream/midiffusion.cpp io/pickle.cpp
   io/npy.cpp io/zip_archive.cpp io/class_table.cpp io/json_io.cpp io/atomic_file.cpp
   io/obj_io.cpp io/result_folder.cpp io/future_db.cpp io/front_reader.cpp io/safe_name.cpp
-  geometry/box.cpp geometry/mesh.cpp geometry/polygon.cpp
+  geometry/box.cpp geometry/mesh.cpp geometry/polygon.cpp geometry/squaring.cpp
   util/error.cpp io/config.cpp util/progress.cpp util/embree_device.cpp util/limits.cpp util/checksum.cpp util/random.cpp util/data_dir.cpp util/cores.cpp
   retrieve/asset_index.cpp retrieve/unit_shape.cpp
   voxel/voxelizer.cpp voxel/room_voxelizer.cpp voxel/distance_transform.cpp voxel/instance_grid.cpp scene/room_scene.cpp)

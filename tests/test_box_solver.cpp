@@ -141,15 +141,21 @@ TEST_CASE("box solver: the bounds step alone moves boxes inside and leaves overl
   CHECK(s.objects[2].position == b.position);
   CHECK(pullInsideBounds(s) == 0);  // inside stays put
   // A wardrobe flush against the wall, its yaw 6 degrees off: a corner pokes through,
-  // the centre is right. Squared within 10 degrees it is inside: not moved; with no
-  // squaring it is moved off the wall by the corner's poke.
+  // the centre is right. Squared within 10 degrees it is inside: turned, not moved;
+  // with no squaring it is moved off the wall by the corner's poke.
   const Box turned = box("wardrobe", {2 - 0.3f, 1.0f, 0.f}, {0.3f, 1.0f, 0.6f}, glm::radians(6.f));
   AnchorScene t = room(rectangle(2, 2), {turned});
   CHECK(footprintOutside(turned, t.floor) > 0.05f);
   AnchorScene squared = t;
-  CHECK(pullInsideBounds(squared, {}, glm::radians(10.f)) == 0);
-  CHECK(squared.objects[0].position == turned.position);
-  CHECK(squared.objects[0].angle == turned.angle);  // the yaw is the planner's still
+  CHECK(pullInsideBounds(squared, {}, glm::radians(10.f)) == 1);
+  CHECK(squared.objects[0].position.x == Approx(turned.position.x).margin(1e-6));
+  CHECK(squared.objects[0].position.z == Approx(turned.position.z).margin(1e-6));
+  CHECK(squared.objects[0].angle == Approx(0.f).margin(1e-6));
+  CHECK(footprintOutside(squared.objects[0], t.floor) < 1e-5f);
+  // Inside already: its yaw is the planner's still.
+  AnchorScene inside = room(rectangle(2, 2), {box("wardrobe", {1.f, 1.0f, 0.f}, {0.3f, 1.0f, 0.6f}, glm::radians(6.f))});
+  CHECK(pullInsideBounds(inside, {}, glm::radians(10.f)) == 0);
+  CHECK(inside.objects[0].angle == glm::radians(6.f));
   CHECK(pullInsideBounds(t) == 1);
   CHECK(t.objects[0].position.x < turned.position.x - 0.05f);
   // Out by 10 cm and turned: moved by the 10 cm only.

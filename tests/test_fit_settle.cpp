@@ -1,7 +1,9 @@
 // Issue 14: object boxes calibrated against the true object, CAD fitted to its voxels,
 // and the bounded final settle.
-#include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
+
+#include <catch2/catch.hpp>
 
 #include "test_boxes.h"
 #include "test_stand_in_generator.h"
@@ -334,4 +336,41 @@ TEST_CASE("fit: an exact anchor on a shelf's board is kept; a wall outside the f
       fitToVoxels(solid, {0.f, 0.5f, 0.f}, glm::vec3(0.5f), room, 1, near_wall, vox.surface_band, floor, {}, &by_wall);
   CHECK(walled.placement != FitPlacement::kAnchor);
   CHECK(walled.box.position.x - walled.box.size.x >= -0.3f - 0.5f * s);
+}
+
+TEST_CASE("anchor shift: a box 4% too long for its niche is not moved; the settle shrinks it in", "[settle]") {
+  // A wardrobe filling a niche 1 m wide (x in [0, 1]); the planner's box is 4% too long
+  // and pokes 2 cm through both side walls. No move frees it; a shrink does.
+  const Polygon2 niche = {{0.f, -1.f}, {1.f, -1.f}, {1.f, 1.f}, {0.f, 1.f}};
+  const Box robe = box("wardrobe", {0.5f, 1.f, 0.f}, {0.52f, 1.f, 0.3f});
+  const std::vector<SettleObject> objs = {{boxMesh(robe), robe}};
+  const SettleOptions settle;  // the final settle's defaults
+  const SettleOptions shift = anchorShiftOptions(settle, 0.15f);
+  CHECK(shift.max_move == 0.15f);
+  CHECK(shift.max_shrink == settle.max_shrink);
+  CHECK(shift.rounds >= static_cast<int>(0.15f / settle.pitch));
+  // Rigid, the shift would push it about in vain; with the settle's shrinks it stays,
+  // shrunk in x (its height is kept: the shift shrinks in x/z only).
+  SettleOptions rigid = shift;
+  rigid.max_shrink = 0.f;
+  CHECK(settleObjects(objs, niche, {}, rigid)[0].cost_after > 0);
+  const SettleMove kept = settleObjects(objs, niche, {}, shift)[0];
+  CHECK(kept.cost_before > 0);
+  CHECK(kept.cost_after == 0);
+  CHECK(glm::length(kept.translation) < 1e-6f);
+  CHECK(kept.scale.x < 1.f);
+  CHECK(kept.scale.x >= 1.f - settle.max_shrink - 1e-6f);
+  CHECK(kept.scale.y == 1.f);
+  // What the final settle may still shrink: the rest of the bound, nothing past it.
+  CHECK(remainingShrink(glm::vec3(1.f), 0.05f) == Approx(0.05f));
+  CHECK(remainingShrink(glm::vec3(1.f, 1.f, 0.95f), 0.05f) == Approx(0.f).margin(1e-6));
+  CHECK(remainingShrink(glm::vec3(0.975f, 1.f, 1.f), 0.05f) == Approx(1.f - 0.95f / 0.975f));
+  SettleObject shrunk = objs[0];
+  shrunk.box.size *= kept.scale;
+  shrunk.mesh = boxMesh(shrunk.box);
+  shrunk.max_shrink = remainingShrink(kept.scale, settle.max_shrink);
+  const SettleMove fin = settleObjects({shrunk}, niche, {}, settle)[0];
+  CHECK(fin.cost_before == 0);  // free as the shift left it
+  CHECK(fin.translation == glm::vec3(0.f));
+  CHECK(std::min({fin.scale.x, fin.scale.y, fin.scale.z}) * kept.scale.x >= 1.f - settle.max_shrink - 1e-5f);
 }

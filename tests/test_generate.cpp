@@ -8,7 +8,9 @@
 #include "test_stand_in_generator.h"
 #include "voxscene/error.h"
 #include "voxscene/generate/generate_job.h"
+#include "voxscene/eval/gt_metrics.h"
 #include "voxscene/generate/generator.h"
+#include "voxscene/io/obj_io.h"
 #include "voxscene/io/class_table.h"
 #include "voxscene/voxel/room_voxelizer.h"
 #include "voxscene/voxel/vdb_io.h"
@@ -253,6 +255,46 @@ TEST_CASE("generate: rejection policy resamples, then marks empty or rejected wi
   } catch (const FormatError& err) {
     CHECK(std::string(err.what()).find("bad: objects[0]") != std::string::npos);
   }
+}
+
+TEST_CASE("generate: a shelf item whose anchor a board cuts deeper than E goes onto the board", "[generate]") {
+  // The shelf classes at 1 cm, E = 3 voxels; the stand-in generates nothing, so the
+  // anchor fallback places the item.
+  struct EmptyShelf : testing::StandInGenerator {
+    EmptyShelf() {
+      names_ = ClassTable::load("shelf").classes();
+      names_.push_back(kStructureClass);
+      cfg_.voxel.voxel_size = 0.01f;
+      cfg_.block.size = 32;
+      cfg_.block.shift_extent = {3, 3, 3};
+    }
+    ObjectSample sample(const LocalBlock& b, const ClassBox&, const std::vector<ClassBox>&,
+                        std::uint64_t) const override {
+      return markTarget(b, [](glm::vec3, glm::ivec3, std::uint8_t) { return false; });
+    }
+  } model;
+  // A body of three boards, the middle one 8 cm thick (y in [0.26, 0.34]).
+  ScratchDir dir("shelf_board");
+  Mesh body;
+  for (const Box& b : {box("", {0.f, 0.01f, 0.f}, {0.3f, 0.01f, 0.15f}), box("", {0.f, 0.30f, 0.f}, {0.3f, 0.04f, 0.15f}),
+                       box("", {0.f, 0.59f, 0.f}, {0.3f, 0.01f, 0.15f})})
+    body.append(boxMesh(b));
+  writeObj(dir.path / "body.obj", body);
+  AnchorScene shelf;
+  shelf.scene_id = "board";
+  shelf.room_type = "shelf";
+  shelf.height = 0.6f;
+  shelf.floor = {{-0.3f, -0.15f}, {0.3f, -0.15f}, {0.3f, 0.15f}, {-0.3f, 0.15f}};
+  shelf.structure.push_back({"largeshelf", (dir.path / "body.obj").string(), box("largeshelf", {0.f, 0.3f, 0.f}, {0.3f, 0.3f, 0.15f})});
+  // A cup 8 cm tall inside the middle board: within E (3 cm) no shift is half free.
+  shelf.objects = {box("cup", {0.f, 0.30f, 0.f}, {0.04f, 0.04f, 0.04f})};
+  const GeneratedScene g = generateScene(shelf, model, GenerateOptions{});
+  REQUIRE(g.placed == 1);
+  const ResultObject& cup = g.result.objects[0];
+  CHECK_THAT(cup.reason, Catch::Contains("anchor's box moved by (0.000, 0.0"));
+  REQUIRE(cup.box);
+  CHECK(cup.box->position.y >= 0.30f + 0.035f);  // up, more than E
+  CHECK(cup.box->position.y <= 0.30f + 0.085f);  // no more than its own height
 }
 
 TEST_CASE("generate: result folder written whole, shards partition a file, resume skips finished scenes",

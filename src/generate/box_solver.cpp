@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "voxscene/error.h"
+#include "voxscene/geometry/squaring.h"
 #include "voxscene/io/json_io.h"
 
 namespace voxscene {
@@ -216,38 +217,16 @@ void pullInside(const AnchorScene& scene, const SceneBounds& sb, Box& b, const B
   }
 }
 
-// Angle (radians) of the turn that takes direction u onto the nearest of n's four
-// quarter turns, in [-pi/4, pi/4).
-double quarterOffset(const glm::dvec2& u, const glm::dvec2& n) {
-  const double a = std::atan2(u.x * n.y - u.y * n.x, glm::dot(u, n));
-  const double q = M_PI / 2;
-  return a - q * std::floor(a / q + 0.5);
-}
-
-// `b`'s yaw turned to square it with its bounds (the floor's nearest-aligned edge; a
-// shelf item with its structure box) where that takes at most `within` radians; else
-// its own yaw.
+// `b`'s yaw turned to square it with its bounds (the floor's edges; a shelf item with
+// its structure box) where that takes at most `within` radians; else its own yaw.
 float squaredYaw(const AnchorScene& scene, const SceneBounds& sb, const Box& b, float within) {
-  if (!(within > 0)) return b.angle;
+  Polygon2 edges = sb.floor.empty() ? Polygon2{} : scene.floor;
   if (sb.shelf && !scene.structure.empty()) {
-    const double rel = static_cast<double>(b.angle) - boundingStructure(scene, b)->angle;
-    const double q = M_PI / 2, off = rel - q * std::floor(rel / q + 0.5);
-    return std::abs(off) <= within ? static_cast<float>(b.angle - off) : b.angle;
+    const Footprint f = footprintOf(*boundingStructure(scene, b));
+    edges = {glm::vec2(f.c), glm::vec2(f.c + f.u), glm::vec2(f.c + f.u + f.v), glm::vec2(f.c + f.v)};
   }
-  if (sb.floor.empty()) return b.angle;
-  const glm::dvec2 u = footprintOf(b).u;
-  double best = std::numeric_limits<double>::infinity();
-  glm::dvec2 edge(0.0);
-  for (const glm::dvec2& n : sb.floor.normal)
-    if (glm::length(n) > 0 && std::abs(quarterOffset(u, n)) < std::abs(best)) best = quarterOffset(u, n), edge = n;
-  if (!(std::abs(best) <= within)) return b.angle;
-  // Whichever sign of the yaw turn squares the footprint's axes with that edge.
-  for (const double turn : {best, -best}) {
-    Box t = b;
-    t.angle = static_cast<float>(b.angle + turn);
-    if (std::abs(quarterOffset(footprintOf(t).u, edge)) < 1e-4) return t.angle;
-  }
-  return b.angle;
+  const std::vector<float> turns = squaringTurns(b.angle, edges, within);
+  return turns.empty() ? b.angle : b.angle + turns.front();
 }
 
 struct Counts {
@@ -351,17 +330,20 @@ int pullInsideBounds(AnchorScene& scene, const BoxSolverOptions& opt, float squa
   int moved = 0;
   for (auto& b : scene.objects) {
     if (!(outsideBounds(scene, sb, b, opt.tolerance) > opt.tolerance)) continue;
-    // The box as it would stand squared with its bounds: a yaw a few degrees off turns
-    // a corner through the wall while the centre is where it belongs.
-    Box probe = b;
-    probe.angle = squaredYaw(scene, sb, b, square_within);
-    if (!(outsideBounds(scene, sb, probe, opt.tolerance) > opt.tolerance)) continue;
-    const glm::vec3 before = probe.position;
-    pullInside(scene, sb, probe, opt);
-    if (probe.position != before) {
-      b.position += probe.position - before;
-      ++moved;
-    }
+    // Squared with its bounds: a yaw a few degrees off turns a corner through the wall
+    // while the centre is where it belongs; furniture stands square against it. A
+    // shelf item keeps its yaw and moves by what its squared twin needs (most are
+    // round; squared, neighbours side by side met face to face: shelves at jitter
+    // collided more, I_p 0.73 -> 1.09 x 10^3, docs/results.md).
+    const Box before = b;
+    Box squared = b;
+    squared.angle = squaredYaw(scene, sb, b, square_within);
+    if (outsideBounds(scene, sb, squared, opt.tolerance) > opt.tolerance) pullInside(scene, sb, squared, opt);
+    if (sb.shelf)
+      b.position = squared.position;
+    else
+      b = squared;
+    moved += b.position != before.position || b.angle != before.angle;
   }
   return moved;
 }

@@ -291,13 +291,34 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
   // correct) plus the surface band b (true object voxels reach b voxels beyond the
   // mesh box: without it thin objects, ceiling lamps above all, fail by one voxel).
   const glm::vec3 grow = (glm::vec3(E) + cfg.voxel.surface_band) * s;
-  // The fallback's shifts of an anchor, whole voxels within E, nearest first.
-  std::vector<glm::vec3> fallback_shifts;
-  for (int z = -E.z; z <= E.z; ++z)
-    for (int y = -E.y; y <= E.y; ++y)
-      for (int x = -E.x; x <= E.x; ++x) fallback_shifts.push_back(glm::vec3(x, y, z) * s);
-  std::stable_sort(fallback_shifts.begin(), fallback_shifts.end(),
-                   [](const glm::vec3& a, const glm::vec3& b) { return glm::dot(a, a) < glm::dot(b, b); });
+  // The fallback's shifts of an anchor, by whole voxels: within E, nearest first; then,
+  // on a shelf, within the item's own size, up but not down (an anchor cut by a board
+  // deeper than E goes onto it; under it, it would hang in the air). In a room no
+  // further than E: a box on top of another is a planner's duplicate, not an object
+  // to put a bed's length away.
+  const bool shelf = scene.room_type == "shelf";
+  auto fallbackShifts = [&](const Box& a) {
+    const glm::ivec3 r = shelf ? glm::max(E, glm::ivec3(glm::ceil(2.f * a.size / s - 1e-4f))) : E;
+    std::vector<glm::ivec3> near, far;
+    for (int z = -r.z; z <= r.z; ++z)
+      for (int y = -r.y; y <= r.y; ++y)
+        for (int x = -r.x; x <= r.x; ++x) {
+          const glm::ivec3 d(x, y, z);
+          if (glm::all(glm::lessThanEqual(glm::abs(d), E)))
+            near.push_back(d);
+          else if (d.y >= -E.y)
+            far.push_back(d);
+        }
+    auto nearest = [](const glm::ivec3& u, const glm::ivec3& v) {
+      return u.x * u.x + u.y * u.y + u.z * u.z < v.x * v.x + v.y * v.y + v.z * v.z;
+    };
+    std::stable_sort(near.begin(), near.end(), nearest);
+    std::stable_sort(far.begin(), far.end(), nearest);
+    near.insert(near.end(), far.begin(), far.end());
+    std::vector<glm::vec3> out;
+    for (const glm::ivec3& d : near) out.push_back(glm::vec3(d) * s);
+    return out;
+  };
   for (std::size_t n = 0; n < order.size(); ++n) {
     const std::size_t k = order[n];
     const Box& anchor = inside.objects[k];
@@ -305,7 +326,7 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
     ro.index = static_cast<int>(k);
     ro.category = anchor.category;
     ro.anchor = scene.objects[k];
-    if (anchor.position != ro.anchor.position) ro.anchor_inside = anchor;
+    if (anchor.position != ro.anchor.position || anchor.angle != ro.anchor.angle) ro.anchor_inside = anchor;
     std::vector<ClassBox> pending;
     for (std::size_t m = n + 1; m < order.size(); ++m) {
       const Box& p = inside.objects[order[m]];
@@ -348,8 +369,11 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
       placed = true;
     }
     // The anchor's box where at least half of it is free, else the nearest shift of it
-    // by at most E voxels (the shift the model was trained to correct) that is.
-    for (std::size_t d = 0; !placed && opt.anchor_fallback && d < fallback_shifts.size(); ++d) {
+    // by at most E voxels (the shift the model was trained to correct) that is, else
+    // the nearest within its own size.
+    const std::vector<glm::vec3> fallback_shifts =
+        !placed && opt.anchor_fallback ? fallbackShifts(anchor) : std::vector<glm::vec3>{};
+    for (std::size_t d = 0; d < fallback_shifts.size() && !placed; ++d) {
       Box at = anchor;
       at.position += fallback_shifts[d];
       std::size_t total = 0;

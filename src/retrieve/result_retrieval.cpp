@@ -162,6 +162,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
 
   // The chosen models fitted to their voxels (one fine solid per model).
   std::vector<std::optional<VoxelFit>> fits(placed.size());
+  std::vector<float> shrink_left(placed.size(), -1.f);  // the final settle's shrink bound, < 0: its own
   if (opt.method == RetrievalMethod::kChamfer && opt.fit_to_voxels && grid_read) {
     const auto t_fit = Clock::now();
     VoxelizeOptions vox;
@@ -205,11 +206,12 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     // Anchor first at the CAD solids: the fit tested each anchor against the others'
     // generated voxels (a 7.5 cm lattice, where they may not end up); now that every
     // model is placed, each model kept at its anchor or shifted off it starts from the
-    // anchor again and takes the nearest place within anchor_reach where its solid is
-    // free of the others' solids, the structure and the walls, at the evaluation's
-    // pitch (a step a round: two that meet part half each); one with the anchor's size
-    // at the voxels moves towards its anchor as far as that is free. Models fitted to
-    // their voxels stay where the fit put them.
+    // anchor again and takes the nearest place within anchor_reach where its solid,
+    // shrunk by at most the settle's bound, is free of the others' solids, the
+    // structure and the walls (anchorShiftOptions); one with the anchor's size at the
+    // voxels moves towards its anchor as far as that is free. Models fitted to their
+    // voxels stay where the fit put them. The final settle may shrink them by what is
+    // left of its bound.
     if (opt.anchor_first && std::any_of(at_anchor.begin(), at_anchor.end(), [](bool b) { return b; })) {
       std::vector<std::size_t> of;
       std::vector<SettleObject> so = settleObjectsOf(anchor_boxes, of);
@@ -217,17 +219,19 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
         so[k].max_move = at_anchor[of[k]] ? fit_opt.anchor_reach : 0.f;
         so[k].preferred = to_anchor[of[k]];
       }
-      SettleOptions shift = sopt;
-      shift.max_move = fit_opt.anchor_reach;
-      shift.max_shrink = 0.f;
-      shift.rounds = 2 * static_cast<int>(std::ceil(shift.max_move / shift.pitch)) + 4;
+      const SettleOptions shift = anchorShiftOptions(sopt, fit_opt.anchor_reach);
       const std::vector<SettleMove> moves = settleObjects(so, scene.floor, structureMeshes(), shift);
       for (std::size_t k = 0; k < moves.size(); ++k) {
         const std::size_t n = of[k];
         if (!at_anchor[n]) continue;
-        fits[n]->box = anchor_boxes[n];
-        fits[n]->box.position += moves[k].translation;
-        fits[n]->box.angle = wrapAngle(fits[n]->box.angle + moves[k].yaw);  // squared with a wall
+        Box& b = fits[n]->box;
+        b = anchor_boxes[n];
+        b.position += moves[k].translation;
+        b.angle = wrapAngle(b.angle + moves[k].yaw);  // squared with a wall
+        const float bottom = b.position.y - b.size.y;  // shrunk in x/z about the centre, y about the bottom
+        b.size *= moves[k].scale;
+        b.position.y = bottom + b.size.y;
+        shrink_left[n] = remainingShrink(moves[k].scale, sopt.max_shrink);
         const IndexedAsset& asset = index.assets()[placed[n].asset];
         fits[n]->iou = voxelIou(*solids[placed[n].asset], asset.centre, asset.half_size, grid,
                                 ids[n], queries[n].box, fits[n]->box, vox.surface_band, scene.floor);
@@ -248,7 +252,8 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     std::vector<Box> boxes(placed.size());
     for (std::size_t n = 0; n < placed.size(); ++n) boxes[n] = fits[n] ? fits[n]->box : queries[n].box;
     std::vector<std::size_t> of;
-    const std::vector<SettleObject> so = settleObjectsOf(boxes, of);
+    std::vector<SettleObject> so = settleObjectsOf(boxes, of);
+    for (std::size_t k = 0; k < so.size(); ++k) so[k].max_shrink = shrink_left[of[k]];
     const std::vector<SettleMove> moves = settleObjects(so, scene.floor, structureMeshes(), sopt);
     for (std::size_t k = 0; k < moves.size(); ++k) {
       const std::size_t n = of[k];

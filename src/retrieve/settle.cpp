@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "voxscene/geometry/aabb.h"
+#include "voxscene/geometry/squaring.h"
 #include "voxscene/voxel/voxelizer.h"
 
 namespace voxscene {
@@ -53,29 +54,20 @@ struct Mapper {
   }
 };
 
-// The turns that square a box of yaw `angle` with an edge of the floor (its x axis
-// parallel or perpendicular to the edge), within max_turn radians, nearest first.
-std::vector<float> squaringTurns(float angle, const Polygon2& floor, float max_turn) {
-  std::vector<float> turns;
-  if (max_turn <= 0) return turns;
-  const glm::vec3 axis = yawMatrix(angle) * glm::vec3(1.f, 0.f, 0.f);
-  const float phi = std::atan2(axis.z, axis.x);
-  const float quarter = static_cast<float>(M_PI / 2);
-  for (std::size_t k = 0; k < floor.size(); ++k) {
-    const glm::vec2 e = floor[(k + 1) % floor.size()] - floor[k];
-    if (glm::dot(e, e) < 1e-8f) continue;
-    float d = std::atan2(e.y, e.x) - phi;
-    d = d - quarter * std::round(d / quarter);  // the nearest square angle, within ±45°
-    if (std::abs(d) < 1e-4f || std::abs(d) > max_turn) continue;
-    const float yaw = -d;  // yawMatrix(a) takes +x to the direction of angle -a in (x, z)
-    if (std::none_of(turns.begin(), turns.end(), [&](float u) { return std::abs(u - yaw) < 1e-4f; }))
-      turns.push_back(yaw);
-  }
-  std::sort(turns.begin(), turns.end(), [](float a, float b) { return std::abs(a) < std::abs(b); });
-  return turns;
+}  // namespace
+
+SettleOptions anchorShiftOptions(const SettleOptions& settle, float reach) {
+  SettleOptions o = settle;
+  o.max_move = reach;
+  o.shrink_height = false;  // it moves in x/z: a size error there is what it forgives
+  o.rounds = 2 * static_cast<int>(std::ceil(reach / settle.pitch)) + 4;  // a step a round, out and back
+  return o;
 }
 
-}  // namespace
+float remainingShrink(const glm::vec3& scale, float max_shrink) {
+  const float smallest = std::min({scale.x, scale.y, scale.z});
+  return smallest > 0 ? std::max(0.f, 1.f - (1.f - max_shrink) / smallest) : 0.f;
+}
 
 std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, const Polygon2& floor,
                                       const std::vector<Mesh>& structure, const SettleOptions& opt) {
@@ -173,7 +165,7 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
       for (int b = -r; b <= r; ++b) {
         if (pitch * std::sqrt(static_cast<float>(a * a + b * b)) > opt.max_move + 1e-5f) continue;
         for (int sx = 0; sx < ns; ++sx)
-          for (int sy = 0; sy < ns; ++sy)
+          for (int sy = 0; sy < (opt.shrink_height ? ns : 1); ++sy)
             for (int sz = 0; sz < ns; ++sz) {
               Move m;
               m.step = {a, b};
@@ -192,8 +184,12 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
   std::vector<std::vector<Move>> moves(n);
   for (std::size_t i = 0; i < n; ++i) {
     const float bound = objects[i].max_move < 0 ? opt.max_move : std::min(objects[i].max_move, opt.max_move);
+    const float shrink_bound =
+        objects[i].max_shrink < 0 ? opt.max_shrink : std::min(objects[i].max_shrink, opt.max_shrink);
     for (const Move& m : candidates)
-      if (pitch * glm::length(glm::vec2(m.step)) <= bound + 1e-5f) moves[i].push_back(m);
+      if (pitch * glm::length(glm::vec2(m.step)) <= bound + 1e-5f &&
+          1.f - std::min({m.scale.x, m.scale.y, m.scale.z}) <= shrink_bound + 1e-6f)
+        moves[i].push_back(m);
     const std::size_t translations = moves[i].size();
     for (float yaw : squaringTurns(objects[i].box.angle, floor, max_turn))
       for (std::size_t k = 0; k < translations; ++k) {

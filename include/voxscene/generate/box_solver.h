@@ -90,11 +90,13 @@ BoxSolverStats solveBoxes(std::vector<AnchorScene>& scenes, const BoxSolverOptio
 // (the floor polygon; a shelf item its structure entry's box) moved back inside.
 // `generate` conditions on these boxes, as a planner's box poking through a wall or out
 // of its shelf is an error of the planner, not a place the object can take. A box
-// whose yaw is within `square_within` radians of squaring it with the floor's edges
-// (a shelf item with its structure box) is moved by what its squared twin needs: a
-// yaw error alone turns a corner through the wall while the centre is right, and
-// moving the centre for it would move the object away from where it belongs.
-// Returns how many boxes moved. Only Box::position changes, as in solveBoxes.
+// outside whose yaw is within `square_within` radians of squaring it with the floor's
+// edges is squared first, and then moved by what it still needs: a yaw error alone
+// turns a corner through the wall while the centre is right, and moving the centre
+// for it would move the object away from where it belongs. A shelf item keeps its yaw
+// and is moved by what its twin squared with the structure box needs. Returns how
+// many boxes changed. Box::position changes, and in rooms Box::angle by at most
+// `square_within` for a box that was outside.
 int pullInsideBounds(AnchorScene& scene, const BoxSolverOptions& opt = {}, float square_within = 0.f);
 
 // The tests of the solver, for callers and tests. Penetration depth (metres) of two

@@ -47,14 +47,15 @@ struct GenerateOptions {
   // An object the model leaves empty or rejected after `attempts` draws takes the free
   // voxels of its anchor's box (the voxelizer's surface band included) when at least
   // half of them are free, else of the nearest shift of that box by whole voxels, at
-  // most E (block.shift_extent) per axis, that is: placed, with the reason saying so.
+  // most E (block.shift_extent) per axis, that is, on a shelf else of the nearest within
+  // the item's own size (an anchor cut by a board): placed, with the reason saying so.
   bool anchor_fallback = true;
   // Anchors outside the floor (shelf items outside their structure's box) are moved back
   // inside first (the box solver's bounds step, pullInsideBounds) and generated there;
   // the result keeps the file's anchor and records the moved one (anchor_inside).
   bool pull_inside = true;
-  // A yaw this close to squaring the anchor with a wall counts as squared when it is
-  // pulled inside (the turn retrieve's settle may make): see pullInsideBounds.
+  // An anchor outside whose yaw is this close to squaring it with a wall is squared
+  // when it is pulled inside: see pullInsideBounds.
   float pull_square_deg = 10.f;
   std::uint64_t seed = 0;
 };

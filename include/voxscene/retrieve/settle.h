@@ -32,6 +32,7 @@ struct SettleOptions {
   float pitch = 0.02f;         // metres: the evaluation's s_e
   float max_move = 0.075f;     // metres (default: one layout voxel of the room models)
   float max_shrink = 0.05f;    // share of each extent
+  bool shrink_height = true;   // false: x and z only
   // A turn that squares the object with a wall (its axes parallel to an edge of the
   // floor), when within this many degrees: a planner's yaw a few degrees off swings a
   // long object's corner into the wall it stands against. 0: no turns.
@@ -55,6 +56,9 @@ struct SettleObject {
   // This object's own bound on its translation (at most SettleOptions::max_move; 0:
   // it stays put); < 0: max_move.
   float max_move = -1.f;
+  // Likewise its own bound on the shrink (share of an extent, at most
+  // SettleOptions::max_shrink); < 0: max_shrink.
+  float max_shrink = -1.f;
 };
 
 struct SettleMove {
@@ -65,6 +69,21 @@ struct SettleMove {
   // The settled placement: applied after the object's placement matrix.
   glm::mat4 matrix(const Box& box) const;
 };
+
+// The options of retrieve's anchor shift (result_retrieval.cpp), the settle's pass that
+// finds, for each model kept at its anchor, the nearest place within `reach` where it is
+// free: the settle's pitch and costs, translations up to `reach`, and the settle's
+// shrinks in x and z (its moves are in x/z; a shrink in height would cost thrice the
+// time for what collides in y, which the final settle sees to). A place counts as free where the model fits shrunk by as much as the final
+// settle may shrink it: a planner's size errs as its position does, and two boxes of
+// flush furniture that are a few per cent too big overlap by as much, which moving
+// them apart would turn into a centre error. The caller applies the move and the
+// shrink, and gives the final settle what is left of the shrink bound
+// (remainingShrink): no object is shrunk by more than the settle's bound in all.
+SettleOptions anchorShiftOptions(const SettleOptions& settle, float reach);
+// The shrink bound left after a shrink to `scale` (per canonical axis), out of
+// `max_shrink`: what keeps the smallest axis within 1 − max_shrink of its extent.
+float remainingShrink(const glm::vec3& scale, float max_shrink);
 
 // `floor`: room frame (x, z), empty for none (shelves); `structure`: fixed meshes in the
 // room frame (a shelf's body), may be empty.
