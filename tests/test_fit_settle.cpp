@@ -366,8 +366,14 @@ TEST_CASE("anchor shift: a box 4% too long for its niche is not moved; the settl
   CHECK(remainingShrink(glm::vec3(1.f, 1.f, 0.95f), 0.05f) == Approx(0.f).margin(1e-6));
   CHECK(remainingShrink(glm::vec3(0.975f, 1.f, 1.f), 0.05f) == Approx(1.f - 0.95f / 0.975f));
   SettleObject shrunk = objs[0];
-  shrunk.box.size *= kept.scale;
+  shrunk.box = kept.applied(robe);
   shrunk.mesh = boxMesh(shrunk.box);
+  // The box stands where the settled mesh does.
+  Mesh moved = boxMesh(robe);
+  moved.transform(kept.matrix(robe));
+  CHECK(moved.bounds().lo.x == Approx(boxMesh(shrunk.box).bounds().lo.x).margin(1e-5));
+  CHECK(moved.bounds().hi.x == Approx(boxMesh(shrunk.box).bounds().hi.x).margin(1e-5));
+  CHECK(moved.bounds().lo.y == Approx(robe.position.y - robe.size.y).margin(1e-5));
   shrunk.max_shrink = remainingShrink(kept.scale, settle.max_shrink);
   const SettleMove fin = settleObjects({shrunk}, niche, {}, settle)[0];
   CHECK(fin.cost_before == 0);  // free as the shift left it

@@ -224,13 +224,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
       for (std::size_t k = 0; k < moves.size(); ++k) {
         const std::size_t n = of[k];
         if (!at_anchor[n]) continue;
-        Box& b = fits[n]->box;
-        b = anchor_boxes[n];
-        b.position += moves[k].translation;
-        b.angle = wrapAngle(b.angle + moves[k].yaw);  // squared with a wall
-        const float bottom = b.position.y - b.size.y;  // shrunk in x/z about the centre, y about the bottom
-        b.size *= moves[k].scale;
-        b.position.y = bottom + b.size.y;
+        fits[n]->box = moves[k].applied(anchor_boxes[n]);  // moved, shrunk in x/z, squared with a wall
         shrink_left[n] = remainingShrink(moves[k].scale, sopt.max_shrink);
         const IndexedAsset& asset = index.assets()[placed[n].asset];
         fits[n]->iou = voxelIou(*solids[placed[n].asset], asset.centre, asset.half_size, grid,

@@ -24,6 +24,16 @@ glm::mat4 SettleMove::matrix(const Box& box) const {
   return m;
 }
 
+Box SettleMove::applied(const Box& box) const {
+  Box b = box;
+  const float bottom = b.position.y - b.size.y;
+  b.size *= scale;
+  b.position += translation;
+  b.position.y = bottom + translation.y + b.size.y;
+  b.angle = wrapAngle(b.angle + yaw);  // the turn is about the vertical through the centre
+  return b;
+}
+
 namespace {
 
 struct SolidVoxel {

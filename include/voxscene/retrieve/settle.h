@@ -68,6 +68,8 @@ struct SettleMove {
   std::size_t cost_before = 0, cost_after = 0;  // conflicting solid voxels
   // The settled placement: applied after the object's placement matrix.
   glm::mat4 matrix(const Box& box) const;
+  // The box `box` becomes under matrix(box): moved, turned, shrunk about its bottom centre.
+  Box applied(const Box& box) const;
 };
 
 // The options of retrieve's anchor shift (result_retrieval.cpp), the settle's pass that
