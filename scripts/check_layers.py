@@ -13,7 +13,7 @@ LAYERS = [
     ["geometry"],                   # boxes, meshes, polygons
     ["scene"],                      # a room's objects and structure
     ["io"],                         # every file format (and config.h, read from JSON)
-    ["assets", "voxel"],            # the CAD database; grids, voxelisers, distance transforms
+    ["assets", "voxel", "layout"],  # the CAD database; grids, voxelisers, distance transforms; anchor boxes
     ["render", "blocks", "synth"],  # pictures; local blocks; synthetic scenes and noise
     ["retrieve", "model"],          # CAD retrieval, fit, settle; the VQ-VAE and the LDM
     ["eval", "train"],              # the paper's metrics; trainers and their evaluation

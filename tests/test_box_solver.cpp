@@ -10,10 +10,10 @@
 #include "test_cli_run.h"
 #include "test_scratch.h"
 #include "voxscene/error.h"
-#include "voxscene/generate/box_solver.h"
 #include "voxscene/io/anchors.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/result_folder.h"
+#include "voxscene/layout/box_solver.h"
 #include "voxscene/voxel/voxelize_job.h"
 
 using namespace voxscene;

@@ -1,5 +1,5 @@
 // `voxscene solve-boxes`: the non-learned rival: a planner's anchor boxes pushed apart
-// and back inside the room (generate/box_solver.h), written as a native anchors file
+// and back inside the room (layout/box_solver.h), written as a native anchors file
 // for `gt-result --anchors`.
 #include <cmath>
 #include <iostream>
@@ -7,11 +7,11 @@
 #include "cli/anchor_input.h"
 #include "cli/command.h"
 #include "voxscene/error.h"
-#include "voxscene/generate/box_solver.h"
 #include "voxscene/io/anchors.h"
 #include "voxscene/io/atomic_file.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/upstream_anchors.h"
+#include "voxscene/layout/box_solver.h"
 
 namespace voxscene::cli {
 

@@ -9,9 +9,9 @@
 #include <optional>
 
 #include "voxscene/error.h"
-#include "voxscene/generate/box_solver.h"
 #include "voxscene/io/class_table.h"
 #include "voxscene/io/obj_io.h"
+#include "voxscene/layout/box_solver.h"
 #include "voxscene/scene/room_scene.h"
 #include "voxscene/util/random.h"
 #include "voxscene/voxel/room_voxelizer.h"

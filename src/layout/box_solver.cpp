@@ -1,4 +1,4 @@
-#include "voxscene/generate/box_solver.h"
+#include "voxscene/layout/box_solver.h"
 
 #include <algorithm>
 #include <cmath>
