@@ -20,6 +20,8 @@
 #   ABLATIONS folder with model packages or train-ldm runs named no_sdf_head,
 #             no_anchor_shift, no_pending (bedroom models trained with the matching
 #             --no-* flag); rows without a model print "not trained"
+#   VARIANTS  the retrieval variants of the generated voxels to run (default
+#             "paper fit nosettle nostyle anchors"; "" for the planner, solver and ours rows only)
 #   VOXSCENE  the binary (default build/voxscene); THREADS (default: all cores)
 # The test splits are the held-out scenes of the very synth runs the shipped models were
 # trained on (scripts/train_models.sh: same counts and seed), so no test scene was seen.
@@ -31,6 +33,7 @@ T=${THREADS:-0}
 rooms=${ROOMS:-bedroom livingroom diningroom shelf}
 profiles=${PROFILES:-exact jitter heavy crowd}
 shard=${SHARD:-0/1}
+variants=${VARIANTS-paper fit nosettle nostyle anchors}
 cad=$root/data/cad
 mkdir -p "$work"
 [[ -f $cad/model_info.json ]] || $B assets import-sh3d --out "$cad"
@@ -94,9 +97,10 @@ PY
     fi
     # The same generated voxels through the paper's retrieval (models stretched to the
     # voxels' box, no settle), fitted to the voxels only, anchor first without settle,
-    # and without style clustering.
+    # without style clustering, and always starting from the anchors (never solved).
     for variant in "paper:--no-fit --no-settle" "fit:--no-anchor-first --no-settle" "nosettle:--no-settle" \
-      "nostyle:--no-style-cluster"; do
+      "nostyle:--no-style-cluster" "anchors:--anchor-starts anchors"; do
+      [[ " $variants " == *" ${variant%%:*} "* ]] || continue
       name=ours_${variant%%:*}_$p
       [[ -f $d/$name.metrics.json ]] && continue
       rm -rf "$d/$name" && cp -r "$d/ours_$p" "$d/$name"
@@ -132,6 +136,7 @@ names = {"bedroom": "Bedroom", "livingroom": "Living room", "diningroom": "Dinin
 methods = (("planner boxes + size retrieval", "base"), ("box solver + size retrieval", "solver"),
            ("ours, paper retrieval (stretched to the voxels' box)", "ours_paper"),
            ("ours, fitted to the voxels", "ours_fit"), ("ours, anchor first + fit, no settle", "ours_nosettle"),
+           ("ours, always from the anchors (never solved)", "ours_anchors"),
            ("**ours** (anchor first + fit + settle)", "ours"))
 print(f"Synthetic test splits (`SHARD={shard}`), commit `{commit}`. I_p and OR x 10^3; centre error "
       "and volume ratio are medians over placed objects (placed box vs true box).\n")

@@ -11,6 +11,8 @@
 #include "voxscene/eval/gt_metrics.h"
 #include "voxscene/generate/generator.h"
 #include "voxscene/io/class_table.h"
+#include "voxscene/layout/box_solver.h"
+#include "voxscene/retrieve/anchor_trust.h"
 #include "voxscene/retrieve/settle.h"
 #include "voxscene/retrieve/voxel_fit.h"
 #include "voxscene/voxel/room_voxelizer.h"
@@ -379,4 +381,66 @@ TEST_CASE("anchor shift: a box 4% too long for its niche is not moved; the settl
   CHECK(fin.cost_before == 0);  // free as the shift left it
   CHECK(fin.translation == glm::vec3(0.f));
   CHECK(std::min({fin.scale.x, fin.scale.y, fin.scale.z}) * kept.scale.x >= 1.f - settle.max_shrink - 1e-5f);
+}
+
+TEST_CASE("anchor trust: crowding is the share of each model in another; a crowded scene starts solved", "[fit]") {
+  // Boxes for models: a bed, and a table that is a top on four legs.
+  const Box bed = box("double_bed", {0.f, 0.3f, 0.f}, {0.8f, 0.3f, 1.f});
+  auto solidAt = [](const Box& b) { return SettleObject{boxMesh(b), b}; };
+  const SettleObject bed_o = solidAt(bed);
+  // A nightstand half inside the bed's side shares half its solid with it, the bed a
+  // sliver of its own: crowded. Apart, nothing.
+  const Box in_bed = box("nightstand", {0.8f, 0.25f, 0.f}, {0.2f, 0.25f, 0.2f});
+  const Box apart = box("nightstand", {1.3f, 0.25f, 0.f}, {0.2f, 0.25f, 0.2f});
+  CHECK(anchorCrowding({bed_o, solidAt(apart)}, 0.02f) == 0.0);
+  const double crowded_share = anchorCrowding({bed_o, solidAt(in_bed)}, 0.02f);
+  CHECK(crowded_share > 0.25);
+  CHECK(crowded_share < 0.35);
+  CHECK(crowded_share > AnchorTrustOptions{}.untrusted);
+  // A stool tucked half under a table's top (its box half inside the table's) meets
+  // nothing of the table's model: no crowding, where boxes alone would say a quarter.
+  Mesh table = boxMesh(box("top", {2.5f, 0.72f, 0.f}, {0.5f, 0.03f, 0.5f}));
+  for (float x : {2.05f, 2.95f})
+    for (float z : {-0.45f, 0.45f}) table.append(boxMesh(box("leg", {x, 0.345f, z}, {0.03f, 0.345f, 0.03f})));
+  const Box table_box = box("dining_table", {2.5f, 0.375f, 0.f}, {0.5f, 0.375f, 0.5f});
+  const Box stool = box("stool", {2.1f, 0.3f, 0.f}, {0.2f, 0.3f, 0.2f});
+  CHECK(anchorCrowding({SettleObject{table, table_box}, solidAt(stool)}, 0.02f) == 0.0);
+  CHECK(anchorCrowding({bed_o}, 0.02f) == 0.0);
+
+  // Starts: below `untrusted` the anchors as given; above it the box solver's
+  // separation, then voxel_weight of the way to the voxels.
+  const std::vector<Box> crowded = {bed, box("nightstand", {0.81f, 0.25f, 0.f}, {0.25f, 0.25f, 0.25f})};
+  const std::vector<glm::vec3> voxels = {{0.1f, 0.3f, 0.1f}, {1.3f, 0.25f, 0.f}};
+  const AnchorTrustOptions opt;
+  const AnchorStarts kept = anchorStarts(crowded, voxels, kFloor, 0.5 * opt.untrusted, opt);
+  CHECK_FALSE(kept.solved);
+  CHECK(kept.voxel_weight == 0.f);
+  CHECK(kept.boxes[1].position == crowded[1].position);
+  AnchorScene solved;
+  solved.room_type = "bedroom";
+  solved.floor = kFloor;
+  solved.objects = crowded;
+  solveBoxes(solved);
+  const AnchorStarts st = anchorStarts(crowded, voxels, kFloor, 0.3, opt);
+  CHECK(st.solved);
+  CHECK(st.crowding == 0.3);
+  CHECK(st.voxel_weight == opt.voxel_weight);
+  for (int i = 0; i < 2; ++i) {
+    const glm::vec3 p = solved.objects[i].position;
+    CHECK(st.boxes[i].position.x == Approx(p.x + opt.voxel_weight * (voxels[i].x - p.x)));
+    CHECK(st.boxes[i].position.z == Approx(p.z + opt.voxel_weight * (voxels[i].z - p.z)));
+    CHECK(st.boxes[i].position.y == crowded[i].position.y);  // height, size and yaw are the anchor's
+    CHECK(st.boxes[i].size == crowded[i].size);
+  }
+  CHECK(st.boxes[1].position.x > crowded[1].position.x);  // the nightstand came out of the bed
+  // The solver's move is bounded: with max_solver_move 5 cm (and no voxels' share) the
+  // nightstand goes 5 cm the solver's way, not the more than 10 cm it needs.
+  AnchorTrustOptions capped = opt;
+  capped.voxel_weight = 0.f;
+  capped.max_solver_move = 0.05f;
+  REQUIRE(solved.objects[1].position.x - crowded[1].position.x > 0.1f);
+  const AnchorStarts c = anchorStarts(crowded, voxels, kFloor, 0.3, capped);
+  CHECK(c.boxes[1].position.x - crowded[1].position.x == Approx(0.05f));
+  CHECK(c.boxes[1].position.z == Approx(crowded[1].position.z).margin(1e-6));
+  CHECK_THROWS_AS(anchorStarts(crowded, {voxels[0]}, kFloor, 0.3, opt), ConfigError);
 }

@@ -14,6 +14,7 @@
 #include "voxscene/io/obj_io.h"
 #include "voxscene/io/result_folder.h"
 #include "voxscene/io/scene_export.h"
+#include "voxscene/retrieve/anchor_trust.h"
 #include "voxscene/retrieve/settle.h"
 #include "voxscene/retrieve/voxel_fit.h"
 #include "voxscene/voxel/vdb_io.h"
@@ -78,6 +79,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
   // The objects to place and their query shapes.
   std::vector<std::size_t> which;
   std::vector<RetrievalObject> queries;
+  std::vector<Box> anchors;  // each placed object's generated anchor
   InstanceGrid grid;
   bool grid_read = false;
   const auto t_query = Clock::now();
@@ -89,6 +91,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     RetrievalObject q;
     q.category = requireString(o, "category", wo);
     const Box anchor = generatedAnchor(o, wo);
+    anchors.push_back(anchor);
     q.box = (opt.method == RetrievalMethod::kSize || !o.contains("box")) ? anchor : boxFromJson(o["box"], wo + ".box");
     if (opt.method == RetrievalMethod::kChamfer) {
       if (!grid_read) {
@@ -163,6 +166,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
   // The chosen models fitted to their voxels (one fine solid per model).
   std::vector<std::optional<VoxelFit>> fits(placed.size());
   std::vector<float> shrink_left(placed.size(), -1.f);  // the final settle's shrink bound, < 0: its own
+  Json trust_json;                                      // objects.json's anchor_trust, where fitted
   if (opt.method == RetrievalMethod::kChamfer && opt.fit_to_voxels && grid_read) {
     const auto t_fit = Clock::now();
     VoxelizeOptions vox;
@@ -178,15 +182,38 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     std::vector<bool> at_anchor(placed.size(), false);      // placed at (or shifted off) the anchor
     std::vector<glm::vec2> to_anchor(placed.size(), glm::vec2(0.f));  // x/z from the start to the anchor
     std::vector<std::int32_t> ids(placed.size(), 0);                  // instance ids in the layout grid
+    // Where each object starts from: its anchor, or in a room whose anchors, furnished
+    // with the chosen models, collide with each other, their separation moved towards
+    // the voxels (anchor_trust.h). Shelves keep their anchors (items stand on boards).
+    for (std::size_t n = 0; n < placed.size(); ++n) ids[n] = objs[which[n]]["index"].get<int>() + 1;
+    AnchorStarts starts{0.0, false, 0.f, anchors};
+    if (opt.anchor_first && !shelf && !scene.floor.empty()) {
+      std::vector<glm::vec3> voxel_centres;
+      std::vector<SettleObject> at_anchors;
+      for (std::size_t n = 0; n < placed.size(); ++n) {
+        voxel_centres.push_back(queries[n].box.position);
+        if (placed[n].asset < 0) continue;
+        SettleObject o;
+        o.mesh = rawMesh(placed[n].asset);
+        o.mesh.transform(placementMatrix(index.assets()[placed[n].asset], anchors[n]));
+        o.box = anchors[n];
+        at_anchors.push_back(std::move(o));
+      }
+      AnchorTrustOptions trust = opt.anchor_trust;
+      if (opt.anchor_starts == AnchorStartMode::kAnchors) trust.untrusted = 1.0;  // no crowding exceeds it
+      if (opt.anchor_starts == AnchorStartMode::kSolved) trust.untrusted = -1.0;
+      trust.max_solver_move = 2.f * fit_opt.anchor_reach;
+      starts = anchorStarts(anchors, voxel_centres, scene.floor, anchorCrowding(at_anchors, sopt.pitch), trust);
+      trust_json = {{"crowding", starts.crowding}, {"solved", starts.solved}, {"voxel_weight", starts.voxel_weight}};
+    }
     for (std::size_t n = 0; n < placed.size(); ++n) {
       const int a = placed[n].asset;
       if (a < 0) continue;
       const IndexedAsset& asset = index.assets()[a];
       auto& fs_ptr = solids[a];
       if (!fs_ptr) fs_ptr = std::make_unique<FineSolid>(rawMesh(a), grid.lattice().voxel_size, vox);
-      const Json& o = objs[which[n]];
-      const std::int32_t id = ids[n] = o["index"].get<int>() + 1;
-      const Box anchor = generatedAnchor(o, w);
+      const std::int32_t id = ids[n];
+      const Box& anchor = starts.boxes[n];
       fits[n] = fitToVoxels(*fs_ptr, asset.centre, asset.half_size, grid, id, queries[n].box, vox.surface_band,
                             scene.floor, fit_opt, opt.anchor_first ? &anchor : nullptr);
       anchor_boxes[n] = fits[n]->box;
@@ -303,6 +330,10 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
       st.gt_top1 += o["gt_model_id"].get<std::string>() == a.model_id;
     }
   }
+  if (!trust_json.is_null())
+    j["anchor_trust"] = trust_json;
+  else
+    j.erase("anchor_trust");
   resultSceneFromJson(j, w);
   writeJsonFileAtomic(objects_path, j);
   if (opt.export_glb) exportSceneGlb(dir);

@@ -261,7 +261,10 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
     place(i, +1);
     return c;
   };
-  for (std::size_t i = 0; i < n; ++i) out[i].cost_before = fullCost(i);
+  for (std::size_t i = 0; i < n; ++i) {
+    out[i].cost_before = fullCost(i);
+    out[i].voxels = points[i].size();
+  }
 
   for (int round = 0; round < opt.rounds; ++round) {
     std::vector<std::size_t> cost(n), order;

@@ -22,6 +22,7 @@
 
 #include "voxscene/config.h"
 #include "voxscene/geometry/box.h"
+#include "voxscene/retrieve/anchor_trust.h"
 #include "voxscene/retrieve/asset_index.h"
 #include "voxscene/retrieve/soft_chamfer.h"
 #include "voxscene/voxel/instance_grid.h"
@@ -67,6 +68,10 @@ struct Placement {
   glm::mat4 matrix{1.f};             // placementMatrix(chosen, box)
 };
 
+enum class AnchorStartMode { kAuto, kAnchors, kSolved };
+// "auto" | "anchors" | "solved"; throws ConfigError naming the value otherwise.
+AnchorStartMode anchorStartModeFromString(const std::string& s);
+
 struct RetrieveOptions {
   RetrievalMethod method = RetrievalMethod::kChamfer;
   DistanceBackend backend = DistanceBackend::kDistanceTransform;
@@ -81,6 +86,11 @@ struct RetrieveOptions {
   bool fit_to_voxels = true;
   // ... trying the anchor's box first and keeping it where it is free (voxel_fit.h).
   bool anchor_first = true;
+  // ... in a room whose anchors crowd each other, from their separation moved towards
+  // the voxels (retrieve/anchor_trust.h); kAnchors: always from the anchors as given,
+  // kSolved: always from the separation.
+  AnchorStartMode anchor_starts = AnchorStartMode::kAuto;
+  AnchorTrustOptions anchor_trust{};
   // Result folders: the bounded final settle of the placed models (retrieve/settle.h);
   // max_move <= 0 means one layout voxel, pitch <= 0 the evaluation's (2 cm, shelves
   // 1.2 cm). Off for the size method unless `settle_size` (the planners' baseline).

@@ -66,6 +66,7 @@ struct SettleMove {
   glm::vec3 scale{1.f};                         // per canonical axis of the box
   float yaw = 0;                                // turn about the vertical, radians (yawMatrix)
   std::size_t cost_before = 0, cost_after = 0;  // conflicting solid voxels
+  std::size_t voxels = 0;                       // the object's solid voxels
   // The settled placement: applied after the object's placement matrix.
   glm::mat4 matrix(const Box& box) const;
   // The box `box` becomes under matrix(box): moved, turned, shrunk about its bottom centre.
