@@ -444,3 +444,34 @@ TEST_CASE("anchor trust: crowding is the share of each model in another; a crowd
   CHECK(c.boxes[1].position.z == Approx(crowded[1].position.z).margin(1e-6));
   CHECK_THROWS_AS(anchorStarts(crowded, {voxels[0]}, kFloor, 0.3, opt), ConfigError);
 }
+
+TEST_CASE("settle: with structure_contact_ok an item's surface on its board is no collision; cups part on it",
+          "[settle]") {
+  // A board 1 cm thick, top at y = 0.30, inside a shelf body 1 m x 0.3 m; a cup standing
+  // on it, and a second cup 4 mm into the first.
+  const Mesh board = boxMesh(box("board", {0.f, 0.295f, 0.f}, {0.5f, 0.005f, 0.15f}));
+  const Polygon2 body = {{-0.5f, -0.15f}, {0.5f, -0.15f}, {0.5f, 0.15f}, {-0.5f, 0.15f}};
+  const Box cup = box("cup", {0.f, 0.34f, 0.f}, {0.04f, 0.04f, 0.04f});
+  const Box other = box("cup", {0.076f, 0.34f, 0.f}, {0.04f, 0.04f, 0.04f});
+  SettleOptions opt;
+  opt.pitch = 0.01f;
+  opt.max_move = 0.01f;
+  // Standing on the board costs the cup its whole bottom layer, which no x/z move can
+  // remove; with structure_contact_ok only its core counts against the board.
+  const SettleMove hard = settleObjects({{boxMesh(cup), cup}}, body, {board}, opt)[0];
+  opt.structure_contact_ok = true;
+  const SettleMove soft = settleObjects({{boxMesh(cup), cup}}, body, {board}, opt)[0];
+  CHECK(soft.cost_before < hard.cost_before);
+  CHECK(hard.cost_before - soft.cost_before >= 64);  // 8 x 8 cm: one layer of 1 cm voxels
+  CHECK(soft.translation == glm::vec3(0.f));          // nothing to gain by moving: it stays
+  // Two cups 4 mm into each other part, within the bound, on the board and in the body.
+  const auto two = settleObjects({{boxMesh(cup), cup}, {boxMesh(other), other}}, body, {board}, opt);
+  CHECK(two[0].cost_after + two[1].cost_after < two[0].cost_before + two[1].cost_before);
+  CHECK(two[0].cost_after + two[1].cost_after <= 2 * soft.cost_before);  // what is left is the board's
+  for (const SettleMove& m : two) {
+    CHECK(glm::length(m.translation) <= opt.max_move + 1e-6f);
+    CHECK(m.translation.y == 0.f);
+  }
+  CHECK(two[0].translation.x < 0.f);  // apart: the first to -x, the second to +x
+  CHECK(two[1].translation.x > 0.f);
+}

@@ -142,10 +142,25 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
   };
   const bool shelf = room_type == "shelf";
   SettleOptions sopt;
-  sopt.pitch = opt.settle_pitch > 0 ? opt.settle_pitch : (shelf ? 0.012f : 0.02f);
-  sopt.max_move = opt.settle_max_move > 0 ? opt.settle_max_move : requireKey(j, "voxel_size", w).get<float>();
+  // The evaluation's pitch; on shelves at most one layout voxel, the settle's bound, so
+  // that one lattice step is within it.
+  const float layout_voxel = requireKey(j, "voxel_size", w).get<float>();
+  sopt.pitch = opt.settle_pitch > 0 ? opt.settle_pitch : (shelf ? std::min(0.012f, layout_voxel) : 0.02f);
+  sopt.max_move = opt.settle_max_move > 0 ? opt.settle_max_move : layout_voxel;
   sopt.max_shrink = opt.settle_max_shrink;
   sopt.contact_ok = opt.settle_contact_ok;
+  sopt.structure_contact_ok = shelf;  // items stand on boards
+  // What the models must stay inside: the floor, or a shelf's body (its first structure
+  // box's footprint; the result's floor is wider than the shelf).
+  Polygon2 bounds = scene.floor;
+  if (shelf && !scene.structure.empty()) {
+    const Box& body = scene.structure.front().box;
+    bounds.clear();
+    for (const glm::vec2 c : {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(1, 1), glm::vec2(-1, 1)}) {
+      const glm::vec3 p = body.toWorld(glm::vec3(c.x * body.size.x, 0.f, c.y * body.size.z));
+      bounds.emplace_back(p.x, p.z);
+    }
+  }
   sopt.max_turn_deg = opt.settle_max_turn_deg;
   // The placed models as settle objects (those with a model), each standing for `box`.
   auto settleObjectsOf = [&](const std::vector<Box>& boxes, std::vector<std::size_t>& of) {
@@ -247,7 +262,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
         so[k].preferred = to_anchor[of[k]];
       }
       const SettleOptions shift = anchorShiftOptions(sopt, fit_opt.anchor_reach);
-      const std::vector<SettleMove> moves = settleObjects(so, scene.floor, structureMeshes(), shift);
+      const std::vector<SettleMove> moves = settleObjects(so, bounds, structureMeshes(), shift);
       for (std::size_t k = 0; k < moves.size(); ++k) {
         const std::size_t n = of[k];
         if (!at_anchor[n]) continue;
@@ -275,7 +290,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     std::vector<std::size_t> of;
     std::vector<SettleObject> so = settleObjectsOf(boxes, of);
     for (std::size_t k = 0; k < so.size(); ++k) so[k].max_shrink = shrink_left[of[k]];
-    const std::vector<SettleMove> moves = settleObjects(so, scene.floor, structureMeshes(), sopt);
+    const std::vector<SettleMove> moves = settleObjects(so, bounds, structureMeshes(), sopt);
     for (std::size_t k = 0; k < moves.size(); ++k) {
       const std::size_t n = of[k];
       settled[n] = moves[k];

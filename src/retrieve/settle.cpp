@@ -38,7 +38,8 @@ namespace {
 
 struct SolidVoxel {
   glm::ivec3 v;
-  bool core = true;
+  bool core = true;   // meets other objects (with contact_ok: only where all six neighbours are solid)
+  bool inner = true;  // meets the structure (with structure_contact_ok: likewise)
 };
 
 struct Move {
@@ -96,12 +97,14 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
   Aabb all;  // lattice indices, as floats
   for (std::size_t i = 0; i < n; ++i) {
     const OccupancyGrid g = voxelizeMesh(objects[i].mesh, lattice, vopt);
-    const OccupancyGrid core = opt.contact_ok ? erodeOnce(g) : g;
+    const OccupancyGrid core = opt.contact_ok || opt.structure_contact_ok ? erodeOnce(g) : g;
     for (int z = 0; z < g.dims.z; ++z)
       for (int y = 0; y < g.dims.y; ++y)
         for (int x = 0; x < g.dims.x; ++x) {
           const std::size_t k = g.offset(x, y, z);
-          if (g.data[k]) points[i].push_back({g.lo + glm::ivec3(x, y, z), core.data[k] != 0});
+          if (g.data[k])
+            points[i].push_back({g.lo + glm::ivec3(x, y, z), !opt.contact_ok || core.data[k] != 0,
+                                 !opt.structure_contact_ok || core.data[k] != 0});
         }
     if (!g.data.empty()) {
       all.add(glm::vec3(g.lo));
@@ -130,9 +133,9 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
       }
   }
   // Cost of one voxel landing at `c` (the object itself is not in `count`).
-  auto voxelCost = [&](const glm::ivec3& c, bool core) -> std::size_t {
+  auto voxelCost = [&](const glm::ivec3& c, const SolidVoxel& p) -> std::size_t {
     if (!count.contains(c)) return floor.empty() ? 0 : 1;
-    std::size_t cost = (core && count.at(c) > 0) + fixed.at(c);
+    std::size_t cost = (p.core && count.at(c) > 0) + (p.inner && fixed.at(c));
     if (!outside.empty()) cost += outside[static_cast<std::size_t>(c.z - lo.z) * nx + (c.x - lo.x)];
     return cost;
   };
@@ -156,7 +159,7 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
   auto costOf = [&](std::size_t i, const std::vector<SolidVoxel>& pts, const Move& m, std::size_t stop_at) {
     std::size_t cost = 0;
     for (const auto& p : pts) {
-      cost += voxelCost(mappers[i](p.v, m), p.core);
+      cost += voxelCost(mappers[i](p.v, m), p);
       if (cost >= stop_at) break;
     }
     return cost;

@@ -92,8 +92,9 @@ struct RetrieveOptions {
   AnchorStartMode anchor_starts = AnchorStartMode::kAuto;
   AnchorTrustOptions anchor_trust{};
   // Result folders: the bounded final settle of the placed models (retrieve/settle.h);
-  // max_move <= 0 means one layout voxel, pitch <= 0 the evaluation's (2 cm, shelves
-  // 1.2 cm). Off for the size method unless `settle_size` (the planners' baseline).
+  // max_move <= 0 means one layout voxel, pitch <= 0 the evaluation's 2 cm (shelves 1 cm,
+  // one layout voxel: at their evaluation's 1.2 cm a step would pass the bound). Off
+  // for the size method unless `settle_size` (the planners' baseline).
   bool settle = true;
   bool settle_size = false;
   float settle_max_move = 0.f;

@@ -45,6 +45,10 @@ struct SettleOptions {
   // evaluation counts every shared voxel, and a pitch of air between two pieces of
   // furniture that touch is invisible.
   bool contact_ok = false;
+  // With structure_contact_ok, an object meets the structure only where the core of its
+  // solid does: an item's bottom layer sharing voxels with the board it stands on is
+  // where it rests, not a collision that x/z moves could (or should) remove.
+  bool structure_contact_ok = false;
 };
 
 struct SettleObject {
