@@ -162,7 +162,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     }
   }
   sopt.max_turn_deg = opt.settle_max_turn_deg;
-  // The placed models as settle objects (those with a model), each standing for `box`.
+  // The chosen models as settle objects (those with a model), each placed in `boxes[n]`.
   auto settleObjectsOf = [&](const std::vector<Box>& boxes, std::vector<std::size_t>& of) {
     std::vector<SettleObject> so;
     of.clear();
@@ -170,7 +170,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
       if (placed[n].asset < 0) continue;
       SettleObject o;
       o.mesh = rawMesh(placed[n].asset);
-      o.mesh.transform(placed[n].matrix);
+      o.mesh.transform(placementMatrix(index.assets()[placed[n].asset], boxes[n]));
       o.box = boxes[n];
       so.push_back(std::move(o));
       of.push_back(n);
@@ -204,16 +204,9 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     AnchorStarts starts{0.0, false, 0.f, anchors};
     if (opt.anchor_first && !shelf && !scene.floor.empty()) {
       std::vector<glm::vec3> voxel_centres;
-      std::vector<SettleObject> at_anchors;
-      for (std::size_t n = 0; n < placed.size(); ++n) {
-        voxel_centres.push_back(queries[n].box.position);
-        if (placed[n].asset < 0) continue;
-        SettleObject o;
-        o.mesh = rawMesh(placed[n].asset);
-        o.mesh.transform(placementMatrix(index.assets()[placed[n].asset], anchors[n]));
-        o.box = anchors[n];
-        at_anchors.push_back(std::move(o));
-      }
+      for (const RetrievalObject& q : queries) voxel_centres.push_back(q.box.position);
+      std::vector<std::size_t> of;
+      const std::vector<SettleObject> at_anchors = settleObjectsOf(anchors, of);
       AnchorTrustOptions trust = opt.anchor_trust;
       if (opt.anchor_starts == AnchorStartMode::kAnchors) trust.untrusted = 1.0;  // no crowding exceeds it
       if (opt.anchor_starts == AnchorStartMode::kSolved) trust.untrusted = -1.0;
