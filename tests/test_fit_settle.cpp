@@ -16,6 +16,7 @@
 #include "voxscene/retrieve/settle.h"
 #include "voxscene/retrieve/voxel_fit.h"
 #include "voxscene/voxel/room_voxelizer.h"
+#include "voxscene/voxel/solid_voxels.h"
 #include "voxscene/voxel/voxelizer.h"
 
 using namespace voxscene;
@@ -43,6 +44,17 @@ class BandedBoxGenerator : public testing::StandInGenerator {
 };
 
 AnchorScene roomWith(std::vector<Box> objects) { return testing::squareBedroom("fit", 2.f, std::move(objects)); }
+
+// Each object's mesh as its settle move leaves it.
+std::vector<Mesh> settledMeshes(const std::vector<SettleObject>& objs, const std::vector<SettleMove>& moves) {
+  std::vector<Mesh> out;
+  for (std::size_t i = 0; i < objs.size(); ++i) {
+    Mesh m = objs[i].mesh;
+    m.transform(moves[i].matrix(objs[i].box));
+    out.push_back(std::move(m));
+  }
+  return out;
+}
 
 // A grid of `dims` voxels at lattice origin 0 with the given ids set.
 InstanceGrid emptyGrid(float s, glm::ivec3 lo, glm::ivec3 dims) {
@@ -123,15 +135,12 @@ TEST_CASE("settle: two overlapping cubes end apart, within the bound", "[settle]
   REQUIRE(intersectionCount(before[0], before[1]) > 0);
   const auto moves = settleObjects(objs, floor, {}, opt);
   REQUIRE(moves.size() == 2);
-  std::vector<Mesh> after;
   for (std::size_t i = 0; i < 2; ++i) {
     CHECK(glm::length(moves[i].translation) <= opt.max_move + 1e-5f);
     CHECK(moves[i].translation.y == 0.f);
     for (int k = 0; k < 3; ++k) CHECK(moves[i].scale[k] >= 1.f - opt.max_shrink - 1e-6f);
-    Mesh m = objs[i].mesh;
-    m.transform(moves[i].matrix(objs[i].box));
-    after.push_back(m);
   }
+  const std::vector<Mesh> after = settledMeshes(objs, moves);
   CHECK(moves[0].cost_before > 0);
   CHECK(moves[0].cost_after + moves[1].cost_after == 0);
   // Both give way (a step a round each), not one alone.
@@ -174,7 +183,7 @@ TEST_CASE("settle: an object through a wall comes back inside the floor; lamps n
   CHECK(m.bounds().lo.y == Approx(0.f).margin(1e-4));  // still on the floor
 }
 
-TEST_CASE("fit: anchor first keeps a free anchor's box and fits a colliding one to its voxels", "[fit]") {
+TEST_CASE("fit: anchor first keeps a free anchor's box, shifts a colliding one, keeps the planner's size", "[fit]") {
   const float s = 0.075f;
   const Mesh cube = boxMesh(box("", {0.f, 0.5f, 0.f}, {0.5f, 0.5f, 0.5f}));
   const FineSolid solid(cube, s, VoxelizeOptions{});
@@ -204,6 +213,73 @@ TEST_CASE("fit: anchor first keeps a free anchor's box and fits a colliding one 
   CHECK(moved.collisions == 0);
   CHECK(moved.box.position.x - moved.box.size.x > -3.f * s);  // was -4 s; object 2's interior ends at -2.5 s
   CHECK(glm::length(moved.box.position - bad_anchor.position) <= 0.15f + 1e-4f);
+  // An anchor so wide that no shift within reach frees it: its box, the planner's size,
+  // goes where it best matches the voxels, collisions and all (the passes at the CAD
+  // solids see to those); it is not shrunk onto the voxels.
+  VoxelFitOptions near;
+  near.anchor_reach = s;
+  const Box wide_anchor = box("cabinet", {3 * s, 3 * s, 3 * s}, {9 * s, 3 * s, 3 * s});
+  const VoxelFit wide =
+      fitToVoxels(solid, {0.f, 0.5f, 0.f}, glm::vec3(0.5f), grid, 1, voxel_box, 0.87f, kFloor, near, &wide_anchor);
+  CHECK(wide.placement == FitPlacement::kAnchorSizeAtVoxels);
+  CHECK(wide.collisions > 0);
+  CHECK(wide.box.size == wide_anchor.size);
+  CHECK(std::abs(wide.box.position.x - voxel_box.position.x) <= s + 1e-5f);
+}
+
+TEST_CASE("last resort: two cubes that no move may part both shrink in x/z, as little as frees them", "[settle]") {
+  const Box a = box("cabinet", {0.f, 0.25f, 0.f}, {0.25f, 0.25f, 0.25f});
+  const Box b = box("cabinet", {0.44f, 0.25f, 0.f}, {0.25f, 0.25f, 0.25f});  // 6 cm into a
+  const Box c = box("cabinet", {1.5f, 0.25f, 0.f}, {0.25f, 0.25f, 0.25f});   // free
+  const SettleOptions opt = lastResortOptions(SettleOptions{}, 1.f / 3.f);
+  CHECK(opt.max_move == 0.f);
+  CHECK(opt.shrink_levels >= 6);  // steps no coarser than the settle's 5 %
+  const std::vector<SettleObject> objs = {{boxMesh(a), a}, {boxMesh(b), b}, {boxMesh(c), c}};
+  const auto moves = settleObjects(objs, {}, {}, opt);
+  for (std::size_t i = 0; i < objs.size(); ++i) {
+    CHECK(moves[i].translation == glm::vec3(0.f));
+    CHECK(moves[i].scale.y == 1.f);
+    CHECK(moves[i].scale.x >= 1.f - 1.f / 3.f - 1e-6f);
+  }
+  const std::vector<Mesh> after = settledMeshes(objs, moves);
+  CHECK(moves[0].cost_before > 0);
+  CHECK(moves[0].cost_after + moves[1].cost_after == 0);
+  // Both give way, alike, a level at a time: neither takes the whole shrink, and neither
+  // goes near the bound.
+  CHECK(moves[0].scale.x < 1.f);
+  CHECK(moves[0].scale.x == moves[1].scale.x);
+  CHECK(moves[0].scale.x > 0.8f);
+  CHECK(moves[0].scale.z == 1.f);           // the collision is in x: z is left alone
+  CHECK(moves[2].scale == glm::vec3(1.f));  // nothing to free
+  // The evaluation's solids of the shrunk meshes, voxelised anew (the settle maps its
+  // voxels, whose surface band shrinks with them), still share a surface layer each:
+  // half of what they shared before.
+  const auto before = solidVoxelSets({objs[0].mesh, objs[1].mesh}, opt.pitch, 1);
+  const auto solids = solidVoxelSets(after, opt.pitch, 1);
+  CHECK(intersectionCount(solids[0], solids[1]) * 2 < intersectionCount(before[0], before[1]));
+}
+
+TEST_CASE("support: an item sunk into a board rises onto it, one above it drops onto it", "[fit]") {
+  // A board 2 cm thick, top at y = 0.30, 1 m x 0.4 m.
+  const Mesh board = boxMesh(box("board", {0.f, 0.29f, 0.f}, {0.5f, 0.01f, 0.2f}));
+  const std::vector<const Mesh*> boards{&board};
+  const glm::vec3 half(0.05f);
+  Box sunk = box("cup", {0.1f, 0.33f, 0.f}, half);  // bottom 2 cm into the board
+  CHECK(standOnSupport(sunk, boards));
+  CHECK(sunk.position.y - sunk.size.y == Approx(0.30f).margin(1e-5));
+  CHECK(sunk.size == half);
+  Box floating = box("cup", {-0.2f, 0.38f, 0.1f}, half);  // 3 cm above it
+  CHECK(standOnSupport(floating, boards));
+  CHECK(floating.position.y - floating.size.y == Approx(0.30f).margin(1e-5));
+  Box high = box("cup", {0.f, 0.60f, 0.f}, half);  // 25 cm above: it falls
+  CHECK(standOnSupport(high, boards));
+  CHECK(high.position.y - high.size.y == Approx(0.30f).margin(1e-5));
+  Box under = box("cup", {0.f, 0.20f, 0.f}, half);  // below the board: nothing under it
+  CHECK_FALSE(standOnSupport(under, boards));
+  CHECK(under.position.y == 0.20f);
+  Box beside = box("cup", {0.8f, 0.33f, 0.f}, half);  // nothing under its centre
+  CHECK_FALSE(standOnSupport(beside, boards));
+  CHECK(beside.position.y == 0.33f);
 }
 
 TEST_CASE("settle: furniture standing flush gets a pitch of air, both giving way; contact_ok leaves it", "[settle]") {
@@ -219,14 +295,8 @@ TEST_CASE("settle: furniture standing flush gets a pitch of air, both giving way
   CHECK(moves[0].translation.x <= 0.f);
   CHECK(moves[1].translation.x >= 0.f);
   CHECK(moves[1].translation.x - moves[0].translation.x > 0.f);
-  std::vector<Mesh> after;
-  for (std::size_t i = 0; i < 2; ++i) {
-    CHECK(glm::length(moves[i].translation) <= 0.02f + 1e-5f);
-    Mesh m = objs[i].mesh;
-    m.transform(moves[i].matrix(objs[i].box));
-    after.push_back(m);
-  }
-  const auto parted = solidVoxelSets(after, 0.02f, 1);
+  for (std::size_t i = 0; i < 2; ++i) CHECK(glm::length(moves[i].translation) <= 0.02f + 1e-5f);
+  const auto parted = solidVoxelSets(settledMeshes(objs, moves), 0.02f, 1);
   CHECK(intersectionCount(parted[0], parted[1]) == 0);
   // With contact_ok only cores collide: flush is left alone, 3 cm deep is settled.
   SettleOptions contact;

@@ -41,6 +41,7 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
     float settle_move = 0.f, settle_shrink = 0.05f;
     bool settle_contact_ok = false;
     float settle_turn = 10.f;
+    bool no_last_resort = false;
     std::string anchor_starts = "auto";
   };
   auto a = std::make_shared<Args>();
@@ -76,6 +77,9 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
       ->check(finiteIn(0, 45));
   sub.add_flag("--settle-contact-ok", a->settle_contact_ok,
                "Settle: surface layers that touch are not a collision (only cores meeting are)");
+  sub.add_flag("--no-last-resort", a->no_last_resort,
+               "After the settle, leave a model at its planner's size that still collides as it is, instead of "
+               "shrinking it in x/z as little as frees it (ablation)");
   return [a, &common] {
     const ProjectConfig cfg = resolveConfig(common);
     const auto t0 = std::chrono::steady_clock::now();
@@ -98,6 +102,7 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
     opt.settle_max_shrink = a->settle_shrink;
     opt.settle_contact_ok = a->settle_contact_ok;
     opt.settle_max_turn_deg = a->settle_turn;
+    opt.last_resort_shrink = !a->no_last_resort;
     ResultRetrievalStats total;
     const auto dirs = foldersWith(a->result, "objects.json");
     // A bad folder does not stop the batch: every good one is done, the bad ones are

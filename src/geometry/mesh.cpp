@@ -1,5 +1,6 @@
 #include "voxscene/geometry/mesh.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace voxscene {
@@ -54,6 +55,38 @@ double Mesh::surfaceArea() const {
   for (const auto& t : triangles)
     s += 0.5 * glm::length(glm::cross(vertices[t.y] - vertices[t.x], vertices[t.z] - vertices[t.x]));
   return s;
+}
+
+std::optional<float> supportHeight(const std::vector<const Mesh*>& supports, const glm::vec2& xz, float from_y) {
+  constexpr double kEps = 1e-9;
+  std::optional<double> best;
+  const double px = xz.x, pz = xz.y;
+  for (const Mesh* m : supports)
+    for (const auto& t : m->triangles) {
+      const glm::dvec3 a(m->vertices[t.x]), b(m->vertices[t.y]), c(m->vertices[t.z]);
+      if (px < std::min({a.x, b.x, c.x}) - kEps || px > std::max({a.x, b.x, c.x}) + kEps ||
+          pz < std::min({a.z, b.z, c.z}) - kEps || pz > std::max({a.z, b.z, c.z}) + kEps)
+        continue;
+      // Barycentric coordinates of (px, pz) in the x–z projection.
+      const double ux = b.x - a.x, uz = b.z - a.z, vx = c.x - a.x, vz = c.z - a.z;
+      const double den = ux * vz - uz * vx;
+      if (std::abs(den) < 1e-14) continue;  // seen edge-on from above
+      const double wx = px - a.x, wz = pz - a.z;
+      const double s = (wx * vz - wz * vx) / den, r = (ux * wz - uz * wx) / den;
+      if (s < -kEps || r < -kEps || s + r > 1.0 + kEps) continue;
+      const double y = a.y + s * (b.y - a.y) + r * (c.y - a.y);
+      if (y <= static_cast<double>(from_y) + 1e-7 && (!best || y > *best)) best = y;
+    }
+  if (!best) return std::nullopt;
+  return static_cast<float>(*best);
+}
+
+bool standOnSupport(Box& box, const std::vector<const Mesh*>& supports) {
+  if (supports.empty()) return false;
+  const auto h = supportHeight(supports, {box.position.x, box.position.z}, box.position.y);
+  if (!h) return false;
+  box.position.y = *h + box.size.y;
+  return true;
 }
 
 }  // namespace voxscene

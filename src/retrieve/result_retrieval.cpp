@@ -182,13 +182,20 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
   std::vector<std::optional<VoxelFit>> fits(placed.size());
   std::vector<float> shrink_left(placed.size(), -1.f);  // the final settle's shrink bound, < 0: its own
   Json trust_json;                                      // objects.json's anchor_trust, where fitted
+  VoxelizeOptions vox;                                  // the layout's voxelizer
+  vox.surface_band = cfg.voxel.surface_band;
+  vox.parity = cfg.voxel.parity;
+  vox.hole_fill = cfg.voxel.hole_fill;
+  std::map<int, std::unique_ptr<FineSolid>> solids;
+  auto fineSolidOf = [&](int a) -> const FineSolid& {
+    auto& fs = solids[a];
+    if (!fs) fs = std::make_unique<FineSolid>(rawMesh(a), grid.lattice().voxel_size, vox);
+    return *fs;
+  };
+  std::vector<std::int32_t> ids(placed.size(), 0);  // instance ids in the layout grid
+  for (std::size_t n = 0; n < placed.size(); ++n) ids[n] = objs[which[n]]["index"].get<int>() + 1;
   if (opt.method == RetrievalMethod::kChamfer && opt.fit_to_voxels && grid_read) {
     const auto t_fit = Clock::now();
-    VoxelizeOptions vox;
-    vox.surface_band = cfg.voxel.surface_band;
-    vox.parity = cfg.voxel.parity;
-    vox.hole_fill = cfg.voxel.hole_fill;
-    std::map<int, std::unique_ptr<FineSolid>> solids;
     // An anchor is shifted at most by what the model was trained to correct (E voxels).
     VoxelFitOptions fit_opt;
     const glm::ivec3 E = cfg.block.shift_extent;
@@ -196,13 +203,12 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     std::vector<Box> anchor_boxes(placed.size());
     std::vector<bool> at_anchor(placed.size(), false);      // placed at (or shifted off) the anchor
     std::vector<glm::vec2> to_anchor(placed.size(), glm::vec2(0.f));  // x/z from the start to the anchor
-    std::vector<std::int32_t> ids(placed.size(), 0);                  // instance ids in the layout grid
-    // Where each object starts from: its anchor, or in a room whose anchors, furnished
+    // Where each object starts from: its anchor, or in a scene whose anchors, furnished
     // with the chosen models, collide with each other, their separation moved towards
-    // the voxels (anchor_trust.h). Shelves keep their anchors (items stand on boards).
-    for (std::size_t n = 0; n < placed.size(); ++n) ids[n] = objs[which[n]]["index"].get<int>() + 1;
+    // the voxels (anchor_trust.h); on a shelf, in x/z inside its body (items on
+    // different boards do not meet), and the support below decides the height.
     AnchorStarts starts{0.0, false, 0.f, anchors};
-    if (opt.anchor_first && !shelf && !scene.floor.empty()) {
+    if (opt.anchor_first && !bounds.empty()) {
       std::vector<glm::vec3> voxel_centres;
       for (const RetrievalObject& q : queries) voxel_centres.push_back(q.box.position);
       std::vector<std::size_t> of;
@@ -211,19 +217,26 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
       if (opt.anchor_starts == AnchorStartMode::kAnchors) trust.untrusted = 1.0;  // no crowding exceeds it
       if (opt.anchor_starts == AnchorStartMode::kSolved) trust.untrusted = -1.0;
       trust.max_solver_move = 2.f * fit_opt.anchor_reach;
-      starts = anchorStarts(anchors, voxel_centres, scene.floor, anchorCrowding(at_anchors, sopt.pitch), trust);
+      starts = anchorStarts(anchors, voxel_centres, bounds, anchorCrowding(at_anchors, sopt.pitch), trust);
       trust_json = {{"crowding", starts.crowding}, {"solved", starts.solved}, {"voxel_weight", starts.voxel_weight}};
     }
+    // A shelf's items stand on its boards: each starts with its bottom on the highest
+    // surface of the structure under its centre, at or below that centre (the
+    // evaluation's support, shelf_metrics.h); a planner's height error sinks an item
+    // into a board or lifts it off, and no move in x/z mends either.
+    std::vector<const Mesh*> boards;
+    if (shelf)
+      for (const Mesh& m : structureMeshes()) boards.push_back(&m);
+    for (Box& b : starts.boxes) standOnSupport(b, boards);
     for (std::size_t n = 0; n < placed.size(); ++n) {
       const int a = placed[n].asset;
       if (a < 0) continue;
       const IndexedAsset& asset = index.assets()[a];
-      auto& fs_ptr = solids[a];
-      if (!fs_ptr) fs_ptr = std::make_unique<FineSolid>(rawMesh(a), grid.lattice().voxel_size, vox);
       const std::int32_t id = ids[n];
       const Box& anchor = starts.boxes[n];
-      fits[n] = fitToVoxels(*fs_ptr, asset.centre, asset.half_size, grid, id, queries[n].box, vox.surface_band,
+      fits[n] = fitToVoxels(fineSolidOf(a), asset.centre, asset.half_size, grid, id, queries[n].box, vox.surface_band,
                             scene.floor, fit_opt, opt.anchor_first ? &anchor : nullptr);
+      standOnSupport(fits[n]->box, boards);  // on what is under it where it went
       anchor_boxes[n] = fits[n]->box;
       if (fits[n]->placement == FitPlacement::kAnchor || fits[n]->placement == FitPlacement::kAnchorShifted) {
         // The anchor's box as the fit made it (on its support), back at the anchor.
@@ -262,7 +275,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
         fits[n]->box = moves[k].applied(anchor_boxes[n]);  // moved, shrunk in x/z, squared with a wall
         shrink_left[n] = remainingShrink(moves[k].scale, sopt.max_shrink);
         const IndexedAsset& asset = index.assets()[placed[n].asset];
-        fits[n]->iou = voxelIou(*solids[placed[n].asset], asset.centre, asset.half_size, grid,
+        fits[n]->iou = voxelIou(fineSolidOf(placed[n].asset), asset.centre, asset.half_size, grid,
                                 ids[n], queries[n].box, fits[n]->box, vox.surface_band, scene.floor);
         const glm::vec2 off = glm::vec2(moves[k].translation.x, moves[k].translation.z) - to_anchor[n];
         if (fits[n]->placement != FitPlacement::kAnchorSizeAtVoxels || glm::length(off) < 1e-4f)
@@ -288,6 +301,39 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
       const std::size_t n = of[k];
       settled[n] = moves[k];
       placed[n].matrix = moves[k].matrix(so[k].box) * placed[n].matrix;
+    }
+    // The last resort: a model kept at its planner's size (the fit keeps it wherever the
+    // anchor's place is taken) that still collides is shrunk in x/z where it stands,
+    // down to 1/max_grow of its extent (the range the fit itself may size a model in),
+    // as far as the collisions it removes are worth the solid it gives up; both of two
+    // colliding models give way (lastResortOptions).
+    std::vector<std::size_t> stuck_of;
+    std::vector<Box> stuck(placed.size());
+    for (std::size_t k = 0; k < moves.size(); ++k) stuck[of[k]] = moves[k].applied(so[k].box);
+    const bool any_stuck = std::any_of(moves.begin(), moves.end(), [](const SettleMove& m) { return m.cost_after > 0; });
+    if (any_stuck && opt.last_resort_shrink) {
+      std::vector<SettleObject> at = settleObjectsOf(stuck, stuck_of);
+      const float reach = 1.f - 1.f / VoxelFitOptions{}.max_grow;
+      for (std::size_t k = 0; k < at.size(); ++k) {
+        at[k].max_move = 0.f;
+        at[k].max_shrink = fits[stuck_of[k]] && settled[stuck_of[k]]->cost_after > 0 ? reach : 0.f;
+      }
+      const std::vector<SettleMove> last = settleObjects(at, bounds, structureMeshes(), lastResortOptions(sopt, reach));
+      for (std::size_t k = 0; k < last.size(); ++k) {
+        const std::size_t n = stuck_of[k];
+        // Undone where it did not help (what collides there is not what a shrink frees).
+        if (last[k].scale == glm::vec3(1.f) || last[k].cost_after >= settled[n]->cost_after) continue;
+        // The shrink is the fit's (its box, about its centre in x/z), the settle's move
+        // stays its own.
+        const IndexedAsset& asset = index.assets()[placed[n].asset];
+        fits[n]->box.size.x *= last[k].scale.x;
+        fits[n]->box.size.z *= last[k].scale.z;
+        fits[n]->shrink = last[k].scale;
+        fits[n]->iou = voxelIou(fineSolidOf(placed[n].asset), asset.centre, asset.half_size, grid, ids[n],
+                                queries[n].box, fits[n]->box, vox.surface_band, scene.floor);
+        settled[n]->cost_after = last[k].cost_after;
+        placed[n].matrix = settled[n]->matrix(fits[n]->box) * placementMatrix(asset, fits[n]->box);
+      }
     }
     st.ms_settle = msSince(t_settle);
   }
@@ -316,13 +362,16 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     o["asset"] = {{"model_id", a.model_id}, {"path", a.obj_path.string()}, {"score", p.score}};
     if (!p.model_class.empty()) o["asset"]["category"] = p.model_class;  // a model of a related class
     o["matrix"] = matrixJson(p.matrix);
-    if (fits[n])
+    if (fits[n]) {
       o["fit"] = {{"iou", fits[n]->iou},
                   {"initial_iou", fits[n]->initial_iou},
                   {"placement", toString(fits[n]->placement)},
                   {"box", boxToJson(fits[n]->box)}};
-    else
+      if (fits[n]->shrink != glm::vec3(1.f))
+        o["fit"]["shrink"] = {fits[n]->shrink.x, fits[n]->shrink.y, fits[n]->shrink.z};
+    } else {
       o.erase("fit");
+    }
     if (settled[n]) {
       const SettleMove& m = *settled[n];
       o["settle"] = {{"translation", {m.translation.x, m.translation.y, m.translation.z}},

@@ -45,6 +45,7 @@ struct SolidVoxel {
 struct Move {
   glm::ivec2 step{0};  // translation in lattice steps (x, z)
   glm::vec3 scale{1.f};
+  glm::ivec3 level{0};  // the shrink's level per axis (0: none)
   float yaw = 0;                // turn, radians
   glm::mat3 turn{1.f};          // yawMatrix(yaw)
   float size = 0;  // how big the move is: smaller moves win ties
@@ -72,6 +73,22 @@ SettleOptions anchorShiftOptions(const SettleOptions& settle, float reach) {
   o.max_move = reach;
   o.shrink_height = false;  // it moves in x/z: a size error there is what it forgives
   o.rounds = 2 * static_cast<int>(std::ceil(reach / settle.pitch)) + 4;  // a step a round, out and back
+  return o;
+}
+
+SettleOptions lastResortOptions(const SettleOptions& settle, float max_shrink) {
+  SettleOptions o = settle;
+  o.max_move = 0.f;
+  o.max_turn_deg = 0.f;
+  o.shrink_height = false;  // what collides there, side by side, meets in x/z
+  o.max_shrink = max_shrink;
+  o.shrink_levels = std::max(2, static_cast<int>(std::ceil(max_shrink / std::max(1e-3f, settle.max_shrink) - 1e-4f)));
+  o.gradual_shrink = true;
+  // A collision voxel freed is worth 50 solid voxels given up: a table is not cut by a
+  // third for a chair's leg under it, a jar half inside another is. Chosen on the
+  // validation split among 0, 0.02, 0.05 and 0.1 (docs/results.md).
+  o.shrink_cost = 0.02f;
+  o.rounds = 2 * o.shrink_levels + 2;  // a level a round, each of two giving way, and back
   return o;
 }
 
@@ -172,8 +189,10 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
   std::vector<Move> candidates;
   {
     const int r = static_cast<int>(std::floor(opt.max_move / pitch + 1e-4f));
-    const float shrinks[3] = {1.f, 1.f - 0.5f * opt.max_shrink, 1.f - opt.max_shrink};
-    const int ns = opt.max_shrink > 0 ? 3 : 1;
+    const int levels = std::max(1, opt.shrink_levels);
+    std::vector<float> shrinks{1.f};
+    for (int k = 1; k <= levels; ++k) shrinks.push_back(1.f - opt.max_shrink * static_cast<float>(k) / levels);
+    const int ns = opt.max_shrink > 0 ? static_cast<int>(shrinks.size()) : 1;
     for (int a = -r; a <= r; ++a)
       for (int b = -r; b <= r; ++b) {
         if (pitch * std::sqrt(static_cast<float>(a * a + b * b)) > opt.max_move + 1e-5f) continue;
@@ -183,6 +202,7 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
               Move m;
               m.step = {a, b};
               m.scale = {shrinks[sx], shrinks[sy], shrinks[sz]};
+              m.level = {sx, sy, sz};
               candidates.push_back(m);
             }
       }
@@ -283,15 +303,41 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
       place(i, -1);
       std::size_t best_cost = costOf(i, risky[i], current[i], static_cast<std::size_t>(-1));
       Move best = current[i];
-      for (const Move& m : moves[i]) {
-        if (best_cost == 0 && m.size >= best.size) break;
-        // One lattice step a round: two objects that meet both give way, half each.
-        if (std::abs(m.step.x - current[i].step.x) > 1 || std::abs(m.step.y - current[i].step.y) > 1) continue;
-        const std::size_t c = costOf(i, risky[i], m, best_cost + 1);
-        if (c < best_cost || (c == best_cost && m.size < best.size)) {
-          best_cost = c;
-          best = m;
-          if (c == 0) break;  // moves come smallest first
+      if (opt.gradual_shrink) {
+        // A level a round per axis towards the deeper shrink of least cost (the smallest
+        // of those): two objects that meet shrink in turn, both giving way.
+        // Its aim: the fewest collisions plus shrink_cost per solid voxel given up (of
+        // equal totals the least shrink: moves come smallest first).
+        auto lostCost = [&](const Move& m) {
+          return opt.shrink_cost * static_cast<float>(points[i].size()) * (1.f - m.scale.x * m.scale.y * m.scale.z);
+        };
+        Move target = current[i];
+        float target_total = static_cast<float>(best_cost) + lostCost(current[i]);
+        for (const Move& m : moves[i]) {
+          if (m.step != current[i].step || m.yaw != current[i].yaw || glm::any(glm::lessThan(m.level, current[i].level)))
+            continue;
+          const float room = target_total - lostCost(m);  // the collisions it may leave and still win
+          if (room <= 0.f) continue;
+          const std::size_t c = costOf(i, risky[i], m, static_cast<std::size_t>(std::ceil(room)));
+          if (static_cast<float>(c) < room) {
+            target_total = static_cast<float>(c) + lostCost(m);
+            target = m;
+          }
+        }
+        const glm::ivec3 next = current[i].level + glm::min(target.level - current[i].level, glm::ivec3(1));
+        for (const Move& m : moves[i])
+          if (m.step == current[i].step && m.yaw == current[i].yaw && m.level == next) best = m;
+      } else {
+        for (const Move& m : moves[i]) {
+          if (best_cost == 0 && m.size >= best.size) break;
+          // One lattice step a round: two objects that meet both give way, half each.
+          if (std::abs(m.step.x - current[i].step.x) > 1 || std::abs(m.step.y - current[i].step.y) > 1) continue;
+          const std::size_t c = costOf(i, risky[i], m, best_cost + 1);
+          if (c < best_cost || (c == best_cost && m.size < best.size)) {
+            best_cost = c;
+            best = m;
+            if (c == 0) break;  // moves come smallest first
+          }
         }
       }
       changed |= best.step != current[i].step || best.scale != current[i].scale || best.yaw != current[i].yaw;

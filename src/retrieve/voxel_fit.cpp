@@ -238,12 +238,17 @@ VoxelFit fitToVoxels(const FineSolid& solid, const glm::vec3& raw_centre, const 
         best_box = c;
       }
     }
-    if (best_c.collisions == 0 && best_c.iou > 0) {
-      out.box = best_box;
-      out.iou = best_c.iou;
-      out.placement = FitPlacement::kAnchorSizeAtVoxels;
-      return out;
-    }
+    // Taken wherever it goes: the planner's size still, where it best matches the voxels
+    // (at the anchor, where no position within reach meets them). Its collisions are the
+    // passes at the CAD solids' to undo: they see the other models, where this test saw
+    // only their voxels, and shrink it as a last resort (result_retrieval.cpp).
+    const bool at_voxels = best_c.iou > 0;
+    const Score at = at_voxels ? best_c : evaluateBox(a);
+    out.box = at_voxels ? best_box : a;
+    out.iou = at.iou;
+    out.collisions = at.collisions;
+    out.placement = at_voxels ? FitPlacement::kAnchorSizeAtVoxels : FitPlacement::kAnchor;
+    return out;
   }
   const glm::vec3 min_half = initial.size / opt.max_grow, max_half = initial.size * opt.max_grow;
   // Per face, a line search over its whole range (quarter-voxel steps), sweeps until

@@ -85,11 +85,6 @@ bool triangleOverlapsAabb(const glm::vec3& a, const glm::vec3& b, const glm::vec
 // centre.
 Aabb shrunkAabb(const Aabb& box, float margin);
 
-// The highest point of `supports` on the vertical line through (x, z) = `xz` at or below
-// height `from_y`, or nullopt where the line meets none of them there. Same frame for
-// all; triangles whose x–z projection has no area are ignored.
-std::optional<float> supportHeight(const std::vector<const Mesh*>& supports, const glm::vec2& xz, float from_y);
-
 struct ShelfObjectVerdict {
   bool out = false;        // counted by R_o
   bool spill = false;      // has benign voxels (through the opening) but is not `out`

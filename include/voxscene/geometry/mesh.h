@@ -3,12 +3,14 @@
 // uses (metres for 3D-FUTURE and our CAD folder).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
 
 #include "voxscene/geometry/aabb.h"
+#include "voxscene/geometry/box.h"
 
 namespace voxscene {
 
@@ -37,5 +39,16 @@ struct Mesh {
   // Sum of triangle areas (units²).
   double surfaceArea() const;
 };
+
+// The highest point of `supports` on the vertical line through (x, z) = `xz` at or below
+// height `from_y`, or nullopt where the line meets none of them there. Same frame for
+// all; triangles whose x–z projection has no area are ignored.
+std::optional<float> supportHeight(const std::vector<const Mesh*>& supports, const glm::vec2& xz, float from_y);
+
+// Moves `box` up or down so that its bottom rests on the highest point of `supports`
+// under its centre, at or below that centre (supportHeight), where there is one;
+// returns whether there was. An object sunk into a board (by less than half its height)
+// rises onto it, one floating above it drops onto it, however high.
+bool standOnSupport(Box& box, const std::vector<const Mesh*>& supports);
 
 }  // namespace voxscene

@@ -102,6 +102,10 @@ struct RetrieveOptions {
   float settle_pitch = 0.f;
   bool settle_contact_ok = false;  // SettleOptions::contact_ok
   float settle_max_turn_deg = 10.f;
+  // ... then the last resort: a fitted model at its planner's size that still collides is
+  // shrunk in x/z where it stands, as little as frees it, to at most 1/max_grow of its
+  // extent (SettleOptions via lastResortOptions; recorded as objects.json's fit.shrink).
+  bool last_resort_shrink = true;
 };
 
 // Thread-safety: no state changes after construction; const methods may be called from

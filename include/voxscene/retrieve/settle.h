@@ -49,6 +49,16 @@ struct SettleOptions {
   // solid does: an item's bottom layer sharing voxels with the board it stands on is
   // where it rests, not a collision that x/z moves could (or should) remove.
   bool structure_contact_ok = false;
+  // The shrinks tried per axis: `shrink_levels` below 1, evenly spaced down to
+  // 1 − max_shrink (2: 1 − max_shrink/2 and 1 − max_shrink).
+  int shrink_levels = 2;
+  // With gradual_shrink, an object's shrink changes by at most one level per axis a
+  // round, as its translation moves one lattice step: two objects that meet both give
+  // way, instead of the first visited taking the whole shrink.
+  bool gradual_shrink = false;
+  // With gradual_shrink, the shrink aimed at minimises the collisions plus shrink_cost
+  // per solid voxel it gives up (0: the fewest collisions, whatever the shrink).
+  float shrink_cost = 0.f;
 };
 
 struct SettleObject {
@@ -88,6 +98,12 @@ struct SettleMove {
 // shrink, and gives the final settle what is left of the shrink bound
 // (remainingShrink): no object is shrunk by more than the settle's bound in all.
 SettleOptions anchorShiftOptions(const SettleOptions& settle, float reach);
+// The options of retrieve's last resort (result_retrieval.cpp): a model kept at its
+// planner's size that still collides after the final settle is shrunk in x and z where
+// it stands, by at most `max_shrink`, in steps no coarser than the settle's bound, both
+// of two colliding models giving way (gradual_shrink), and only as far as the collisions
+// it removes are worth the solid it gives up (shrink_cost).
+SettleOptions lastResortOptions(const SettleOptions& settle, float max_shrink);
 // The shrink bound left after a shrink to `scale` (per canonical axis), out of
 // `max_shrink`: what keeps the smallest axis within 1 − max_shrink of its extent.
 float remainingShrink(const glm::vec3& scale, float max_shrink);

@@ -28,14 +28,17 @@
 // costs no collision (C ∩ X empty: the anchor's place is free of the structure and of
 // the other objects' voxels), the anchor is kept; else the nearest shift of the anchor's
 // box in x/z (quarter-voxel steps, up to anchor_reach) that costs none; else the anchor's
-// box at the best-scoring position within anchor_reach of the voxels' centre, when that
-// costs none (the planner's size is unbiased, the voxels' box is not: exclusive
-// write-back clips an object where its neighbours came first); only when all of these
-// collide is the model fitted to the voxels face by face. The planner's box is the
-// better estimate of where an object is wherever it leaves room for it (a model
-// trained with anchor shifts moves objects by up to E voxels even from perfect
-// anchors); the generated voxels decide the shape (retrieval), who gets contested
-// space (X), and where the anchors conflict too much for a small shift.
+// box at the best-scoring position within anchor_reach of the voxels' centre, whatever
+// it costs (at the anchor itself where no such position meets the voxels). The
+// planner's size is kept throughout: it is unbiased, where the voxels' box is not
+// (exclusive write-back clips an object where its neighbours came first, and the model
+// fitted face by face to such voxels came out at half its true volume); the passes at
+// the CAD solids that follow undo the collisions, which they see model against model.
+// The planner's box is the better estimate of where an object is wherever it leaves
+// room for it (a model trained with anchor shifts moves objects by up to E voxels even
+// from perfect anchors); the generated voxels decide the shape (retrieval), who gets
+// contested space (X), and where an anchor whose place is taken goes. Without an anchor
+// the model is fitted to the voxels face by face.
 #pragma once
 
 #include <cstdint>
@@ -84,6 +87,9 @@ struct VoxelFit {
   double initial_iou = 0;      // ... at the initial box
   std::size_t collisions = 0;  // |C ∩ X| at the fitted box
   FitPlacement placement = FitPlacement::kVoxels;
+  // The last resort's shrink per canonical axis, already in `box` (result_retrieval.cpp;
+  // 1: none).
+  glm::vec3 shrink{1.f};
 };
 
 // Fits `solid` to the voxels of instance `id` of `grid`, starting from `initial` (the box
