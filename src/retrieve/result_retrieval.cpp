@@ -307,33 +307,50 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     // down to 1/max_grow of its extent (the range the fit itself may size a model in),
     // as far as the collisions it removes are worth the solid it gives up; both of two
     // colliding models give way (lastResortOptions).
-    std::vector<std::size_t> stuck_of;
-    std::vector<Box> stuck(placed.size());
-    for (std::size_t k = 0; k < moves.size(); ++k) stuck[of[k]] = moves[k].applied(so[k].box);
-    const bool any_stuck = std::any_of(moves.begin(), moves.end(), [](const SettleMove& m) { return m.cost_after > 0; });
-    if (any_stuck && opt.last_resort_shrink) {
+    // It runs again on the models voxelised anew while it frees something (the settle
+    // maps a shrunk model's voxels, which it sees thinner than they are), each model's
+    // shrink bound what is left of 1/max_grow.
+    const float reach = 1.f - 1.f / VoxelFitOptions{}.max_grow;
+    for (int pass = 0; pass < 3 && opt.last_resort_shrink; ++pass) {
+      std::vector<std::size_t> stuck_of;
+      std::vector<Box> stuck(placed.size());
+      bool any_stuck = false;
+      for (std::size_t n = 0; n < placed.size(); ++n)
+        if (fits[n] && settled[n]) {
+          stuck[n] = settled[n]->applied(fits[n]->box);
+          any_stuck |= settled[n]->cost_after > 0;
+        }
+      if (pass == 0 && !any_stuck) break;
       std::vector<SettleObject> at = settleObjectsOf(stuck, stuck_of);
-      const float reach = 1.f - 1.f / VoxelFitOptions{}.max_grow;
       for (std::size_t k = 0; k < at.size(); ++k) {
+        const std::size_t n = stuck_of[k];
         at[k].max_move = 0.f;
-        at[k].max_shrink = fits[stuck_of[k]] && settled[stuck_of[k]]->cost_after > 0 ? reach : 0.f;
+        // The first pass shrinks what the settle left colliding; later ones whatever
+        // still collides once voxelised anew (the settle's own cost decides).
+        at[k].max_shrink =
+            fits[n] && (pass > 0 || settled[n]->cost_after > 0) ? remainingShrink(fits[n]->shrink, reach) : 0.f;
       }
       const std::vector<SettleMove> last = settleObjects(at, bounds, structureMeshes(), lastResortOptions(sopt, reach));
+      bool freed = false;
       for (std::size_t k = 0; k < last.size(); ++k) {
         const std::size_t n = stuck_of[k];
+        if (!fits[n] || !settled[n]) continue;
+        settled[n]->cost_after = pass > 0 ? last[k].cost_before : settled[n]->cost_after;  // as voxelised anew
         // Undone where it did not help (what collides there is not what a shrink frees).
-        if (last[k].scale == glm::vec3(1.f) || last[k].cost_after >= settled[n]->cost_after) continue;
+        if (last[k].scale == glm::vec3(1.f) || last[k].cost_after >= last[k].cost_before) continue;
         // The shrink is the fit's (its box, about its centre in x/z), the settle's move
         // stays its own.
         const IndexedAsset& asset = index.assets()[placed[n].asset];
         fits[n]->box.size.x *= last[k].scale.x;
         fits[n]->box.size.z *= last[k].scale.z;
-        fits[n]->shrink = last[k].scale;
+        fits[n]->shrink *= last[k].scale;
         fits[n]->iou = voxelIou(fineSolidOf(placed[n].asset), asset.centre, asset.half_size, grid, ids[n],
                                 queries[n].box, fits[n]->box, vox.surface_band, scene.floor);
         settled[n]->cost_after = last[k].cost_after;
         placed[n].matrix = settled[n]->matrix(fits[n]->box) * placementMatrix(asset, fits[n]->box);
+        freed = true;
       }
+      if (!freed) break;
     }
     st.ms_settle = msSince(t_settle);
   }
