@@ -57,13 +57,7 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
                "Generate at the anchors as given, even where they poke out of the floor (the paper)");
   sub.add_flag("--no-anchor-first", [o](std::int64_t) { o->job.retrieve.anchor_first = false; },
                "With --retrieve: fit every model to its voxels, even where its anchor's box is free");
-  sub.add_option_function<std::string>(
-         "--anchor-starts",
-         [o](const std::string& v) { o->job.retrieve.anchor_starts = anchorStartModeFromString(v); },
-         "With --retrieve: where each model starts from in a room: auto (its anchor, unless the scene's anchors "
-         "crowd each other: then their separation by the box solver, moved half way to the voxels), anchors (always "
-         "the anchor), solved (always the separation)")
-      ->check(CLI::IsMember({"auto", "anchors", "solved"}));
+  addAnchorStartsOption(sub, o->job.retrieve.anchor_starts, "With --retrieve: where");
   sub.add_flag("--no-settle", [o](std::int64_t) { o->job.retrieve.settle = false; },
                "With --retrieve: no final settle of the placed models (the paper's pipeline)");
   sub.add_option("--settle-move", o->job.retrieve.settle_max_move,

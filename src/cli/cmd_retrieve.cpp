@@ -42,7 +42,7 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
     bool settle_contact_ok = false;
     float settle_turn = 10.f;
     bool no_last_resort = false;
-    std::string anchor_starts = "auto";
+    AnchorStartMode anchor_starts = AnchorStartMode::kAuto;
   };
   auto a = std::make_shared<Args>();
   sub.add_option("--result", a->result, "Result folder, or a folder of them")->required();
@@ -59,11 +59,7 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
                "Stretch each model to its voxels' bounding box (the paper) instead of fitting it to the voxels");
   sub.add_flag("--no-anchor-first", a->no_anchor_first,
                "Fit every model to its voxels, even where its anchor's box is free");
-  sub.add_option("--anchor-starts", a->anchor_starts,
-                 "Where each model starts from in a room: auto (its anchor, unless the scene's anchors crowd each "
-                 "other: then their separation by the box solver, moved half way to the voxels), anchors (always the "
-                 "anchor), solved (always the separation)")
-      ->check(CLI::IsMember({"auto", "anchors", "solved"}));
+  addAnchorStartsOption(sub, a->anchor_starts, "Where");
   sub.add_flag("--no-settle", a->no_settle, "No final settle of the placed models (the paper's pipeline)");
   sub.add_flag("--settle", a->settle, "Settle the size method's placements too (off by default: the baseline)");
   sub.add_option("--settle-move", a->settle_move,
@@ -79,7 +75,7 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
                "Settle: surface layers that touch are not a collision (only cores meeting are)");
   sub.add_flag("--no-last-resort", a->no_last_resort,
                "After the settle, leave a model at its planner's size that still collides as it is, instead of "
-               "shrinking it in x/z as little as frees it (ablation)");
+               "shrinking it in x/z as far as that is worth it (ablation)");
   return [a, &common] {
     const ProjectConfig cfg = resolveConfig(common);
     const auto t0 = std::chrono::steady_clock::now();
@@ -95,7 +91,7 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
     opt.collision_aware = a->collision_aware;
     opt.fit_to_voxels = !a->no_fit;
     opt.anchor_first = !a->no_anchor_first;
-    opt.anchor_starts = anchorStartModeFromString(a->anchor_starts);
+    opt.anchor_starts = a->anchor_starts;
     opt.settle = !a->no_settle;
     opt.settle_size = a->settle;
     opt.settle_max_move = a->settle_move;

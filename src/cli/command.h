@@ -11,6 +11,7 @@
 
 #include "voxscene/config.h"
 #include "voxscene/io/json_io.h"  // every command prints JSON
+#include "voxscene/retrieve/anchor_trust.h"
 #include "voxscene/util/device.h"
 
 namespace voxscene::cli {
@@ -50,6 +51,9 @@ CLI::Validator positive(double hi = 1e9);
 
 // --sampler ddim|ddpm into `out` (left empty when the flag is not given).
 void addSamplerOption(CLI::App& sub, std::optional<Sampler>& out, const std::string& help);
+// --anchor-starts auto|anchors|solved into `out` (retrieve, generate --retrieve);
+// `prefix` opens the help text ("Where", "With --retrieve: where").
+void addAnchorStartsOption(CLI::App& sub, AnchorStartMode& out, const std::string& prefix);
 
 // Every subcommand, in the order `--help` lists them.
 const std::vector<Command>& commandTable();

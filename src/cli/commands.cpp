@@ -42,6 +42,15 @@ void addSamplerOption(CLI::App& sub, std::optional<Sampler>& out, const std::str
       "--sampler", [&out](const std::string& name) { out = parseSampler(name, "--sampler"); }, help);
 }
 
+void addAnchorStartsOption(CLI::App& sub, AnchorStartMode& out, const std::string& prefix) {
+  sub.add_option_function<std::string>(
+         "--anchor-starts", [&out](const std::string& v) { out = anchorStartModeFromString(v); },
+         prefix + " each model starts from: auto (its anchor, unless the scene's anchors crowd each other: then "
+                  "their separation by the box solver, moved half way to the voxels), anchors (always the anchor), "
+                  "solved (always the separation)")
+      ->check(CLI::IsMember({"auto", "anchors", "solved"}));
+}
+
 const std::vector<Command>& commandTable() {
   static const std::vector<Command> table = {
       {"doctor", "Print the version, the runtime settings in force (threads, BLAS, malloc) and the data folders", setupDoctor},

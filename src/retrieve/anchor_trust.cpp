@@ -8,6 +8,13 @@
 
 namespace voxscene {
 
+AnchorStartMode anchorStartModeFromString(const std::string& s) {
+  if (s == "auto") return AnchorStartMode::kAuto;
+  if (s == "anchors") return AnchorStartMode::kAnchors;
+  if (s == "solved") return AnchorStartMode::kSolved;
+  throw ConfigError("anchor starts: '" + s + "' is none of auto, anchors, solved");
+}
+
 double anchorCrowding(const std::vector<SettleObject>& at_anchors, float pitch) {
   if (at_anchors.size() < 2) return 0.0;
   SettleOptions count;  // no move: the costs where they stand

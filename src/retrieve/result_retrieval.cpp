@@ -335,7 +335,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
       for (std::size_t k = 0; k < last.size(); ++k) {
         const std::size_t n = stuck_of[k];
         if (!fits[n] || !settled[n]) continue;
-        settled[n]->cost_after = pass > 0 ? last[k].cost_before : settled[n]->cost_after;  // as voxelised anew
+        if (pass > 0) settled[n]->cost_after = last[k].cost_before;  // as voxelised anew
         // Undone where it did not help (what collides there is not what a shrink frees).
         if (last[k].scale == glm::vec3(1.f) || last[k].cost_after >= last[k].cost_before) continue;
         // The shrink is the fit's (its box, about its centre in x/z), the settle's move

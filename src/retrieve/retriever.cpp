@@ -12,13 +12,6 @@
 
 namespace voxscene {
 
-AnchorStartMode anchorStartModeFromString(const std::string& s) {
-  if (s == "auto") return AnchorStartMode::kAuto;
-  if (s == "anchors") return AnchorStartMode::kAnchors;
-  if (s == "solved") return AnchorStartMode::kSolved;
-  throw ConfigError("anchor starts: '" + s + "' is none of auto, anchors, solved");
-}
-
 float anisotropy(const glm::vec3& box_half, const glm::vec3& asset_half) {
   const glm::vec3 f = glm::max(box_half, glm::vec3(1e-3f)) / glm::max(asset_half, glm::vec3(1e-3f));
   return std::max(f.x, std::max(f.y, f.z)) / std::min(f.x, std::min(f.y, f.z));

@@ -88,7 +88,7 @@ SettleOptions lastResortOptions(const SettleOptions& settle, float max_shrink) {
   // third for a chair's leg under it, a jar half inside another is. Chosen on the
   // validation split among 0, 0.02, 0.05 and 0.1 (docs/results.md).
   o.shrink_cost = 0.02f;
-  o.rounds = 2 * o.shrink_levels + 2;  // a level a round, each of two giving way, and back
+  o.rounds = 2 * o.shrink_levels + 2;  // a level a round at most: the deepest shrink twice over, and spare
   return o;
 }
 

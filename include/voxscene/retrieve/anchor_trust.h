@@ -22,6 +22,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "voxscene/geometry/box.h"
@@ -29,6 +30,12 @@
 #include "voxscene/retrieve/settle.h"
 
 namespace voxscene {
+
+// Where retrieve starts each object from: auto (its anchor, unless the scene's anchors
+// crowd each other), always the anchors, always their separation.
+enum class AnchorStartMode { kAuto, kAnchors, kSolved };
+// "auto" | "anchors" | "solved"; throws ConfigError naming the value otherwise.
+AnchorStartMode anchorStartModeFromString(const std::string& s);
 
 struct AnchorTrustOptions {
   double untrusted = 0.05;    // crowding above which a scene's anchors are not kept as given
@@ -44,7 +51,7 @@ struct AnchorTrustOptions {
 // walls and structure do not count.
 double anchorCrowding(const std::vector<SettleObject>& at_anchors, float pitch);
 
-// Where retrieve starts each object of a room from (x/z; y, size and yaw stay the
+// Where retrieve starts each object of a scene from (x/z; y, size and yaw stay the
 // anchor's), and why.
 struct AnchorStarts {
   double crowding = 0;       // anchorCrowding of the anchors
@@ -53,9 +60,9 @@ struct AnchorStarts {
   std::vector<Box> boxes;    // one an anchor
 };
 
-// `anchors` and `voxel_centres` (room frame; one an anchor) of one room with floor
-// `floor` (room frame x/z; may be empty: no bounds for the solver), whose anchors
-// crowd each other by `crowding`.
+// `anchors` and `voxel_centres` (room frame; one an anchor) of one scene whose objects
+// stay inside `floor` (room frame x/z: a room's floor, a shelf's body; may be empty: no
+// bounds for the solver), whose anchors crowd each other by `crowding`.
 AnchorStarts anchorStarts(const std::vector<Box>& anchors, const std::vector<glm::vec3>& voxel_centres,
                           const Polygon2& floor, double crowding, const AnchorTrustOptions& opt = {});
 

@@ -68,10 +68,6 @@ struct Placement {
   glm::mat4 matrix{1.f};             // placementMatrix(chosen, box)
 };
 
-enum class AnchorStartMode { kAuto, kAnchors, kSolved };
-// "auto" | "anchors" | "solved"; throws ConfigError naming the value otherwise.
-AnchorStartMode anchorStartModeFromString(const std::string& s);
-
 struct RetrieveOptions {
   RetrievalMethod method = RetrievalMethod::kChamfer;
   DistanceBackend backend = DistanceBackend::kDistanceTransform;
@@ -86,7 +82,7 @@ struct RetrieveOptions {
   bool fit_to_voxels = true;
   // ... trying the anchor's box first and keeping it where it is free (voxel_fit.h).
   bool anchor_first = true;
-  // ... in a room whose anchors crowd each other, from their separation moved towards
+  // ... in a scene whose anchors crowd each other, from their separation moved towards
   // the voxels (retrieve/anchor_trust.h); kAnchors: always from the anchors as given,
   // kSolved: always from the separation.
   AnchorStartMode anchor_starts = AnchorStartMode::kAuto;
@@ -103,8 +99,9 @@ struct RetrieveOptions {
   bool settle_contact_ok = false;  // SettleOptions::contact_ok
   float settle_max_turn_deg = 10.f;
   // ... then the last resort: a fitted model at its planner's size that still collides is
-  // shrunk in x/z where it stands, as little as frees it, to at most 1/max_grow of its
-  // extent (SettleOptions via lastResortOptions; recorded as objects.json's fit.shrink).
+  // shrunk in x/z where it stands, as far as that is worth the solid it gives up, to at
+  // most 1/max_grow of its extent (lastResortOptions; recorded as objects.json's
+  // fit.shrink).
   bool last_resort_shrink = true;
 };
 
