@@ -259,6 +259,41 @@ TEST_CASE("last resort: two cubes that no move may part both shrink in x/z, as l
   CHECK(intersectionCount(solids[0], solids[1]) * 2 < intersectionCount(before[0], before[1]));
 }
 
+TEST_CASE("last resort move: a post through a table's top goes out from under it; the table stays", "[settle]") {
+  // A table's top 4 cm thick, 1 m x 0.6 m, and a chair's back post 4 cm thick through
+  // it, 6 cm in from its edge: a step a round frees nothing until the post is out.
+  const Box top = box("dining_table", {0.f, 0.72f, 0.f}, {0.5f, 0.02f, 0.3f});
+  const Box post = box("dining_chair", {0.44f, 0.4f, 0.f}, {0.02f, 0.4f, 0.2f});
+  std::vector<SettleObject> objs = {{boxMesh(top), top}, {boxMesh(post), post}};
+  const float reach = 0.225f;  // E = 3 layout voxels of 7.5 cm
+  SettleOptions stepwise = SettleOptions{};
+  stepwise.max_move = reach;
+  stepwise.max_shrink = 0.f;
+  stepwise.max_turn_deg = 0.f;
+  const auto steps = settleObjects(objs, kFloor, {}, stepwise);
+  CHECK(steps[1].cost_before > 0);
+  CHECK(steps[1].cost_after == steps[1].cost_before);  // the plateau: no step lowers it
+
+  const SettleOptions opt = lastResortMoveOptions(SettleOptions{}, reach, objs.size());
+  CHECK(opt.jumps);
+  CHECK(opt.max_shrink == 0.f);
+  const auto moves = settleObjects(objs, kFloor, {}, opt);
+  // Both may move, and each would have to go as far (the overlap is 6 cm in x): the
+  // smaller gives way, the whole way at once, and the table stays.
+  CHECK(moves[0].translation == glm::vec3(0.f));
+  CHECK(moves[1].translation.x > 0.06f);
+  CHECK(glm::length(moves[1].translation) <= reach + 1e-5f);
+  CHECK(moves[1].translation.x < 0.15f);  // the nearest free place (solids grow by their band), not the bound
+  CHECK(moves[1].scale == glm::vec3(1.f));
+  CHECK(moves[0].cost_after + moves[1].cost_after == 0);
+  // An object held at its place (max_move 0) is not moved: the other goes instead.
+  objs[1].max_move = 0.f;
+  const auto held = settleObjects(objs, kFloor, {}, opt);
+  CHECK(held[1].translation == glm::vec3(0.f));
+  CHECK(held[0].translation.x < -0.06f);
+  CHECK(held[0].cost_after == 0);
+}
+
 TEST_CASE("support: an item sunk into a board rises onto it, one above it drops onto it", "[fit]") {
   // A board 2 cm thick, top at y = 0.30, 1 m x 0.4 m.
   const Mesh board = boxMesh(box("board", {0.f, 0.29f, 0.f}, {0.5f, 0.01f, 0.2f}));

@@ -75,7 +75,8 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
                "Settle: surface layers that touch are not a collision (only cores meeting are)");
   sub.add_flag("--no-last-resort", a->no_last_resort,
                "After the settle, leave a model at its planner's size that still collides as it is, instead of "
-               "shrinking it in x/z as far as that is worth it (ablation)");
+               "shrinking it in x/z as far as that is worth it and then moving it to the nearest place of fewer "
+               "collisions within E layout voxels (ablation)");
   return [a, &common] {
     const ProjectConfig cfg = resolveConfig(common);
     const auto t0 = std::chrono::steady_clock::now();
@@ -98,7 +99,7 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
     opt.settle_max_shrink = a->settle_shrink;
     opt.settle_contact_ok = a->settle_contact_ok;
     opt.settle_max_turn_deg = a->settle_turn;
-    opt.last_resort_shrink = !a->no_last_resort;
+    opt.last_resort = !a->no_last_resort;
     ResultRetrievalStats total;
     const auto dirs = foldersWith(a->result, "objects.json");
     // A bad folder does not stop the batch: every good one is done, the bad ones are

@@ -194,12 +194,16 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
   };
   std::vector<std::int32_t> ids(placed.size(), 0);  // instance ids in the layout grid
   for (std::size_t n = 0; n < placed.size(); ++n) ids[n] = objs[which[n]]["index"].get<int>() + 1;
+  // An anchor is shifted at most by what the model was trained to correct (E voxels).
+  const glm::ivec3 E = cfg.block.shift_extent;
+  const float anchor_reach = static_cast<float>(std::max(1, std::max(E.x, E.z))) * layout_voxel;
+  std::vector<const Mesh*> boards;  // what a shelf's items stand on
+  if (shelf)
+    for (const Mesh& m : structureMeshes()) boards.push_back(&m);
   if (opt.method == RetrievalMethod::kChamfer && opt.fit_to_voxels && grid_read) {
     const auto t_fit = Clock::now();
-    // An anchor is shifted at most by what the model was trained to correct (E voxels).
     VoxelFitOptions fit_opt;
-    const glm::ivec3 E = cfg.block.shift_extent;
-    fit_opt.anchor_reach = static_cast<float>(std::max(1, std::max(E.x, E.z))) * grid.lattice().voxel_size;
+    fit_opt.anchor_reach = anchor_reach;
     std::vector<Box> anchor_boxes(placed.size());
     std::vector<bool> at_anchor(placed.size(), false);      // placed at (or shifted off) the anchor
     std::vector<glm::vec2> to_anchor(placed.size(), glm::vec2(0.f));  // x/z from the start to the anchor
@@ -224,9 +228,6 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     // surface of the structure under its centre, at or below that centre (the
     // evaluation's support, shelf_metrics.h); a planner's height error sinks an item
     // into a board or lifts it off, and no move in x/z mends either.
-    std::vector<const Mesh*> boards;
-    if (shelf)
-      for (const Mesh& m : structureMeshes()) boards.push_back(&m);
     for (Box& b : starts.boxes) standOnSupport(b, boards);
     for (std::size_t n = 0; n < placed.size(); ++n) {
       const int a = placed[n].asset;
@@ -311,7 +312,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     // maps a shrunk model's voxels, which it sees thinner than they are), each model's
     // shrink bound what is left of 1/max_grow.
     const float reach = 1.f - 1.f / VoxelFitOptions{}.max_grow;
-    for (int pass = 0; pass < 3 && opt.last_resort_shrink; ++pass) {
+    for (int pass = 0; pass < 3 && opt.last_resort; ++pass) {
       std::vector<std::size_t> stuck_of;
       std::vector<Box> stuck(placed.size());
       bool any_stuck = false;
@@ -352,6 +353,51 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
       }
       if (!freed) break;
     }
+    // The last resort's move: a model that still collides after the shrinks takes the
+    // place of fewer collisions nearest its anchor within anchor_reach of where it
+    // stands, one model at a time, the one whose place is nearest first
+    // (lastResortMoveOptions): a chair whose back is under a table's top goes out from
+    // under it, where no step a round frees anything until the last.
+    if (opt.last_resort) {
+      std::vector<std::size_t> of;
+      std::vector<Box> now(placed.size());
+      bool any_stuck = false;
+      for (std::size_t n = 0; n < placed.size(); ++n)
+        if (fits[n] && settled[n]) {
+          now[n] = settled[n]->applied(fits[n]->box);
+          any_stuck |= settled[n]->cost_after > 0;
+        }
+      if (any_stuck) {
+        std::vector<SettleObject> at = settleObjectsOf(now, of);
+        for (std::size_t k = 0; k < at.size(); ++k) {
+          const std::size_t n = of[k];
+          const bool stuck = fits[n] && settled[n] && settled[n]->cost_after > 0;
+          at[k].max_move = stuck ? anchor_reach : 0.f;
+          at[k].preferred = glm::vec2(anchors[n].position.x - now[n].position.x, anchors[n].position.z - now[n].position.z);
+        }
+        const std::vector<SettleMove> moves =
+            settleObjects(at, bounds, structureMeshes(), lastResortMoveOptions(sopt, anchor_reach, at.size()));
+        for (std::size_t k = 0; k < moves.size(); ++k) {
+          const std::size_t n = of[k];
+          if (!fits[n] || !settled[n] || moves[k].translation == glm::vec3(0.f)) continue;
+          Box moved = fits[n]->box;
+          moved.position += moves[k].translation;
+          // An item moved off the edge of its board is not placed there.
+          if (shelf) {
+            Box supported = settled[n]->applied(moved);
+            standOnSupport(supported, boards);
+            if (std::abs(supported.position.y - settled[n]->applied(moved).position.y) > sopt.pitch) continue;
+          }
+          fits[n]->box = moved;
+          fits[n]->move += moves[k].translation;
+          const IndexedAsset& asset = index.assets()[placed[n].asset];
+          fits[n]->iou = voxelIou(fineSolidOf(placed[n].asset), asset.centre, asset.half_size, grid, ids[n],
+                                  queries[n].box, fits[n]->box, vox.surface_band, scene.floor);
+          settled[n]->cost_after = moves[k].cost_after;
+          placed[n].matrix = settled[n]->matrix(fits[n]->box) * placementMatrix(asset, fits[n]->box);
+        }
+      }
+    }
     st.ms_settle = msSince(t_settle);
   }
 
@@ -386,6 +432,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
                   {"box", boxToJson(fits[n]->box)}};
       if (fits[n]->shrink != glm::vec3(1.f))
         o["fit"]["shrink"] = {fits[n]->shrink.x, fits[n]->shrink.y, fits[n]->shrink.z};
+      if (fits[n]->move != glm::vec3(0.f)) o["fit"]["move"] = {fits[n]->move.x, fits[n]->move.y, fits[n]->move.z};
     } else {
       o.erase("fit");
     }

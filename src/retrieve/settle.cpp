@@ -92,6 +92,16 @@ SettleOptions lastResortOptions(const SettleOptions& settle, float max_shrink) {
   return o;
 }
 
+SettleOptions lastResortMoveOptions(const SettleOptions& settle, float reach, std::size_t objects) {
+  SettleOptions o = settle;
+  o.max_move = reach;
+  o.max_shrink = 0.f;
+  o.max_turn_deg = 0.f;
+  o.jumps = true;
+  o.rounds = 2 * static_cast<int>(objects);
+  return o;
+}
+
 float remainingShrink(const glm::vec3& scale, float max_shrink) {
   const float smallest = std::min({scale.x, scale.y, scale.z});
   return smallest > 0 ? std::max(0.f, 1.f - (1.f - max_shrink) / smallest) : 0.f;
@@ -289,7 +299,47 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
     out[i].voxels = points[i].size();
   }
 
-  for (int round = 0; round < opt.rounds; ++round) {
+  // With jumps, a round moves one object: of those that collide, the one whose nearest
+  // place of fewer collisions is nearest (one that frees it first; of equal ones the
+  // smaller object's) goes there: a chair under a table's top goes out from under it,
+  // and the table stays.
+  for (int round = 0; opt.jumps && round < opt.rounds; ++round) {
+    std::size_t who = n;
+    Move to;
+    bool to_frees = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (moves[i].size() <= 1) continue;
+      place(i, -1);
+      const std::size_t was = costOf(i, risky[i], current[i], static_cast<std::size_t>(-1));
+      std::size_t best_cost = was;
+      Move best = current[i];
+      for (const Move& m : moves[i]) {  // smallest first
+        if (best_cost == 0) break;
+        const std::size_t c = costOf(i, risky[i], m, best_cost);
+        if (c < best_cost) {
+          best_cost = c;
+          best = m;
+        }
+      }
+      place(i, +1);
+      if (best_cost >= was) continue;
+      // Of equal moves the smaller object's (fewer solid voxels): a chair gives way to a table.
+      const bool frees = best_cost == 0;
+      const bool nearer = best.size < to.size - 1e-6f ||
+                          (best.size < to.size + 1e-6f && points[i].size() < points[who].size());
+      if (who == n || (frees && !to_frees) || (frees == to_frees && nearer)) {
+        who = i;
+        to = best;
+        to_frees = frees;
+      }
+    }
+    if (who == n) break;
+    place(who, -1);
+    current[who] = to;
+    place(who, +1);
+  }
+
+  for (int round = 0; !opt.jumps && round < opt.rounds; ++round) {
     std::vector<std::size_t> cost(n), order;
     for (std::size_t i = 0; i < n; ++i) {
       cost[i] = fullCost(i);

@@ -101,8 +101,10 @@ struct RetrieveOptions {
   // ... then the last resort: a fitted model at its planner's size that still collides is
   // shrunk in x/z where it stands, as far as that is worth the solid it gives up, to at
   // most 1/max_grow of its extent (lastResortOptions; recorded as objects.json's
-  // fit.shrink).
-  bool last_resort_shrink = true;
+  // fit.shrink), and one that still collides then moves to the place of fewer
+  // collisions nearest its anchor within E layout voxels (lastResortMoveOptions;
+  // fit.move).
+  bool last_resort = true;
 };
 
 // Thread-safety: no state changes after construction; const methods may be called from

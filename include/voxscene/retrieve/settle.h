@@ -59,6 +59,10 @@ struct SettleOptions {
   // With gradual_shrink, the shrink aimed at minimises the collisions plus shrink_cost
   // per solid voxel it gives up (0: the fewest collisions, whatever the shrink).
   float shrink_cost = 0.f;
+  // With jumps, an object may go anywhere within its bound in one round (the nearest
+  // place of least cost), not one lattice step a round: what collides on a plateau (a
+  // chair's back under a table's top) is freed only by a move the whole way out.
+  bool jumps = false;
 };
 
 struct SettleObject {
@@ -104,6 +108,12 @@ SettleOptions anchorShiftOptions(const SettleOptions& settle, float reach);
 // of two colliding models giving way (gradual_shrink), and only as far as the collisions
 // it removes are worth the solid it gives up (shrink_cost).
 SettleOptions lastResortOptions(const SettleOptions& settle, float max_shrink);
+// The options of retrieve's last resort's move (result_retrieval.cpp): a model that still
+// collides after the shrinks moves, in x/z, to the place of fewest collisions within
+// `reach` (those set to move: the caller's SettleObject::max_move), nearest where it
+// would rather be (its `preferred`: the anchor); one model a round (jumps), up to
+// two rounds an object of `objects`.
+SettleOptions lastResortMoveOptions(const SettleOptions& settle, float reach, std::size_t objects);
 // The shrink bound left after a shrink to `scale` (per canonical axis), out of
 // `max_shrink`: what keeps the smallest axis within 1 − max_shrink of its extent.
 float remainingShrink(const glm::vec3& scale, float max_shrink);

@@ -90,6 +90,8 @@ struct VoxelFit {
   // The last resort's shrink per canonical axis, already in `box` (result_retrieval.cpp;
   // 1: none).
   glm::vec3 shrink{1.f};
+  // ... and its move (room frame, metres, y = 0), already in `box`.
+  glm::vec3 move{0.f};
 };
 
 // Fits `solid` to the voxels of instance `id` of `grid`, starting from `initial` (the box
