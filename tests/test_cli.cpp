@@ -41,6 +41,22 @@ TEST_CASE("--device and --sampler take their enums' names only", "[cli]") {
   CHECK_THAT(bad_sampler.output, Catch::Contains("--sampler: 'ddpx' is neither ddim nor ddpm"));
 }
 
+TEST_CASE("retrieve and generate --retrieve take the same placement flags", "[cli]") {
+  const CliResult retrieve = runVoxscene("retrieve --help");
+  const CliResult generate = runVoxscene("generate --help");
+  REQUIRE(retrieve.code == 0);
+  REQUIRE(generate.code == 0);
+  for (const char* flag : {"--no-fit", "--no-anchor-first", "--anchor-starts", "--no-settle", "--settle-move",
+                           "--settle-shrink", "--settle-turn", "--settle-contact-ok", "--no-last-resort"}) {
+    CAPTURE(flag);
+    CHECK_THAT(retrieve.output, Catch::Contains(flag));
+    CHECK_THAT(generate.output, Catch::Contains(flag));
+  }
+  const CliResult bad = runVoxscene("generate --anchors nowhere.json --out nowhere --settle-turn 90");
+  CHECK(bad.code != 0);
+  CHECK_THAT(bad.output, Catch::Contains("--settle-turn"));
+}
+
 TEST_CASE("voxelize writes one folder per room and resumes", "[cli]") {
   ScratchDir scratch("cli_voxelize");
   const fs::path& out = scratch.path;

@@ -49,23 +49,11 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
                  "Scenes generated at once, one model copy each (default: one a core; with --threads unset each "
                  "scene samples on one torch thread, which holds its speed beside other processes)")
       ->check(CLI::Range(1, 1024));
-  sub.add_flag("--no-fit", [o](std::int64_t) { o->job.retrieve.fit_to_voxels = false; },
-               "With --retrieve: stretch each model to its voxels' bounding box (the paper) instead of fitting it");
   sub.add_flag("--no-anchor-fallback", [o](std::int64_t) { o->job.generate.anchor_fallback = false; },
                "Leave an object the model fails on empty/rejected instead of placing it in its anchor's box");
   sub.add_flag("--no-pull-inside", [o](std::int64_t) { o->job.generate.pull_inside = false; },
                "Generate at the anchors as given, even where they poke out of the floor (the paper)");
-  sub.add_flag("--no-anchor-first", [o](std::int64_t) { o->job.retrieve.anchor_first = false; },
-               "With --retrieve: fit every model to its voxels, even where its anchor's box is free");
-  addAnchorStartsOption(sub, o->job.retrieve.anchor_starts, "With --retrieve: where");
-  sub.add_flag("--no-settle", [o](std::int64_t) { o->job.retrieve.settle = false; },
-               "With --retrieve: no final settle of the placed models (the paper's pipeline)");
-  sub.add_option("--settle-move", o->job.retrieve.settle_max_move,
-                 "Settle: the largest translation of an object, metres (default: one layout voxel)")
-      ->check(finiteIn(0, 1));
-  sub.add_option("--settle-shrink", o->job.retrieve.settle_max_shrink,
-                 "Settle: the largest shrink per axis, a share of the extent (default 0.05)")
-      ->check(finiteIn(0, 0.5));
+  addPlacementOptions(sub, o->job.retrieve, "With --retrieve: ");
   sub.add_flag("--overwrite", o->job.overwrite, "Redo scenes that already have a result folder");
   return [o, &common, jobs] {
     std::vector<AnchorScene> scenes = readAnchorInput(o->input);

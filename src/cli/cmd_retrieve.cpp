@@ -36,13 +36,8 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
     bool no_style_cluster = false;
     bool no_glb = false;
     bool collision_aware = false;
-    bool no_fit = false, no_anchor_first = false;
-    bool no_settle = false, settle = false;
-    float settle_move = 0.f, settle_shrink = 0.05f;
-    bool settle_contact_ok = false;
-    float settle_turn = 10.f;
-    bool no_last_resort = false;
-    AnchorStartMode anchor_starts = AnchorStartMode::kAuto;
+    bool settle = false;
+    RetrieveOptions placement;  // the flags of addPlacementOptions
   };
   auto a = std::make_shared<Args>();
   sub.add_option("--result", a->result, "Result folder, or a folder of them")->required();
@@ -55,28 +50,8 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
   sub.add_flag("--no-glb", a->no_glb, "Do not write scene.glb");
   sub.add_flag("--collision-aware", a->collision_aware,
                "Among the top-k, take the model that collides least with what is already placed");
-  sub.add_flag("--no-fit", a->no_fit,
-               "Stretch each model to its voxels' bounding box (the paper) instead of fitting it to the voxels");
-  sub.add_flag("--no-anchor-first", a->no_anchor_first,
-               "Fit every model to its voxels, even where its anchor's box is free");
-  addAnchorStartsOption(sub, a->anchor_starts, "Where");
-  sub.add_flag("--no-settle", a->no_settle, "No final settle of the placed models (the paper's pipeline)");
+  addPlacementOptions(sub, a->placement, "");
   sub.add_flag("--settle", a->settle, "Settle the size method's placements too (off by default: the baseline)");
-  sub.add_option("--settle-move", a->settle_move,
-                 "Settle: the largest translation of an object, metres (default: one layout voxel)")
-      ->check(finiteIn(0, 1));
-  sub.add_option("--settle-shrink", a->settle_shrink,
-                 "Settle: the largest shrink per axis, a share of the extent (default 0.05)")
-      ->check(finiteIn(0, 0.5));
-  sub.add_option("--settle-turn", a->settle_turn,
-                 "Settle: the largest turn that squares an object with a wall, degrees (default 10; 0: none)")
-      ->check(finiteIn(0, 45));
-  sub.add_flag("--settle-contact-ok", a->settle_contact_ok,
-               "Settle: surface layers that touch are not a collision (only cores meeting are)");
-  sub.add_flag("--no-last-resort", a->no_last_resort,
-               "After the settle, leave a model at its planner's size that still collides as it is, instead of "
-               "shrinking it in x/z as far as that is worth it and then moving it to the nearest place of fewer "
-               "collisions within E layout voxels (ablation)");
   return [a, &common] {
     const ProjectConfig cfg = resolveConfig(common);
     const auto t0 = std::chrono::steady_clock::now();
@@ -84,22 +59,13 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
     const double ms_load = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     spdlog::info("retrieve: index {} ({} models, K={}) loaded in {:.0f} ms", a->index, index.assets().size(),
                  index.resolution(), ms_load);
-    RetrieveOptions opt;
+    RetrieveOptions opt = a->placement;
     opt.method = a->method == "size" ? RetrievalMethod::kSize : RetrievalMethod::kChamfer;
     opt.backend = a->distance == "flann" ? DistanceBackend::kKdTree : DistanceBackend::kDistanceTransform;
     opt.style_cluster = !a->no_style_cluster;
     opt.export_glb = !a->no_glb;
     opt.collision_aware = a->collision_aware;
-    opt.fit_to_voxels = !a->no_fit;
-    opt.anchor_first = !a->no_anchor_first;
-    opt.anchor_starts = a->anchor_starts;
-    opt.settle = !a->no_settle;
     opt.settle_size = a->settle;
-    opt.settle_max_move = a->settle_move;
-    opt.settle_max_shrink = a->settle_shrink;
-    opt.settle_contact_ok = a->settle_contact_ok;
-    opt.settle_max_turn_deg = a->settle_turn;
-    opt.last_resort = !a->no_last_resort;
     ResultRetrievalStats total;
     const auto dirs = foldersWith(a->result, "objects.json");
     // A bad folder does not stop the batch: every good one is done, the bad ones are

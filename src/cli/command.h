@@ -11,7 +11,7 @@
 
 #include "voxscene/config.h"
 #include "voxscene/io/json_io.h"  // every command prints JSON
-#include "voxscene/retrieve/anchor_trust.h"
+#include "voxscene/retrieve/retriever.h"
 #include "voxscene/util/device.h"
 
 namespace voxscene::cli {
@@ -51,9 +51,10 @@ CLI::Validator positive(double hi = 1e9);
 
 // --sampler ddim|ddpm into `out` (left empty when the flag is not given).
 void addSamplerOption(CLI::App& sub, std::optional<Sampler>& out, const std::string& help);
-// --anchor-starts auto|anchors|solved into `out` (retrieve, generate --retrieve);
-// `prefix` opens the help text ("Where", "With --retrieve: where").
-void addAnchorStartsOption(CLI::App& sub, AnchorStartMode& out, const std::string& prefix);
+// The flags of how retrieved models are placed (fit, anchor starts, settle, last resort),
+// one set for `retrieve` and `generate --retrieve`, into `opt` (which must outlive the
+// parse); `when` opens each help text ("" or "With --retrieve: ").
+void addPlacementOptions(CLI::App& sub, RetrieveOptions& opt, const std::string& when);
 
 // Every subcommand, in the order `--help` lists them.
 const std::vector<Command>& commandTable();
