@@ -311,16 +311,29 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     // It runs again on the models voxelised anew while it frees something (the settle
     // maps a shrunk model's voxels, which it sees thinner than they are), each model's
     // shrink bound what is left of 1/max_grow.
+    // The fitted models' boxes as settled; `any_stuck`: whether one still collides.
+    auto settledBoxes = [&](bool& any_stuck) {
+      std::vector<Box> boxes(placed.size());
+      any_stuck = false;
+      for (std::size_t n = 0; n < placed.size(); ++n)
+        if (fits[n] && settled[n]) {
+          boxes[n] = settled[n]->applied(fits[n]->box);
+          any_stuck |= settled[n]->cost_after > 0;
+        }
+      return boxes;
+    };
+    // A fitted model whose box the last resort changed: its IoU and matrix anew.
+    auto refitted = [&](std::size_t n) {
+      const IndexedAsset& asset = index.assets()[placed[n].asset];
+      fits[n]->iou = voxelIou(fineSolidOf(placed[n].asset), asset.centre, asset.half_size, grid, ids[n],
+                              queries[n].box, fits[n]->box, vox.surface_band, scene.floor);
+      placed[n].matrix = settled[n]->matrix(fits[n]->box) * placementMatrix(asset, fits[n]->box);
+    };
     const float reach = 1.f - 1.f / VoxelFitOptions{}.max_grow;
     for (int pass = 0; pass < 3 && opt.last_resort; ++pass) {
       std::vector<std::size_t> stuck_of;
-      std::vector<Box> stuck(placed.size());
       bool any_stuck = false;
-      for (std::size_t n = 0; n < placed.size(); ++n)
-        if (fits[n] && settled[n]) {
-          stuck[n] = settled[n]->applied(fits[n]->box);
-          any_stuck |= settled[n]->cost_after > 0;
-        }
+      const std::vector<Box> stuck = settledBoxes(any_stuck);
       if (pass == 0 && !any_stuck) break;
       std::vector<SettleObject> at = settleObjectsOf(stuck, stuck_of);
       for (std::size_t k = 0; k < at.size(); ++k) {
@@ -341,14 +354,11 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
         if (last[k].scale == glm::vec3(1.f) || last[k].cost_after >= last[k].cost_before) continue;
         // The shrink is the fit's (its box, about its centre in x/z), the settle's move
         // stays its own.
-        const IndexedAsset& asset = index.assets()[placed[n].asset];
         fits[n]->box.size.x *= last[k].scale.x;
         fits[n]->box.size.z *= last[k].scale.z;
         fits[n]->shrink *= last[k].scale;
-        fits[n]->iou = voxelIou(fineSolidOf(placed[n].asset), asset.centre, asset.half_size, grid, ids[n],
-                                queries[n].box, fits[n]->box, vox.surface_band, scene.floor);
         settled[n]->cost_after = last[k].cost_after;
-        placed[n].matrix = settled[n]->matrix(fits[n]->box) * placementMatrix(asset, fits[n]->box);
+        refitted(n);
         freed = true;
       }
       if (!freed) break;
@@ -360,20 +370,16 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     // under it, where no step a round frees anything until the last.
     if (opt.last_resort) {
       std::vector<std::size_t> of;
-      std::vector<Box> now(placed.size());
       bool any_stuck = false;
-      for (std::size_t n = 0; n < placed.size(); ++n)
-        if (fits[n] && settled[n]) {
-          now[n] = settled[n]->applied(fits[n]->box);
-          any_stuck |= settled[n]->cost_after > 0;
-        }
+      const std::vector<Box> now = settledBoxes(any_stuck);
       if (any_stuck) {
         std::vector<SettleObject> at = settleObjectsOf(now, of);
         for (std::size_t k = 0; k < at.size(); ++k) {
           const std::size_t n = of[k];
           const bool stuck = fits[n] && settled[n] && settled[n]->cost_after > 0;
           at[k].max_move = stuck ? anchor_reach : 0.f;
-          at[k].preferred = glm::vec2(anchors[n].position.x - now[n].position.x, anchors[n].position.z - now[n].position.z);
+          at[k].preferred =
+              glm::vec2(anchors[n].position.x - now[n].position.x, anchors[n].position.z - now[n].position.z);
         }
         const std::vector<SettleMove> moves =
             settleObjects(at, bounds, structureMeshes(), lastResortMoveOptions(sopt, anchor_reach, at.size()));
@@ -390,11 +396,8 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
           }
           fits[n]->box = moved;
           fits[n]->move += moves[k].translation;
-          const IndexedAsset& asset = index.assets()[placed[n].asset];
-          fits[n]->iou = voxelIou(fineSolidOf(placed[n].asset), asset.centre, asset.half_size, grid, ids[n],
-                                  queries[n].box, fits[n]->box, vox.surface_band, scene.floor);
           settled[n]->cost_after = moves[k].cost_after;
-          placed[n].matrix = settled[n]->matrix(fits[n]->box) * placementMatrix(asset, fits[n]->box);
+          refitted(n);
         }
       }
     }
