@@ -34,6 +34,19 @@ Box generatedAnchor(const Json& o, const std::string& where) {
   return boxFromJson(requireKey(o, "anchor", where), where + ".anchor");
 }
 
+// What the placed models must stay inside: the floor, or a shelf's body (its first
+// structure box's footprint; the result's floor is wider than the shelf).
+Polygon2 placementBounds(const ResultScene& scene, bool shelf) {
+  if (!shelf || scene.structure.empty()) return scene.floor;
+  const Box& body = scene.structure.front().box;
+  Polygon2 footprint;
+  for (const glm::vec2 c : {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(1, 1), glm::vec2(-1, 1)}) {
+    const glm::vec3 p = body.toWorld(glm::vec3(c.x * body.size.x, 0.f, c.y * body.size.z));
+    footprint.emplace_back(p.x, p.z);
+  }
+  return footprint;
+}
+
 Json matrixJson(const glm::mat4& m) {
   Json rows = Json::array();
   for (int r = 0; r < 4; ++r) rows.push_back({m[0][r], m[1][r], m[2][r], m[3][r]});  // glm: m[col][row]
@@ -150,17 +163,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
   sopt.max_shrink = opt.settle_max_shrink;
   sopt.contact_ok = opt.settle_contact_ok;
   sopt.structure_contact_ok = shelf;  // items stand on boards
-  // What the models must stay inside: the floor, or a shelf's body (its first structure
-  // box's footprint; the result's floor is wider than the shelf).
-  Polygon2 bounds = scene.floor;
-  if (shelf && !scene.structure.empty()) {
-    const Box& body = scene.structure.front().box;
-    bounds.clear();
-    for (const glm::vec2 c : {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(1, 1), glm::vec2(-1, 1)}) {
-      const glm::vec3 p = body.toWorld(glm::vec3(c.x * body.size.x, 0.f, c.y * body.size.z));
-      bounds.emplace_back(p.x, p.z);
-    }
-  }
+  const Polygon2 bounds = placementBounds(scene, shelf);
   sopt.max_turn_deg = opt.settle_max_turn_deg;
   // The chosen models as settle objects (those with a model), each placed in `boxes[n]`.
   auto settleObjectsOf = [&](const std::vector<Box>& boxes, std::vector<std::size_t>& of) {
