@@ -325,9 +325,9 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
       if (best_cost >= was) continue;
       // Of equal moves the smaller object's (fewer solid voxels): a chair gives way to a table.
       const bool frees = best_cost == 0;
-      const bool nearer = best.size < to.size - 1e-6f ||
+      const bool nearer = who == n || best.size < to.size - 1e-6f ||
                           (best.size < to.size + 1e-6f && points[i].size() < points[who].size());
-      if (who == n || (frees && !to_frees) || (frees == to_frees && nearer)) {
+      if ((frees && !to_frees) || (frees == to_frees && nearer)) {
         who = i;
         to = best;
         to_frees = frees;
