@@ -200,9 +200,13 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
   // An anchor is shifted at most by what the model was trained to correct (E voxels).
   const glm::ivec3 E = cfg.block.shift_extent;
   const float anchor_reach = static_cast<float>(std::max(1, std::max(E.x, E.z))) * layout_voxel;
-  std::vector<const Mesh*> boards;  // what a shelf's items stand on
-  if (shelf)
-    for (const Mesh& m : structureMeshes()) boards.push_back(&m);
+  // What a shelf's items stand on (its structure), read where first needed.
+  std::vector<const Mesh*> boards;
+  auto supports = [&]() -> const std::vector<const Mesh*>& {
+    if (shelf && boards.empty())
+      for (const Mesh& m : structureMeshes()) boards.push_back(&m);
+    return boards;
+  };
   if (opt.method == RetrievalMethod::kChamfer && opt.fit_to_voxels && grid_read) {
     const auto t_fit = Clock::now();
     VoxelFitOptions fit_opt;
@@ -231,7 +235,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     // surface of the structure under its centre, at or below that centre (the
     // evaluation's support, shelf_metrics.h); a planner's height error sinks an item
     // into a board or lifts it off, and no move in x/z mends either.
-    for (Box& b : starts.boxes) standOnSupport(b, boards);
+    for (Box& b : starts.boxes) standOnSupport(b, supports());
     for (std::size_t n = 0; n < placed.size(); ++n) {
       const int a = placed[n].asset;
       if (a < 0) continue;
@@ -240,7 +244,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
       const Box& anchor = starts.boxes[n];
       fits[n] = fitToVoxels(fineSolidOf(a), asset.centre, asset.half_size, grid, id, queries[n].box, vox.surface_band,
                             scene.floor, fit_opt, opt.anchor_first ? &anchor : nullptr);
-      standOnSupport(fits[n]->box, boards);  // on what is under it where it went
+      standOnSupport(fits[n]->box, supports());  // on what is under it where it went
       anchor_boxes[n] = fits[n]->box;
       if (fits[n]->placement == FitPlacement::kAnchor || fits[n]->placement == FitPlacement::kAnchorShifted) {
         // The anchor's box as the fit made it (on its support), back at the anchor.
@@ -295,8 +299,10 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
   const bool settle = opt.settle && (opt.method == RetrievalMethod::kChamfer || opt.settle_size);
   if (settle) {
     const auto t_settle = Clock::now();
+    // Each model's box before the settle: fitted, or its voxels'.
+    auto unsettledBox = [&](std::size_t n) { return fits[n] ? fits[n]->box : queries[n].box; };
     std::vector<Box> boxes(placed.size());
-    for (std::size_t n = 0; n < placed.size(); ++n) boxes[n] = fits[n] ? fits[n]->box : queries[n].box;
+    for (std::size_t n = 0; n < placed.size(); ++n) boxes[n] = unsettledBox(n);
     std::vector<std::size_t> of;
     std::vector<SettleObject> so = settleObjectsOf(boxes, of);
     for (std::size_t k = 0; k < so.size(); ++k) so[k].max_shrink = shrink_left[of[k]];
@@ -306,23 +312,14 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
       settled[n] = moves[k];
       placed[n].matrix = moves[k].matrix(so[k].box) * placed[n].matrix;
     }
-    // The last resort: a model kept at its planner's size (the fit keeps it wherever the
-    // anchor's place is taken) that still collides is shrunk in x/z where it stands,
-    // down to 1/max_grow of its extent (the range the fit itself may size a model in),
-    // as far as the collisions it removes are worth the solid it gives up; both of two
-    // colliding models give way (lastResortOptions).
-    // It runs again on the models voxelised anew while it frees something (the settle
-    // maps a shrunk model's voxels, which it sees thinner than they are), each model's
-    // shrink bound what is left of 1/max_grow.
-    // The fitted models' boxes as settled; `any_stuck`: whether one still collides.
+    // Each model's box as settled; `any_stuck`: whether a fitted one still collides.
     auto settledBoxes = [&](bool& any_stuck) {
       std::vector<Box> boxes(placed.size());
       any_stuck = false;
-      for (std::size_t n = 0; n < placed.size(); ++n)
-        if (fits[n] && settled[n]) {
-          boxes[n] = settled[n]->applied(fits[n]->box);
-          any_stuck |= settled[n]->cost_after > 0;
-        }
+      for (std::size_t n = 0; n < placed.size(); ++n) {
+        boxes[n] = settled[n] ? settled[n]->applied(unsettledBox(n)) : unsettledBox(n);
+        any_stuck |= fits[n] && settled[n] && settled[n]->cost_after > 0;
+      }
       return boxes;
     };
     // A fitted model whose box the last resort changed: its IoU and matrix anew.
@@ -332,6 +329,14 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
                               queries[n].box, fits[n]->box, vox.surface_band, scene.floor);
       placed[n].matrix = settled[n]->matrix(fits[n]->box) * placementMatrix(asset, fits[n]->box);
     };
+    // The last resort: a model kept at its planner's size (the fit keeps it wherever the
+    // anchor's place is taken) that still collides is shrunk in x/z where it stands,
+    // down to 1/max_grow of its extent (the range the fit itself may size a model in),
+    // as far as the collisions it removes are worth the solid it gives up; both of two
+    // colliding models give way (lastResortOptions).
+    // It runs again on the models voxelised anew while it frees something (the settle
+    // maps a shrunk model's voxels, which it sees thinner than they are), each model's
+    // shrink bound what is left of 1/max_grow.
     const float reach = 1.f - 1.f / VoxelFitOptions{}.max_grow;
     for (int pass = 0; pass < 3 && opt.last_resort; ++pass) {
       std::vector<std::size_t> stuck_of;
@@ -393,9 +398,10 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
           moved.position += moves[k].translation;
           // An item moved off the edge of its board is not placed there.
           if (shelf) {
-            Box supported = settled[n]->applied(moved);
-            standOnSupport(supported, boards);
-            if (std::abs(supported.position.y - settled[n]->applied(moved).position.y) > sopt.pitch) continue;
+            const Box there = settled[n]->applied(moved);
+            Box supported = there;
+            standOnSupport(supported, supports());
+            if (std::abs(supported.position.y - there.position.y) > sopt.pitch) continue;
           }
           fits[n]->box = moved;
           fits[n]->move += moves[k].translation;
