@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The targets of issue 14, checked on the metrics that scripts/paper_tables.sh leaves
-in WORK (default out/tables): one line a target, room type and profile, PASS or FAIL.
+in WORK (default out/tables): one line a target, room type and profile, PASS or FAIL;
+then the per-class volume target with each class pooled over the room types.
    python3 scripts/issue14_check.py [WORK]"""
 import json, os, sys
 
@@ -60,3 +61,30 @@ for room in rooms:
                 v = c["volume"][1]
                 check(0.9 <= v <= 1.1, f"{tag} {cls} ({c['n']}): median box/true volume {v:.2f} in [0.9, 1.1]")
 print(f"{fails} failed")
+
+# The volume target again, each class pooled over the room types: a check on real rooms
+# of mixed types (30 rooms, one table of classes) pools them so, and a class with too
+# few objects in any one room type here has enough pooled. Reported apart: the count
+# above is per room type, as the targets were first checked.
+pooled_fails = 0
+for p in ("jitter", "heavy", "crowd"):
+    by_class = {}
+    for room in rooms:
+        f = f"{work}/{room}/ours_{p}.metrics.json"
+        if not os.path.exists(f):
+            continue
+        for scene in json.load(open(f))["scenes"]:
+            for o in scene.get("gt_objects", []):
+                r = o.get("size_ratio")
+                if r:
+                    by_class.setdefault(o["category"], []).append(r[0] * r[1] * r[2])
+    for cls, v in sorted(by_class.items()):
+        if len(v) < 10:
+            continue
+        v.sort()
+        n = len(v)
+        med = v[n // 2] if n % 2 else 0.5 * (v[n // 2 - 1] + v[n // 2])
+        ok = 0.9 <= med <= 1.1
+        pooled_fails += 0 if ok else 1
+        print(("PASS " if ok else "FAIL ") + f"pooled     {p:6s} {cls} ({n}): median box/true volume {med:.2f} in [0.9, 1.1]")
+print(f"{pooled_fails} failed pooled over room types")
