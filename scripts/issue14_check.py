@@ -3,7 +3,7 @@
 in WORK (default out/tables): one line a target, room type and profile, PASS or FAIL;
 then the per-class volume target with each class pooled over the room types.
    python3 scripts/issue14_check.py [WORK]"""
-import json, os, sys
+import json, os, statistics, sys
 
 work = sys.argv[1] if len(sys.argv) > 1 else "out/tables"
 rooms = [r for r in ("bedroom", "livingroom", "diningroom", "shelf") if os.path.isdir(f"{work}/{r}")]
@@ -81,9 +81,7 @@ for p in ("jitter", "heavy", "crowd"):
     for cls, v in sorted(by_class.items()):
         if len(v) < 10:
             continue
-        v.sort()
-        n = len(v)
-        med = v[n // 2] if n % 2 else 0.5 * (v[n // 2 - 1] + v[n // 2])
+        n, med = len(v), statistics.median(v)
         ok = 0.9 <= med <= 1.1
         pooled_fails += 0 if ok else 1
         print(("PASS " if ok else "FAIL ") + f"pooled     {p:6s} {cls} ({n}): median box/true volume {med:.2f} in [0.9, 1.1]")

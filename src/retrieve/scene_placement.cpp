@@ -110,8 +110,14 @@ std::vector<SettleObject> ScenePlacement::settleObjectsOf(const std::vector<Box>
 
 Box ScenePlacement::unsettledBox(std::size_t n) const { return fits_[n] ? fits_[n]->box : queries_[n].box; }
 
-Box ScenePlacement::settledBox(std::size_t n) const {
-  return settled_[n] ? settled_[n]->applied(unsettledBox(n)) : unsettledBox(n);
+std::vector<Box> ScenePlacement::settledBoxes(bool& any_stuck) const {
+  std::vector<Box> boxes(placed_.size());
+  any_stuck = false;
+  for (std::size_t n = 0; n < placed_.size(); ++n) {
+    boxes[n] = settled_[n] ? settled_[n]->applied(unsettledBox(n)) : unsettledBox(n);
+    any_stuck |= stuck(n);
+  }
+  return boxes;
 }
 
 bool ScenePlacement::stuck(std::size_t n) const { return fits_[n] && settled_[n] && settled_[n]->cost_after > 0; }
@@ -240,11 +246,7 @@ void ScenePlacement::lastResortShrink() {
   const float reach = 1.f - 1.f / VoxelFitOptions{}.max_grow;
   for (int pass = 0; pass < 3; ++pass) {
     bool any_stuck = false;
-    std::vector<Box> now(placed_.size());
-    for (std::size_t n = 0; n < placed_.size(); ++n) {
-      now[n] = settledBox(n);
-      any_stuck |= stuck(n);
-    }
+    const std::vector<Box> now = settledBoxes(any_stuck);
     if (pass == 0 && !any_stuck) break;
     std::vector<std::size_t> of;
     std::vector<SettleObject> at = settleObjectsOf(now, of);
@@ -284,11 +286,7 @@ void ScenePlacement::lastResortShrink() {
 // last.
 void ScenePlacement::lastResortMove() {
   bool any_stuck = false;
-  std::vector<Box> now(placed_.size());
-  for (std::size_t n = 0; n < placed_.size(); ++n) {
-    now[n] = settledBox(n);
-    any_stuck |= stuck(n);
-  }
+  const std::vector<Box> now = settledBoxes(any_stuck);
   if (!any_stuck) return;
   std::vector<std::size_t> of;
   std::vector<SettleObject> at = settleObjectsOf(now, of);

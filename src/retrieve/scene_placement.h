@@ -55,11 +55,12 @@ class ScenePlacement {
   // The chosen models as settle objects (those with a model), each placed in boxes[n];
   // `of[k]`: the object of the k-th.
   std::vector<SettleObject> settleObjectsOf(const std::vector<Box>& boxes, std::vector<std::size_t>& of);
-  // Model n's box before the settle (fitted, or its voxels') and after it.
+  // Model n's box before the settle (fitted, or its voxels').
   Box unsettledBox(std::size_t n) const;
-  Box settledBox(std::size_t n) const;
   // Whether fitted model n still collides after the settle.
   bool stuck(std::size_t n) const;
+  // Every model's box after the settle; `any_stuck`: whether one is stuck().
+  std::vector<Box> settledBoxes(bool& any_stuck) const;
   // Fitted model n's IoU and matrix anew after its box changed.
   void refitted(std::size_t n);
   void anchorShift(const std::vector<Box>& anchor_boxes, const std::vector<bool>& at_anchor,
