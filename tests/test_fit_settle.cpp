@@ -294,6 +294,82 @@ TEST_CASE("last resort move: a post through a table's top goes out from under it
   CHECK(held[0].cost_after == 0);
 }
 
+TEST_CASE("separation: a collision deeper than the reach is parted at its depth, a shallow one is not", "[settle]") {
+  // A coffee table 1 m x 0.5 m, 45 cm high, and a loveseat pulled 30 cm into it in x.
+  const Box table = box("coffee_table", {0.f, 0.225f, 0.f}, {0.5f, 0.225f, 0.25f});
+  const Box seat = box("loveseat", {0.9f, 0.4f, 0.f}, {0.7f, 0.4f, 0.45f});
+  std::vector<SettleObject> objs = {{boxMesh(table), table}, {boxMesh(seat), seat}};
+  const float pitch = 0.02f;
+  // The overlap is 30 cm along x (and 70 cm along z): parted along x, by about the
+  // overlap plus the solids' surface band.
+  const std::vector<CollisionDepth> depth = collisionDepths(objs, kFloor, pitch, 0.01f);
+  REQUIRE(depth.size() == 2);
+  CHECK(depth[0].deepest >= 0.30f);
+  CHECK(depth[0].deepest <= 0.30f + 2 * pitch + 1e-4f);
+  CHECK(depth[0].clear == Approx(depth[0].deepest));  // one partner
+  CHECK(depth[1].deepest == Approx(depth[0].deepest));
+  // The same pair 4 cm apart collides with nothing; a box poking 12 cm through a wall
+  // (the floor's edge at x = 5) is that deep.
+  std::vector<SettleObject> apart = objs;
+  const Box away = box("loveseat", {1.24f, 0.4f, 0.f}, {0.7f, 0.4f, 0.45f});
+  apart[1] = {boxMesh(away), away};
+  for (const CollisionDepth& d : collisionDepths(apart, kFloor, pitch, 0.01f)) {
+    CHECK(d.deepest == 0.f);
+    CHECK(d.clear == 0.f);
+  }
+  const Box through = box("cabinet", {4.9f, 0.4f, 0.f}, {0.22f, 0.4f, 0.2f});
+  const std::vector<CollisionDepth> wall = collisionDepths({{boxMesh(through), through}}, kFloor, pitch, 0.01f);
+  CHECK(wall[0].deepest >= 0.11f);
+  CHECK(wall[0].deepest <= 0.12f + 2 * pitch);
+  // A table deep in two: in x it would leave one and enter the other's way; freeing it
+  // of both takes the way past both, longer than either alone.
+  const Box left = box("armchair", {-0.8f, 0.4f, 0.f}, {0.4f, 0.4f, 0.4f});
+  const Box wide = box("sofa", {0.f, 0.4f, 0.6f}, {1.2f, 0.4f, 0.4f});
+  const std::vector<CollisionDepth> two =
+      collisionDepths({{boxMesh(table), table}, {boxMesh(left), left}, {boxMesh(wide), wide}}, kFloor, pitch, 0.01f);
+  CHECK(two[0].deepest >= 0.1f);  // 10 cm into the armchair in x, 5 cm into the sofa in z
+  CHECK(two[0].deepest <= 0.1f + 2 * pitch + 1e-4f);
+  // The shortest way out of both: in -z past the armchair's 40 cm (+x stays in the sofa).
+  CHECK(two[0].clear >= 0.65f);
+  CHECK(two[0].clear <= 0.65f + 2 * pitch + 1e-4f);
+
+  // Each may move as far as its depth (the caller's bound): the smaller, the table,
+  // goes the whole way to the nearest free place and the loveseat stays.
+  for (std::size_t k = 0; k < objs.size(); ++k) objs[k].max_move = depth[k].clear + pitch;
+  const SettleOptions opt = separationOptions(SettleOptions{}, depth[0].clear + pitch, objs.size());
+  CHECK(opt.jumps);
+  CHECK(opt.free_only);
+  const auto moves = settleObjects(objs, kFloor, {}, opt);
+  CHECK(moves[1].translation == glm::vec3(0.f));
+  CHECK(moves[0].translation.x < -0.29f);
+  CHECK(glm::length(moves[0].translation) <= depth[0].clear + pitch + 1e-5f);
+  CHECK(moves[0].cost_after + moves[1].cost_after == 0);
+  // Two such pairs, 3 m apart, on a board each solid meets wherever it stands (as a
+  // shelf item's meets its board): both are parted; one freed where it stands once the
+  // other moved does not hold the rounds.
+  std::vector<SettleObject> pairs = objs;
+  for (std::size_t k = 0; k < 2; ++k) {
+    Box b = objs[k].box;
+    b.position.z += 3.f;
+    pairs.push_back({boxMesh(b), b});
+    pairs.back().max_move = objs[k].max_move;
+  }
+  const std::vector<Mesh> board = {boxMesh(box("board", {0.f, 0.01f, 0.f}, {4.9f, 0.01f, 4.9f}))};
+  const auto both =
+      settleObjects(pairs, kFloor, board, separationOptions(SettleOptions{}, depth[0].clear + pitch, 4));
+  CHECK(both[0].translation.x < -0.29f);
+  CHECK(both[2].translation.x < -0.29f);
+  CHECK(both[1].translation == glm::vec3(0.f));
+  CHECK(both[3].translation == glm::vec3(0.f));
+  // Where no free place lies within the bound, nothing moves (free_only): not to a place
+  // of fewer collisions.
+  for (SettleObject& o : objs) o.max_move = 0.15f;
+  const auto bounded = settleObjects(objs, kFloor, {}, separationOptions(SettleOptions{}, 0.15f, objs.size()));
+  CHECK(bounded[0].translation == glm::vec3(0.f));
+  CHECK(bounded[1].translation == glm::vec3(0.f));
+  CHECK(bounded[0].cost_after == bounded[0].cost_before);
+}
+
 TEST_CASE("support: an item sunk into a board rises onto it, one above it drops onto it", "[fit]") {
   // A board 2 cm thick, top at y = 0.30, 1 m x 0.4 m.
   const Mesh board = boxMesh(box("board", {0.f, 0.29f, 0.f}, {0.5f, 0.01f, 0.2f}));

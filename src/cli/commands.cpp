@@ -76,6 +76,10 @@ void addPlacementOptions(CLI::App& sub, RetrieveOptions& opt, const std::string&
                help("After the settle, leave a model at its planner's size that still collides as it is, instead "
                     "of shrinking it in x/z as far as that is worth it and then moving it to the nearest place of "
                     "fewer collisions within E layout voxels (ablation)"));
+  sub.add_flag("--no-separate", [&opt](std::int64_t) { opt.separate = false; },
+               help("After the last resort, leave a model that collides more deeply than E layout voxels as it "
+                    "is, instead of moving it to the nearest free place within the depth of its collision "
+                    "(ablation)"));
 }
 
 const std::vector<Command>& commandTable() {

@@ -233,6 +233,7 @@ void ScenePlacement::settle() {
 void ScenePlacement::lastResort() {
   lastResortShrink();
   lastResortMove();
+  if (opt_.separate) separate();
 }
 
 // A model kept at its planner's size (the fit keeps it wherever the anchor's place is
@@ -295,23 +296,55 @@ void ScenePlacement::lastResortMove() {
     at[k].max_move = stuck(n) ? anchor_reach_ : 0.f;
     at[k].preferred = glm::vec2(anchors_[n].position.x - now[n].position.x, anchors_[n].position.z - now[n].position.z);
   }
-  const std::vector<SettleMove> moves =
-      settleObjects(at, bounds_, structureMeshes(), lastResortMoveOptions(sopt_, anchor_reach_, at.size()));
+  applyMoves(settleObjects(at, bounds_, structureMeshes(), lastResortMoveOptions(sopt_, anchor_reach_, at.size())),
+             of);
+}
+
+// A model that still collides after the last resort, deeper than its move could reach
+// (a planner's error of several E: a loveseat pulled into its coffee table, a bottle
+// inside a jar), moves to the free place nearest its anchor within the depth of its
+// collision (collisionDepths), one model at a time, the one whose free place is nearest
+// first (separationOptions): the box solver's push along the least penetration, at the
+// solids, and only where it ends the collision. A collision within E is not deep: what
+// the bounded passes could not free there stays (flush furniture sharing a voxel).
+void ScenePlacement::separate() {
+  bool any_stuck = false;
+  const std::vector<Box> now = settledBoxes(any_stuck);
+  if (!any_stuck) return;
+  std::vector<std::size_t> of;
+  std::vector<SettleObject> at = settleObjectsOf(now, of);
+  const std::vector<CollisionDepth> depth = collisionDepths(at, bounds_, sopt_.pitch, sopt_.floor_margin);
+  float reach = 0.f;
+  for (std::size_t k = 0; k < at.size(); ++k) {
+    const std::size_t n = of[k];
+    at[k].max_move = stuck(n) && depth[k].deepest > anchor_reach_ ? depth[k].clear + sopt_.pitch : 0.f;
+    at[k].preferred = glm::vec2(anchors_[n].position.x - now[n].position.x, anchors_[n].position.z - now[n].position.z);
+    reach = std::max(reach, at[k].max_move);
+  }
+  if (reach == 0.f) return;
+  applyMoves(settleObjects(at, bounds_, structureMeshes(), separationOptions(sopt_, reach, at.size())), of);
+}
+
+void ScenePlacement::applyMoves(const std::vector<SettleMove>& moves, const std::vector<std::size_t>& of) {
   for (std::size_t k = 0; k < moves.size(); ++k) {
     const std::size_t n = of[k];
-    if (!fits_[n] || !settled_[n] || moves[k].translation == glm::vec3(0.f)) continue;
+    if (!fits_[n] || !settled_[n]) continue;
+    settled_[n]->cost_after = moves[k].cost_after;  // what collides now, moved or not
+    if (moves[k].translation == glm::vec3(0.f)) continue;
     Box moved = fits_[n]->box;
     moved.position += moves[k].translation;
-    // An item moved off the edge of its board is not placed there.
+    // An item moved off the edge of its board is not placed there (and collides as it did).
     if (shelf_) {
       const Box there = settled_[n]->applied(moved);
       Box supported = there;
       standOnSupport(supported, supports());
-      if (std::abs(supported.position.y - there.position.y) > sopt_.pitch) continue;
+      if (std::abs(supported.position.y - there.position.y) > sopt_.pitch) {
+        settled_[n]->cost_after = moves[k].cost_before;
+        continue;
+      }
     }
     fits_[n]->box = moved;
     fits_[n]->move += moves[k].translation;
-    settled_[n]->cost_after = moves[k].cost_after;
     refitted(n);
   }
 }

@@ -6,7 +6,9 @@
 //                takes the nearest free place within E layout voxels;
 //   settle()     the bounded settle (settle.h);
 //   lastResort() what still collides after the settle: shrunk in x/z where it stands,
-//                then moved to the nearest place of fewer collisions within E voxels.
+//                then moved to the nearest place of fewer collisions within E voxels,
+//                and what collides deeper than that to the nearest free place within
+//                the depth of its collision (separate()).
 // Each pass updates placed[n].matrix; fits() and settled() are what objects.json records
 // (docs/formats.md §5: `fit`, `settle`). Private to retrieve/result_retrieval.cpp.
 #pragma once
@@ -67,6 +69,10 @@ class ScenePlacement {
                    const std::vector<glm::vec2>& to_anchor);
   void lastResortShrink();
   void lastResortMove();
+  void separate();
+  // The moves of a last resort's settle (of[k]: the object of moves[k]) applied to the
+  // fits as their `move`; on a shelf not where an item would leave its board.
+  void applyMoves(const std::vector<SettleMove>& moves, const std::vector<std::size_t>& of);
 
   const AssetIndex& index_;
   const RetrieveOptions& opt_;

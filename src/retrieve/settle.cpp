@@ -1,7 +1,9 @@
 #include "voxscene/retrieve/settle.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "voxscene/geometry/aabb.h"
@@ -102,9 +104,102 @@ SettleOptions lastResortMoveOptions(const SettleOptions& settle, float reach, st
   return o;
 }
 
+SettleOptions separationOptions(const SettleOptions& settle, float reach, std::size_t objects) {
+  SettleOptions o = lastResortMoveOptions(settle, reach, objects);
+  o.free_only = true;
+  return o;
+}
+
 float remainingShrink(const glm::vec3& scale, float max_shrink) {
   const float smallest = std::min({scale.x, scale.y, scale.z});
   return smallest > 0 ? std::max(0.f, 1.f - (1.f - max_shrink) / smallest) : 0.f;
+}
+
+std::vector<CollisionDepth> collisionDepths(const std::vector<SettleObject>& objects, const Polygon2& floor,
+                                            float pitch, float floor_margin) {
+  const Lattice lattice{pitch, glm::vec3(0.f)};
+  VoxelizeOptions vopt;  // the evaluation's solids, as settleObjects
+  vopt.parity = false;
+  const std::size_t n = objects.size();
+  std::vector<OccupancyGrid> solids(n);
+  std::vector<std::vector<glm::ivec3>> points(n);
+  glm::ivec3 lo(std::numeric_limits<int>::max()), hi(std::numeric_limits<int>::min());  // (x, z) of all solids
+  int widest = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    solids[i] = voxelizeMesh(objects[i].mesh, lattice, vopt);
+    const OccupancyGrid& g = solids[i];
+    for (int z = 0; z < g.dims.z; ++z)
+      for (int y = 0; y < g.dims.y; ++y)
+        for (int x = 0; x < g.dims.x; ++x)
+          if (g.data[g.offset(x, y, z)]) points[i].push_back(g.lo + glm::ivec3(x, y, z));
+    if (points[i].empty()) continue;
+    lo = glm::min(lo, g.lo);
+    hi = glm::max(hi, g.lo + g.dims);
+    widest = std::max({widest, g.dims.x, g.dims.z});
+  }
+  std::vector<CollisionDepth> depth(n);
+  if (lo.x > hi.x) return depth;
+  // Columns outside the floor dilated by the margin, over every solid's reach (two
+  // solids' extents: past those no pair shares a voxel); beyond it all is outside.
+  const int pad = 2 * widest + 2;
+  const glm::ivec2 mlo(lo.x - pad, lo.z - pad), mdims(hi.x - lo.x + 2 * pad, hi.z - lo.z + 2 * pad);
+  std::vector<std::uint8_t> outside_mask;
+  if (!floor.empty()) {
+    outside_mask.resize(static_cast<std::size_t>(mdims.x) * mdims.y);
+    for (int k = 0; k < mdims.y; ++k)
+      for (int i = 0; i < mdims.x; ++i) {
+        const glm::vec2 q((mlo.x + i + 0.5f) * pitch, (mlo.y + k + 0.5f) * pitch);
+        outside_mask[static_cast<std::size_t>(k) * mdims.x + i] =
+            !(pointInPolygon(floor, q) || distanceToPolygonBoundary(floor, q) <= floor_margin);
+      }
+  }
+  auto outside = [&](const glm::ivec3& c) {
+    if (outside_mask.empty()) return false;
+    const int i = c.x - mlo.x, k = c.z - mlo.y;
+    return i < 0 || k < 0 || i >= mdims.x || k >= mdims.y || outside_mask[static_cast<std::size_t>(k) * mdims.x + i];
+  };
+  const std::array<glm::ivec3, 4> dirs = {glm::ivec3(1, 0, 0), glm::ivec3(-1, 0, 0), glm::ivec3(0, 0, 1),
+                                          glm::ivec3(0, 0, -1)};
+  // The fewest steps along one of `dirs` after which `hit` holds for none of `pts`,
+  // trying at most `most` steps; `most` where none frees it within them.
+  auto steps = [&](const std::vector<glm::ivec3>& pts, int most, const auto& hit) {
+    int best = most;
+    for (const glm::ivec3& d : dirs)
+      for (int k = 1; k < best; ++k)
+        if (std::none_of(pts.begin(), pts.end(), [&](const glm::ivec3& p) { return hit(p + k * d); })) {
+          best = k;
+          break;
+        }
+    return best;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (points[i].empty()) continue;
+    std::vector<std::size_t> partners;
+    int deepest = 0, most = 0;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i || points[j].empty()) continue;
+      auto in_j = [&](const glm::ivec3& c) { return solids[j].get(c) != 0; };
+      if (std::none_of(points[i].begin(), points[i].end(), in_j)) continue;
+      partners.push_back(j);
+      // Past the two solids' extents along the axis, none is left shared.
+      const glm::ivec3 span = solids[i].dims + solids[j].dims;
+      most = std::max(most, std::max(span.x, span.z) + 1);
+      deepest = std::max(deepest, steps(points[i], most, in_j));
+    }
+    const bool out = std::any_of(points[i].begin(), points[i].end(), outside);
+    if (out) {
+      most = std::max(most, pad);
+      deepest = std::max(deepest, steps(points[i], pad, outside));
+    }
+    if (partners.empty() && !out) continue;
+    depth[i].deepest = static_cast<float>(deepest) * pitch;
+    const int clear = steps(points[i], most, [&](const glm::ivec3& c) {
+      return outside(c) || std::any_of(partners.begin(), partners.end(),
+                                       [&](std::size_t j) { return solids[j].get(c) != 0; });
+    });
+    depth[i].clear = static_cast<float>(clear) * pitch;
+  }
+  return depth;
 }
 
 std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, const Polygon2& floor,
@@ -299,6 +394,34 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
     out[i].voxels = points[i].size();
   }
 
+  // With free_only, a place is free where the object's solid meets no other object's
+  // and nothing outside the floor, and the structure no more than where it stands (a
+  // shelf item's solid meets the board it stands on wherever it stands on it).
+  auto structureCost = [&](std::size_t i, const Move& m) {
+    std::size_t c = 0;
+    for (const auto& p : risky[i]) {
+      const glm::ivec3 q = mappers[i](p.v, m);
+      c += p.inner && count.contains(q) && fixed.at(q);
+    }
+    return c;
+  };
+  auto freeAt = [&](std::size_t i, const Move& m, std::size_t tolerated) {
+    std::size_t structure = 0;
+    for (const auto& p : risky[i]) {
+      const glm::ivec3 c = mappers[i](p.v, m);
+      if (!count.contains(c)) {
+        if (!floor.empty()) return false;
+        continue;
+      }
+      if ((p.core && count.at(c) > 0) ||
+          (!outside.empty() && outside[static_cast<std::size_t>(c.z - lo.z) * nx + (c.x - lo.x)]))
+        return false;
+      structure += p.inner && fixed.at(c);
+      if (structure > tolerated) return false;
+    }
+    return true;
+  };
+
   // With jumps, a round moves one object: of those that collide, the one whose nearest
   // place of fewer collisions is nearest (one that frees it first; of equal ones the
   // smaller object's) goes there: a chair under a table's top goes out from under it,
@@ -313,8 +436,20 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
       const std::size_t was = costOf(i, risky[i], current[i], static_cast<std::size_t>(-1));
       std::size_t best_cost = was;
       Move best = current[i];
+      const std::size_t tolerated = opt.free_only ? structureCost(i, current[i]) : 0;
+      if (opt.free_only && freeAt(i, current[i], tolerated)) {  // freed where it is (another moved)
+        place(i, +1);
+        continue;
+      }
       for (const Move& m : moves[i]) {  // smallest first
         if (best_cost == 0) break;
+        if (opt.free_only) {
+          if (freeAt(i, m, tolerated)) {
+            best_cost = 0;
+            best = m;
+          }
+          continue;
+        }
         const std::size_t c = costOf(i, risky[i], m, best_cost);
         if (c < best_cost) {
           best_cost = c;

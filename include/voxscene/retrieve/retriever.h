@@ -105,6 +105,10 @@ struct RetrieveOptions {
   // collisions nearest its anchor within E layout voxels (lastResortMoveOptions;
   // fit.move).
   bool last_resort = true;
+  // ... and what still collides more deeply than that move's reach moves to the free
+  // place nearest its anchor within the depth of its collision (collisionDepths,
+  // separationOptions; fit.move too).
+  bool separate = true;
 };
 
 // Thread-safety: no state changes after construction; const methods may be called from

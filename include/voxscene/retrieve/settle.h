@@ -63,6 +63,12 @@ struct SettleOptions {
   // place of least cost), not one lattice step a round: what collides on a plateau (a
   // chair's back under a table's top) is freed only by a move the whole way out.
   bool jumps = false;
+  // With jumps and free_only, an object moves only to a place where it is free: its
+  // solid meets no other object's and nothing outside the floor, and the structure no
+  // more than where it stands (a shelf item meets the board it stands on wherever it
+  // stands on it). A move beyond the bounded passes' reach is worth it only where it
+  // ends the collision.
+  bool free_only = false;
 };
 
 struct SettleObject {
@@ -114,9 +120,31 @@ SettleOptions lastResortOptions(const SettleOptions& settle, float max_shrink);
 // would rather be (its `preferred`: the anchor); one model a round (jumps), up to
 // two rounds an object of `objects`.
 SettleOptions lastResortMoveOptions(const SettleOptions& settle, float reach, std::size_t objects);
+// The options of retrieve's separation (scene_placement.h): a model still colliding
+// after the last resort, more deeply than its move's reach could mend, moves in x/z to
+// the free place nearest where it would rather be, within `reach` (the caller's
+// SettleObject::max_move: the depth of its collision), one model a round (jumps,
+// free_only).
+SettleOptions separationOptions(const SettleOptions& settle, float reach, std::size_t objects);
 // The shrink bound left after a shrink to `scale` (per canonical axis), out of
 // `max_shrink`: what keeps the smallest axis within 1 − max_shrink of its extent.
 float remainingShrink(const glm::vec3& scale, float max_shrink);
+
+// How deep each object's solid (the evaluation's, at `pitch`) is in collision, metres
+// (0, 0 where it collides with nothing). What it collides with: each other object it
+// shares voxels with, and outside `floor` dilated by `floor_margin` (empty: no floor);
+// the structure is left out (x/z moves do not part an item from its board).
+struct CollisionDepth {
+  // Of what it collides with, the deepest: per partner, the shortest translation along
+  // a lattice axis (±x or ±z) that frees the solid from it.
+  float deepest = 0.f;
+  // The shortest translation along a lattice axis that frees it from all of them at
+  // once (a corner table deep in a sofa and in the coffee table beside it), at most the
+  // two widest solids' extents (or, outside the floor, twice its widest solid's).
+  float clear = 0.f;
+};
+std::vector<CollisionDepth> collisionDepths(const std::vector<SettleObject>& objects, const Polygon2& floor,
+                                            float pitch, float floor_margin);
 
 // `floor`: room frame (x, z), empty for none (shelves); `structure`: fixed meshes in the
 // room frame (a shelf's body), may be empty.
