@@ -280,22 +280,29 @@ void ScenePlacement::lastResortShrink() {
   }
 }
 
+std::vector<SettleObject> ScenePlacement::settledTowardsAnchors(std::vector<std::size_t>& of) {
+  bool any_stuck = false;
+  const std::vector<Box> now = settledBoxes(any_stuck);
+  of.clear();
+  if (!any_stuck) return {};
+  std::vector<SettleObject> at = settleObjectsOf(now, of);
+  for (std::size_t k = 0; k < at.size(); ++k) {
+    const Box& anchor = anchors_[of[k]];
+    at[k].preferred = glm::vec2(anchor.position.x - now[of[k]].position.x, anchor.position.z - now[of[k]].position.z);
+  }
+  return at;
+}
+
 // A model that still collides after the shrinks takes the place of fewer collisions
 // nearest its anchor within anchor_reach of where it stands, one model at a time, the
 // one whose place is nearest first (lastResortMoveOptions): a chair whose back is under
 // a table's top goes out from under it, where no step a round frees anything until the
 // last.
 void ScenePlacement::lastResortMove() {
-  bool any_stuck = false;
-  const std::vector<Box> now = settledBoxes(any_stuck);
-  if (!any_stuck) return;
   std::vector<std::size_t> of;
-  std::vector<SettleObject> at = settleObjectsOf(now, of);
-  for (std::size_t k = 0; k < at.size(); ++k) {
-    const std::size_t n = of[k];
-    at[k].max_move = stuck(n) ? anchor_reach_ : 0.f;
-    at[k].preferred = glm::vec2(anchors_[n].position.x - now[n].position.x, anchors_[n].position.z - now[n].position.z);
-  }
+  std::vector<SettleObject> at = settledTowardsAnchors(of);
+  for (std::size_t k = 0; k < at.size(); ++k) at[k].max_move = stuck(of[k]) ? anchor_reach_ : 0.f;
+  if (at.empty()) return;
   applyMoves(settleObjects(at, bounds_, structureMeshes(), lastResortMoveOptions(sopt_, anchor_reach_, at.size())),
              of);
 }
@@ -308,17 +315,13 @@ void ScenePlacement::lastResortMove() {
 // solids, and only where it ends the collision. A collision within E is not deep: what
 // the bounded passes could not free there stays (flush furniture sharing a voxel).
 void ScenePlacement::separate() {
-  bool any_stuck = false;
-  const std::vector<Box> now = settledBoxes(any_stuck);
-  if (!any_stuck) return;
   std::vector<std::size_t> of;
-  std::vector<SettleObject> at = settleObjectsOf(now, of);
+  std::vector<SettleObject> at = settledTowardsAnchors(of);
+  if (at.empty()) return;
   const std::vector<CollisionDepth> depth = collisionDepths(at, bounds_, sopt_.pitch, sopt_.floor_margin);
   float reach = 0.f;
   for (std::size_t k = 0; k < at.size(); ++k) {
-    const std::size_t n = of[k];
-    at[k].max_move = stuck(n) && depth[k].deepest > anchor_reach_ ? depth[k].clear + sopt_.pitch : 0.f;
-    at[k].preferred = glm::vec2(anchors_[n].position.x - now[n].position.x, anchors_[n].position.z - now[n].position.z);
+    at[k].max_move = stuck(of[k]) && depth[k].deepest > anchor_reach_ ? depth[k].clear + sopt_.pitch : 0.f;
     reach = std::max(reach, at[k].max_move);
   }
   if (reach == 0.f) return;

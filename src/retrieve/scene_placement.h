@@ -68,6 +68,10 @@ class ScenePlacement {
   void anchorShift(const std::vector<Box>& anchor_boxes, const std::vector<bool>& at_anchor,
                    const std::vector<glm::vec2>& to_anchor);
   void lastResortShrink();
+  // The models as they stand after the settle, each preferring its anchor (of[k]: the
+  // object of the k-th), for the last resort's move and the separation; none where no
+  // model is stuck().
+  std::vector<SettleObject> settledTowardsAnchors(std::vector<std::size_t>& of);
   void lastResortMove();
   void separate();
   // The moves of a last resort's settle (of[k]: the object of moves[k]) applied to the
