@@ -122,10 +122,15 @@ std::vector<Box> ScenePlacement::settledBoxes(bool& any_stuck) const {
 
 bool ScenePlacement::stuck(std::size_t n) const { return fits_[n] && settled_[n] && settled_[n]->cost_after > 0; }
 
+double ScenePlacement::fittedIou(std::size_t n) {
+  const IndexedAsset& asset = index_.assets()[placed_[n].asset];
+  return voxelIou(fineSolidOf(placed_[n].asset), asset.centre, asset.half_size, grid_, ids_[n], queries_[n].box,
+                  fits_[n]->box, vox_.surface_band, scene_.floor);
+}
+
 void ScenePlacement::refitted(std::size_t n) {
   const IndexedAsset& asset = index_.assets()[placed_[n].asset];
-  fits_[n]->iou = voxelIou(fineSolidOf(placed_[n].asset), asset.centre, asset.half_size, grid_, ids_[n],
-                           queries_[n].box, fits_[n]->box, vox_.surface_band, scene_.floor);
+  fits_[n]->iou = fittedIou(n);
   placed_[n].matrix = settled_[n]->matrix(fits_[n]->box) * placementMatrix(asset, fits_[n]->box);
 }
 
@@ -206,13 +211,11 @@ void ScenePlacement::anchorShift(const std::vector<Box>& anchor_boxes, const std
     if (!at_anchor[n]) continue;
     fits_[n]->box = moves[k].applied(anchor_boxes[n]);  // moved, shrunk in x/z, squared with a wall
     shrink_left_[n] = remainingShrink(moves[k].scale, sopt_.max_shrink);
-    const IndexedAsset& asset = index_.assets()[placed_[n].asset];
-    fits_[n]->iou = voxelIou(fineSolidOf(placed_[n].asset), asset.centre, asset.half_size, grid_, ids_[n],
-                             queries_[n].box, fits_[n]->box, vox_.surface_band, scene_.floor);
+    fits_[n]->iou = fittedIou(n);
     const glm::vec2 off = glm::vec2(moves[k].translation.x, moves[k].translation.z) - to_anchor[n];
     if (fits_[n]->placement != FitPlacement::kAnchorSizeAtVoxels || glm::length(off) < 1e-4f)
       fits_[n]->placement = glm::length(off) > 1e-4f ? FitPlacement::kAnchorShifted : FitPlacement::kAnchor;
-    placed_[n].matrix = placementMatrix(asset, fits_[n]->box);
+    placed_[n].matrix = placementMatrix(index_.assets()[placed_[n].asset], fits_[n]->box);
   }
 }
 

@@ -63,6 +63,8 @@ class ScenePlacement {
   bool stuck(std::size_t n) const;
   // Every model's box after the settle; `any_stuck`: whether one is stuck().
   std::vector<Box> settledBoxes(bool& any_stuck) const;
+  // Fitted model n's IoU with its object's voxels at its fitted box.
+  double fittedIou(std::size_t n);
   // Fitted model n's IoU and matrix anew after its box changed.
   void refitted(std::size_t n);
   void anchorShift(const std::vector<Box>& anchor_boxes, const std::vector<bool>& at_anchor,

@@ -38,6 +38,22 @@ Box SettleMove::applied(const Box& box) const {
 
 namespace {
 
+// 1 for each (x, z) lattice column from `lo` (dims.x × dims.y of them, x fastest) whose
+// centre lies outside `floor` dilated by `margin`; empty for no floor.
+std::vector<std::uint8_t> outsideColumns(const Polygon2& floor, const glm::ivec2& lo, const glm::ivec2& dims,
+                                         float pitch, float margin) {
+  std::vector<std::uint8_t> out;
+  if (floor.empty()) return out;
+  out.resize(static_cast<std::size_t>(dims.x) * dims.y);
+  for (int k = 0; k < dims.y; ++k)
+    for (int i = 0; i < dims.x; ++i) {
+      const glm::vec2 q((lo.x + i + 0.5f) * pitch, (lo.y + k + 0.5f) * pitch);
+      out[static_cast<std::size_t>(k) * dims.x + i] =
+          !(pointInPolygon(floor, q) || distanceToPolygonBoundary(floor, q) <= margin);
+    }
+  return out;
+}
+
 struct SolidVoxel {
   glm::ivec3 v;
   bool core = true;   // meets other objects (with contact_ok: only where all six neighbours are solid)
@@ -143,16 +159,7 @@ std::vector<CollisionDepth> collisionDepths(const std::vector<SettleObject>& obj
   // solids' extents: past those no pair shares a voxel); beyond it all is outside.
   const int pad = 2 * widest + 2;
   const glm::ivec2 mlo(lo.x - pad, lo.z - pad), mdims(hi.x - lo.x + 2 * pad, hi.z - lo.z + 2 * pad);
-  std::vector<std::uint8_t> outside_mask;
-  if (!floor.empty()) {
-    outside_mask.resize(static_cast<std::size_t>(mdims.x) * mdims.y);
-    for (int k = 0; k < mdims.y; ++k)
-      for (int i = 0; i < mdims.x; ++i) {
-        const glm::vec2 q((mlo.x + i + 0.5f) * pitch, (mlo.y + k + 0.5f) * pitch);
-        outside_mask[static_cast<std::size_t>(k) * mdims.x + i] =
-            !(pointInPolygon(floor, q) || distanceToPolygonBoundary(floor, q) <= floor_margin);
-      }
-  }
+  const std::vector<std::uint8_t> outside_mask = outsideColumns(floor, mlo, mdims, pitch, floor_margin);
   auto outside = [&](const glm::ivec3& c) {
     if (outside_mask.empty()) return false;
     const int i = c.x - mlo.x, k = c.z - mlo.y;
@@ -243,17 +250,9 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
     forEachShared(fixed, g, [&](const glm::ivec3& p) { fixed.at(p) |= g.at(p); });
   }
   // Columns outside the floor dilated by the margin (x, z over the grid).
-  std::vector<std::uint8_t> outside;
   const int nx = hi.x - lo.x, nz = hi.z - lo.z;
-  if (!floor.empty()) {
-    outside.assign(static_cast<std::size_t>(nx) * nz, 0);
-    for (int k = 0; k < nz; ++k)
-      for (int i = 0; i < nx; ++i) {
-        const glm::vec2 q((lo.x + i + 0.5f) * pitch, (lo.z + k + 0.5f) * pitch);
-        outside[static_cast<std::size_t>(k) * nx + i] =
-            !(pointInPolygon(floor, q) || distanceToPolygonBoundary(floor, q) <= opt.floor_margin);
-      }
-  }
+  const std::vector<std::uint8_t> outside =
+      outsideColumns(floor, glm::ivec2(lo.x, lo.z), glm::ivec2(nx, nz), pitch, opt.floor_margin);
   // Cost of one voxel landing at `c` (the object itself is not in `count`).
   auto voxelCost = [&](const glm::ivec3& c, const SolidVoxel& p) -> std::size_t {
     if (!count.contains(c)) return floor.empty() ? 0 : 1;
