@@ -656,3 +656,34 @@ TEST_CASE("settle: with structure_contact_ok an item's surface on its board is n
   CHECK(two[0].translation.x < 0.f);  // apart: the first to -x, the second to +x
   CHECK(two[1].translation.x > 0.f);
 }
+
+TEST_CASE("settle: with stay_supported an item is not moved off its board; the other gives way", "[settle]") {
+  // A board 1 cm thick, top at y = 0.30, ending at x = 0.5; a cup whose centre is 5 mm
+  // from that edge, and a wider box beside it, 5 mm into it along x.
+  const Mesh board = boxMesh(box("board", {0.f, 0.295f, 0.f}, {0.5f, 0.005f, 0.15f}));
+  const Box cup = box("cup", {0.495f, 0.34f, 0.f}, {0.04f, 0.04f, 0.04f});
+  const Box wide = box("box", {0.37f, 0.34f, 0.f}, {0.09f, 0.04f, 0.04f});
+  const std::vector<SettleObject> items = {{boxMesh(cup), cup}, {boxMesh(wide), wide}};
+  SettleOptions base;
+  base.pitch = 0.01f;
+  base.structure_contact_ok = true;
+  // The last resort's move: one model a round, and of equal moves the smaller's. The cup's
+  // way out is along +x, off the board; the box's along -x.
+  const auto free_to_fall = settleObjects(items, kFloor, {board}, lastResortMoveOptions(base, 0.05f, 2));
+  REQUIRE(free_to_fall[0].cost_before > free_to_fall[0].cost_after);
+  CHECK(free_to_fall[0].translation.x > 0.f);  // the cup leaves the board
+  CHECK(free_to_fall[1].translation == glm::vec3(0.f));
+  base.stay_supported = true;
+  const auto kept = settleObjects(items, kFloor, {board}, lastResortMoveOptions(base, 0.05f, 2));
+  CHECK(kept[0].translation == glm::vec3(0.f));  // the cup stays on the board
+  CHECK(kept[1].translation.x < 0.f);            // and the box gives way
+  CHECK(kept[0].cost_after + kept[1].cost_after < kept[0].cost_before + kept[1].cost_before);
+  // An object that stands on nothing is not held: the same pair lifted off the board.
+  std::vector<SettleObject> lifted = items;
+  for (SettleObject& o : lifted) {
+    o.box.position.y += 0.2f;
+    o.mesh = boxMesh(o.box);
+  }
+  const auto unheld = settleObjects(lifted, kFloor, {board}, lastResortMoveOptions(base, 0.05f, 2));
+  CHECK(unheld[0].translation.x > 0.f);
+}

@@ -51,6 +51,7 @@ ScenePlacement::ScenePlacement(const AssetIndex& index, const ProjectConfig& cfg
   sopt_.max_shrink = opt.settle_max_shrink;
   sopt_.contact_ok = opt.settle_contact_ok;
   sopt_.structure_contact_ok = shelf_;  // items stand on boards
+  sopt_.stay_supported = shelf_;        // and stay on them
   sopt_.max_turn_deg = opt.settle_max_turn_deg;
   bounds_ = placementBounds(scene, shelf_);
   // An anchor is shifted at most by what the model was trained to correct (E voxels).
@@ -337,19 +338,7 @@ void ScenePlacement::applyMoves(const std::vector<SettleMove>& moves, const std:
     if (!fits_[n] || !settled_[n]) continue;
     settled_[n]->cost_after = moves[k].cost_after;  // what collides now, moved or not
     if (moves[k].translation == glm::vec3(0.f)) continue;
-    Box moved = fits_[n]->box;
-    moved.position += moves[k].translation;
-    // An item moved off the edge of its board is not placed there (and collides as it did).
-    if (shelf_) {
-      const Box there = settled_[n]->applied(moved);
-      Box supported = there;
-      standOnSupport(supported, supports());
-      if (std::abs(supported.position.y - there.position.y) > sopt_.pitch) {
-        settled_[n]->cost_after = moves[k].cost_before;
-        continue;
-      }
-    }
-    fits_[n]->box = moved;
+    fits_[n]->box.position += moves[k].translation;
     fits_[n]->move += moves[k].translation;
     refitted(n);
   }

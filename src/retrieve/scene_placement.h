@@ -77,7 +77,7 @@ class ScenePlacement {
   void lastResortMove();
   void separate();
   // The moves of a last resort's settle (of[k]: the object of moves[k]) applied to the
-  // fits as their `move`; on a shelf not where an item would leave its board.
+  // fits as their `move`.
   void applyMoves(const std::vector<SettleMove>& moves, const std::vector<std::size_t>& of);
 
   const AssetIndex& index_;

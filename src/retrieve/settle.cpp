@@ -4,7 +4,9 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
+#include <optional>
 
 #include "voxscene/geometry/aabb.h"
 #include "voxscene/geometry/squaring.h"
@@ -269,6 +271,30 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
     mappers[i].rt = glm::transpose(mappers[i].r);
     mappers[i].pivot = b.position + mappers[i].r * glm::vec3(0.f, -b.size.y, 0.f);
   }
+  // With stay_supported, the translations (lattice steps) after which each object that
+  // stands on the structure still stands on it at its height; worked out as asked.
+  std::vector<const Mesh*> supports;
+  if (opt.stay_supported)
+    for (const Mesh& m : structure) supports.push_back(&m);
+  std::vector<std::optional<float>> stands_at(n);  // its bottom, where it stands on the structure
+  std::vector<std::map<std::pair<int, int>, bool>> supported_steps(n);
+  for (std::size_t i = 0; i < n && !supports.empty(); ++i) {
+    const Box& b = objects[i].box;
+    const auto h = supportHeight(supports, {b.position.x, b.position.z}, b.position.y);
+    if (h && std::abs(*h - (b.position.y - b.size.y)) <= pitch) stands_at[i] = b.position.y - b.size.y;
+  }
+  auto supportedAfter = [&](std::size_t i, const Move& m) {
+    if (!stands_at[i]) return true;
+    const auto key = std::make_pair(m.step.x, m.step.y);
+    auto it = supported_steps[i].find(key);
+    if (it == supported_steps[i].end()) {
+      const Box& b = objects[i].box;
+      const auto h = supportHeight(supports, {b.position.x + m.step.x * pitch, b.position.z + m.step.y * pitch},
+                                   b.position.y);
+      it = supported_steps[i].emplace(key, h && std::abs(*h - *stands_at[i]) <= pitch).first;
+    }
+    return it->second;
+  };
   auto place = [&](std::size_t i, int delta) {
     for (const auto& p : points[i]) {
       if (!p.core) continue;
@@ -443,14 +469,14 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
       for (const Move& m : moves[i]) {  // smallest first
         if (best_cost == 0) break;
         if (opt.free_only) {
-          if (freeAt(i, m, tolerated)) {
+          if (freeAt(i, m, tolerated) && supportedAfter(i, m)) {
             best_cost = 0;
             best = m;
           }
           continue;
         }
         const std::size_t c = costOf(i, risky[i], m, best_cost);
-        if (c < best_cost) {
+        if (c < best_cost && supportedAfter(i, m)) {
           best_cost = c;
           best = m;
         }
@@ -517,7 +543,7 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
           // One lattice step a round: two objects that meet both give way, half each.
           if (std::abs(m.step.x - current[i].step.x) > 1 || std::abs(m.step.y - current[i].step.y) > 1) continue;
           const std::size_t c = costOf(i, risky[i], m, best_cost + 1);
-          if (c < best_cost || (c == best_cost && m.size < best.size)) {
+          if ((c < best_cost || (c == best_cost && m.size < best.size)) && supportedAfter(i, m)) {
             best_cost = c;
             best = m;
             if (c == 0) break;  // moves come smallest first

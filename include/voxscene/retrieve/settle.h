@@ -49,6 +49,10 @@ struct SettleOptions {
   // solid does: an item's bottom layer sharing voxels with the board it stands on is
   // where it rests, not a collision that x/z moves could (or should) remove.
   bool structure_contact_ok = false;
+  // With stay_supported, an object that stands on the structure (its bottom within a
+  // pitch of the structure's highest point under its centre: a shelf item on its board)
+  // takes no translation after which it would not: an item is not moved off its board.
+  bool stay_supported = false;
   // The shrinks tried per axis: `shrink_levels` below 1, evenly spaced down to
   // 1 − max_shrink (2: 1 − max_shrink/2 and 1 − max_shrink).
   int shrink_levels = 2;
