@@ -58,8 +58,9 @@ std::vector<std::uint8_t> outsideColumns(const Polygon2& floor, const glm::ivec2
 
 struct SolidVoxel {
   glm::ivec3 v;
-  bool core = true;   // meets other objects (with contact_ok: only where all six neighbours are solid)
-  bool inner = true;  // meets the structure (with structure_contact_ok: likewise)
+  glm::vec3 local{0.f};  // its centre in the box's frame about the pivot (Mapper::local)
+  bool core = true;      // meets other objects (with contact_ok: only where all six neighbours are solid)
+  bool inner = true;     // meets the structure (with structure_contact_ok: likewise)
 };
 
 struct Move {
@@ -77,11 +78,14 @@ struct Mapper {
   float pitch;
   glm::mat3 r, rt;
   glm::vec3 pivot;  // room frame
-  glm::ivec3 operator()(const glm::ivec3& p, const Move& m) const {
-    if (m.still()) return p + glm::ivec3(m.step.x, 0, m.step.y);
-    const glm::vec3 w = (glm::vec3(p) + 0.5f) * pitch;
-    const glm::vec3 l = rt * (w - pivot);
-    const glm::vec3 q = pivot + m.turn * (r * (l * m.scale)) + glm::vec3(m.step.x * pitch, 0.f, m.step.y * pitch);
+  // The centre of voxel `v` in the box's frame about the pivot: worked out once a voxel,
+  // as every shrink and turn of the search maps it again.
+  glm::vec3 local(const glm::ivec3& v) const { return rt * ((glm::vec3(v) + 0.5f) * pitch - pivot); }
+  glm::ivec3 operator()(const SolidVoxel& p, const Move& m) const {
+    if (m.still()) return p.v + glm::ivec3(m.step.x, 0, m.step.y);
+    glm::vec3 a = r * (p.local * m.scale);
+    if (m.yaw != 0.f) a = m.turn * a;  // yawMatrix(0) is the identity: the same, exactly
+    const glm::vec3 q = pivot + a + glm::vec3(m.step.x * pitch, 0.f, m.step.y * pitch);
     return glm::ivec3(glm::floor(q / pitch));
   }
 };
@@ -234,7 +238,7 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
         for (int x = 0; x < g.dims.x; ++x) {
           const std::size_t k = g.offset(x, y, z);
           if (g.data[k])
-            points[i].push_back({g.lo + glm::ivec3(x, y, z), !opt.contact_ok || core.data[k] != 0,
+            points[i].push_back({g.lo + glm::ivec3(x, y, z), glm::vec3(0.f), !opt.contact_ok || core.data[k] != 0,
                                  !opt.structure_contact_ok || core.data[k] != 0});
         }
     if (!g.data.empty()) {
@@ -270,6 +274,8 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
     mappers[i].r = yawMatrix(b.angle);
     mappers[i].rt = glm::transpose(mappers[i].r);
     mappers[i].pivot = b.position + mappers[i].r * glm::vec3(0.f, -b.size.y, 0.f);
+    if (opt.max_shrink > 0 || opt.max_turn_deg > 0)  // else every move is a translation
+      for (SolidVoxel& p : points[i]) p.local = mappers[i].local(p.v);
   }
   // With stay_supported, the translations (lattice steps) after which each object that
   // stands on the structure still stands on it at its height; worked out as asked.
@@ -298,7 +304,7 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
   auto place = [&](std::size_t i, int delta) {
     for (const auto& p : points[i]) {
       if (!p.core) continue;
-      const glm::ivec3 c = mappers[i](p.v, current[i]);
+      const glm::ivec3 c = mappers[i](p, current[i]);
       if (count.contains(c)) count.at(c) = static_cast<std::uint16_t>(count.at(c) + delta);
     }
   };
@@ -306,7 +312,7 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
   auto costOf = [&](std::size_t i, const std::vector<SolidVoxel>& pts, const Move& m, std::size_t stop_at) {
     std::size_t cost = 0;
     for (const auto& p : pts) {
-      cost += voxelCost(mappers[i](p.v, m), p);
+      cost += voxelCost(mappers[i](p, m), p);
       if (cost >= stop_at) break;
     }
     return cost;
@@ -425,7 +431,7 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
   auto structureCost = [&](std::size_t i, const Move& m) {
     std::size_t c = 0;
     for (const auto& p : risky[i]) {
-      const glm::ivec3 q = mappers[i](p.v, m);
+      const glm::ivec3 q = mappers[i](p, m);
       c += p.inner && count.contains(q) && fixed.at(q);
     }
     return c;
@@ -433,7 +439,7 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
   auto freeAt = [&](std::size_t i, const Move& m, std::size_t tolerated) {
     std::size_t structure = 0;
     for (const auto& p : risky[i]) {
-      const glm::ivec3 c = mappers[i](p.v, m);
+      const glm::ivec3 c = mappers[i](p, m);
       if (!count.contains(c)) {
         if (!floor.empty()) return false;
         continue;
