@@ -62,6 +62,28 @@ TEST_CASE("evaluate: two coinciding cubes, one shifted out of the floor", "[eval
   CHECK(r.summary["CD"].get<double>() == Approx(1.0 / 3.0));  // one model, three instances
 }
 
+TEST_CASE("evaluate: lattice_origin moves the evaluation's lattice (another scorer's phase)", "[eval]") {
+  ScratchDir scratch("evaluate_phase");
+  const fs::path scene_dir = scratch.path / "room-a";
+  fs::create_directories(scene_dir);
+  // Two cubes whose faces are 12 cm apart (x = 0.94 and 1.06): at pitch 0.1 and origin 0
+  // no voxel is within the band of both; moved half a voxel in x, one is.
+  writeObj(scene_dir / "cube.obj", testmesh::box({0.04f, 0.04f, 0.04f}, {0.94f, 0.96f, 0.96f}));
+  ResultScene s;
+  s.scene_id = "room-a";
+  s.room_type = "bedroom";
+  s.floor = {{0.f, 0.f}, {3.f, 0.f}, {3.f, 2.f}, {0.f, 2.f}};
+  s.objects = {placedAt(0, glm::vec3(0.f)), placedAt(1, glm::vec3(1.02f, 0.f, 0.f))};
+  writeResultObjects(scene_dir / "objects.json", s);
+  EvaluateOptions opt;
+  opt.results = scratch.path;
+  opt.pitch = 0.1f;
+  opt.threads = 1;
+  CHECK(evaluateResults(opt).scenes.at(0).I_p == 0.0);
+  opt.lattice_origin = glm::vec3(0.05f, 0.f, 0.f);
+  CHECK(evaluateResults(opt).scenes.at(0).I_p > 0.0);
+}
+
 TEST_CASE("evaluate: a folder without results is a clear error", "[eval]") {
   ScratchDir scratch("evaluate_empty");
   const fs::path& empty = scratch.path;

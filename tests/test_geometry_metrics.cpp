@@ -52,3 +52,19 @@ TEST_CASE("R_o and R_vo: a cube half outside the floor", "[eval]") {
   CHECK(distanceToPolygonBoundary(floor, {1.f, 1.f}) == Approx(1.f));
   CHECK(distanceToPolygonBoundary(floor, {3.f, 1.f}) == Approx(1.f));
 }
+
+TEST_CASE("I_p depends on the lattice's phase: faces 12 cm apart share a voxel only at some phases", "[eval]") {
+  // Pitch 0.1, band 0.087 m: a voxel is solid where its centre is within the band of a
+  // surface. Faces at x = 0.94 and 1.06: a voxel whose centre lies in [0.973, 1.027] is
+  // within the band of both. With origin 0 the centres are 0.95 and 1.05: none shared.
+  // Moved half a voxel (origin x = 0.05) one centre is 1.0: shared. Another scorer's
+  // lattice may see a contact that ours does not.
+  const Mesh a = testmesh::box({0.04f, 0.04f, 0.04f}, {0.94f, 0.96f, 0.96f});
+  const Mesh b = testmesh::box({1.06f, 0.04f, 0.04f}, {1.96f, 0.96f, 0.96f});
+  const CollisionMetrics ours = collisionMetrics(solidVoxelSets({a, b}, Lattice{0.1f, glm::vec3(0.f)}, 1));
+  CHECK(ours.colliding_pairs == 0);
+  const CollisionMetrics other =
+      collisionMetrics(solidVoxelSets({a, b}, Lattice{0.1f, glm::vec3(0.05f, 0.f, 0.f)}, 1));
+  CHECK(other.colliding_pairs == 1);
+  CHECK(other.I_p > 0.0);
+}

@@ -15,6 +15,12 @@ Action setupEvaluate(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--results", opt->results, "A result folder, or a folder of them")->required();
   sub.add_option("--pitch", opt->pitch, "Evaluation voxel pitch s_e in metres (default 0.02 rooms, 0.012 shelves)")
       ->check(positive(1.0));
+  auto origin = std::make_shared<std::vector<float>>();
+  sub.add_option("--lattice-origin", *origin,
+                 "X Y Z: the low corner of the evaluation lattice's voxel (0, 0, 0), metres (default 0 0 0); "
+                 "another scorer's phase")
+      ->expected(3)
+      ->check(finiteIn(-1, 1));
   sub.add_option("--eta", opt->eta, "Floor-plan tolerance in metres")
       ->check(finiteIn(0, 10));
   sub.add_option("--gt", opt->gt,
@@ -37,8 +43,9 @@ Action setupEvaluate(CLI::App& sub, const CommonOptions& common) {
                  "Folder of real top-down PNGs for FID/KID (default: renders of the --gt folders)")
       ->check(CLI::ExistingDirectory);
   sub.add_option("--out", *out, "metrics.json to write")->required();
-  return [opt, out, &common] {
+  return [opt, out, origin, &common] {
     prepareOutputFile(*out, "--out");
+    if (!origin->empty()) opt->lattice_origin = glm::vec3((*origin)[0], (*origin)[1], (*origin)[2]);
     if (!opt->future.empty() && opt->gt.empty()) throw ConfigError("evaluate: --future needs --gt");
     opt->threads = common.threads;
     opt->distribution.threads = common.threads;

@@ -136,7 +136,7 @@ EvaluateResult evaluateResults(const EvaluateOptions& opt) {
       const ResultScene scene = readResultObjects(objects_json);
       const bool shelf = scene.room_type == "shelf";
       const float pitch = opt.pitch > 0.f ? opt.pitch : (shelf ? 0.012f : 0.02f);
-      const Lattice lattice{pitch, glm::vec3(0.f)};
+      const Lattice lattice{pitch, opt.lattice_origin};
       SceneMetrics m;
       m.scene_id = scene.scene_id;
       m.room_type = scene.room_type;
@@ -166,7 +166,7 @@ EvaluateResult evaluateResults(const EvaluateOptions& opt) {
       if (m.evaluated < m.placed)
         spdlog::warn("{}: {} placed objects have no retrieved asset and are not evaluated", scene.scene_id,
                      m.placed - m.evaluated);
-      const auto solids = solidVoxelSets(placed, pitch, opt.threads);
+      const auto solids = solidVoxelSets(placed, lattice, opt.threads);
 
       if (shelf) {
         // Shelves: the shelf volume, its boards, and collisions among the contained objects.

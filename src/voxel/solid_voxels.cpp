@@ -11,8 +11,7 @@
 
 namespace voxscene {
 
-std::vector<OccupancyGrid> solidVoxelSets(const std::vector<Mesh>& meshes, float pitch, int threads) {
-  const Lattice lattice{pitch, glm::vec3(0.f)};
+std::vector<OccupancyGrid> solidVoxelSets(const std::vector<Mesh>& meshes, const Lattice& lattice, int threads) {
   VoxelizeOptions opt;  // surface band + hole filling, as the paper evaluates
   opt.parity = false;
   std::vector<OccupancyGrid> out(meshes.size());
@@ -20,6 +19,10 @@ std::vector<OccupancyGrid> solidVoxelSets(const std::vector<Mesh>& meshes, float
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n));
   tbb::parallel_for(std::size_t(0), meshes.size(), [&](std::size_t i) { out[i] = voxelizeMesh(meshes[i], lattice, opt); });
   return out;
+}
+
+std::vector<OccupancyGrid> solidVoxelSets(const std::vector<Mesh>& meshes, float pitch, int threads) {
+  return solidVoxelSets(meshes, Lattice{pitch, glm::vec3(0.f)}, threads);
 }
 
 std::size_t voxelCount(const OccupancyGrid& a) {

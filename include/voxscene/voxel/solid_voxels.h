@@ -12,9 +12,11 @@
 
 namespace voxscene {
 
-// Solid voxel sets of meshes (room frame, metres) on one lattice of pitch `pitch`
-// (origin 0), so that sets of different objects can be intersected voxel by voxel.
-// `threads` 0: one per hardware thread.
+// Solid voxel sets of meshes (room frame, metres) on one lattice (the evaluation's:
+// origin 0 unless a scorer's phase is imitated), so that sets of different objects can
+// be intersected voxel by voxel. `threads` 0: one per hardware thread.
+std::vector<OccupancyGrid> solidVoxelSets(const std::vector<Mesh>& meshes, const Lattice& lattice, int threads = 0);
+// The same on the lattice of pitch `pitch` with origin 0.
 std::vector<OccupancyGrid> solidVoxelSets(const std::vector<Mesh>& meshes, float pitch, int threads = 0);
 
 // |A ∩ B| of two grids on the same lattice.
