@@ -7,15 +7,12 @@
 
 #include "voxscene/voxel/solid_voxels.h"
 #include "voxscene/io/obj_io.h"
-#include "voxscene/voxel/voxelizer.h"
 
 namespace voxscene {
 
 CollisionAwareStats chooseCollisionAware(const AssetIndex& index, const std::vector<RetrievalObject>& objects,
                                          std::vector<Placement>& placements, float pitch) {
   const Lattice lattice{pitch, glm::vec3(0.f)};
-  VoxelizeOptions vopt;
-  vopt.parity = false;  // the evaluation's solids: band + hole filling
   std::map<int, std::shared_ptr<const Mesh>> meshes;
   auto solidOf = [&](int asset, const Box& box) {
     auto it = meshes.find(asset);
@@ -23,7 +20,7 @@ CollisionAwareStats chooseCollisionAware(const AssetIndex& index, const std::vec
       it = meshes.emplace(asset, std::make_shared<const Mesh>(readObj(index.assets()[asset].obj_path))).first;
     Mesh m = *it->second;
     m.transform(placementMatrix(index.assets()[asset], box));
-    return voxelizeMesh(m, lattice, vopt);
+    return solidVoxels(m, lattice);  // the evaluation's solids
   };
 
   std::vector<std::size_t> order(objects.size());

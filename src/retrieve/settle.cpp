@@ -10,6 +10,7 @@
 
 #include "voxscene/geometry/aabb.h"
 #include "voxscene/geometry/squaring.h"
+#include "voxscene/voxel/solid_voxels.h"
 #include "voxscene/voxel/voxelizer.h"
 
 namespace voxscene {
@@ -140,15 +141,13 @@ float remainingShrink(const glm::vec3& scale, float max_shrink) {
 std::vector<CollisionDepth> collisionDepths(const std::vector<SettleObject>& objects, const Polygon2& floor,
                                             float pitch, float floor_margin) {
   const Lattice lattice{pitch, glm::vec3(0.f)};
-  VoxelizeOptions vopt;  // the evaluation's solids, as settleObjects
-  vopt.parity = false;
   const std::size_t n = objects.size();
   std::vector<OccupancyGrid> solids(n);
   std::vector<std::vector<glm::ivec3>> points(n);
   glm::ivec3 lo(std::numeric_limits<int>::max()), hi(std::numeric_limits<int>::min());  // (x, z) of all solids
   int widest = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    solids[i] = voxelizeMesh(objects[i].mesh, lattice, vopt);
+    solids[i] = solidVoxels(objects[i].mesh, lattice);
     const OccupancyGrid& g = solids[i];
     for (int z = 0; z < g.dims.z; ++z)
       for (int y = 0; y < g.dims.y; ++y)
@@ -219,8 +218,6 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
                                       const std::vector<Mesh>& structure, const SettleOptions& opt) {
   const float pitch = opt.pitch;
   const Lattice lattice{pitch, glm::vec3(0.f)};
-  VoxelizeOptions vopt;  // the evaluation's solids
-  vopt.parity = false;
   const std::size_t n = objects.size();
   std::vector<SettleMove> out(n);
   if (n == 0) return out;
@@ -231,7 +228,7 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
   std::vector<std::vector<SolidVoxel>> points(n);
   Aabb all;  // lattice indices, as floats
   for (std::size_t i = 0; i < n; ++i) {
-    const OccupancyGrid g = voxelizeMesh(objects[i].mesh, lattice, vopt);
+    const OccupancyGrid g = solidVoxels(objects[i].mesh, lattice);  // the evaluation's solids
     const OccupancyGrid core = opt.contact_ok || opt.structure_contact_ok ? erodeOnce(g) : g;
     for (int z = 0; z < g.dims.z; ++z)
       for (int y = 0; y < g.dims.y; ++y)
@@ -252,7 +249,7 @@ std::vector<SettleMove> settleObjects(const std::vector<SettleObject>& objects, 
   DenseGrid<std::uint16_t> count(lo, hi - lo, 0);
   DenseGrid<std::uint8_t> fixed(lo, hi - lo, 0);  // structure solid
   for (const Mesh& m : structure) {
-    const OccupancyGrid g = voxelizeMesh(m, lattice, vopt);
+    const OccupancyGrid g = solidVoxels(m, lattice);
     forEachShared(fixed, g, [&](const glm::ivec3& p) { fixed.at(p) |= g.at(p); });
   }
   // Columns outside the floor dilated by the margin (x, z over the grid).

@@ -11,13 +11,17 @@
 
 namespace voxscene {
 
-std::vector<OccupancyGrid> solidVoxelSets(const std::vector<Mesh>& meshes, const Lattice& lattice, int threads) {
+OccupancyGrid solidVoxels(const Mesh& mesh, const Lattice& lattice) {
   VoxelizeOptions opt;  // surface band + hole filling, as the paper evaluates
   opt.parity = false;
+  return voxelizeMesh(mesh, lattice, opt);
+}
+
+std::vector<OccupancyGrid> solidVoxelSets(const std::vector<Mesh>& meshes, const Lattice& lattice, int threads) {
   std::vector<OccupancyGrid> out(meshes.size());
   const int n = threadsOr(threads);
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n));
-  tbb::parallel_for(std::size_t(0), meshes.size(), [&](std::size_t i) { out[i] = voxelizeMesh(meshes[i], lattice, opt); });
+  tbb::parallel_for(std::size_t(0), meshes.size(), [&](std::size_t i) { out[i] = solidVoxels(meshes[i], lattice); });
   return out;
 }
 

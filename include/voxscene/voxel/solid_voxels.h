@@ -12,6 +12,9 @@
 
 namespace voxscene {
 
+// The solid voxel set of one mesh (room frame, metres) on `lattice`: the evaluation's
+// voxelisation, which the settle's costs must match voxel for voxel.
+OccupancyGrid solidVoxels(const Mesh& mesh, const Lattice& lattice);
 // Solid voxel sets of meshes (room frame, metres) on one lattice (the evaluation's:
 // origin 0 unless a scorer's phase is imitated), so that sets of different objects can
 // be intersected voxel by voxel. `threads` 0: one per hardware thread.
