@@ -31,7 +31,7 @@ ComparedObject cube(int index, const glm::vec3& shift, const std::string& model 
 }
 
 GtMetrics compare(const std::vector<ComparedObject>& g, const std::vector<ComparedObject>& t) {
-  return gtMetrics(g, t, 0.1f, 1, "test");
+  return gtMetrics(g, t, Lattice{0.1f, glm::vec3(0.f)}, 1, "test");
 }
 
 }  // namespace

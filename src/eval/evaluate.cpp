@@ -199,7 +199,7 @@ EvaluateResult evaluateResults(const EvaluateOptions& opt) {
         } else {
           try {
             const auto truth = readGtObjects(gt_it->second, future ? &*future : nullptr);
-            m.gt = gtMetrics(comparedObjects(scene, placed, raw_bounds, evaluated), truth, pitch, opt.threads,
+            m.gt = gtMetrics(comparedObjects(scene, placed, raw_bounds, evaluated), truth, lattice, opt.threads,
                              objects_json.string() + " vs " + gt_it->second.string());
             gt_total += *m.gt;
           } catch (const Error& e) {

@@ -221,7 +221,7 @@ Json GtMetrics::toJson(bool with_objects) const {
 }
 
 GtMetrics gtMetrics(const std::vector<ComparedObject>& generated, const std::vector<ComparedObject>& truth,
-                    float pitch, int threads, const std::string& origin) {
+                    const Lattice& lattice, int threads, const std::string& origin) {
   const auto gen = byIndex(generated, origin, "generated");
   const auto tru = byIndex(truth, origin, "ground-truth");
   GtMetrics r;
@@ -274,7 +274,7 @@ GtMetrics gtMetrics(const std::vector<ComparedObject>& generated, const std::vec
   }
   for (const auto& [index, g] : gen) r.extra_generated += tru.count(index) ? 0 : 1;
 
-  const auto solids = solidVoxelSets(meshes, pitch, threads);
+  const auto solids = solidVoxelSets(meshes, lattice, threads);
   for (std::size_t k = 0; k < voxel_pair.size(); ++k) {
     const OccupancyGrid &a = solids[2 * k], &b = solids[2 * k + 1];
     const std::size_t inter = intersectionCount(a, b);

@@ -40,7 +40,8 @@ struct EvaluateOptions {
   std::filesystem::path results;  // a result folder, or a folder of them
   float pitch = 0.f;              // s_e, metres; 0 = 0.02 (rooms) / 0.012 (shelves)
   // Where the lattice's voxel (0, 0, 0) has its low corner (room frame, metres): another
-  // scorer's phase. Contact that shares no voxel at one phase may share one at another.
+  // scorer's phase, for every metric. Contact that shares no voxel at one phase may
+  // share one at another.
   glm::vec3 lattice_origin{0.f};
   float eta = 0.02f;              // floor tolerance, metres (rooms)
   ShelfMetricOptions shelf;       // margins and tolerances of the shelf metrics

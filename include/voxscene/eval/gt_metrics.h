@@ -45,6 +45,7 @@
 #include "voxscene/geometry/box.h"
 #include "voxscene/geometry/mesh.h"
 #include "voxscene/io/future_db.h"
+#include "voxscene/voxel/dense_grid.h"
 #include "voxscene/io/json_io.h"
 
 namespace voxscene {
@@ -112,10 +113,10 @@ struct GtMetrics {
   Json toJson(bool with_objects) const;
 };
 
-// Compares `generated` with `truth` at voxel pitch `pitch` (metres), `threads` as
-// solidVoxelSets. Repeated indices on one side are a FormatError naming `origin`.
+// Compares `generated` with `truth` voxelised on `lattice` (the evaluation's), `threads`
+// as solidVoxelSets. Repeated indices on one side are a FormatError naming `origin`.
 GtMetrics gtMetrics(const std::vector<ComparedObject>& generated, const std::vector<ComparedObject>& truth,
-                    float pitch, int threads, const std::string& origin);
+                    const Lattice& lattice, int threads, const std::string& origin);
 
 // The 12 triangles of an oriented box (room frame), outward facing.
 Mesh boxMesh(const Box& box);
