@@ -28,27 +28,38 @@ ResultObject placedAt(int index, const glm::vec3& t) {
   o.matrix = m;
   return o;
 }
+
+// A bedroom "room-a" under `root` whose objects all use `cube` (cube.obj), on `floor`.
+void writeCubeRoom(const fs::path& root, const Mesh& cube, const Polygon2& floor, std::vector<ResultObject> objects) {
+  const fs::path scene_dir = root / "room-a";
+  fs::create_directories(scene_dir);
+  writeObj(scene_dir / "cube.obj", cube);
+  ResultScene s;
+  s.scene_id = "room-a";
+  s.room_type = "bedroom";
+  s.floor = floor;
+  s.objects = std::move(objects);
+  writeResultObjects(scene_dir / "objects.json", s);
+}
+
+// Evaluation of the folders under `root` at pitch 0.1 on one thread.
+EvaluateOptions atPitchTenth(const fs::path& root) {
+  EvaluateOptions opt;
+  opt.results = root;
+  opt.pitch = 0.1f;
+  opt.threads = 1;
+  return opt;
+}
 }  // namespace
 
 TEST_CASE("evaluate: two coinciding cubes, one shifted out of the floor", "[eval]") {
   ScratchDir scratch("evaluate_cubes");
   const fs::path& root = scratch.path;
   // A cube covering exactly 10^3 voxels of pitch 0.1 (faces 0.04 m off the centre planes).
-  const fs::path scene_dir = root / "room-a";
-  fs::create_directories(scene_dir);
-  writeObj(scene_dir / "cube.obj", testmesh::box({0.04f, 0.04f, 0.04f}, {0.96f, 0.96f, 0.96f}));
-  ResultScene s;
-  s.scene_id = "room-a";
-  s.room_type = "bedroom";
-  s.floor = {{0.f, 0.f}, {2.f, 0.f}, {2.f, 2.f}, {0.f, 2.f}};
-  s.objects = {placedAt(0, glm::vec3(0.f)), placedAt(1, glm::vec3(0.f)), placedAt(2, glm::vec3(1.5f, 0.f, 0.f))};
-  writeResultObjects(scene_dir / "objects.json", s);
-
-  EvaluateOptions opt;
-  opt.results = root;
-  opt.pitch = 0.1f;
-  opt.threads = 1;
-  const EvaluateResult r = evaluateResults(opt);
+  writeCubeRoom(root, testmesh::box({0.04f, 0.04f, 0.04f}, {0.96f, 0.96f, 0.96f}),
+                {{0.f, 0.f}, {2.f, 0.f}, {2.f, 2.f}, {0.f, 2.f}},
+                {placedAt(0, glm::vec3(0.f)), placedAt(1, glm::vec3(0.f)), placedAt(2, glm::vec3(1.5f, 0.f, 0.f))});
+  const EvaluateResult r = evaluateResults(atPitchTenth(root));
   REQUIRE(r.scenes.size() == 1);
   const SceneMetrics& m = r.scenes[0];
   CHECK(m.evaluated == 3);
@@ -64,21 +75,12 @@ TEST_CASE("evaluate: two coinciding cubes, one shifted out of the floor", "[eval
 
 TEST_CASE("evaluate: lattice_origin moves the evaluation's lattice (another scorer's phase)", "[eval]") {
   ScratchDir scratch("evaluate_phase");
-  const fs::path scene_dir = scratch.path / "room-a";
-  fs::create_directories(scene_dir);
   // Two cubes whose faces are 12 cm apart (x = 0.94 and 1.06): at pitch 0.1 and origin 0
   // no voxel is within the band of both; moved half a voxel in x, one is.
-  writeObj(scene_dir / "cube.obj", testmesh::box({0.04f, 0.04f, 0.04f}, {0.94f, 0.96f, 0.96f}));
-  ResultScene s;
-  s.scene_id = "room-a";
-  s.room_type = "bedroom";
-  s.floor = {{0.f, 0.f}, {3.f, 0.f}, {3.f, 2.f}, {0.f, 2.f}};
-  s.objects = {placedAt(0, glm::vec3(0.f)), placedAt(1, glm::vec3(1.02f, 0.f, 0.f))};
-  writeResultObjects(scene_dir / "objects.json", s);
-  EvaluateOptions opt;
-  opt.results = scratch.path;
-  opt.pitch = 0.1f;
-  opt.threads = 1;
+  writeCubeRoom(scratch.path, testmesh::box({0.04f, 0.04f, 0.04f}, {0.94f, 0.96f, 0.96f}),
+                {{0.f, 0.f}, {3.f, 0.f}, {3.f, 2.f}, {0.f, 2.f}},
+                {placedAt(0, glm::vec3(0.f)), placedAt(1, glm::vec3(1.02f, 0.f, 0.f))});
+  EvaluateOptions opt = atPitchTenth(scratch.path);
   CHECK(evaluateResults(opt).scenes.at(0).I_p == 0.0);
   opt.lattice_origin = glm::vec3(0.05f, 0.f, 0.f);
   CHECK(evaluateResults(opt).scenes.at(0).I_p > 0.0);
