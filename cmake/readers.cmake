@@ -16,7 +16,7 @@ set(VOXSCENE_READER_SOURCES
   io/anchors.cpp io/upstream_anchors.cpp io/upstream/fields.cpp io/upstream/array_formats.cpp io/upstream/layoutgpt.cpp
   io/upstream/planner_vocabulary.cpp io/upstream/m3dlayout.cpp io/upstream/midiffusion.cpp io/pickle.cpp
   io/npy.cpp io/zip_archive.cpp io/class_table.cpp io/json_io.cpp io/atomic_file.cpp
-  io/obj_io.cpp io/result_folder.cpp io/future_db.cpp io/front_reader.cpp io/safe_name.cpp
+  io/obj_io.cpp io/result_folder.cpp io/result_manifest.cpp io/future_db.cpp io/front_reader.cpp io/safe_name.cpp
   geometry/box.cpp geometry/mesh.cpp geometry/polygon.cpp geometry/squaring.cpp
   util/error.cpp io/config.cpp util/progress.cpp util/embree_device.cpp util/limits.cpp util/checksum.cpp util/random.cpp util/data_dir.cpp util/cores.cpp
   retrieve/asset_index.cpp retrieve/unit_shape.cpp

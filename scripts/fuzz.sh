@@ -18,14 +18,23 @@ fi
 ninja -C "$build" -j"${VOXSCENE_JOBS:-2}"
 
 # Seeds: the repository's small fixtures, and what make_seeds writes for the formats
-# that have no fixture file (npz, npy members, objects.json, an asset index).
+# that have no fixture file (npz, npy members, objects.json, an asset index); the VDB seeds
+# come from the main build.
 seeds=$build/seeds
 rm -rf "$seeds" "$build/artifacts" "$build/logs" "$build/tmp"
-mkdir -p "$seeds/anchors" "$seeds/obj" "$seeds/pickle" "$build/artifacts" "$build/logs" "$build/tmp"
+mkdir -p "$seeds/anchors" "$seeds/obj" "$seeds/pickle" "$seeds/prompt" "$seeds/vdb" "$build/artifacts" "$build/logs" "$build/tmp"
 cp data/examples/*.json tests/data/upstream/*.json "$seeds/anchors/"
 cp tests/data/upstream/*.pkl "$seeds/pickle/"
 "$build/fuzz/make_seeds" "$seeds"
 cp data/examples/shelf_body.obj "$seeds/obj/"
+printf 'Condition:\nRoom Type: bedroom\nRoom Size: max length 270px, max width 252px\n' >"$seeds/prompt/release"
+printf 'Room Size: max length 3.5m, max width 4m' >"$seeds/prompt/metres"
+# VDB seeds: an occupancy grid and an instance grid the main build writes, and the same
+# cut short (the main build is there in CI: setup.sh runs first).
+if [[ -x build/voxscene ]]; then
+  build/voxscene -q voxelize-mesh data/examples/shelf_body.obj --resolution 12 --out "$seeds/vdb/occupancy.vdb" >/dev/null
+  head -c 300 "$seeds/vdb/occupancy.vdb" >"$seeds/vdb/truncated.vdb"
+fi
 for obj in tests/data/front_tiny/future/*/raw_model.obj; do
   # An OBJ, the marker line, its MTL: the input layout of fuzz_obj.
   { cat "$obj"; printf '\n#voxscene-fuzz-mtl\n'; cat "$(dirname "$obj")/model.mtl"; } \
@@ -41,17 +50,23 @@ targets=(
   "fuzz_obj obj obj.dict"
   "fuzz_result result json.dict"
   "fuzz_asset_index asset_index json.dict"
+  "fuzz_layoutgpt_prompt prompt none"
+  "fuzz_vdb vdb none"
 )
 failed=()
 for entry in "${targets[@]}"; do
   read -r target seed dict <<<"$entry"
+  dict_flag=()
+  [[ $dict == none ]] || dict_flag=(-dict="$root/fuzz/$dict")
   corpus=$build/corpus/$target
   mkdir -p "$corpus"
   log=$build/logs/$target.log
   # Absolute paths throughout: fuzz_asset_index changes directory around each read.
-  if TMPDIR=$build/tmp ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  lsan=""
+  [[ $target == fuzz_vdb ]] && lsan="suppressions=$root/fuzz/openvdb_leaks.supp"  # the file says why
+  if TMPDIR=$build/tmp ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 LSAN_OPTIONS=$lsan \
     "$build/fuzz/$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=512 \
-      -dict="$root/fuzz/$dict" -artifact_prefix="$build/artifacts/$target-" -print_final_stats=1 \
+      "${dict_flag[@]}" -artifact_prefix="$build/artifacts/$target-" -print_final_stats=1 \
       "$corpus" "$seeds/$seed" >"$log" 2>&1; then
     echo "fuzz: $target: clean, $(grep -m1 -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$') inputs in ${seconds}s"
   else

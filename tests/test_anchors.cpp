@@ -46,6 +46,7 @@ TEST_CASE("anchors: parse, heading, round trip", "[anchors]") {
   ScratchDir scratch("anchors_roundtrip");
   const fs::path& dir = scratch.path;
   AnchorScene with_structure = s;
+  with_structure.scene_id = "Shelf-1";  // scene ids are unique within a file
   with_structure.room_type = "shelf";
   with_structure.objects = {};
   Box b;

@@ -17,6 +17,7 @@
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/obj_io.h"
 #include "voxscene/io/result_folder.h"
+#include "voxscene/io/result_manifest.h"
 #include "voxscene/io/safe_name.h"
 #include "voxscene/io/upstream_anchors.h"
 #include "voxscene/model/model_package.h"
@@ -91,7 +92,7 @@ TEST_CASE("1. a scene_id that is not one path component is refused; nothing is w
   std::ofstream(tmp.path / "out" / "room-1" / "notes.txt") << "mine";
   checkRefused("generate --anchors " + q(a) + " --model " + q(kSource + "/data/models/bedroom") + " --out " +
                    q(tmp.path / "out") + " --overwrite",
-               "not a result folder");
+               "not result folders (objects.json, layout.vdb) (e.g. 'room-1')");
   CHECK(readFileBytes(tmp.path / "out" / "room-1" / "notes.txt") == "mine");
 }
 
@@ -182,11 +183,11 @@ TEST_CASE("4. sizes that would need absurd memory are refused before allocating"
   Lattice lat;
   lat.voxel_size = 0.01f;
   CHECK_THROWS_WITH(voxelizeMesh(testmesh::box({0, 0, 0}, {1e6f, 1, 1}), lat, VoxelizeOptions{}),
-                    Catch::Contains("max_memory_gb"));
+                    Catch::Contains("--max-memory-gb"));
   const fs::path mesh = tmp.path / "cube.obj";
   writeObj(mesh, testmesh::box({0, 0, 0}, {1, 1, 1}));
   checkRefused("voxelize-mesh " + q(mesh) + " --voxel-size 1e-5 --out " + q(tmp.path / "c.vdb"), "cube.obj");
-  checkRefused("voxelize-mesh " + q(mesh) + " --resolution 1500 --out " + q(tmp.path / "c.vdb"), "max_memory_gb");
+  checkRefused("voxelize-mesh " + q(mesh) + " --resolution 1500 --out " + q(tmp.path / "c.vdb"), "--max-memory-gb");
   CHECK_FALSE(fs::exists(tmp.path / "c.vdb"));
 }
 
@@ -248,7 +249,9 @@ TEST_CASE("7. environment errors are user errors naming the path, found before t
   checkRefused(gen + q(tmp.path / "file"), "is a file");
   checkRefused(gen + q(tmp.path / "file" / "below"), "is a file");
   checkRefused(gen + "/proc/voxscene-cannot-write-here", "/proc/voxscene-cannot-write-here");
-  checkRefused("evaluate --results " + q(tmp.path) + " --out " + q(tmp.path), "is a folder");
+  checkRefused("evaluate --results " + q(tmp.path) + " --out " + q(tmp.path), "is the input");
+  fs::create_directories(tmp.path / "a-folder");
+  checkRefused("evaluate --results " + q(tmp.path / "file") + " --out " + q(tmp.path / "a-folder"), "is a folder");
   // A failed rename names the reason, not "Success".
   fs::create_directories(tmp.path / "dir" / "inside");
   try {
@@ -263,21 +266,38 @@ TEST_CASE("7. environment errors are user errors naming the path, found before t
 TEST_CASE("8. resume redoes broken result folders, keeps complete ones, cleans stale temporaries", "[hardening]") {
   ScratchDir tmp("hard_resume");
   const fs::path dir = tmp.path / "room-1";
-  CHECK(inspectResultFolder(dir, "room-1").state == ResultFolderState::kAbsent);
+  const std::vector<std::string> generated = {kStageGenerated};
+  CHECK(inspectResultFolder(dir, "room-1", generated).state == ResultFolderState::kAbsent);
   fs::create_directories(dir);
-  CHECK(inspectResultFolder(dir, "room-1").state == ResultFolderState::kForeign);
+  CHECK(inspectResultFolder(dir, "room-1", generated).state == ResultFolderState::kForeign);
   ResultScene s;
   s.scene_id = "room-1";
   s.room_type = "bedroom";
   s.floor = {{-2, -2}, {2, -2}, {2, 2}, {-2, 2}};
   writeResultObjects(dir / "objects.json", s);
-  CHECK(inspectResultFolder(dir, "room-1").state == ResultFolderState::kBroken);  // no layout.vdb
+  CHECK(inspectResultFolder(dir, "room-1", generated).state == ResultFolderState::kBroken);  // no manifest
   std::ofstream(dir / "layout.vdb") << "vdb";
-  CHECK(inspectResultFolder(dir, "room-1").state == ResultFolderState::kComplete);
-  CHECK(inspectResultFolder(dir, "room-2").state == ResultFolderState::kBroken);  // another scene's
+  CHECK(inspectResultFolder(dir, "room-1", generated).state == ResultFolderState::kBroken);  // still none
+  writeResultManifest(dir, generated);
+  CHECK(inspectResultFolder(dir, "room-1", generated).state == ResultFolderState::kComplete);
+  CHECK(inspectResultFolder(dir, "room-2", generated).state == ResultFolderState::kBroken);  // another scene's
+  // A stage the manifest does not list (killed before retrieval) is not done.
+  const ResultFolderCheck not_retrieved = inspectResultFolder(dir, "room-1", {kStageGenerated, kStageRetrieved});
+  CHECK(not_retrieved.state == ResultFolderState::kBroken);
+  CHECK_THAT(not_retrieved.detail, Catch::Contains("retrieved"));
+  // A truncated file, same name, other size: broken, naming it.
+  std::ofstream(dir / "layout.vdb", std::ios::trunc) << "v";
+  const ResultFolderCheck truncated = inspectResultFolder(dir, "room-1", generated);
+  CHECK(truncated.state == ResultFolderState::kBroken);
+  CHECK_THAT(truncated.detail, Catch::Contains("layout.vdb"));
+  // Same size, other bytes: the digest tells.
+  writeResultManifest(dir, generated);
+  std::ofstream(dir / "layout.vdb", std::ios::trunc) << "w";
+  CHECK(inspectResultFolder(dir, "room-1", generated).state == ResultFolderState::kBroken);
+  writeResultManifest(dir, generated);
   const std::string json = readFileBytes(dir / "objects.json");
   std::ofstream(dir / "objects.json", std::ios::trunc) << json.substr(0, json.size() / 2);
-  CHECK(inspectResultFolder(dir, "room-1").state == ResultFolderState::kBroken);
+  CHECK(inspectResultFolder(dir, "room-1", generated).state == ResultFolderState::kBroken);
 
   fs::create_directories(tmp.path / ".room-1.tmp1a2b3c");
   fs::create_directories(tmp.path / ".room-9.tmp1a2b3c");

@@ -2,6 +2,7 @@
 
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
@@ -91,4 +92,28 @@ TEST_CASE("pickle: malformed streams name the byte", "[pickle]") {
   CHECK_THROWS_WITH(numpyArray(*self.root, "self"), Catch::Contains("nested more than 32 deep"));
   // A bound on the values a stream may make.
   CHECK_THROWS_WITH(parsePickle(good, "bomb", 100), Catch::Contains("more than 100 values"));
+}
+
+// Protocol 2 (Python 3's pickle.dump(..., protocol=2)) has no bytes opcode: a numpy
+// array's data is _codecs.encode(text, 'latin1'). Written by hand from what numpy 1.26
+// writes for np.array([1, 2], dtype='<f4'), memo puts left out.
+TEST_CASE("pickle: a protocol-2 numpy array, its data as latin1 text", "[pickle]") {
+  std::string p = bytes({0x80, 2});
+  p += "cnumpy.core.multiarray\n_reconstruct\ncnumpy\nndarray\nK" + bytes({0, 0x85});
+  p += "c_codecs\nencode\nX" + bytes({1, 0, 0, 0}) + "bX" + bytes({6, 0, 0, 0}) + "latin1" + bytes({0x86, 'R'});
+  p += bytes({0x87, 'R'});
+  p += "(K" + bytes({1, 'K', 2, 0x85}) + "cnumpy\ndtype\nX" + bytes({2, 0, 0, 0}) + "f4" + bytes({0x89, 0x88, 0x87, 'R'});
+  p += "(K" + bytes({3}) + "X" + bytes({1, 0, 0, 0}) + "<NNNJ" + bytes({0xff, 0xff, 0xff, 0xff}) + "J" +
+       bytes({0xff, 0xff, 0xff, 0xff}) + "K" + bytes({0, 't', 'b', 0x89});
+  // float32 1 and 2 (00 00 80 3f, 00 00 00 40) as latin1 code points in UTF-8: 0x80 -> c2 80.
+  p += "c_codecs\nencode\nX" + bytes({9, 0, 0, 0}) + bytes({0, 0, 0xc2, 0x80, 0x3f, 0, 0, 0, 0x40});
+  p += "X" + bytes({6, 0, 0, 0}) + "latin1" + bytes({0x86, 'R', 't', 'b', '.'});
+  const Pickle doc = parsePickle(p, "protocol2");
+  const NdArray a = numpyArray(*doc.root, "protocol2");
+  REQUIRE(a.shape == std::vector<std::size_t>{2});
+  CHECK(a.num == std::vector<double>{1.0, 2.0});
+  // Text beyond latin1 is no byte string.
+  std::string bad = bytes({0x80, 2}) + "c_codecs\nencode\nX" + bytes({3, 0, 0, 0}) + "\xe2\x82\xac" + "X" +
+                    bytes({6, 0, 0, 0}) + "latin1" + bytes({0x86, 'R', '.'});
+  CHECK_THROWS_WITH(parsePickle(bad, "euro"), Catch::Contains("beyond latin1"));
 }

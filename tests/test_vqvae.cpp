@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -8,6 +10,7 @@
 #include "voxscene/blocks/block_shard.h"
 #include "voxscene/blocks/local_block.h"
 #include "voxscene/error.h"
+#include "voxscene/io/atomic_file.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/model/vqvae.h"
 #include "voxscene/train/vqvae_trainer.h"
@@ -149,6 +152,7 @@ TEST_CASE("trainVqvae: checkpoints, resume continues, another model config is re
   opt.steps = 3;
   opt.batch = 2;
   opt.seed = 5;
+  opt.command_line = "voxscene train-vqvae (test)";
   const VqvaeTrainResult a = trainVqvae(opt);
   CHECK(a.first_step == 0);
   CHECK(a.last_step == 3);
@@ -172,12 +176,26 @@ TEST_CASE("trainVqvae: checkpoints, resume continues, another model config is re
   CHECK(c.last_step == 5);
   opt.stop = nullptr;
 
+  // Refused starts write nothing: not the command line, not the config.
+  const std::string commands = readFileBytes(run / "commands.txt"), config = readFileBytes(run / "config.json");
+  CHECK(std::count(commands.begin(), commands.end(), '\n') == 3);  // three starts above
   VqvaeTrainOptions other = opt;
   other.config.vqvae.code_dim = 8;
   CHECK_THROWS_WITH(trainVqvae(other), Catch::Contains("vqvae.code_dim"));
   other = opt;
   other.config.vqvae.sdf_head = false;
   CHECK_THROWS_AS(trainVqvae(other), ConfigError);
+  // A fresh start over a checkpoint would overwrite it: refused, naming --resume.
+  other = opt;
+  other.resume = false;
+  CHECK_THROWS_WITH(trainVqvae(other), Catch::Contains("--resume"));
+  CHECK(readFileBytes(run / "commands.txt") == commands);
+  CHECK(readFileBytes(run / "config.json") == config);
+  // A run refused before it starts leaves no folder behind.
+  other.out = root / "never";
+  other.data = root / "no-blocks-here";
+  CHECK_THROWS_AS(trainVqvae(other), Error);
+  CHECK_FALSE(fs::exists(other.out));
 
   const VqvaeEvalResult e = evalVqvae(run, data, "val");
   CHECK(e.blocks == 2);

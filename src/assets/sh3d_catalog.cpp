@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "voxscene/error.h"
+#include "voxscene/io/atomic_file.h"
 #include "voxscene/util/utf8.h"
 
 namespace voxscene {
@@ -165,9 +166,7 @@ std::size_t extractZipFolder(const ZipArchive& archive, const std::string& folde
     const fs::path out = dest / rel;
     fs::create_directories(out.parent_path());
     const std::string bytes = archive.read(i);
-    std::ofstream f(out, std::ios::binary);
-    f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (!f) throw IoError("cannot write " + out.string());
+    writeBytesToFile(out, bytes, out);
     ++written;
   }
   return written;

@@ -8,6 +8,7 @@
 #include "voxscene/assets/sh3d_import.h"
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/io/output_guard.h"
 #include "voxscene/io/future_db.h"
 #include "voxscene/retrieve/asset_index.h"
 
@@ -58,11 +59,11 @@ Action setupAssets(CLI::App& sub, const CommonOptions& common) {
   idx->add_option("--out", *index_out, "Index file to write")->required();
   return [flags, imp, idx, index_future, index_out, &common] {
     if (imp->parsed()) {
-      prepareOutputFolder(flags->out, "--out");
+      guardOutput(flags->out, OutputKind::kCad, {flags->catalogs.begin(), flags->catalogs.end()});
       runImportSh3d(*flags);
     }
     if (idx->parsed()) {
-      prepareOutputFile(*index_out, "--out");
+      guardOutput(*index_out, OutputKind::kAssetIndex, {*index_future});
       const ProjectConfig cfg = resolveConfig(common);
       const FutureDatabase db = FutureDatabase::open(*index_future);
       AssetIndexBuildReport rep;

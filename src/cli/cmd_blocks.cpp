@@ -6,6 +6,7 @@
 #include "voxscene/blocks/blocks_job.h"
 #include "voxscene/config.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/io/output_guard.h"
 
 namespace voxscene::cli {
 
@@ -20,7 +21,9 @@ Action setupBlocks(CLI::App& sub, const CommonOptions& common) {
                                                               "that reaches it)")
       ->check(CLI::Range(1, 100000000));
   return [opt, &common] {
-    prepareOutputFolder(opt->out, "--out");
+    std::vector<std::filesystem::path> inputs = {opt->rooms};
+    inputs.insert(inputs.end(), opt->split_files.begin(), opt->split_files.end());
+    guardOutput(opt->out, OutputKind::kBlocks, inputs);
     opt->config = resolveConfig(common);
     spdlog::info("config: {}", configToJson(opt->config).dump());
     const BlocksJobResult r = runBlocksJob(*opt);

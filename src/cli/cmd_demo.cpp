@@ -8,6 +8,7 @@
 #include "voxscene/demo/demo.h"
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/io/output_guard.h"
 #include "voxscene/report/html_report.h"
 #include "voxscene/util/runtime.h"
 
@@ -21,7 +22,7 @@ Action setupDemo(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--cad", opt->cad, "CAD folder (default the shipped data/cad or ~/.cache/voxscene/cad, imported from the installed catalogs if missing)");
   sub.add_option("--only", opt->only, "Only these examples (file stems: bedroom, shelf, ...)");
   return [opt, &common] {
-    prepareOutputFolder(opt->out, "--out");
+    guardOutput(opt->out, OutputKind::kResults, {opt->examples, opt->models, opt->cad});
     opt->seed = common.seed;
     opt->threads = common.threads;  // the index and the renders
     applyRuntimeSettings(samplingThreads(common.threads, 1).torch_threads);  // sampling: one scene at a time

@@ -5,6 +5,7 @@
 #include "voxscene/error.h"
 #include "voxscene/eval/evaluate.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/io/output_guard.h"
 #include "voxscene/io/json_io.h"
 
 namespace voxscene::cli {
@@ -44,7 +45,13 @@ Action setupEvaluate(CLI::App& sub, const CommonOptions& common) {
       ->check(CLI::ExistingDirectory);
   sub.add_option("--out", *out, "metrics.json to write")->required();
   return [opt, out, origin, &common] {
-    prepareOutputFile(*out, "--out");
+    std::vector<std::filesystem::path> inputs = {opt->results, opt->gt, opt->future, opt->distribution.inception,
+                                                 opt->distribution.real_pngs};
+    guardOutput(*out, OutputKind::kMetrics, inputs);
+    if (!opt->llm_bundle.empty()) {
+      inputs.push_back(*out);
+      guardOutput(opt->llm_bundle, OutputKind::kLlmBundle, inputs, "--llm-bundle");
+    }
     if (!origin->empty()) opt->lattice_origin = glm::vec3((*origin)[0], (*origin)[1], (*origin)[2]);
     if (!opt->future.empty() && opt->gt.empty()) throw ConfigError("evaluate: --future needs --gt");
     opt->threads = common.threads;

@@ -2,6 +2,7 @@
 
 #include "cli/command.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/io/output_guard.h"
 #include "voxscene/model/model_package.h"
 
 namespace voxscene::cli {
@@ -18,7 +19,9 @@ Action setupExportModel(CLI::App& sub, const CommonOptions& /*common*/) {
   sub.add_option("--validation", opt->validation, "JSON output of eval-ldm / eval-vqvae to keep in model.json "
                                                   "(repeatable; keyed by file stem)");
   return [opt] {
-    prepareOutputFolder(opt->out.has_parent_path() ? opt->out.parent_path() : ".", "--out");
+    std::vector<std::filesystem::path> inputs = {opt->ldm_run, opt->vqvae_run};
+    inputs.insert(inputs.end(), opt->validation.begin(), opt->validation.end());
+    guardOutput(opt->out, OutputKind::kModelPackage, inputs);
     const Json info = exportModelPackage(*opt);
     std::cout << Json{{"out", opt->out.string()},
                       {"name", info.at("name")},

@@ -10,6 +10,7 @@
 #include "voxscene/generate/generate_job.h"
 #include "voxscene/io/anchors.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/io/output_guard.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/upstream_anchors.h"
 #include "voxscene/util/runtime.h"
@@ -56,6 +57,8 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
   addPlacementOptions(sub, o->job.retrieve, "With --retrieve: ");
   sub.add_flag("--overwrite", o->job.overwrite, "Redo scenes that already have a result folder");
   return [o, &common, jobs] {
+    guardOutput(o->job.out, OutputKind::kResults,
+                {o->input.anchors, o->input.floors, o->job.model, o->job.vqvae, o->job.retrieve_index, o->split_file});
     std::vector<AnchorScene> scenes = readAnchorInput(o->input);
     if (!o->split_file.empty()) {
       const nlohmann::json sj = readJsonFile(o->split_file);
@@ -74,7 +77,6 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
       scenes = std::move(kept);
     }
     std::tie(o->job.shard_index, o->job.shard_count) = parseShard(o->shard, "--shard");
-    prepareOutputFolder(o->job.out, "--out");  // after the inputs are read, before the long work
     o->job.generate.order = parseAnchorOrder(o->order, "--order");
     o->job.generate.seed = common.seed;
     o->job.device = common.device;

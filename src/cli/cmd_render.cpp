@@ -8,6 +8,7 @@
 #include "cli/command.h"
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/io/output_guard.h"
 #include "voxscene/io/class_table.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/render/render_input.h"
@@ -41,7 +42,7 @@ Action setupRender(CLI::App& sub, const CommonOptions& common) {
   sub.add_flag("--structure", a->structure, "Voxel grids: draw the room structure voxels too");
   sub.add_flag("--no-boxes", a->no_boxes, "Result folders: skip objects without an asset (default: draw their box)");
   return [a, &common] {
-    prepareOutputFile(a->out, "--out");
+    guardOutput(a->out, OutputKind::kPng, {a->scene, a->input.future, a->palette});
     const RenderView view = parseRenderView(a->view, "--view");
     RenderOptions ro;
     ro.palette = a->palette.empty() ? Palette::load() : Palette::load(a->palette);
@@ -70,6 +71,7 @@ Action setupRender(CLI::App& sub, const CommonOptions& common) {
           dest = out.parent_path() / (out.stem().string() + "_" + id + out.extension().string());
           written.insert(id);
         }
+        if (dest != out) guardOutput(dest, OutputKind::kPng, {a->scene});
         const auto t0 = std::chrono::steady_clock::now();
         const Image img = render(scenes[i], view, ro);
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

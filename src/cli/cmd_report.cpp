@@ -3,6 +3,7 @@
 
 #include "cli/command.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/io/output_guard.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/report/html_report.h"
 
@@ -17,7 +18,7 @@ Action setupReport(CLI::App& sub, const CommonOptions& common) {
                                         "(default: data/web/three, installed by scripts/setup.sh)");
   sub.add_option("--size", opt->image_size, "Pixels of the renders")->capture_default_str()->check(CLI::Range(32, 4096));
   return [opt, &common] {
-    prepareOutputFolder(opt->out, "--out");
+    guardOutput(opt->out, OutputKind::kReport, {opt->results, opt->three});
     opt->threads = common.threads;
     const ReportResult r = writeHtmlReport(*opt);
     std::cout << toJson(r).dump() << "\n";

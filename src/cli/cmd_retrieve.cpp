@@ -8,6 +8,7 @@
 #include "cli/command.h"
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/io/output_guard.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/retrieve/asset_index.h"
 #include "voxscene/retrieve/result_retrieval.h"
@@ -105,7 +106,7 @@ Action setupGtResult(CLI::App& sub, const CommonOptions&) {
                  "Anchors file (e.g. synth's anchors/jitter.json): noisy anchors instead of the GT boxes")
       ->check(CLI::ExistingFile);
   return [a] {
-    prepareOutputFolder(a->out, "--out");
+    guardOutput(a->out, OutputKind::kResults, {a->grid, a->anchors});
     const auto rooms = foldersWith(a->grid, "grid.vdb");
     std::map<std::string, AnchorScene> anchors;
     if (!a->anchors.empty())

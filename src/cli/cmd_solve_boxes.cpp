@@ -9,6 +9,7 @@
 #include "voxscene/error.h"
 #include "voxscene/io/anchors.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/io/output_guard.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/upstream_anchors.h"
 #include "voxscene/layout/box_solver.h"
@@ -30,7 +31,7 @@ Action setupSolveBoxes(CLI::App& sub, const CommonOptions&) {
   sub.add_option("--gap", o->solver.gap, "Metres left between separated boxes and inside the floor (default 0.001)")
       ->check(finiteIn(0, 1));
   return [o] {
-    prepareOutputFile(o->out, "--out");
+    guardOutput(o->out, OutputKind::kAnchors, {o->input.anchors, o->input.floors});
     std::vector<AnchorScene> scenes = readAnchorInput(o->input);
     const BoxSolverStats st = solveBoxes(scenes, o->solver);
     writeAnchors(o->out, scenes);

@@ -5,6 +5,7 @@
 
 #include "cli/command.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/io/output_guard.h"
 #include "voxscene/synth/synth.h"
 #include "voxscene/voxel/room_voxelizer.h"
 
@@ -25,7 +26,7 @@ Action setupSynth(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--ascii", opt->ascii_views, "Print ASCII top views of the first N scenes")
       ->check(CLI::Range(0, 1000000));
   return [opt, &common] {
-    prepareOutputFolder(opt->out, "--out");
+    guardOutput(opt->out, OutputKind::kSynth, {opt->future, opt->noise_profiles});
     opt->seed = common.seed;
     opt->threads = common.threads;
     // The collision check runs at the voxel size the scenes will be voxelised at: the

@@ -4,6 +4,7 @@
 #include "cli/launch_flags.h"
 #include "cli/sigint.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/io/output_guard.h"
 #include "voxscene/train/ldm_trainer.h"
 
 namespace voxscene::cli {
@@ -25,14 +26,14 @@ Action setupTrainLdm(CLI::App& sub, const CommonOptions& common) {
   sub.add_flag("--no-anchor-shift", *no_shift, "Train without the anchor shift δ and block shift δ_l (ablation)");
   sub.add_flag("--no-pending", *no_pending, "Train without the pending-anchor condition c_p (ablation)");
   return [opt, launch, no_shift, no_pending, &common] {
-    prepareOutputFolder(opt->out, "--out");
+    guardOutput(opt->out, OutputKind::kTrainingRun, {opt->data, opt->vqvae});
     opt->config = resolveConfig(common);
     if (*no_shift) opt->config.ldm.anchor_shift = false;
     if (*no_pending) opt->config.ldm.pending = false;
     opt->device = common.device;
     opt->seed = common.seed;
     opt->parallel = startRank(*launch);
-    if (opt->parallel.rank == 0) recordCommandLine(opt->out, common);
+    opt->command_line = common.command_line;
     SigintGuard sigint;
     opt->stop = sigint.flag();
     const LdmTrainResult r = trainLdm(*opt);

@@ -6,6 +6,7 @@
 #include "cli/launch_flags.h"
 #include "cli/sigint.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/io/output_guard.h"
 #include "voxscene/train/vqvae_trainer.h"
 
 namespace voxscene::cli {
@@ -24,13 +25,13 @@ Action setupTrainVqvae(CLI::App& sub, const CommonOptions& common) {
   addLaunchFlags(sub, *launch);
   sub.add_flag("--no-sdf-head", *no_sdf, "Train without the auxiliary SDF head (ablation)");
   return [opt, launch, no_sdf, &common] {
-    prepareOutputFolder(opt->out, "--out");
+    guardOutput(opt->out, OutputKind::kTrainingRun, {opt->data});
     opt->config = resolveConfig(common);
     if (*no_sdf) opt->config.vqvae.sdf_head = false;
     opt->device = common.device;
     opt->seed = common.seed;
     opt->parallel = startRank(*launch);
-    if (opt->parallel.rank == 0) recordCommandLine(opt->out, common);
+    opt->command_line = common.command_line;
     SigintGuard sigint;
     opt->stop = sigint.flag();
     const VqvaeTrainResult r = trainVqvae(*opt);

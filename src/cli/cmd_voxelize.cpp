@@ -6,6 +6,7 @@
 #include "voxscene/config.h"
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/io/output_guard.h"
 #include "voxscene/io/class_table.h"
 #include "voxscene/io/obj_io.h"
 #include "voxscene/util/limits.h"
@@ -29,7 +30,7 @@ Action setupVoxelize(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--out", opt->out, "Output folder (one sub-folder per room)")->required();
   sub.add_flag("--overwrite", opt->overwrite, "Redo rooms whose output exists (default: skip them)");
   return [opt, &common] {
-    prepareOutputFolder(opt->out, "--out");
+    guardOutput(opt->out, OutputKind::kRooms, {opt->front, opt->future});
     opt->config = resolveConfig(common);
     opt->threads = common.threads;
     spdlog::info("config: {}", configToJson(opt->config).dump());
@@ -61,7 +62,7 @@ Action setupVoxelizeMesh(CLI::App& sub, const CommonOptions& common) {
   sub.add_flag("--no-hole-fill", a->no_hole_fill, "Disable the exterior flood fill");
   sub.add_option("--out", a->out, "Output .vdb")->required();
   return [a, &common] {
-    prepareOutputFile(a->out, "--out");
+    guardOutput(a->out, OutputKind::kVdb, {a->mesh});
     const ProjectConfig cfg = resolveConfig(common);
     ObjReadReport rep;
     const Mesh mesh = readObj(a->mesh, &rep);

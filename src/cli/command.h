@@ -39,15 +39,14 @@ struct Command {
 // The config of --config over the built-in defaults.
 ProjectConfig resolveConfig(const CommonOptions& common);
 
-// Appends the command line to RUN/commands.txt: a run records how it was trained
-// (every start and resume), and export-model copies it into the package.
-void recordCommandLine(const std::filesystem::path& run, const CommonOptions& common);
-
 // Checks for numeric flags. CLI11's Range lets NaN through (every comparison with it is
 // false), so float flags use these: a finite number with lo <= v <= hi.
 CLI::Validator finiteIn(double lo, double hi);
 // A finite number > 0 (and at most `hi`).
 CLI::Validator positive(double hi = 1e9);
+// --seed: decimal digits only, 0 to 2^64 - 1 (CLI11 would wrap -1 and 2^64); throws
+// CLI::ValidationError naming the flag.
+unsigned long long parseSeed(const std::string& value);
 
 // --sampler ddim|ddpm into `out` (left empty when the flag is not given).
 void addSamplerOption(CLI::App& sub, std::optional<Sampler>& out, const std::string& help);

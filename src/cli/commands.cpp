@@ -1,6 +1,7 @@
 #include "cli/command.h"
 
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -9,12 +10,6 @@
 #include "voxscene/error.h"
 
 namespace voxscene::cli {
-
-void recordCommandLine(const std::filesystem::path& run, const CommonOptions& common) {
-  std::filesystem::create_directories(run);
-  std::ofstream out(run / "commands.txt", std::ios::app);
-  if (!(out << common.command_line << "\n")) throw IoError((run / "commands.txt").string() + ": cannot append");
-}
 
 namespace {
 
@@ -34,6 +29,15 @@ CLI::Validator numberCheck(double lo, double hi, bool open_lo) {
 }
 
 }  // namespace
+
+unsigned long long parseSeed(const std::string& value) {
+  const bool digits = !value.empty() && value.size() <= 20 && value.find_first_not_of("0123456789") == std::string::npos;
+  errno = 0;
+  const unsigned long long v = digits ? std::strtoull(value.c_str(), nullptr, 10) : 0;
+  if (!digits || errno == ERANGE)
+    throw CLI::ValidationError("--seed", "'" + value.substr(0, 40) + "' is not an integer from 0 to 18446744073709551615");
+  return v;
+}
 
 CLI::Validator finiteIn(double lo, double hi) { return numberCheck(lo, hi, false); }
 CLI::Validator positive(double hi) { return numberCheck(0, hi, true); }

@@ -1,4 +1,5 @@
 // voxscene: one binary, subcommands from one table, errors caught once here.
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -32,6 +33,9 @@ void preferPassiveOpenMp(char** argv) {
 int main(int argc, char** argv) {
   using namespace voxscene;
   preferPassiveOpenMp(argv);
+  // Over a file-size limit (ulimit -f) a write fails with EFBIG, reported naming the
+  // file, instead of the signal killing the process with half an output.
+  std::signal(SIGXFSZ, SIG_IGN);
   // Diagnostics go to stderr; results go to stdout or files.
   spdlog::set_default_logger(spdlog::stderr_color_mt("voxscene"));
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
@@ -53,7 +57,9 @@ int main(int argc, char** argv) {
   }
   app.add_option("--threads", common.threads, "Worker threads (default 0: one per available core; generate and demo sample each scene on one)")
       ->check(CLI::Range(0, 1024));
-  app.add_option("--seed", common.seed, "Random seed");
+  app.add_option_function<std::string>(
+      "--seed", [&common](const std::string& v) { common.seed = cli::parseSeed(v); },
+      "Random seed (0 to 18446744073709551615)");
   app.add_option_function<std::string>(
       "--device", [&common](const std::string& name) { common.device = parseDevice(name, "--device"); }, "cpu or cuda");
   app.add_option("--config", common.config, "Config file (configs/*.json)");
@@ -70,6 +76,13 @@ int main(int argc, char** argv) {
                  "(metres)")
       ->capture_default_str()
       ->check(cli::finiteIn(0.01, 1e5));
+  app.add_option("--max-input-mb", limits.max_input_mb,
+                 "Refuse an input file (anchors, JSON, pickle, archive) larger than this (MB)")
+      ->capture_default_str()
+      ->check(cli::positive(1e7));
+  app.add_option("--max-objects", limits.max_objects, "Refuse a scene with more objects than this")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t(1), std::size_t(10'000'000)));
 
   std::vector<std::pair<CLI::App*, cli::Action>> actions;
   for (const auto& cmd : cli::commandTable()) {

@@ -15,12 +15,14 @@
 #include "voxscene/io/atomic_file.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/result_folder.h"
+#include "voxscene/io/result_manifest.h"
 #include "voxscene/model/model_package.h"
 #include "voxscene/render/image.h"
 #include "voxscene/render/render_scene.h"
 #include "voxscene/render/renderer.h"
 #include "voxscene/retrieve/asset_index.h"
 #include "voxscene/retrieve/result_retrieval.h"
+#include "voxscene/util/failpoint.h"
 #include "voxscene/util/progress.h"
 #include "voxscene/voxel/vdb_io.h"
 
@@ -35,7 +37,15 @@ void writeGeneratedScene(const GeneratedScene& gs, const fs::path& dir) {
                          {{"scene_id", gs.result.scene_id}, {"room_type", gs.result.room_type}});
     RenderOptions ro = defaultRenderOptions();
     writePng(tmp / "topdown.png", renderTop(renderSceneFromGrid(gs.grid), ro));
+    failpoint("generate-before-manifest");
+    writeResultManifest(tmp, {kStageGenerated, kStageRendered});
   });
+}
+
+std::vector<std::string> requiredStages(const GenerateJobOptions& opt) {
+  std::vector<std::string> stages = {kStageGenerated, kStageRendered};
+  if (!opt.retrieve_index.empty()) stages.push_back(kStageRetrieved);
+  return stages;
 }
 
 std::vector<std::size_t> shardScenes(std::size_t n, int index, int count) {
@@ -83,6 +93,7 @@ void generateWith(const fs::path& model_path, const std::vector<AnchorScene>& sc
         const GeneratedScene g = generateScene(scene, model, opt.generate);
         const fs::path dir = opt.out / scene.scene_id;
         writeGeneratedScene(g, dir);
+        failpoint("generate-after-scene");
         std::lock_guard<std::mutex> lock(mu);
         if (index) retrieveResultFolder(dir, *index, runs.front()->config, opt.retrieve);
         ++res.generated;
@@ -128,7 +139,7 @@ GenerateJobResult runGenerateJob(const std::vector<AnchorScene>& scenes, const G
   std::vector<std::size_t> todo;
   for (std::size_t i : mine) {
     const fs::path dir = opt.out / scenes[i].scene_id;
-    const ResultFolderCheck found = inspectResultFolder(dir, scenes[i].scene_id);
+    const ResultFolderCheck found = inspectResultFolder(dir, scenes[i].scene_id, requiredStages(opt));
     if (found.state == ResultFolderState::kForeign)
       throw IoError(dir.string() + " " + found.detail + "; move it away" +
                     (opt.overwrite ? "" : " or set overwrite"));

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <set>
 
 #include "voxscene/error.h"
 #include "voxscene/io/class_table.h"
@@ -86,6 +87,10 @@ void validateAnchorScene(const AnchorScene& s, const std::vector<std::string>* v
   const float max_extent = resourceLimits().max_extent;
   auto tooFar = [&](float v) { return !(std::abs(v) <= max_extent); };
   const std::string limit_hint = " (more than max_extent " + shown(max_extent) + " m)";
+  const std::size_t max_objects = resourceLimits().max_objects;
+  if (s.objects.size() > max_objects || s.structure.size() > max_objects)
+    throw LimitError(where + ": " + std::to_string(std::max(s.objects.size(), s.structure.size())) +
+                     " objects, more than the " + std::to_string(max_objects) + " a scene may have (--max-objects)");
   if (!isRoomType(s.room_type))
     throw FormatError(where + ": room_type '" + s.room_type +
                       "' is not one of bedroom, livingroom, diningroom, library, shelf");
@@ -126,9 +131,9 @@ void validateAnchorScene(const AnchorScene& s, const std::vector<std::string>* v
                           " m (half extent) is below 0.1 mm: wrong units?");
     }
     const glm::vec2 d = glm::vec2(b.position.x, b.position.z) - centre;
-    if (tooFar(d.x) || tooFar(d.y) || tooFar(b.position.y))
-      throw LimitError(w + ": position is " + shown(glm::length(glm::vec3(d.x, b.position.y, d.y))) +
-                       " m from the room's centre" + limit_hint);
+    const float distance = glm::length(glm::vec3(d.x, b.position.y, d.y));  // not per axis: 40 m each way is 69 m
+    if (tooFar(distance))
+      throw LimitError(w + ": position is " + shown(distance) + " m from the room's centre" + limit_hint);
   };
   auto known = [&](const std::string& cls) {
     return !vocabulary || std::find(vocabulary->begin(), vocabulary->end(), cls) != vocabulary->end();
@@ -224,6 +229,11 @@ std::vector<AnchorScene> readAnchors(const fs::path& path, const AnchorReadOptio
   } catch (const Json::exception& e) {
     throw FormatError(path.string() + ": " + e.what());
   }
+  // Scene ids name output folders: they must be unique.
+  std::set<std::string> ids;
+  for (const auto& s : scenes)
+    if (!ids.insert(s.scene_id).second)
+      throw FormatError(path.string() + ": scene_id '" + s.scene_id + "' appears twice (result folders are named by it)");
   // Absolute, so that the paths stay right when copied into result folders elsewhere.
   const fs::path dir = fs::absolute(path).parent_path();
   for (auto& s : scenes)

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "voxscene/error.h"
+#include "voxscene/util/limits.h"
 #include "voxscene/util/utf8.h"
 
 namespace voxscene {
@@ -210,6 +211,8 @@ NdArray decodeNumpyData(const std::string& descr, const std::vector<std::size_t>
     if (!has_zero) n = n > capacity / s ? capacity + 1 : n * s;  // capacity + 1: more than the data holds
   if (n > capacity)
     throw FormatError(where + ": the data is shorter than its shape " + a.shapeString() + " of " + d);
+  checkMemoryBudget(static_cast<double>(n) * (kind == 'U' ? 32.0 + item : sizeof(double)),
+                    where + ": an array of shape " + a.shapeString());
   const unsigned char* p = data;
   if (kind == 'U') {
     a.is_text = true;

@@ -4,6 +4,7 @@
 #include <unordered_map>
 
 #include "voxscene/error.h"
+#include "voxscene/util/limits.h"
 
 namespace voxscene {
 
@@ -309,9 +310,31 @@ class Unpickler {
   }
   PyRef object(const PyValue& callable, const PyValue& args) {
     if (args.kind != PyValue::kTuple) fail("a call whose arguments are not a tuple");
+    if (callable.kind == PyValue::kGlobal && callable.s == "_codecs.encode") return latin1Bytes(args);
     auto v = make(PyValue::kObject);
     v->s = callable.kind == PyValue::kGlobal ? callable.s : std::string("<") + callable.kindName() + ">";
     v->items = args.items;
+    return v;
+  }
+  // Protocol 2 has no bytes type: Python 3 pickles bytes (a numpy array's data among
+  // them) as _codecs.encode(text, 'latin1'), each byte one code point of the text.
+  PyRef latin1Bytes(const PyValue& args) {
+    if (args.items.size() != 2 || args.items[0]->kind != PyValue::kStr || args.items[1]->kind != PyValue::kStr ||
+        (args.items[1]->s != "latin1" && args.items[1]->s != "latin-1"))
+      fail("_codecs.encode other than of text to latin1 (protocol 2's bytes)");
+    const std::string& utf8 = args.items[0]->s;
+    auto v = make(PyValue::kBytes);
+    v->s.reserve(utf8.size());
+    for (std::size_t i = 0; i < utf8.size(); ++i) {
+      const auto c = static_cast<unsigned char>(utf8[i]);
+      if (c < 0x80) {
+        v->s += static_cast<char>(c);
+      } else if ((c == 0xc2 || c == 0xc3) && i + 1 < utf8.size()) {  // U+0080..U+00FF
+        v->s += static_cast<char>(((c & 0x03) << 6) | (static_cast<unsigned char>(utf8[++i]) & 0x3f));
+      } else {
+        fail("_codecs.encode of text beyond latin1");
+      }
+    }
     return v;
   }
   void get(std::uint32_t k) {
@@ -350,8 +373,14 @@ std::string dtypeDescr(const PyValue& d, const std::string& where) {
 void flatten(const PyValue& v, std::size_t depth, NdArray& a, const std::string& where) {
   if (v.kind == PyValue::kList || v.kind == PyValue::kTuple) {
     if (depth >= 32) throw FormatError(where + ": lists nested more than 32 deep");
-    if (depth == a.shape.size()) a.shape.push_back(v.items.size());
-    else if (a.shape[depth] != v.items.size()) throw FormatError(where + ": nested lists are not rectangular");
+    if (depth == a.shape.size()) {
+      // The numbers the shape holds, against the budget before they are gathered: shared
+      // references can make a few KB of pickle a list of billions.
+      a.shape.push_back(v.items.size());
+      double n = 1;
+      for (std::size_t d : a.shape) n *= static_cast<double>(d);
+      checkMemoryBudget(n * sizeof(double), where + ": nested lists of shape " + a.shapeString());
+    } else if (a.shape[depth] != v.items.size()) throw FormatError(where + ": nested lists are not rectangular");
     for (const auto& x : v.items) flatten(*x, depth + 1, a, where);
     return;
   }

@@ -1,10 +1,12 @@
 #include "voxscene/io/result_folder.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
 #include "voxscene/error.h"
 #include "voxscene/io/class_table.h"
+#include "voxscene/io/result_manifest.h"
 #include "voxscene/io/safe_name.h"
 
 namespace voxscene {
@@ -278,15 +280,19 @@ glm::mat4 boxFitMatrix(const Aabb& raw, const Box& box) {
   return m;
 }
 
-ResultFolderCheck inspectResultFolder(const fs::path& dir, const std::string& scene_id) {
+ResultFolderCheck inspectResultFolder(const fs::path& dir, const std::string& scene_id,
+                                      const std::vector<std::string>& stages) {
   std::error_code ec;
   if (!fs::exists(dir, ec)) return {};
   if (!fs::is_directory(dir, ec)) return {ResultFolderState::kForeign, "is a file, not a result folder"};
-  const bool has_json = fs::exists(dir / "objects.json", ec), has_vdb = fs::exists(dir / "layout.vdb", ec);
-  if (!has_json && !has_vdb)
+  if (!fs::exists(dir / "objects.json", ec) && !fs::exists(dir / "layout.vdb", ec) &&
+      !fs::exists(dir / "manifest.json", ec))
     return {ResultFolderState::kForeign, "is a folder that holds no objects.json or layout.vdb (not a result folder)"};
-  if (!has_vdb || !fs::is_regular_file(dir / "layout.vdb", ec) || fs::file_size(dir / "layout.vdb", ec) == 0)
-    return {ResultFolderState::kBroken, "layout.vdb is missing or empty"};
+  const ManifestCheck m = verifyResultManifest(dir);
+  if (!m.ok) return {ResultFolderState::kBroken, m.detail};
+  for (const auto& s : stages)
+    if (std::find(m.stages.begin(), m.stages.end(), s) == m.stages.end())
+      return {ResultFolderState::kBroken, "stage '" + s + "' was not done"};
   try {
     const ResultScene r = readResultObjects(dir / "objects.json");
     if (r.scene_id != scene_id)

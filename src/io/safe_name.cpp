@@ -1,11 +1,14 @@
 #include "voxscene/io/safe_name.h"
 
 #include "voxscene/error.h"
+#include "voxscene/io/atomic_file.h"
 
 namespace voxscene {
 
 bool isSafeName(const std::string& name) {
-  if (name.empty() || name.size() > 255 || name == "." || name == "..") return false;
+  // Leading '.': the names of temporaries (and hidden files); the length leaves room for
+  // a temporary's extra bytes within a file name's 255.
+  if (name.empty() || name.size() > kMaxSafeNameBytes || name[0] == '.') return false;
   for (unsigned char c : name)
     if (c < 0x20 || c == 0x7f || c == '/' || c == '\\') return false;
   return true;
@@ -23,8 +26,8 @@ void requireSafeName(const std::string& name, const std::string& where) {
     }
   }
   throw FormatError(where + ": '" + shown +
-                    "' cannot be used as a file name (one path component: no '/', '\\', '..' or control "
-                    "characters, at most 255 bytes)");
+                    "' cannot be used as a file name (one path component: no '/', '\\' or control characters, not "
+                    "starting with '.', at most " + std::to_string(kMaxSafeNameBytes) + " bytes)");
 }
 
 }  // namespace voxscene

@@ -3,6 +3,8 @@
 #include <zip.h>
 
 #include "voxscene/error.h"
+#include "voxscene/io/atomic_file.h"
+#include "voxscene/util/limits.h"
 
 namespace voxscene {
 namespace fs = std::filesystem;
@@ -52,6 +54,7 @@ struct ZipArchive::Impl {
     if (zip_stat_index(zip, index, 0, &st) != 0 || !(st.valid & ZIP_STAT_SIZE))
       throw FormatError(where + ": cannot stat the zip entry: " + zip_strerror(zip));
     checkEntrySize(st, bytes, where);
+    checkMemoryBudget(static_cast<double>(st.size), where + " (inflated)");
     zip_file_t* f = zip_fopen_index(zip, index, 0);
     if (!f) throw FormatError(where + ": cannot open the zip entry: " + zip_strerror(zip));
     std::string out(static_cast<std::size_t>(st.size), '\0');
@@ -69,6 +72,7 @@ struct ZipArchive::Impl {
 ZipArchive::ZipArchive(const fs::path& path) : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
   const std::string file = path.string();
+  checkInputFile(path);
   std::error_code ec;
   impl_->bytes = fs::file_size(path, ec);
   if (ec) throw IoError(file + ": cannot read: " + ec.message());

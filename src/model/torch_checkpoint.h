@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <sstream>
 #include <string>
 
 #include <torch/torch.h>
@@ -87,7 +88,11 @@ inline void saveStepAndExtra(torch::serialize::OutputArchive& ar, std::int64_t s
                              const std::filesystem::path& file) {
   ar.write("step", torch::tensor(step, torch::kLong));
   ar.write("extra_json", c10::IValue(extra_json));
-  writeAtomically(file, [&](const std::filesystem::path& tmp) { ar.save_to(tmp.string()); });
+  // Into memory, then writeFileAtomic: every write of it checked (a full disk is an error,
+  // not a truncated checkpoint).
+  std::ostringstream bytes(std::ios::binary);
+  ar.save_to(bytes);
+  writeFileAtomic(file, bytes.str());
 }
 
 // The training state every checkpoint carries beside the weights: the optimiser, the

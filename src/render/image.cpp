@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <vector>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include "voxscene/error.h"
@@ -40,16 +43,19 @@ std::size_t Image::count(Rgb8 c) const {
 
 void writePng(const std::filesystem::path& path, const Image& img) {
   if (img.width <= 0 || img.height <= 0) throw IoError(path.string() + ": cannot write an empty image");
-  writeAtomically(path, [&](const std::filesystem::path& tmp) {
-    // The temporary name has no .png suffix: pick the writer by format name.
-    auto out = OIIO::ImageOutput::create("png");
-    if (!out) throw IoError(path.string() + ": OpenImageIO has no PNG writer: " + OIIO::geterror());
-    OIIO::ImageSpec spec(img.width, img.height, 3, OIIO::TypeDesc::UINT8);
-    if (!out->open(tmp.string(), spec)) throw IoError(path.string() + ": cannot open for writing: " + out->geterror());
-    const bool ok = out->write_image(OIIO::TypeDesc::UINT8, img.rgb.data());
-    const bool closed = out->close();
-    if (!ok || !closed) throw IoError(path.string() + ": cannot write the PNG: " + out->geterror());
-  });
+  // Encoded in memory (OpenImageIO's file writer does not report a full disk), then
+  // written by writeFileAtomic, which does.
+  std::vector<unsigned char> png;
+  OIIO::Filesystem::IOVecOutput memory(png);
+  auto out = OIIO::ImageOutput::create("png");
+  if (!out) throw IoError(path.string() + ": OpenImageIO has no PNG writer: " + OIIO::geterror());
+  OIIO::ImageSpec spec(img.width, img.height, 3, OIIO::TypeDesc::UINT8);
+  if (!out->set_ioproxy(&memory) || !out->open(path.filename().string(), spec))
+    throw IoError(path.string() + ": cannot encode the PNG: " + out->geterror());
+  const bool ok = out->write_image(OIIO::TypeDesc::UINT8, img.rgb.data());
+  const bool closed = out->close();
+  if (!ok || !closed || png.empty()) throw IoError(path.string() + ": cannot encode the PNG: " + out->geterror());
+  writeFileAtomic(path, std::string(png.begin(), png.end()));
 }
 
 Image readImage(const std::filesystem::path& path) {

@@ -208,9 +208,9 @@ ReportResult writeHtmlReport(const ReportOptions& opt) {
       writePng(dir / "scenes" / (key + "_result.png"), renderTop(result, ro));
       writePng(dir / "scenes" / (key + "_persp.png"), renderPersp(result, ro));
       if (fs::is_regular_file(folder / "scene.glb")) {
-        std::ofstream(dir / "scenes" / (key + "_glb.js"))
-            << "(window.VOXSCENE_GLB = window.VOXSCENE_GLB || {})[" << k << "] = \""
-            << base64(readFileBytes(folder / "scene.glb")) << "\";\n";
+        writeFileAtomic(dir / "scenes" / (key + "_glb.js"),
+                        "(window.VOXSCENE_GLB = window.VOXSCENE_GLB || {})[" + std::to_string(k) + "] = \"" +
+                            base64(readFileBytes(folder / "scene.glb")) + "\";\n");
         row.glb = true;
         ++res.with_viewer;
       }
@@ -254,7 +254,7 @@ ReportResult writeHtmlReport(const ReportOptions& opt) {
     for (std::size_t k = 0; k < rows.size(); ++k)
       if (rows[k].glb) h << "<script src=\"scenes/" << k << "_glb.js\"></script>\n";
     h << "<script>\n" << kViewer << "</script>\n</body></html>\n";
-    std::ofstream(dir / "index.html") << h.str();
+    writeFileAtomic(dir / "index.html", h.str());
   });
   return res;
 }

@@ -7,7 +7,9 @@
 #include "voxscene/io/atomic_file.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/result_folder.h"
+#include "voxscene/io/result_manifest.h"
 #include "voxscene/io/scene_export.h"
+#include "voxscene/util/failpoint.h"
 #include "voxscene/voxel/vdb_io.h"
 
 namespace voxscene {
@@ -54,6 +56,9 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
   const fs::path objects_path = dir / "objects.json";
   const fs::path layout_path = dir / "layout.vdb";
   if (!fs::exists(objects_path)) throw IoError(objects_path.string() + ": no such file (not a result folder?)");
+  // The stages the folder had done, kept in the manifest written last (result_manifest.h).
+  const ManifestCheck before = verifyResultManifest(dir);
+  std::vector<std::string> stages = before.ok ? before.stages : std::vector<std::string>{};
   Json j = readJsonFile(objects_path);
   const std::string w = objects_path.string();
   // Validation (docs/formats.md §5); the JSON itself is edited below, the scene's floor
@@ -182,7 +187,11 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     j.erase("anchor_trust");
   resultSceneFromJson(j, w);
   writeJsonFileAtomic(objects_path, j);
+  failpoint("retrieve-after-objects");
   if (opt.export_glb) exportSceneGlb(dir);
+  failpoint("retrieve-before-manifest");
+  stages.push_back(kStageRetrieved);
+  writeResultManifest(dir, stages);
   return st;
 }
 
@@ -246,6 +255,7 @@ int gtResultFromRoomFolder(const fs::path& room_dir, const fs::path& out, const 
   writeFolderAtomically(out, [&](const fs::path& tmp) {
     fs::copy_file(grid, tmp / "layout.vdb");
     writeJsonFileAtomic(tmp / "objects.json", result);
+    writeResultManifest(tmp, {kStageGenerated});
   });
   return static_cast<int>(objects.size());
 }

@@ -163,7 +163,6 @@ LdmTrainResult trainLdm(const LdmTrainOptions& opt) {
   const VqvaeModel vq = loadVqvaeRun(opt.vqvae, bc, opt.device);
   const SceneObjects scenes = sceneObjects(data);
 
-  fs::create_directories(opt.out);
   const fs::path ckpt = opt.out / "checkpoint.pt";
   const Json key = modelKey(opt.config, bc, classes.names, vq.config().code_dim);
   LdmShape shape{bc.size, vq.config().code_dim, classes.objectClasses()};
@@ -177,7 +176,7 @@ LdmTrainResult trainLdm(const LdmTrainOptions& opt) {
   LdmModel model(lc, shape, opt.device, opt.seed);
   model.setDataParallel(&group);
   LdmTrainResult res;
-  startRun(model, res, opt.resume, ckpt, key, opt.config, opt.out, train.size(), main_rank);
+  startRun(model, res, opt.resume, ckpt, key, opt.config, opt.out, train.size(), opt.command_line, main_rank);
   const Json extra{{"model", key},
                    {"config", configToJson(opt.config)},
                    {"data", fs::absolute(opt.data).lexically_normal().string()},
@@ -246,7 +245,7 @@ LdmTrainResult trainLdm(const LdmTrainOptions& opt) {
                 {"elapsed_s", el}};
       if (main_rank) {  // the other ranks hold the same weights: one validates and logs
         if (ckpt_now) line["val_loss"] = valLoss();
-        log << line.dump() << "\n" << std::flush;
+        appendTrainingLog(log, line, opt.out);
         spdlog::info("step {}/{}: loss {:.4f}{} ({:.1f} samples/s)", st, steps, res.loss,
                      ckpt_now ? fmt::format(" val {:.4f}", line["val_loss"].get<double>()) : "",
                      line["samples_per_s"].get<double>());

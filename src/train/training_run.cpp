@@ -1,5 +1,7 @@
 #include "voxscene/train/training_run.h"
 
+#include <cerrno>
+#include <cstring>
 #include <utility>
 
 #include <spdlog/spdlog.h>
@@ -69,6 +71,27 @@ void compare(const Json& saved, const Json& now, const std::string& prefix, cons
 void openTrainingLog(std::ofstream& log, const std::filesystem::path& out) {
   log.open(out / "log.jsonl", std::ios::app);
   if (!log) throw IoError((out / "log.jsonl").string() + ": cannot open for appending");
+}
+
+void appendTrainingLog(std::ofstream& log, const Json& line, const std::filesystem::path& out) {
+  errno = 0;
+  log << line.dump() << "\n" << std::flush;
+  if (!log) throw IoError("cannot write " + (out / "log.jsonl").string() + ": " + std::strerror(errno ? errno : EIO));
+}
+
+void appendCommandLine(const std::filesystem::path& out, const std::string& command_line) {
+  const std::filesystem::path file = out / "commands.txt";
+  errno = 0;
+  std::ofstream f(file, std::ios::app);
+  f << command_line << "\n" << std::flush;
+  if (!f) throw IoError("cannot write " + file.string() + ": " + std::strerror(errno ? errno : EIO));
+}
+
+void refuseFreshStartOver(const std::filesystem::path& checkpoint) {
+  std::error_code ec;
+  if (std::filesystem::exists(checkpoint, ec))
+    throw ConfigError(checkpoint.parent_path().string() + " holds a training run (" + checkpoint.filename().string() +
+                      "): --resume continues it; another --out starts afresh");
 }
 
 void warnNoCheckpoint(const std::filesystem::path& checkpoint) {

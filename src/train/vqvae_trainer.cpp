@@ -44,7 +44,6 @@ VqvaeTrainResult trainVqvae(const VqvaeTrainOptions& opt) {
   }
   if (train.empty()) throw ConfigError(opt.data.string() + ": no train blocks");
 
-  fs::create_directories(opt.out);
   const fs::path ckpt = opt.out / "checkpoint.pt";
   const Json key = modelKey(opt.config, bc);
   const DataParallel group(opt.parallel);
@@ -53,7 +52,7 @@ VqvaeTrainResult trainVqvae(const VqvaeTrainOptions& opt) {
   VqvaeModel model(vc, bc.size, bc.sdf_truncation, opt.device, opt.seed);
   model.setDataParallel(&group);
   VqvaeTrainResult res;
-  startRun(model, res, opt.resume, ckpt, key, opt.config, opt.out, train.size(), main_rank);
+  startRun(model, res, opt.resume, ckpt, key, opt.config, opt.out, train.size(), opt.command_line, main_rank);
   const Json extra{{"model", key}, {"config", configToJson(opt.config)}, {"data", opt.data.string()},
                    {"seed", opt.seed}};
   const std::string extra_s = extra.dump();
@@ -98,7 +97,7 @@ VqvaeTrainResult trainVqvae(const VqvaeTrainOptions& opt) {
                       {"dead_restarts", res.last.dead_restarts},
                       {"samples_per_s", sps},
                       {"elapsed_s", el}};
-      log << line.dump() << "\n" << std::flush;
+      appendTrainingLog(log, line, opt.out);
       spdlog::info("step {}/{}: loss {:.4f} (avg {:.4f}) ce {:.4f} sdf_l1 {:.3f} acc {:.4f} ppl {:.1f} ({:.1f} samples/s)",
                    st, steps, res.last.loss, ema_loss, res.last.ce, res.last.sdf_l1, res.last.accuracy,
                    res.last.perplexity, sps);

@@ -15,12 +15,20 @@ void checkMemoryBudget(double bytes, const std::string& what) {
   if (std::isfinite(bytes) && bytes <= budget) return;
   char buf[160];
   if (std::isfinite(bytes) && bytes < 1e18)
-    std::snprintf(buf, sizeof buf, " would need %.3g GB, over the memory budget of %g GB (max_memory_gb raises it)",
+    std::snprintf(buf, sizeof buf, " would need %.3g GB, over the memory budget of %g GB (--max-memory-gb raises it)",
                   bytes / 1e9, resourceLimits().max_memory_gb);
   else
-    std::snprintf(buf, sizeof buf, " would need more memory than exists (budget %g GB, max_memory_gb)",
+    std::snprintf(buf, sizeof buf, " would need more memory than exists (budget %g GB, --max-memory-gb)",
                   resourceLimits().max_memory_gb);
   throw LimitError(what + buf);
+}
+
+void checkInputSize(double bytes, const std::string& path) {
+  if (bytes <= resourceLimits().max_input_mb * 1e6) return;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, ": %.4g MB, over the input limit of %g MB (--max-input-mb raises it)", bytes / 1e6,
+                resourceLimits().max_input_mb);
+  throw LimitError(path + buf);
 }
 
 void checkGridBudget(double nx, double ny, double nz, double bytes_per_cell, const std::string& what) {

@@ -1,13 +1,20 @@
 // The only translation unit that instantiates OpenVDB grids for the file format.
 #include "voxscene/voxel/vdb_io.h"
 
+#include <cstdint>
+#include <fstream>
 #include <mutex>
+#include <sstream>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 #include <openvdb/openvdb.h>
 
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/util/checksum.h"
+#include "voxscene/util/limits.h"
+#include "voxscene/util/text.h"
 
 namespace voxscene {
 namespace fs = std::filesystem;
@@ -52,17 +59,140 @@ void readLatticeMeta(const openvdb::GridBase& g, const fs::path& path, Lattice& 
     throw FormatError(path.string() + ": invalid grid_dims or voxel_size metadata");
 }
 
-openvdb::GridPtrVecPtr readGrids(const fs::path& path) {
+// The structure of an OpenVDB file walked with every length and offset checked against
+// the file's size before anything is read or allocated by it, so that a truncated or
+// crafted file is refused in microseconds instead of OpenVDB allocating what its bytes
+// claim. Returns each grid's grid_dims metadata where it has one.
+class VdbStructure {
+ public:
+  explicit VdbStructure(const fs::path& path) : path_(path), f_(path, std::ios::binary) {
+    std::error_code ec;
+    size_ = fs::file_size(path, ec);
+    if (!f_ || ec) throw IoError("cannot read " + path.string());
+  }
+
+  std::vector<glm::ivec3> walk() {
+    const std::uint64_t magic = read<std::uint64_t>("the magic number");
+    if ((magic & 0xffffffffu) != static_cast<std::uint32_t>(openvdb::OPENVDB_MAGIC)) fail("not an OpenVDB file");
+    const auto version = read<std::uint32_t>("the file version");
+    if (version < openvdb::OPENVDB_FILE_VERSION_NODE_MASK_COMPRESSION || version > openvdb::OPENVDB_FILE_VERSION)
+      fail("file format version " + std::to_string(version) + " is not one this reader takes (" +
+           std::to_string(openvdb::OPENVDB_FILE_VERSION_NODE_MASK_COMPRESSION) + " to " +
+           std::to_string(openvdb::OPENVDB_FILE_VERSION) + ")");
+    skip(8, "the library version");
+    const char offsets = read<char>("the grid offsets flag");
+    if (!offsets) fail("written as a stream, without grid offsets (write it with openvdb::io::File)");
+    skip(36, "the UUID");
+    skipMetaMap("the file's metadata");
+    const auto grids = read<std::int32_t>("the grid count");
+    if (grids < 0 || grids > 1024) fail("claims " + std::to_string(grids) + " grids");
+    std::vector<glm::ivec3> dims;
+    for (std::int32_t g = 0; g < grids; ++g) {
+      const std::string name = readString("a grid name", 4096);
+      skipString("grid '" + name + "' type", 4096);
+      skipString("grid '" + name + "' instance parent", 4096);
+      const auto grid_pos = read<std::int64_t>("grid '" + name + "' offsets");
+      const auto block_pos = read<std::int64_t>("grid '" + name + "' offsets");
+      const auto end_pos = read<std::int64_t>("grid '" + name + "' offsets");
+      const auto here = static_cast<std::int64_t>(f_.tellg());
+      if (!(here <= grid_pos && grid_pos <= block_pos && block_pos <= end_pos))
+        fail("grid '" + name + "' has offsets out of order (a corrupt file)");
+      if (static_cast<std::uint64_t>(end_pos) > size_)
+        fail("truncated: grid '" + name + "' ends at byte " + std::to_string(end_pos) + ", the file has " +
+             std::to_string(size_));
+      f_.seekg(grid_pos);
+      dims.push_back(gridDims("grid '" + name + "' metadata"));
+      f_.seekg(end_pos);
+    }
+    return dims;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const { throw FormatError(path_.string() + ": " + what); }
+
+  std::uint64_t left() { return size_ - static_cast<std::uint64_t>(f_.tellg()); }
+
+  void need(std::uint64_t n, const std::string& what) {
+    if (!f_ || n > left()) fail("truncated or corrupt in " + what);
+  }
+
+  template <class T>
+  T read(const std::string& what) {
+    need(sizeof(T), what);
+    T v{};
+    f_.read(reinterpret_cast<char*>(&v), sizeof(T));
+    return v;
+  }
+
+  void skip(std::uint64_t n, const std::string& what) {
+    need(n, what);
+    f_.seekg(static_cast<std::streamoff>(n), std::ios::cur);
+  }
+
+  std::uint32_t stringSize(const std::string& what, std::uint32_t max) {
+    const auto n = read<std::uint32_t>(what);
+    if (n > max) fail(what + " claims " + std::to_string(n) + " bytes");
+    need(n, what);
+    return n;
+  }
+
+  std::string readString(const std::string& what, std::uint32_t max) {
+    std::string s(stringSize(what, max), '\0');
+    f_.read(s.data(), static_cast<std::streamsize>(s.size()));
+    return s;
+  }
+
+  void skipString(const std::string& what, std::uint32_t max) { skip(stringSize(what, max), what); }
+
+  void skipMetaMap(const std::string& what) {
+    const auto count = read<std::uint32_t>(what);
+    if (count > 4096) fail(what + " claims " + std::to_string(count) + " entries");
+    for (std::uint32_t i = 0; i < count; ++i) {
+      skipString(what, 4096);
+      skipString(what, 4096);
+      skipString(what, 1u << 30);
+    }
+  }
+
+  // A grid's metadata (the MetaMap after its compression flags), skipped but for grid_dims.
+  glm::ivec3 gridDims(const std::string& what) {
+    glm::ivec3 dims(-1);
+    skip(4, what);
+    const auto count = read<std::uint32_t>(what);
+    if (count > 4096) fail(what + " claims " + std::to_string(count) + " entries");
+    for (std::uint32_t i = 0; i < count; ++i) {
+      const std::string key = readString(what, 4096), type = readString(what, 4096);
+      const std::uint32_t n = stringSize(what, 1u << 30);
+      if (key == "grid_dims" && type == "vec3i" && n == 12) {
+        f_.read(reinterpret_cast<char*>(&dims[0]), 12);
+      } else {
+        skip(n, what);
+      }
+    }
+    return dims;
+  }
+
+  fs::path path_;
+  std::ifstream f_;
+  std::uint64_t size_ = 0;
+};
+
+// Reads every grid once the file's structure checks out and the grids' dense boxes fit
+// the memory budget; OpenVDB's own messages are cut to one short line.
+openvdb::GridPtrVecPtr readGrids(const fs::path& path, double bytes_per_cell) {
   initVdb();
-  if (!fs::is_regular_file(path)) throw IoError("VDB file not found: " + path.string());
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw IoError("VDB file not found: " + path.string());
+  for (const glm::ivec3& d : VdbStructure(path).walk())
+    if (d.x >= 0 && d.y >= 0 && d.z >= 0) checkGridBudget(d.x, d.y, d.z, bytes_per_cell, path.string());
   try {
     openvdb::io::File file(path.string());
     file.open();
     auto grids = file.getGrids();
     file.close();
     return grids;
-  } catch (const openvdb::Exception& e) {
-    throw FormatError(path.string() + ": cannot read VDB: " + e.what());
+  } catch (const std::exception& e) {  // openvdb::Exception, and what a corrupt stream makes the std library throw
+    throw FormatError(path.string() + ": cannot read VDB: " + shortLine(e.what()));
   }
 }
 
@@ -72,16 +202,35 @@ openvdb::GridBase::Ptr findGrid(const openvdb::GridPtrVec& grids, const std::str
   throw FormatError(path.string() + ": no grid named '" + name + "'");
 }
 
+// What openvdb::io::File::write writes, into memory (OpenVDB's file writer does not
+// report a failed write), then to disk by writeFileAtomic. The header's random UUID is
+// replaced by one made from the SHA-256 of the rest, so that the same grids give the
+// same file (a resumed run's outputs are byte-identical to an uninterrupted one's).
+class MemoryArchive : public openvdb::io::Archive {
+ public:
+  std::string bytes(const openvdb::GridPtrVec& grids) const {
+    std::ostringstream os(std::ios::binary);
+    write(os, grids, /*seekable=*/true);
+    std::string b = os.str();
+    // magic (8), file version (4), library version (8), grid offsets flag (1), UUID (36)
+    constexpr std::size_t kUuidAt = 21, kUuidBytes = 36;
+    VOX_CHECK(b.size() > kUuidAt + kUuidBytes && b[kUuidAt + 8] == '-' && b[kUuidAt + 13] == '-');
+    const std::string hex = sha256Hex(b.substr(kUuidAt + kUuidBytes));
+    const std::string uuid = hex.substr(0, 8) + "-" + hex.substr(8, 4) + "-" + hex.substr(12, 4) + "-" +
+                             hex.substr(16, 4) + "-" + hex.substr(20, 12);
+    b.replace(kUuidAt, kUuidBytes, uuid);
+    return b;
+  }
+};
+
 void writeGrids(const fs::path& path, const openvdb::GridPtrVec& grids) {
-  writeAtomically(path, [&](const fs::path& tmp) {
-    try {
-      openvdb::io::File file(tmp.string());
-      file.write(grids);
-      file.close();
-    } catch (const openvdb::Exception& e) {
-      throw IoError(tmp.string() + ": cannot write VDB: " + e.what());
-    }
-  });
+  std::string bytes;
+  try {
+    bytes = MemoryArchive().bytes(grids);
+  } catch (const openvdb::Exception& e) {
+    throw IoError(path.string() + ": cannot write VDB: " + shortLine(e.what()));
+  }
+  writeFileAtomic(path, bytes);
 }
 
 }  // namespace
@@ -119,7 +268,7 @@ void writeInstanceGridVdb(const fs::path& path, const InstanceGrid& grid,
 }
 
 InstanceGrid readInstanceGridVdb(const fs::path& path, std::map<std::string, std::string>* extra) {
-  auto grids = readGrids(path);
+  auto grids = readGrids(path, 6.0);  // an InstanceGrid cell: int32 id + int16 class
   auto inst = openvdb::gridPtrCast<openvdb::Int32Grid>(findGrid(*grids, "instance", path));
   auto sem = openvdb::gridPtrCast<openvdb::Int32Grid>(findGrid(*grids, "semantic", path));
   if (!inst || !sem) throw FormatError(path.string() + ": 'instance'/'semantic' grids must be Int32");
@@ -164,7 +313,7 @@ void writeOccupancyVdb(const fs::path& path, const OccupancyGrid& occ, const Lat
 }
 
 OccupancyGrid readOccupancyVdb(const fs::path& path, Lattice* lattice) {
-  auto grids = readGrids(path);
+  auto grids = readGrids(path, 1.0);
   auto g = openvdb::gridPtrCast<openvdb::BoolGrid>(findGrid(*grids, "occupancy", path));
   if (!g) throw FormatError(path.string() + ": grid 'occupancy' must be Bool");
   Lattice lat;

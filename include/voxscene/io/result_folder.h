@@ -95,19 +95,21 @@ ResultScene readResultObjects(const std::filesystem::path& path);
 void writeResultObjects(const std::filesystem::path& path, const ResultScene& scene);
 
 // What a result folder on disk holds, for resume: `generate` skips complete folders,
-// redoes broken ones (an interrupted or truncated write) and never replaces a folder
-// that is not a result folder without --overwrite.
+// redoes broken ones (an interrupted or truncated write, a stage not done) and never
+// replaces a folder that is not a result folder without --overwrite.
 enum class ResultFolderState {
   kAbsent,    // nothing there
-  kComplete,  // objects.json parses, names `scene_id`, and layout.vdb is there
-  kBroken,    // objects.json or layout.vdb present, but not both whole
-  kForeign,   // a file, or a folder with neither objects.json nor layout.vdb
+  kComplete,  // manifest.json matches the files (result_manifest.h), lists every stage of
+              // `stages`, and objects.json parses and names `scene_id`
+  kBroken,    // a result folder, but not complete
+  kForeign,   // a file, or a folder with none of objects.json, layout.vdb, manifest.json
 };
 struct ResultFolderCheck {
   ResultFolderState state = ResultFolderState::kAbsent;
   std::string detail;  // why it is broken or foreign
 };
-ResultFolderCheck inspectResultFolder(const std::filesystem::path& dir, const std::string& scene_id);
+ResultFolderCheck inspectResultFolder(const std::filesystem::path& dir, const std::string& scene_id,
+                                      const std::vector<std::string>& stages);
 
 // An asset or structure mesh path resolved against the folder of objects.json.
 std::filesystem::path resolveResultPath(const std::filesystem::path& objects_json, const std::string& p);

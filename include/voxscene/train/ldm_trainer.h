@@ -40,6 +40,7 @@ struct LdmTrainOptions {
   std::int64_t steps = -1;              // -1: config.ldm.steps
   int batch = -1;                       // -1: config.ldm.batch_size
   bool resume = false;
+  std::string command_line;  // recorded in RUN/commands.txt once the run has started
   Device device = Device::kCpu;
   std::uint64_t seed = 0;
   const std::atomic<bool>* stop = nullptr;

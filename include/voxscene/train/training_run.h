@@ -46,6 +46,8 @@ void checkSameModelKey(const Json& saved, const Json& now, const std::filesystem
 
 // Opens RUN/log.jsonl for appending (IoError naming it where it cannot be).
 void openTrainingLog(std::ofstream& log, const std::filesystem::path& out);
+// Appends one line and flushes it; a failed write (a full disk) is an IoError naming the log.
+void appendTrainingLog(std::ofstream& log, const Json& line, const std::filesystem::path& out);
 
 // The log lines of resumeFromCheckpoint (kept out of this header).
 void warnNoCheckpoint(const std::filesystem::path& checkpoint);
@@ -66,16 +68,28 @@ void resumeFromCheckpoint(Model& model, const std::filesystem::path& checkpoint,
   logResumed(checkpoint, model.step());
 }
 
+// Appends `command_line` to RUN/commands.txt: a run records how it was trained (every
+// start and resume), and export-model copies it into the package.
+void appendCommandLine(const std::filesystem::path& out, const std::string& command_line);
+
+// Refuses (ConfigError) a fresh start where `checkpoint` exists: it would be overwritten.
+void refuseFreshStartOver(const std::filesystem::path& checkpoint);
+
 // Every trainer's start, once its model is built: --resume when `resume`
-// (resumeFromCheckpoint; every rank of a group reads the checkpoint), the resolved
-// config saved in `out` (by the main rank only), and in `res` the step the run starts
-// from, its train blocks and the model's parameter count.
+// (resumeFromCheckpoint; every rank of a group reads the checkpoint), else a refusal
+// where a checkpoint would be overwritten; then, by the main rank only, the run folder
+// with the resolved config and the command line. A refused start writes nothing. In
+// `res` the step the run starts from, its train blocks and the model's parameter count.
 template <class Model, class Result>
 void startRun(Model& model, Result& res, bool resume, const std::filesystem::path& checkpoint, const Json& key,
               const ProjectConfig& config, const std::filesystem::path& out, std::size_t train_blocks,
-              bool main_rank = true) {
+              const std::string& command_line, bool main_rank = true) {
   if (resume) resumeFromCheckpoint(model, checkpoint, key);
-  if (main_rank) saveResolvedConfig(config, out);
+  else refuseFreshStartOver(checkpoint);
+  if (main_rank) {
+    saveResolvedConfig(config, out);
+    if (!command_line.empty()) appendCommandLine(out, command_line);
+  }
   res.first_step = model.step();
   res.train_blocks = train_blocks;
   res.parameters = model.parameterCount();

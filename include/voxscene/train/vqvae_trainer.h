@@ -32,6 +32,7 @@ struct VqvaeTrainOptions {
   std::int64_t steps = -1;            // total steps to reach (-1: config.vqvae.steps)
   int batch = -1;                     // -1: config.vqvae.batch_size
   bool resume = false;                // continue from out/checkpoint.pt
+  std::string command_line;           // recorded in RUN/commands.txt once the run has started
   Device device = Device::kCpu;
   std::uint64_t seed = 0;
   const std::atomic<bool>* stop = nullptr;  // set (e.g. by SIGINT): save and return

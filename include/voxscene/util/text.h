@@ -3,6 +3,7 @@
 // std::tolower's locale must not change what a file means.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 namespace voxscene {
@@ -20,6 +21,18 @@ inline std::string trimmed(const std::string& s) {
   if (b == std::string::npos) return {};
   const auto e = s.find_last_not_of(" \t\r\n");
   return s.substr(b, e - b + 1);
+}
+
+// A library's message fit for one line of ours: the first line of `s`, control bytes as
+// '?', cut to `max_bytes` with "..." (a corrupt file can make a library print megabytes).
+inline std::string shortLine(const std::string& s, std::size_t max_bytes = 200) {
+  std::string out;
+  for (char c : s) {
+    if (c == '\n' || out.size() >= max_bytes) break;
+    out += static_cast<unsigned char>(c) < 0x20 || c == 0x7f ? '?' : c;
+  }
+  if (out.size() < s.size() && s.find('\n') != out.size()) out += "...";
+  return out;
 }
 
 }  // namespace voxscene

@@ -6,7 +6,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <optional>
-#include <regex>
+#include <string>
+#include <utility>
 
 #include "io/upstream/upstream.h"
 #include "voxscene/error.h"
@@ -48,6 +49,76 @@ struct PromptRoom {
   bool metres = false;               // the unit is "m" (else pixels)
 };
 
+// "Room Size: max length <L><unit>, max width <W><unit>" (lower-cased), read by hand:
+// a regular expression over a line of a user's file can take exponential time or
+// overflow the stack on a long run of digits or spaces.
+class RoomSizeLine {
+ public:
+  RoomSizeLine(const std::string& lower, const std::string& line, const std::string& where)
+      : s_(lower), line_(line), where_(where) {}
+
+  // (length, width) and whether the unit is metres.
+  std::pair<glm::dvec2, bool> parse() {
+    word("room size:");
+    word("max length");
+    const double length = number("max length");
+    const std::string u1 = unit();
+    word(",");
+    word("max width");
+    const double width = number("max width");
+    const std::string u2 = unit();
+    spaces();
+    if (at_ != s_.size() || u1 != u2) bad();
+    return {glm::dvec2(length, width), u1 == "m"};
+  }
+
+ private:
+  // Numbers longer than this are no room size (and would overflow the conversion).
+  static constexpr std::size_t kMaxDigits = 16;
+
+  [[noreturn]] void bad() const {
+    throw FormatError(where_ + ": prompt: expected \"Room Size: max length <L>px, max width <W>px\" (or m), got \"" +
+                      line_.substr(0, 120) + (line_.size() > 120 ? "..." : "") + "\"");
+  }
+  void spaces() {
+    while (at_ < s_.size() && (s_[at_] == ' ' || s_[at_] == '\t')) ++at_;
+  }
+  void word(const char* w) {
+    spaces();
+    const std::size_t n = std::char_traits<char>::length(w);
+    if (s_.compare(at_, n, w) != 0) bad();
+    at_ += n;
+  }
+  double number(const char* field) {
+    spaces();
+    const std::size_t start = at_;
+    while (at_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[at_]))) ++at_;
+    if (at_ == start) bad();
+    if (at_ < s_.size() && s_[at_] == '.') {
+      ++at_;
+      while (at_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[at_]))) ++at_;
+    }
+    if (at_ - start > kMaxDigits)
+      throw LimitError(where_ + ": prompt: Room Size: " + field + " is a number of " + std::to_string(at_ - start) +
+                       " characters (at most " + std::to_string(kMaxDigits) + ")");
+    return std::strtod(s_.substr(start, at_ - start).c_str(), nullptr);
+  }
+  std::string unit() {
+    spaces();
+    for (const char* u : {"px", "m"})
+      if (s_.compare(at_, std::char_traits<char>::length(u), u) == 0) {
+        at_ += std::char_traits<char>::length(u);
+        return u;
+      }
+    return "";
+  }
+
+  const std::string& s_;
+  const std::string& line_;
+  const std::string& where_;
+  std::size_t at_ = 0;
+};
+
 PromptRoom parsePrompt(const std::string& prompt, const std::string& where) {
   PromptRoom r;
   std::size_t b = 0;
@@ -60,16 +131,11 @@ PromptRoom parsePrompt(const std::string& prompt, const std::string& where) {
     if (lower.rfind("room type:", 0) == 0) {
       r.type = trimmed(line.substr(10));
     } else if (lower.rfind("room size:", 0) == 0) {
-      static const std::regex re(
-          R"(room size:\s*max length\s*([0-9]+(?:\.[0-9]*)?)\s*(px|m)?\s*,\s*max width\s*([0-9]+(?:\.[0-9]*)?)\s*(px|m)?\s*)");
-      std::smatch m;
-      if (!std::regex_match(lower, m, re) || m[2] != m[4])
-        throw FormatError(where + ": prompt: expected \"Room Size: max length <L>px, max width <W>px\" (or m), got \"" +
-                          line + "\"");
-      r.size = glm::dvec2(std::stod(m[1]), std::stod(m[3]));
-      r.metres = m[2] == "m";
+      const auto [size, metres] = RoomSizeLine(lower, line, where).parse();
+      r.size = size;
+      r.metres = metres;
       if (!(r.size->x > 0) || !(r.size->y > 0))
-        throw FormatError(where + ": prompt: Room Size must be positive, got \"" + line + "\"");
+        throw FormatError(where + ": prompt: Room Size must be positive, got \"" + line.substr(0, 120) + "\"");
     }
   }
   return r;

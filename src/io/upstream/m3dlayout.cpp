@@ -28,8 +28,13 @@ std::vector<Json> m3dLayoutResultScenes(const Json& j, const std::string& origin
     const Json& r = results[i];
     const std::string w = origin + ": results[" + std::to_string(i) + "]";
     if (!r.is_object()) throw FormatError(w + ": expected an object");
-    if (!r.contains("index") || !r["index"].is_number_integer())
-      throw FormatError(w + ".index: expected an integer (the prompt's line)");
+    // A line number: 1 to a billion (2^64 - 1 reads as unsigned, -5 as negative).
+    constexpr long long kMaxLine = 1'000'000'000;
+    if (!r.contains("index") || !r["index"].is_number_integer() ||
+        (r["index"].is_number_unsigned() && r["index"].get<unsigned long long>() > kMaxLine) ||
+        r["index"].get<long long>() < 1 || r["index"].get<long long>() > kMaxLine)
+      throw FormatError(w + ".index: expected the prompt's line, an integer from 1 to " + std::to_string(kMaxLine) +
+                        (r.contains("index") ? ", got " + r["index"].dump() : std::string()));
     if (!r.contains("status") || !r["status"].is_string())
       throw FormatError(w + ".status: expected \"success\" or \"failed\"");
     const long long index = r["index"].get<long long>();
