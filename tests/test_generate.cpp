@@ -257,6 +257,36 @@ TEST_CASE("generate: rejection policy resamples, then marks empty or rejected wi
   }
 }
 
+TEST_CASE("generate: no model (anchor-box) places each anchor's box exactly as the fallback does", "[generate]") {
+  const Box bed = box("double_bed", {0.f, 0.3f, 0.f}, {0.8f, 0.3f, 1.0f});
+  const Box stand = box("nightstand", {0.8f + 0.1f - 0.12f, 0.25f, 0.f}, {0.1f, 0.25f, 0.1f});  // on the bed's edge
+  Box bed2 = bed;
+  bed2.position.x = 0.1f;  // mostly on the first bed: no free shift
+  const AnchorScene scene = room("nomodel", {bed, stand, bed2});
+  GenerateOptions opt;
+  const OracleGenerator empty(OracleGenerator::kEmpty);  // every draw fails: the fallback places all
+  const GeneratedScene fallback = generateScene(scene, empty, opt);
+  const OracleGenerator never(OracleGenerator::kBox);
+  const AnchorBoxGenerator no_model(never);
+  opt.anchor_fallback = false;  // no effect: without a model the anchor's box is the sample
+  const GeneratedScene boxes = generateScene(scene, no_model, opt);
+  CHECK(never.seeds.empty());  // nothing drawn
+  CHECK(boxes.resampled == 0);
+  CHECK(boxes.placed == fallback.placed);
+  CHECK(boxes.placed == 2);
+  CHECK(boxes.from_anchor == 2);
+  for (std::int32_t id = 1; id <= 3; ++id) CHECK(voxelsOf(boxes.grid, id) == voxelsOf(fallback.grid, id));
+  for (std::size_t k = 0; k < 3; ++k) {
+    const ResultObject &b = boxes.result.objects[k], &f = fallback.result.objects[k];
+    CHECK(b.status == f.status);
+    CHECK(b.box.has_value() == f.box.has_value());
+    if (b.box && f.box) CHECK(b.box->position == f.box->position);
+    CHECK_THAT(b.reason, Catch::Contains("generator anchor-box"));
+  }
+  CHECK_THAT(boxes.result.objects[1].reason, Catch::Contains("anchor's box moved by"));  // off the bed
+  CHECK_THAT(boxes.result.objects[2].reason, Catch::Contains("mostly taken"));
+}
+
 TEST_CASE("generate: a shelf item whose anchor a board cuts deeper than E goes onto the board", "[generate]") {
   // The shelf classes at 1 cm, E = 3 voxels; the stand-in generates nothing, so the
   // anchor fallback places the item.

@@ -50,6 +50,11 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
                  "Scenes generated at once, one model copy each (default: one a core; with --threads unset each "
                  "scene samples on one torch thread, which holds its speed beside other processes)")
       ->check(CLI::Range(1, 1024));
+  sub.add_option_function<std::string>(
+         "--generator", [o](const std::string& g) { o->job.learned = g == "ldm"; },
+         "ldm (default: the model samples each object) | anchor-box (no model: each object takes its anchor's "
+         "box, as the fallback places it, on the model's lattice; every later step unchanged)")
+      ->check(CLI::IsMember({"ldm", "anchor-box"}));
   sub.add_flag("--no-anchor-fallback", [o](std::int64_t) { o->job.generate.anchor_fallback = false; },
                "Leave an object the model fails on empty/rejected instead of placing it in its anchor's box");
   sub.add_flag("--no-pull-inside", [o](std::int64_t) { o->job.generate.pull_inside = false; },

@@ -86,7 +86,9 @@ void generateWith(const fs::path& model_path, const std::vector<AnchorScene>& sc
   std::atomic<std::size_t> next{0};
   std::exception_ptr error;
   auto worker = [&](int j) {
-    const LdmGenerator model(*runs[static_cast<std::size_t>(j)], opt.sampler, opt.steps);
+    const LdmGenerator ldm(*runs[static_cast<std::size_t>(j)], opt.sampler, opt.steps);
+    const AnchorBoxGenerator anchor_boxes(ldm);
+    const ObjectGenerator& model = opt.learned ? static_cast<const ObjectGenerator&>(ldm) : anchor_boxes;
     for (std::size_t t = next++; t < todo.size(); t = next++) {
       try {
         const AnchorScene& scene = scenes[todo[t]];

@@ -224,6 +224,11 @@ ObjectSample LdmGenerator::sample(const LocalBlock& block, const ClassBox& targe
   return run_.sampleObjects({rq}, sampler_, steps_).front();
 }
 
+ObjectSample AnchorBoxGenerator::sample(const LocalBlock&, const ClassBox&, const std::vector<ClassBox>&,
+                                        std::uint64_t) const {
+  throw Error("generator anchor-box draws no sample (generateScene places every object in its anchor's box)");
+}
+
 GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& model, const GenerateOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   LdmClasses classes;
@@ -346,7 +351,9 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
     };
     std::string reason;
     bool placed = false, was_empty = true;  // was_empty: the last draw left no free voxel
-    for (int attempt = 0; attempt < std::max(1, opt.attempts) && !placed; ++attempt) {
+    const int draws = model.samples() ? std::max(1, opt.attempts) : 0;
+    if (!model.samples()) reason = "no model: generator anchor-box";
+    for (int attempt = 0; attempt < draws && !placed; ++attempt) {
       const std::uint64_t seed = splitmix64(scene_seed + 1000003ull * (k + 1) + static_cast<std::uint64_t>(attempt));
       const ObjectSample sm = model.sample(block, target, pending, seed);
       const WriteBack wb = collectWriteBack(g, anchor, sm.state, K, grow);
@@ -372,7 +379,7 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
     // by at most E voxels (the shift the model was trained to correct) that is, else
     // the nearest within its own size.
     const std::vector<glm::vec3> fallback_shifts =
-        !placed && opt.anchor_fallback ? fallbackShifts(anchor) : std::vector<glm::vec3>{};
+        !placed && (opt.anchor_fallback || !model.samples()) ? fallbackShifts(anchor) : std::vector<glm::vec3>{};
     for (std::size_t d = 0; d < fallback_shifts.size() && !placed; ++d) {
       Box at = anchor;
       at.position += fallback_shifts[d];
@@ -383,16 +390,17 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
       const glm::vec3& m = fallback_shifts[d];
       ro.reason = (d == 0 ? std::string("placed in its anchor's box")
                           : fmt::format("placed in its anchor's box moved by ({:.3f}, {:.3f}, {:.3f}) m", m.x, m.y, m.z)) +
-                  " after the model's draws failed (" + reason + ")";
+                  (model.samples() ? " after the model's draws failed (" + reason + ")" : " (" + reason + ")");
       placed = true;
       ++out.from_anchor;
-      spdlog::info("{}: object {} ({}) {}", scene.scene_id, k, anchor.category, ro.reason);
+      spdlog::log(model.samples() ? spdlog::level::info : spdlog::level::debug, "{}: object {} ({}) {}",
+                  scene.scene_id, k, anchor.category, ro.reason);
     }
     if (placed) {
       ++out.placed;
     } else {
       ro.status = was_empty ? ResultStatus::kEmpty : ResultStatus::kRejected;
-      ro.reason = reason;
+      ro.reason = model.samples() ? reason : "its anchor's box and each shift of it are mostly taken (" + reason + ")";
       ro.voxels = 0;
       (was_empty ? out.empty : out.rejected) += 1;
       spdlog::warn("{}: object {} ({}) {}: {}", scene.scene_id, k, anchor.category, toString(ro.status), reason);

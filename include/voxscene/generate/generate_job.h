@@ -35,6 +35,9 @@ struct GenerateJobOptions {
   std::filesystem::path retrieve_index;  // non-empty: retrieve after generating
   RetrieveOptions retrieve;         // how (fit to the voxels and settle: on)
   GenerateOptions generate;
+  // false: no model draws anything, each object takes its anchor's box (AnchorBoxGenerator,
+  // `--generator anchor-box`) on the model's lattice; every later step unchanged.
+  bool learned = true;
   std::optional<Sampler> sampler;   // none: the run's ldm.sampler
   int steps = 0;                    // 0: the run's ldm.sample_steps
   int shard_index = 0, shard_count = 1;

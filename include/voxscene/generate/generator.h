@@ -83,6 +83,27 @@ class ObjectGenerator {
   virtual const ProjectConfig& config() const = 0;  // voxel, block (E, T) sections
   virtual ObjectSample sample(const LocalBlock& block, const ClassBox& target, const std::vector<ClassBox>& pending,
                               std::uint64_t seed) const = 0;
+  // false: nothing is drawn; every object takes its anchor's box as the fallback places it.
+  virtual bool samples() const { return true; }
+};
+
+// No model (`generate --generator anchor-box`): every object takes its anchor's box,
+// rasterised and placed exactly as the anchor fallback does (the box where half of it is
+// free, else its nearest free shift), with `model`'s lattice, vocabulary and config, so
+// that everything after generation runs unchanged. The no-model row of the results:
+// what the pipeline makes of the planner's boxes alone.
+class AnchorBoxGenerator : public ObjectGenerator {
+ public:
+  explicit AnchorBoxGenerator(const ObjectGenerator& model) : model_(model) {}
+  const std::vector<std::string>& classNames() const override { return model_.classNames(); }
+  float voxelSize() const override { return model_.voxelSize(); }
+  int blockSize() const override { return model_.blockSize(); }
+  const ProjectConfig& config() const override { return model_.config(); }
+  ObjectSample sample(const LocalBlock&, const ClassBox&, const std::vector<ClassBox>&, std::uint64_t) const override;
+  bool samples() const override { return false; }
+
+ private:
+  const ObjectGenerator& model_;
 };
 
 // A trained LDM run as an ObjectGenerator (sampler/steps: none / 0 = the run's config).
