@@ -3,6 +3,8 @@
 # each room type and noisy-anchor profile (exact, jitter, heavy, crowd),
 #   - the planner's boxes + size retrieval (gt-result --anchors + retrieve --method size),
 #   - the non-learned box solver + size retrieval (solve-boxes, then the same),
+#   - no model: each object its anchor's box (generate --generator anchor-box), then the
+#     same retrieval and placement as ours,
 #   - ours with the paper's retrieval (models stretched to their voxels' box, no settle),
 #   - ours fitted to the voxels, ours anchor first (a free anchor box is kept, the rest
 #     fitted to the voxels) without settle, and with the bounded settle (the default),
@@ -95,6 +97,13 @@ PY
         --out "$d/ours_$p" --retrieve "$idx" > "$d/ours_$p.generate.json"
       evaluate_run "ours_$p" "$d/ours_$p"
     fi
+    # No model: each object its anchor's box (generate --generator anchor-box), then the
+    # very retrieval and placement of ours: what the learned model adds is ours - this.
+    if [[ ! -f $d/nomodel_$p.metrics.json ]]; then
+      $B --quiet --threads "$T" generate --generator anchor-box --anchors "$anchors" \
+        --split-file "$d/splits_shard.json" --out "$d/nomodel_$p" --retrieve "$idx" > "$d/nomodel_$p.generate.json"
+      evaluate_run "nomodel_$p" "$d/nomodel_$p"
+    fi
     # The same generated voxels through the paper's retrieval (models stretched to the
     # voxels' box, no settle), fitted to the voxels only, anchor first without settle,
     # without style clustering, and always starting from the anchors (never solved).
@@ -137,20 +146,22 @@ methods = (("planner boxes + size retrieval", "base"), ("box solver + size retri
            ("ours, paper retrieval (stretched to the voxels' box)", "ours_paper"),
            ("ours, fitted to the voxels", "ours_fit"), ("ours, anchor first + fit, no settle", "ours_nosettle"),
            ("ours, always from the anchors (never solved)", "ours_anchors"),
+           ("no model (anchor boxes) + ours' placement", "nomodel"),
            ("**ours** (anchor first + fit + settle)", "ours"))
 print(f"Synthetic test splits (`SHARD={shard}`), commit `{commit}`. I_p and OR x 10^3; centre error "
       "and volume ratio are medians over placed objects (placed box vs true box).\n")
 for p in profiles:
     print(f"### `{p}` anchors: collisions, floor and fidelity\n")
-    print("| room | method | I_p | OR | R_o | R_vo | placed | centre err (m) | box/true volume | gt_iou | CD | scenes |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    print("| room | method | I_p | OR | R_o | R_vo | placed | centre err (m) | box/true volume | gt_iou | GT model top-1 "
+          "| CD | scenes |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for r in rooms:
         for label, name in methods:
             s = load(r, f"{name}_{p}")
             if s is None: continue
             print(f"| {names[r]} | {label} | {fmt(s, 'I_p')} | {fmt(s, 'OR')} | {fmt(s, 'R_o', 3)} | {fmt(s, 'R_vo', 4)} | "
                   f"{placed(s)} | {fmt(s, 'gt_centre_error_median', 3)} | {fmt(s, 'gt_volume_ratio_median', 2)} | "
-                  f"{fmt(s, 'gt_iou', 3)} | {fmt(s, 'CD')} | {fmt(s, 'scenes', 0)} |")
+                  f"{fmt(s, 'gt_iou', 3)} | {fmt(s, 'gt_top1', 3)} | {fmt(s, 'CD')} | {fmt(s, 'scenes', 0)} |")
     print()
     shelf = load("shelf", f"ours_{p}") if "shelf" in rooms else None
     if shelf is not None:

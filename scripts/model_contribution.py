@@ -1,0 +1,66 @@
+#!/usr/bin/env python3
+"""What the learned model adds: ours against the no-model row (each object its anchor's
+box, then the same retrieval and placement) on the metrics scripts/paper_tables.sh leaves
+in WORK (default out/tables). One row a room type and profile: I_p and OR x 10^3, the
+median centre error and gt_iou of both, and over the objects matched in both runs the
+sign test of ours against the no-model row (objects on which ours is nearer / farther by
+more than 5 mm; better / worse IoU by more than 0.01) with its two-sided p.
+   python3 scripts/model_contribution.py [WORK]"""
+import json, math, os, sys
+
+work = sys.argv[1] if len(sys.argv) > 1 else "out/tables"
+rooms = [r for r in ("bedroom", "livingroom", "diningroom", "shelf") if os.path.isdir(f"{work}/{r}")]
+profiles = ("exact", "jitter", "heavy", "crowd")
+
+
+def metrics(room, name):
+    f = f"{work}/{room}/{name}.metrics.json"
+    return json.load(open(f)) if os.path.exists(f) else None
+
+
+def matched(m):
+    return {(sc["scene_id"], o["index"]): o for sc in m["scenes"] for o in sc.get("gt_objects", [])}
+
+
+def sign_test(wins, losses):
+    """Two-sided p of `wins` against `losses` under a fair coin."""
+    n, k = wins + losses, min(wins, losses)
+    if n == 0:
+        return 1.0
+    return min(1.0, 2.0 * sum(math.comb(n, i) for i in range(k + 1)) / 2.0 ** n)
+
+
+def paired(a, b, key, margin, lower_is_better):
+    wins = losses = 0
+    for k, oa in a.items():
+        ob = b.get(k)
+        if ob is None or oa.get(key) is None or ob.get(key) is None:
+            continue
+        d = oa[key] - ob[key]
+        if lower_is_better:
+            d = -d
+        wins += d > margin
+        losses += d < -margin
+    return wins, losses, sign_test(wins, losses)
+
+
+def fmt(s, key, digits=2):
+    v = s.get(key)
+    return "-" if v is None else f"{v:.{digits}f}"
+
+
+print("| room | anchors | I_p / OR, no model | I_p / OR, ours | centre err (m), no model / ours | nearer / farther (p) "
+      "| gt_iou, no model / ours | better / worse (p) |")
+print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+for room in rooms:
+    for p in profiles:
+        ours, none = metrics(room, f"ours_{p}"), metrics(room, f"nomodel_{p}")
+        if ours is None or none is None:
+            continue
+        so, sn = ours["summary"], none["summary"]
+        a, b = matched(ours), matched(none)
+        cw, cl, cp = paired(a, b, "centre_error", 0.005, True)
+        iw, il, ip = paired(a, b, "iou", 0.01, False)
+        print(f"| {room} | {p} | {fmt(sn, 'I_p')} / {fmt(sn, 'OR')} | {fmt(so, 'I_p')} / {fmt(so, 'OR')} | "
+              f"{fmt(sn, 'gt_centre_error_median', 3)} / {fmt(so, 'gt_centre_error_median', 3)} | {cw} / {cl} ({cp:.2g}) | "
+              f"{fmt(sn, 'gt_iou', 3)} / {fmt(so, 'gt_iou', 3)} | {iw} / {il} ({ip:.2g}) |")
