@@ -54,6 +54,9 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
   addPlacementOptions(sub, a->placement, "");
   sub.add_flag("--settle", a->settle, "Settle the size method's placements too (off by default: the baseline)");
   return [a, &common] {
+    // Rewritten in place: the folders must be result folders (and writable) before the
+    // index is loaded.
+    guardOutput(a->result, OutputKind::kResults, {}, "--result");
     const ProjectConfig cfg = resolveConfig(common);
     const auto t0 = std::chrono::steady_clock::now();
     const AssetIndex index = AssetIndex::load(a->index, cfg);

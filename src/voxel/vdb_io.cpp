@@ -1,6 +1,7 @@
 // The only translation unit that instantiates OpenVDB grids for the file format.
 #include "voxscene/voxel/vdb_io.h"
 
+#include <array>
 #include <cstdint>
 #include <fstream>
 #include <mutex>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <openvdb/io/io.h>
 #include <openvdb/openvdb.h>
 
 #include "voxscene/error.h"
@@ -59,15 +61,20 @@ void readLatticeMeta(const openvdb::GridBase& g, const fs::path& path, Lattice& 
     throw FormatError(path.string() + ": invalid grid_dims or voxel_size metadata");
 }
 
-// The structure of an OpenVDB file walked with every length and offset checked against
-// the file's size before anything is read or allocated by it, so that a truncated or
-// crafted file is refused in microseconds instead of OpenVDB allocating what its bytes
-// claim. Returns each grid's grid_dims metadata where it has one.
+// The structure of an OpenVDB file walked with every length, offset and node count
+// checked against the file's size before anything is read or allocated by it, so that a
+// truncated or crafted file is refused in microseconds instead of OpenVDB allocating what
+// its bytes claim (OpenVDB allocates a node for every bit of a child mask, and a buffer
+// for the byte count a zip or blosc chunk claims, before it reads them). Taken: files of
+// format 222 and later with grid offsets, grids of int32 or bool trees of the standard
+// 5-4-3 shape, not instanced (what writeGrids writes). Then every node OpenVDB will make
+// costs its bytes in the file, and every chunk it inflates lies in it, so its memory is a
+// bounded multiple of the file's size. Returns each grid's grid_dims metadata where it has one.
 class VdbStructure {
  public:
   explicit VdbStructure(const fs::path& path) : path_(path), f_(path, std::ios::binary) {
     std::error_code ec;
-    size_ = fs::file_size(path, ec);
+    size_ = end_ = fs::file_size(path, ec);
     if (!f_ || ec) throw IoError("cannot read " + path.string());
   }
 
@@ -79,7 +86,8 @@ class VdbStructure {
       fail("file format version " + std::to_string(version) + " is not one this reader takes (" +
            std::to_string(openvdb::OPENVDB_FILE_VERSION_NODE_MASK_COMPRESSION) + " to " +
            std::to_string(openvdb::OPENVDB_FILE_VERSION) + ")");
-    skip(8, "the library version");
+    const auto major = read<std::uint32_t>("the library version"), minor = read<std::uint32_t>("the library version");
+    openvdb::io::setVersion(f_, openvdb::VersionId(major, minor), version);  // for Transform::read
     const char offsets = read<char>("the grid offsets flag");
     if (!offsets) fail("written as a stream, without grid offsets (write it with openvdb::io::File)");
     skip(36, "the UUID");
@@ -89,19 +97,34 @@ class VdbStructure {
     std::vector<glm::ivec3> dims;
     for (std::int32_t g = 0; g < grids; ++g) {
       const std::string name = readString("a grid name", 4096);
-      skipString("grid '" + name + "' type", 4096);
-      skipString("grid '" + name + "' instance parent", 4096);
-      const auto grid_pos = read<std::int64_t>("grid '" + name + "' offsets");
-      const auto block_pos = read<std::int64_t>("grid '" + name + "' offsets");
-      const auto end_pos = read<std::int64_t>("grid '" + name + "' offsets");
+      const std::string g_name = "grid '" + name + "'";
+      const std::string type = readString(g_name + " type", 4096);
+      if (type != "Tree_int32_5_4_3" && type != "Tree_bool_5_4_3")
+        fail(g_name + " is of type " + type.substr(0, 60) + ", not one voxscene reads (Tree_int32_5_4_3, Tree_bool_5_4_3)");
+      value_bytes_ = type == "Tree_bool_5_4_3" ? 1 : 4;
+      if (!readString(g_name + " instance parent", 4096).empty()) fail(g_name + " is an instance of another grid");
+      const auto grid_pos = read<std::int64_t>(g_name + " offsets");
+      const auto block_pos = read<std::int64_t>(g_name + " offsets");
+      const auto end_pos = read<std::int64_t>(g_name + " offsets");
       const auto here = static_cast<std::int64_t>(f_.tellg());
       if (!(here <= grid_pos && grid_pos <= block_pos && block_pos <= end_pos))
-        fail("grid '" + name + "' has offsets out of order (a corrupt file)");
+        fail(g_name + " has offsets out of order (a corrupt file)");
       if (static_cast<std::uint64_t>(end_pos) > size_)
-        fail("truncated: grid '" + name + "' ends at byte " + std::to_string(end_pos) + ", the file has " +
+        fail("truncated: " + g_name + " ends at byte " + std::to_string(end_pos) + ", the file has " +
              std::to_string(size_));
       f_.seekg(grid_pos);
-      dims.push_back(gridDims("grid '" + name + "' metadata"));
+      end_ = static_cast<std::uint64_t>(block_pos);  // the topology lies before the buffers
+      const auto compression = read<std::uint32_t>(g_name + " compression");
+      chunked_ = compression & (openvdb::io::COMPRESS_ZIP | openvdb::io::COMPRESS_BLOSC);
+      mask_compressed_ = compression & openvdb::io::COMPRESS_ACTIVE_MASK;
+      dims.push_back(gridDims(g_name + " metadata"));
+      skipTransform(g_name + " transform");
+      leaves_ = 0;
+      topology(g_name + " topology");
+      if (static_cast<std::uint64_t>(f_.tellg()) != end_) fail(g_name + ": its topology does not end where its data begins");
+      end_ = static_cast<std::uint64_t>(end_pos);
+      buffers(g_name + " data");
+      end_ = size_;
       f_.seekg(end_pos);
     }
     return dims;
@@ -110,10 +133,10 @@ class VdbStructure {
  private:
   [[noreturn]] void fail(const std::string& what) const { throw FormatError(path_.string() + ": " + what); }
 
-  std::uint64_t left() { return size_ - static_cast<std::uint64_t>(f_.tellg()); }
+  std::uint64_t left() { return end_ - static_cast<std::uint64_t>(f_.tellg()); }
 
   void need(std::uint64_t n, const std::string& what) {
-    if (!f_ || n > left()) fail("truncated or corrupt in " + what);
+    if (!f_ || static_cast<std::uint64_t>(f_.tellg()) > end_ || n > left()) fail("truncated or corrupt in " + what);
   }
 
   template <class T>
@@ -157,7 +180,6 @@ class VdbStructure {
   // A grid's metadata (the MetaMap after its compression flags), skipped but for grid_dims.
   glm::ivec3 gridDims(const std::string& what) {
     glm::ivec3 dims(-1);
-    skip(4, what);
     const auto count = read<std::uint32_t>(what);
     if (count > 4096) fail(what + " claims " + std::to_string(count) + " entries");
     for (std::uint32_t i = 0; i < count; ++i) {
@@ -172,9 +194,95 @@ class VdbStructure {
     return dims;
   }
 
+  // The transform: its map's type name checked here, the map itself (a few fixed-size
+  // fields) read by OpenVDB.
+  void skipTransform(const std::string& what) {
+    const auto at = f_.tellg();
+    const std::string map = readString(what, 256);
+    if (!openvdb::math::MapRegistry::isRegistered(map)) fail(what + ": unknown map type");
+    f_.seekg(at);
+    try {
+      openvdb::math::Transform().read(f_);
+    } catch (const std::exception& e) {
+      fail(what + ": " + shortLine(e.what()));
+    }
+    need(0, what);
+  }
+
+  // A node mask of `bits` bits: read, its set bits counted.
+  std::size_t mask(std::size_t bits, const std::string& what) {
+    need(bits / 8, what);
+    f_.read(reinterpret_cast<char*>(mask_.data()), static_cast<std::streamsize>(bits / 8));
+    std::size_t on = 0;
+    for (std::size_t w = 0; w < bits / 64; ++w) on += static_cast<std::size_t>(__builtin_popcountll(mask_[w]));
+    return on;
+  }
+
+  // What readCompressedValues reads of a node of `bits` values whose value mask has `on`
+  // bits set: the count of values is fixed by the masks; a zip or blosc chunk claims its
+  // byte count, which must lie in the file (OpenVDB allocates it before it reads).
+  void compressedValues(std::size_t bits, std::size_t on, const std::string& what) {
+    const auto metadata = read<std::int8_t>(what);
+    if (metadata < 0 || metadata > 6) fail(what + ": unknown value metadata " + std::to_string(metadata));
+    if (metadata == 2 || metadata == 4 || metadata == 5) skip(value_bytes_ * (metadata == 5 ? 2 : 1), what);
+    if (metadata >= 3 && metadata <= 5) mask(bits, what);  // the selection mask
+    const std::size_t bytes = (mask_compressed_ && metadata != 6 ? on : bits) * value_bytes_;
+    if (!chunked_) return skip(bytes, what);
+    const auto n = read<std::int64_t>(what);  // <= 0: -n bytes stored as they are
+    if (n <= 0 && static_cast<std::uint64_t>(-n) != bytes) fail(what + ": a stored chunk of the wrong size");
+    if (n > 0 && static_cast<std::uint64_t>(n) > left()) fail(what + ": a chunk claims " + std::to_string(n) + " bytes");
+    skip(static_cast<std::uint64_t>(n > 0 ? n : -n), what);
+  }
+
+  // The leaves' data after the topology, in the same order: a value mask and the values
+  // (int32), or the value and data masks (bool).
+  void buffers(const std::string& what) {
+    for (std::size_t l = 0; l < leaves_; ++l) {
+      const std::size_t on = mask(512, what);
+      if (value_bytes_ == 1) skip(512 / 8, what);
+      else compressedValues(512, on, what);
+    }
+  }
+
+  // Tree::readTopology and the nodes below: every child a mask bit makes must have its
+  // bytes here before OpenVDB allocates it.
+  void topology(const std::string& what) {
+    read<std::int32_t>(what);  // buffer count
+    skip(value_bytes_, what);  // background
+    const auto tiles = read<std::uint32_t>(what), children = read<std::uint32_t>(what);
+    if (tiles > left() / (12 + value_bytes_ + 1)) fail(what + " claims " + std::to_string(tiles) + " root tiles");
+    skip(static_cast<std::uint64_t>(tiles) * (12 + value_bytes_ + 1), what);
+    if (children > left() / (12 + 2 * 4096 + 1)) fail(what + " claims " + std::to_string(children) + " root children");
+    for (std::uint32_t c = 0; c < children; ++c) {
+      skip(12, what);  // origin
+      internalNode(5, what);
+    }
+  }
+
+  // InternalNode<..., log2dim>::readTopology: child mask, value mask, values, children.
+  void internalNode(int log2dim, const std::string& what) {
+    const std::size_t bits = std::size_t(1) << (3 * log2dim);
+    const std::size_t children = mask(bits, what);
+    const std::size_t values_on = mask(bits, what);
+    compressedValues(bits, values_on, what);
+    const std::size_t least = log2dim == 5 ? 2 * 512 + 1 : 512 / 8;  // the smallest child's bytes
+    if (children > left() / least) fail(what + " claims " + std::to_string(children) + " children of a node");
+    for (std::size_t c = 0; c < children; ++c) {
+      if (log2dim == 5) {
+        internalNode(4, what);
+      } else {
+        skip(512 / 8, what);  // a leaf's topology: its value mask
+        ++leaves_;
+      }
+    }
+  }
+
   fs::path path_;
   std::ifstream f_;
-  std::uint64_t size_ = 0;
+  std::uint64_t size_ = 0, end_ = 0;
+  std::size_t value_bytes_ = 4, leaves_ = 0;
+  bool mask_compressed_ = false, chunked_ = false;
+  std::array<std::uint64_t, 32768 / 64> mask_{};
 };
 
 // Reads every grid once the file's structure checks out and the grids' dense boxes fit
@@ -183,8 +291,13 @@ openvdb::GridPtrVecPtr readGrids(const fs::path& path, double bytes_per_cell) {
   initVdb();
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw IoError("VDB file not found: " + path.string());
+  const double file_bytes = static_cast<double>(fs::file_size(path, ec));
+  checkInputSize(file_bytes, path.string());
   for (const glm::ivec3& d : VdbStructure(path).walk())
     if (d.x >= 0 && d.y >= 0 && d.z >= 0) checkGridBudget(d.x, d.y, d.z, bytes_per_cell, path.string());
+  // Each node OpenVDB makes has its bytes in the file (VdbStructure): at most about 34
+  // bytes of tree a byte of topology.
+  checkMemoryBudget(34.0 * file_bytes, path.string() + ": the tree its topology may make");
   try {
     openvdb::io::File file(path.string());
     file.open();
