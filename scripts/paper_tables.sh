@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The paper's tables on our synthetic test splits, with the rival rows of issue 14: for
+# The paper's tables on our synthetic test splits, with the rival rows: for
 # each room type and noisy-anchor profile (exact, jitter, heavy, crowd),
 #   - the planner's boxes + size retrieval (gt-result --anchors + retrieve --method size),
 #   - the non-learned box solver + size retrieval (solve-boxes, then the same),

@@ -1,4 +1,4 @@
-// Issue 18, data-parallel training: two local ranks of batch B against one process of
+// Data-parallel training: two local ranks of batch B against one process of
 // batch 2B (the real binary, torch.distributed over Gloo on localhost), resume, and a
 // rank that is missing or dies; and the launch conventions (torchrun, Slurm, flags).
 #include <catch2/catch.hpp>

@@ -1,4 +1,4 @@
-// Issue 14: object boxes calibrated against the true object, CAD fitted to its voxels,
+// Object boxes calibrated against the true object, CAD fitted to its voxels,
 // and the bounded final settle.
 #include <algorithm>
 #include <cmath>

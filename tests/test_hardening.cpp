@@ -1,4 +1,4 @@
-// Issue 15's thirteen cases of bad input, one regression test each: every one is refused
+// Thirteen cases of bad input, one regression test each: every one is refused
 // with exit 1 (or a voxscene::Error) naming the file and field, and nothing outside
 // --out is written or lost.
 #include <catch2/catch.hpp>

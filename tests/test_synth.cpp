@@ -162,7 +162,7 @@ void checkVoxels(const RoomScene& s, const std::string& config, bool shelf) {
   }
 }
 
-// Room furniture may stand flush (issue 14) but never in each other. The tiny folder's
+// Room furniture may stand flush but never in each other. The tiny folder's
 // models are solid boxes, so there the boxes are the meshes: every pair overlaps by at
 // most the contact world's 5 mm tolerance on some axis.
 void checkBoxesApart(const RoomScene& s) {

@@ -1,5 +1,5 @@
 // The passes that place one scene's chosen models at their CAD solids, after retrieval
-// chose them (issue 14; the paper stretches each model to its voxels' box and stops):
+// chose them (beyond the paper, which stretches each model to its voxels' box and stops):
 //   fit()        each model fitted to its object's voxels, anchor first (voxel_fit.h),
 //                from the anchors or their separation (anchor_trust.h), a shelf's items
 //                on their boards; then the anchor shift: each model kept at its anchor

@@ -19,7 +19,7 @@
 //                   canonical axes, same pairs as the centre error.
 //   gt_box_ratio    per class, the placed box over the true box per canonical axis
 //                   (full extents, x y z) and in volume: the median and the 25th and
-//                   75th percentiles over the class's pairs (issue 14: an unbiased
+//                   75th percentiles over the class's pairs (an unbiased
 //                   placement has medians near 1); gt_volume_ratio_median and
 //                   gt_centre_error_median pool every class.
 // Unplaced generated objects (empty, rejected) enter none of the means; they are counted.

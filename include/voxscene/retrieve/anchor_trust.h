@@ -1,4 +1,4 @@
-// How far to trust a planner's anchors over the model's voxels (issue 14, beyond the
+// How far to trust a planner's anchors over the model's voxels (beyond the
 // paper): a scene whose anchors, furnished with their retrieved models, collide with
 // each other is the mark of a noisy planner.
 //

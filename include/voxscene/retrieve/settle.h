@@ -1,4 +1,4 @@
-// A bounded final settle (issue 14, beyond the paper): a last pass over the placed CAD
+// A bounded final settle (beyond the paper): a last pass over the placed CAD
 // solids that removes residual object–object, object–structure and object–wall
 // penetrations by small moves and shrinks, each bounded, so that the planner's intent
 // (where each object is) survives.

@@ -1,4 +1,4 @@
-// CAD fitted to its voxels (issue 14, beyond the paper): after retrieval, the placed
+// CAD fitted to its voxels (beyond the paper): after retrieval, the placed
 // model's box (half extents and centre in the object's yaw; the yaw itself is kept) is
 // chosen so that the model's solid on the layout lattice matches the object's own
 // generated voxels, instead of stretching the model to their bounding box (which grows

@@ -1,4 +1,4 @@
-// Upstream-like noisy anchors (issue 3): seeded perturbations of ground-truth boxes that
+// Upstream-like noisy anchors: seeded perturbations of ground-truth boxes that
 // imitate what layout planners hand to `generate` — position jitter, size error, yaw
 // error including 90° / 180° flips, objects pushed into each other, and objects pulled
 // towards their nearest neighbour (crowded rooms). The profiles and the meaning of each

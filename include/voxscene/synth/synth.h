@@ -1,8 +1,8 @@
 // `voxscene synth`: a synthetic scene world furnished with the real models of a CAD
-// folder (issue 3). Rooms (bedroom, livingroom, diningroom) are arranged by designer
+// folder. Rooms (bedroom, livingroom, diningroom) are arranged by designer
 // rules, tight as people furnish them (floors drawn for their main group, furniture
 // flush with walls and each other, chairs pushed under tables; meshes checked not to
-// interpenetrate, issue 14), M3D-Shelf-style shelves checked collision-free at voxel
+// interpenetrate), M3D-Shelf-style shelves checked collision-free at voxel
 // level, and everything written in the formats every later stage reads (docs/formats.md §2–4):
 //
 //   <out>/houses/<house uid>.json   one 3D-FRONT house a scene, one room in it; the

@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
-"""The targets of issue 14, checked on the metrics that scripts/paper_tables.sh leaves
+"""The placement targets (collisions, floor, fidelity against the planner and the box
+solver), checked on the metrics that scripts/paper_tables.sh leaves
 in WORK (default out/tables): one line a target, room type and profile, PASS or FAIL;
 then the per-class volume target with each class pooled over the room types.
 A failed fidelity target is followed by what tells a real shortfall from the noise of a
 small split: for a centre error, the objects matched in both runs on which ours is nearer
 or farther than the rival and the sign test's two-sided p; for a class's volume, the
 median the planner's boxes give that class (the anchors' own size noise).
-   python3 scripts/issue14_check.py [WORK]"""
+   python3 scripts/placement_targets.py [WORK]"""
 import json, math, os, statistics, sys
 
 work = sys.argv[1] if len(sys.argv) > 1 else "out/tables"
