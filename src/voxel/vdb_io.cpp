@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <vector>
@@ -167,13 +168,34 @@ class VdbStructure {
 
   void skipString(const std::string& what, std::uint32_t max) { skip(stringSize(what, max), what); }
 
+  // One metadata value's byte count. OpenVDB ignores it for a type of fixed size (it
+  // reads that size), so the two must agree or OpenVDB reads on out of step with this
+  // walk; a delayed-load record allocates by the leaf count it holds first.
+  std::uint32_t metaValueSize(const std::string& type, const std::string& what) {
+    static const std::map<std::string, std::uint32_t> fixed = {
+        {"bool", 1},   {"int32", 4},  {"int64", 8},  {"float", 4},  {"double", 8},  {"vec2i", 8},
+        {"vec2s", 8},  {"vec2d", 16}, {"vec3i", 12}, {"vec3s", 12}, {"vec3d", 24}, {"vec4i", 16},
+        {"vec4s", 16}, {"vec4d", 32}, {"mat4s", 64}, {"mat4d", 128}};
+    const std::uint32_t n = stringSize(what, 1u << 30);
+    if (auto it = fixed.find(type); it != fixed.end() && it->second != n)
+      fail(what + ": a " + type + " value of " + std::to_string(n) + " bytes");
+    if (type == "__delayedload" && n >= 4) {
+      std::uint32_t leaves = 0;
+      const auto at = f_.tellg();
+      f_.read(reinterpret_cast<char*>(&leaves), 4);
+      f_.seekg(at);
+      checkMemoryBudget(9.0 * leaves, what + ": a delayed-load record of " + std::to_string(leaves) + " leaves");
+    }
+    return n;
+  }
+
   void skipMetaMap(const std::string& what) {
     const auto count = read<std::uint32_t>(what);
     if (count > 4096) fail(what + " claims " + std::to_string(count) + " entries");
     for (std::uint32_t i = 0; i < count; ++i) {
       skipString(what, 4096);
-      skipString(what, 4096);
-      skipString(what, 1u << 30);
+      const std::string type = readString(what, 4096);
+      skip(metaValueSize(type, what), what);
     }
   }
 
@@ -184,7 +206,7 @@ class VdbStructure {
     if (count > 4096) fail(what + " claims " + std::to_string(count) + " entries");
     for (std::uint32_t i = 0; i < count; ++i) {
       const std::string key = readString(what, 4096), type = readString(what, 4096);
-      const std::uint32_t n = stringSize(what, 1u << 30);
+      const std::uint32_t n = metaValueSize(type, what);
       if (key == "grid_dims" && type == "vec3i" && n == 12) {
         f_.read(reinterpret_cast<char*>(&dims[0]), 12);
       } else {
@@ -229,9 +251,11 @@ class VdbStructure {
     const std::size_t bytes = (mask_compressed_ && metadata != 6 ? on : bits) * value_bytes_;
     if (!chunked_) return skip(bytes, what);
     const auto n = read<std::int64_t>(what);  // <= 0: -n bytes stored as they are
-    if (n <= 0 && static_cast<std::uint64_t>(-n) != bytes) fail(what + ": a stored chunk of the wrong size");
-    if (n > 0 && static_cast<std::uint64_t>(n) > left()) fail(what + ": a chunk claims " + std::to_string(n) + " bytes");
-    skip(static_cast<std::uint64_t>(n > 0 ? n : -n), what);
+    // |n| in unsigned arithmetic (-INT64_MIN does not exist).
+    const std::uint64_t claimed = n > 0 ? static_cast<std::uint64_t>(n) : std::uint64_t(0) - static_cast<std::uint64_t>(n);
+    if (n <= 0 && claimed != bytes) fail(what + ": a stored chunk of the wrong size");
+    if (claimed > left()) fail(what + ": a chunk claims " + std::to_string(claimed) + " bytes");
+    skip(claimed, what);
   }
 
   // The leaves' data after the topology, in the same order: a value mask and the values
