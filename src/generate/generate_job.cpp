@@ -7,7 +7,6 @@
 #include <map>
 #include <mutex>
 #include <thread>
-#include <set>
 
 #include <spdlog/spdlog.h>
 
@@ -125,10 +124,7 @@ void generateWith(const fs::path& model_path, const std::vector<AnchorScene>& sc
 
 GenerateJobResult runGenerateJob(const std::vector<AnchorScene>& scenes, const GenerateJobOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-  std::set<std::string> ids;
-  for (const auto& s : scenes)
-    if (!ids.insert(s.scene_id).second)
-      throw FormatError("anchors: scene_id '" + s.scene_id + "' appears twice (result folders are named by it)");
+  requireUniqueSceneIds(scenes, "anchors");  // the readers check too; this for callers of the library
   const std::vector<std::size_t> mine = shardScenes(scenes.size(), opt.shard_index, opt.shard_count);
   GenerateJobResult res;
   res.scenes = mine.size();

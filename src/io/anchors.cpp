@@ -221,6 +221,13 @@ std::vector<AnchorScene> anchorsFromJson(const Json& j, const std::string& origi
   return out;
 }
 
+void requireUniqueSceneIds(const std::vector<AnchorScene>& scenes, const std::string& origin) {
+  std::set<std::string> ids;
+  for (const auto& s : scenes)
+    if (!ids.insert(s.scene_id).second)
+      throw FormatError(origin + ": scene_id '" + s.scene_id + "' appears twice (result folders are named by it)");
+}
+
 std::vector<AnchorScene> readAnchors(const fs::path& path, const AnchorReadOptions& opt) {
   const Json j = readJsonFile(path);
   std::vector<AnchorScene> scenes;
@@ -229,11 +236,7 @@ std::vector<AnchorScene> readAnchors(const fs::path& path, const AnchorReadOptio
   } catch (const Json::exception& e) {
     throw FormatError(path.string() + ": " + e.what());
   }
-  // Scene ids name output folders: they must be unique.
-  std::set<std::string> ids;
-  for (const auto& s : scenes)
-    if (!ids.insert(s.scene_id).second)
-      throw FormatError(path.string() + ": scene_id '" + s.scene_id + "' appears twice (result folders are named by it)");
+  requireUniqueSceneIds(scenes, path.string());
   // Absolute, so that the paths stay right when copied into result folders elsewhere.
   const fs::path dir = fs::absolute(path).parent_path();
   for (auto& s : scenes)

@@ -6,6 +6,7 @@
 
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
+#include "voxscene/io/result_folder.h"
 
 namespace voxscene {
 namespace fs = std::filesystem;
@@ -46,13 +47,6 @@ bool isDir(const fs::path& p) {
 bool present(const fs::path& p) {
   std::error_code ec;
   return fs::exists(p, ec);
-}
-
-// A folder generate, retrieve or gt-result wrote (broken ones included: resume redoes
-// them).
-bool isResultFolder(const fs::path& dir) {
-  return isDir(dir) &&
-         (present(dir / "objects.json") || present(dir / "layout.vdb") || present(dir / "manifest.json"));
 }
 
 bool isReportFolder(const fs::path& dir) {

@@ -280,13 +280,18 @@ glm::mat4 boxFitMatrix(const Aabb& raw, const Box& box) {
   return m;
 }
 
+bool isResultFolder(const fs::path& dir) {
+  std::error_code ec;
+  return fs::is_directory(dir, ec) && (fs::exists(dir / "objects.json", ec) || fs::exists(dir / "layout.vdb", ec) ||
+                                       fs::exists(dir / "manifest.json", ec));
+}
+
 ResultFolderCheck inspectResultFolder(const fs::path& dir, const std::string& scene_id,
                                       const std::vector<std::string>& stages) {
   std::error_code ec;
   if (!fs::exists(dir, ec)) return {};
   if (!fs::is_directory(dir, ec)) return {ResultFolderState::kForeign, "is a file, not a result folder"};
-  if (!fs::exists(dir / "objects.json", ec) && !fs::exists(dir / "layout.vdb", ec) &&
-      !fs::exists(dir / "manifest.json", ec))
+  if (!isResultFolder(dir))
     return {ResultFolderState::kForeign, "is a folder that holds no objects.json or layout.vdb (not a result folder)"};
   const ManifestCheck m = verifyResultManifest(dir);
   if (!m.ok) return {ResultFolderState::kBroken, m.detail};

@@ -5,6 +5,10 @@
 
 namespace voxscene {
 
+// A safe name with a suffix of up to 16 bytes (".json", render's "_<id>.png" stem aside),
+// as a temporary (11 bytes more), is still a file name.
+static_assert(kMaxSafeNameBytes + kTemporaryNameExtra + 16 <= 255, "safe names too long for their temporaries");
+
 bool isSafeName(const std::string& name) {
   // Leading '.': the names of temporaries (and hidden files); the length leaves room for
   // a temporary's extra bytes within a file name's 255.

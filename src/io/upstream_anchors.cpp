@@ -1,6 +1,5 @@
 #include "voxscene/io/upstream_anchors.h"
 
-#include <set>
 
 #include "io/upstream/upstream.h"
 #include "voxscene/error.h"
@@ -106,10 +105,7 @@ std::vector<AnchorScene> readUpstreamAnchors(const fs::path& file, AnchorFormat 
       throw FormatError(ctx.origin + ": " + e.what());
     }
   }
-  // Scene ids name output folders: they must be unique.
-  std::set<std::string> ids;
-  for (const auto& s : out)
-    if (!ids.insert(s.scene_id).second) throw FormatError(ctx.origin + ": scene_id '" + s.scene_id + "' appears twice");
+  requireUniqueSceneIds(out, ctx.origin);
   return out;
 }
 

@@ -73,18 +73,24 @@ void openTrainingLog(std::ofstream& log, const std::filesystem::path& out) {
   if (!log) throw IoError((out / "log.jsonl").string() + ": cannot open for appending");
 }
 
-void appendTrainingLog(std::ofstream& log, const Json& line, const std::filesystem::path& out) {
+namespace {
+
+// One line onto `f` (the stream of `file`), flushed; a failed write is an IoError naming it.
+void appendLine(std::ofstream& f, const std::string& line, const std::filesystem::path& file) {
   errno = 0;
-  log << line.dump() << "\n" << std::flush;
-  if (!log) throw IoError("cannot write " + (out / "log.jsonl").string() + ": " + std::strerror(errno ? errno : EIO));
+  f << line << "\n" << std::flush;
+  if (!f) throw IoError("cannot write " + file.string() + ": " + std::strerror(errno ? errno : EIO));
+}
+
+}  // namespace
+
+void appendTrainingLog(std::ofstream& log, const Json& line, const std::filesystem::path& out) {
+  appendLine(log, line.dump(), out / "log.jsonl");
 }
 
 void appendCommandLine(const std::filesystem::path& out, const std::string& command_line) {
-  const std::filesystem::path file = out / "commands.txt";
-  errno = 0;
-  std::ofstream f(file, std::ios::app);
-  f << command_line << "\n" << std::flush;
-  if (!f) throw IoError("cannot write " + file.string() + ": " + std::strerror(errno ? errno : EIO));
+  std::ofstream f(out / "commands.txt", std::ios::app);
+  appendLine(f, command_line, out / "commands.txt");
 }
 
 void refuseFreshStartOver(const std::filesystem::path& checkpoint) {

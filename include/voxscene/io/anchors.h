@@ -58,6 +58,10 @@ struct AnchorReadOptions {
 void validateAnchorScene(const AnchorScene& scene, const std::vector<std::string>* vocabulary,
                          const std::string& origin);
 
+// Scene ids name result folders: throws FormatError "<origin>: scene_id 'X' appears twice
+// (...)" at the first repeated one.
+void requireUniqueSceneIds(const std::vector<AnchorScene>& scenes, const std::string& origin);
+
 // Parses the JSON of an anchors file (`origin` names it in errors) and validates each
 // scene. `heading: [cos, sin]` is accepted in place of `angle`; angles are wrapped to
 // [-pi, pi). Relative structure mesh paths stay as written here. Throws FormatError

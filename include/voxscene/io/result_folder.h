@@ -110,6 +110,9 @@ struct ResultFolderCheck {
 };
 ResultFolderCheck inspectResultFolder(const std::filesystem::path& dir, const std::string& scene_id,
                                       const std::vector<std::string>& stages);
+// A folder that holds objects.json, layout.vdb or manifest.json: a result folder,
+// complete or not (what is not one is kForeign above).
+bool isResultFolder(const std::filesystem::path& dir);
 
 // An asset or structure mesh path resolved against the folder of objects.json.
 std::filesystem::path resolveResultPath(const std::filesystem::path& objects_json, const std::string& p);
