@@ -20,7 +20,7 @@ PY
 index="${INDEX:-$work/cad.vsidx}"
 [[ -f "$index" ]] || "$vs" --quiet assets index --future "$root/data/cad" --config "$root/configs/room_cpu.json" --out "$index" >&2
 steps=(); [[ -n "${STEPS:-}" ]] && steps=(--steps "$STEPS")
-"$vs" --quiet --threads "${THREADS:-0}" generate --anchors "$work/anchors.json" --model "$model" --out "$work/out" \
+"$vs" --quiet --threads "${THREADS:-0}" generate --no-retrieve --anchors "$work/anchors.json" --model "$model" --out "$work/out" \
   "${steps[@]}" > "$work/generate.json"
 t0=$(date +%s.%N)
 "$vs" --quiet --threads 1 retrieve --result "$work/out" --index "$index" > "$work/retrieve.txt"

@@ -30,7 +30,7 @@ run() {  # name "global flags" "generate flags"
   local g=() j=()
   read -r -a g <<< "$2"; read -r -a j <<< "$3"
   rm -rf "$work/out"
-  "$vs" --quiet "${g[@]}" generate --anchors "$work/anchors.json" --out "$work/out" --steps "$steps" "${j[@]}" \
+  "$vs" --quiet "${g[@]}" generate --no-retrieve --anchors "$work/anchors.json" --out "$work/out" --steps "$steps" "${j[@]}" \
     > "$work/$1.json"
 }
 configs=("default||" "threads 1, jobs 1|--threads 1|--jobs 1" "threads 2, jobs 1|--threads 2|--jobs 1")

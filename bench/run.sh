@@ -36,7 +36,7 @@ tm() { /usr/bin/time -f "%M %e" -o "$1" "${@:2}"; }  # peak RSS KiB, wall second
   --out "$work/cad.vsidx" >&2
 for room in shelf bedroom; do
   "$vs" --quiet synth --room-type "$room" --count "$n" --seed 99 --future "$cad" --out "$work/synth_$room" >&2
-  tm "$work/gen_$room.time" "$vs" --quiet --threads "$threads" generate \
+  tm "$work/gen_$room.time" "$vs" --quiet --threads "$threads" generate --no-retrieve \
     --anchors "$work/synth_$room/anchors/jitter.json" --out "$work/gen_$room" > "$work/gen_$room.json"
   tm "$work/ret_$room.time" "$vs" --quiet --threads 1 retrieve --result "$work/gen_$room" \
     --index "$work/cad.vsidx" > "$work/ret_$room.json"

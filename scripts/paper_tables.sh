@@ -94,14 +94,14 @@ PY
     # Ours: generate + Soft Chamfer retrieval, models fitted to their voxels, settled.
     if [[ ! -f $d/ours_$p.metrics.json ]]; then
       $B --quiet --threads "$T" generate --anchors "$anchors" --split-file "$d/splits_shard.json" \
-        --out "$d/ours_$p" --retrieve "$idx" > "$d/ours_$p.generate.json"
+        --out "$d/ours_$p" --retrieve "$idx" --no-views > "$d/ours_$p.generate.json"
       evaluate_run "ours_$p" "$d/ours_$p"
     fi
     # No model: each object its anchor's box (generate --generator anchor-box), then the
     # very retrieval and placement of ours: what the learned model adds is ours - this.
     if [[ ! -f $d/nomodel_$p.metrics.json ]]; then
       $B --quiet --threads "$T" generate --generator anchor-box --anchors "$anchors" \
-        --split-file "$d/splits_shard.json" --out "$d/nomodel_$p" --retrieve "$idx" > "$d/nomodel_$p.generate.json"
+        --split-file "$d/splits_shard.json" --out "$d/nomodel_$p" --retrieve "$idx" --no-views > "$d/nomodel_$p.generate.json"
       evaluate_run "nomodel_$p" "$d/nomodel_$p"
     fi
     # The same generated voxels through the paper's retrieval (models stretched to the
@@ -122,7 +122,7 @@ PY
       for ab in no_sdf_head no_anchor_shift no_pending; do
         [[ -e ${ABLATIONS}/$ab && ! -f $d/${ab}_$p.metrics.json ]] || continue
         $B --quiet --threads "$T" generate --anchors "$anchors" --split-file "$d/splits_shard.json" \
-          --model "${ABLATIONS}/$ab" --out "$d/${ab}_$p" --retrieve "$idx" > /dev/null
+          --model "${ABLATIONS}/$ab" --out "$d/${ab}_$p" --retrieve "$idx" --no-views > /dev/null
         evaluate_run "${ab}_$p" "$d/${ab}_$p"
       done
     fi

@@ -2,21 +2,25 @@
 # Makes a scene.glb from the shipped fixture (voxelize -> gt-result -> assets index ->
 # retrieve) and validates it with the Khronos glTF validator (npm `gltf-validator`,
 # installed once under build/). Fails on any validator error; says "skipped" where node
-# or the npm registry is not available.
+# or the npm registry is not available, and fails instead under CI (CI=true), where it
+# must run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+skip() {
+  if [[ ${CI:-} == true ]]; then echo "gltf validation: cannot run under CI ($1)" >&2; exit 1; fi
+  echo "gltf validation: skipped ($1)"
+  exit 0
+}
 vs=build/voxscene
 work=build/test-gltf
 tool=build/gltf-validator
 if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
-  echo "gltf validation: skipped (node/npm not installed)"
-  exit 0
+  skip "node/npm not installed"
 fi
 if [[ ! -d $tool/node_modules/gltf-validator ]]; then
   mkdir -p "$tool"
   if ! (cd "$tool" && npm install --silent --no-audit --no-fund gltf-validator@2.0.0-dev.3.10 >npm.log 2>&1); then
-    echo "gltf validation: skipped (npm install gltf-validator failed, see $tool/npm.log)"
-    exit 0
+    skip "npm install gltf-validator failed, see $tool/npm.log"
   fi
 fi
 rm -rf "$work"

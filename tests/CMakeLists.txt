@@ -31,13 +31,17 @@ target_compile_definitions(voxscene_tests PRIVATE
   VOXSCENE_BINARY="$<TARGET_FILE:voxscene>")
 add_dependencies(voxscene_tests voxscene)
 
-# One ctest entry runs the whole (non-slow) suite; tags filter inside Catch2.
-add_test(NAME voxscene_tests COMMAND voxscene_tests --order lex)
-
-# Each build folder gets its own scratch space, so suites of different builds running at
-# once never share temporary paths.
-file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
-set_tests_properties(voxscene_tests PROPERTIES ENVIRONMENT "TMPDIR=${CMAKE_BINARY_DIR}/test-tmp")
+# Every Catch2 case is its own ctest test (`ctest -N` lists them, `ctest -R NAME` runs
+# one, `ctest -j2` two at a time), labelled: `unit`, `cli` (runs the voxscene binary) and
+# `distributed` (several processes that talk over sockets: run one at a time). The
+# environment they need is set by the suite itself (test_environment.cpp). The [.slow]
+# and [.cuda] cases are hidden: build/tests/voxscene_tests "[.slow]" runs them.
+catch_discover_tests(voxscene_tests TEST_SPEC "~[cli]~[durable]~[parallel]~[.]" EXTRA_ARGS --order lex --warn NoTests
+  PROPERTIES LABELS unit)
+catch_discover_tests(voxscene_tests TEST_SPEC "[cli]~[parallel]~[.],[durable]~[parallel]~[.]" EXTRA_ARGS --order lex --warn NoTests
+  PROPERTIES LABELS cli)
+catch_discover_tests(voxscene_tests TEST_SPEC "[parallel]~[.]" EXTRA_ARGS --order lex --warn NoTests
+  PROPERTIES LABELS distributed RUN_SERIAL TRUE)
 
 # The include graph keeps to the layers of docs/architecture.md.
 find_package(Python3 COMPONENTS Interpreter)

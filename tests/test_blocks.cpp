@@ -14,6 +14,7 @@
 #include "voxscene/blocks/local_block.h"
 #include "voxscene/error.h"
 #include "voxscene/io/json_io.h"
+#include "voxscene/io/scene_splits.h"
 #include "voxscene/voxel/vdb_io.h"
 
 using namespace voxscene;
@@ -123,7 +124,7 @@ TEST_CASE("a box turned by 90 degrees gives the unrotated block exactly", "[bloc
   CHECK(r.sdf_sq == a.sdf_sq);
 }
 
-TEST_CASE("every quarter turn gives the canonical block exactly; a shift moves the block", "[blocks]") {
+TEST_CASE("every quarter turn gives the canonical block exactly, a shift moves the block", "[blocks]") {
   InstanceGrid g0 = emptyGrid();
   fill(g0, {10, 10, 10}, {16, 14, 18}, 1, 0);
   fill(g0, {18, 10, 12}, {20, 12, 14}, 2, 1);
@@ -152,7 +153,7 @@ TEST_CASE("every quarter turn gives the canonical block exactly; a shift moves t
       for (int x = 0; x < 15; ++x) REQUIRE(s.instance[s.offset(x, y, c)] == a.instance[a.offset(x + 1, y, c - 2)]);
 }
 
-TEST_CASE("context objects and structure are state 1 with their class; outside the grid is structure", "[blocks]") {
+TEST_CASE("context objects and structure are state 1 with their class, outside the grid is structure", "[blocks]") {
   InstanceGrid g = emptyGrid();
   fill(g, {2, 0, 2}, {6, 4, 6}, 1, 0);              // target in the corner
   fill(g, {6, 0, 2}, {8, 4, 6}, 2, 1);              // other object
@@ -237,7 +238,7 @@ TEST_CASE("block records round-trip bit-exactly and reject corruption", "[blocks
   CHECK_THROWS_WITH(decodeBlock(rec.data(), rec.size() - 3, "shard-x.vxb @0"), Catch::Contains("shard-x.vxb"));
 }
 
-TEST_CASE("runBlocksJob writes shards and an index the dataset reads back; resume keeps shards", "[blocks][io]") {
+TEST_CASE("runBlocksJob writes shards and an index the dataset reads back, resume keeps shards", "[blocks][io]") {
   ScratchDir scratch("blocks_job");
   const fs::path& root = scratch.path;
   const fs::path rooms = root / "rooms", out = root / "out";
@@ -384,4 +385,16 @@ TEST_CASE("blocks at K = 32: extraction, SDF, encode and decode agree", "[blocks
   CHECK(d.instance == b.instance);
   CHECK(d.sdf_sq == b.sdf_sq);
   CHECK(encodeBlock(d) == rec);
+}
+
+TEST_CASE("splits.json: scene ids by split, one set of checks for blocks and generate", "[blocks]") {
+  ScratchDir tmp("scene_splits");
+  const fs::path good = tmp.path / "good.json", twice = tmp.path / "twice.json", bad = tmp.path / "bad.json";
+  writeJsonFileAtomic(good, Json{{"train", {"a", "b"}}, {"test", {"c"}}});
+  const auto split_of = readSceneSplits(good);
+  CHECK(split_of == std::map<std::string, std::string>{{"a", "train"}, {"b", "train"}, {"c", "test"}});
+  writeJsonFileAtomic(twice, Json{{"train", {"a"}}, {"val", {"a"}}});
+  CHECK_THROWS_WITH(readSceneSplits(twice), Catch::Contains("twice.json.val") && Catch::Contains("'a'"));
+  writeJsonFileAtomic(bad, Json{{"test", {"c", 3}}});
+  CHECK_THROWS_WITH(readSceneSplits(bad), Catch::Contains("bad.json.test") && Catch::Contains("scene id strings"));
 }

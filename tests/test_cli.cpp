@@ -31,7 +31,7 @@ TEST_CASE("doctor prints the runtime settings", "[cli]") {
   CHECK_THAT(r.output, Catch::Contains("M_MMAP_MAX=0"));
 }
 
-TEST_CASE("--device and --sampler take their enums' names only", "[cli]") {
+TEST_CASE("the flags --device and --sampler take their enums' names only", "[cli]") {
   const CliResult bad_device = runVoxscene("--device tpu doctor");
   CHECK(bad_device.code == 1);
   CHECK_THAT(bad_device.output, Catch::Contains("--device: 'tpu' is neither cpu nor cuda"));
@@ -39,6 +39,22 @@ TEST_CASE("--device and --sampler take their enums' names only", "[cli]") {
   const CliResult bad_sampler = runVoxscene("generate --anchors nowhere.json --out nowhere --sampler ddpx");
   CHECK(bad_sampler.code == 1);
   CHECK_THAT(bad_sampler.output, Catch::Contains("--sampler: 'ddpx' is neither ddim nor ddpm"));
+}
+
+TEST_CASE("the top-level help lists the subcommands in pipeline order, under one heading a stage", "[cli]") {
+  const CliResult help = runVoxscene("--help");
+  REQUIRE(help.code == 0);
+  const std::string& out = help.output;
+  std::size_t at = 0;
+  // Each heading, then the first and last subcommand of its stage, in this order.
+  for (const char* word : {"1. Data", "  assets ", "  blocks ", "2. Training", "  train-vqvae ", "  export-model ",
+                           "3. Generation", "  generate ", "  demo ", "4. Evaluation", "  evaluate ", "  report ",
+                           "5. Tools", "  doctor "}) {
+    CAPTURE(word);
+    const std::size_t next = out.find(word, at);
+    REQUIRE(next != std::string::npos);
+    at = next;
+  }
 }
 
 TEST_CASE("retrieve and generate --retrieve take the same placement flags", "[cli]") {
@@ -77,9 +93,12 @@ TEST_CASE("voxelize writes one folder per room and resumes", "[cli]") {
   CHECK(g.count(1) == side["objects"][0]["voxels"].get<std::size_t>());
   CHECK(g.count(InstanceGrid::kStructure) == side["structure_voxels"].get<std::size_t>());
 
+  CHECK(lastJsonLine(r).at("rooms") == 1);
   r = runVoxscene(args);
   CHECK(r.code == 0);
-  CHECK_THAT(r.output, Catch::Contains("1 already there"));
+  const Json again = lastJsonLine(r);
+  CHECK(again.at("rooms") == 0);
+  CHECK(again.at("rooms_existing") == 1);
 }
 
 TEST_CASE("voxelize reports malformed input by file and line, and writes nothing", "[cli]") {
@@ -149,13 +168,11 @@ TEST_CASE("voxelize-mesh writes an occupancy VDB and prints its counts", "[cli]"
 TEST_CASE("generate reads LayoutGPT's released files as they are", "[cli]") {
   ScratchDir tmp("cli_layoutgpt");
   const std::string up = std::string(VOXSCENE_SOURCE_DIR) + "/tests/data/upstream/";
-  const CliResult r = runVoxscene("--threads 1 generate --anchor-format layoutgpt --steps 4 --anchors " + up +
-                                  "layoutgpt_release_bedroom.json --out " + (tmp.path / "bed").string());
+  const CliResult r = runVoxscene("--threads 1 generate --no-retrieve --anchor-format layoutgpt --steps 4 --anchors " +
+                                  up + "layoutgpt_release_bedroom.json --out " + (tmp.path / "bed").string());
   INFO(r.output);
   REQUIRE(r.code == 0);
-  const std::size_t line = r.output.rfind("\n{");  // the summary: the last line
-  REQUIRE(line != std::string::npos);
-  const Json summary = Json::parse(r.output.substr(line + 1));
+  const Json summary = lastJsonLine(r);
   CHECK(summary.at("generated") == 2);
   CHECK(summary.at("objects") == 7);
   CHECK(summary.at("dropped") == 1);
@@ -224,7 +241,7 @@ TEST_CASE("the installed binary runs the demo from any folder on its own files",
   // Nothing of the environment points back at the source tree; XDG_CACHE_HOME keeps a CAD
   // import out of the user's home.
   const std::string run = "cd " + work.string() +
-                          " && env -u VOXSCENE_DATA_DIR -u VOXSCENE_MODELS -u VOXSCENE_CONFIGS XDG_CACHE_HOME=" +
+                          " && env -u VOXSCENE_DATA_DIR -u VOXSCENE_MODELS -u VOXSCENE_CONFIGS -u VOXSCENE_CAD XDG_CACHE_HOME=" +
                           (tmp.path / "cache").string() + " " + (prefix / "bin" / "voxscene").string() + " ";
   // Nothing it loads lives in the build folder (which a user deletes after installing).
   const CliResult libs = runCommand("ldd " + (prefix / "bin" / "voxscene").string());

@@ -69,8 +69,17 @@ TEST_CASE("data parallel: two ranks of batch 1 train as one process of batch 2, 
   const Json e2 = lastJsonLine(runVoxscene("--threads 1" + eval + (root / "vq2").string()));
   checkClose(e2.at("sdf_l1").get<double>(), e1.at("sdf_l1").get<double>(), 1e-4, "vq sdf_l1");
   checkClose(e2.at("state_accuracy").get<double>(), e1.at("state_accuracy").get<double>(), 1e-4, "vq accuracy");
-  // Only rank 0 wrote the run folder's files.
+  // Only rank 0 wrote the run folder's files: one log record a step and one command
+  // line, where two writers would have left two of each.
   CHECK(fs::exists(root / "vq2" / "checkpoint.pt"));
+  auto lines = [](const fs::path& f) {
+    std::ifstream in(f);
+    int n = 0;
+    for (std::string line; std::getline(in, line);) n += !line.empty();
+    return n;
+  };
+  CHECK(lines(root / "vq2" / "log.jsonl") == 3);
+  CHECK(lines(root / "vq2" / "commands.txt") == 1);
 
   // LDM: 5 steps in one process; 3 steps as two ranks, then both resume to 5. The loss of
   // step s is a function of the weights after step s - 1: equal losses at every step,

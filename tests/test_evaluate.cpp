@@ -81,9 +81,15 @@ TEST_CASE("evaluate: lattice_origin moves the evaluation's lattice (another scor
                 {{0.f, 0.f}, {3.f, 0.f}, {3.f, 2.f}, {0.f, 2.f}},
                 {placedAt(0, glm::vec3(0.f)), placedAt(1, glm::vec3(1.02f, 0.f, 0.f))});
   EvaluateOptions opt = atPitchTenth(scratch.path);
-  CHECK(evaluateResults(opt).scenes.at(0).I_p == 0.0);
+  const EvaluateResult at_zero = evaluateResults(opt);
+  CHECK(at_zero.scenes.at(0).I_p == 0.0);
   opt.lattice_origin = glm::vec3(0.05f, 0.f, 0.f);
-  CHECK(evaluateResults(opt).scenes.at(0).I_p > 0.0);
+  const EvaluateResult moved = evaluateResults(opt);
+  CHECK(moved.scenes.at(0).I_p > 0.0);
+  // metrics.json says how it was scored: the two differ in their record.
+  CHECK(moved.toJson().at("provenance").at("lattice_origin") == Json{0.05f, 0.f, 0.f});
+  CHECK(moved.provenance.at("pitch").get<double>() == Approx(0.1));
+  CHECK(at_zero.provenance != moved.provenance);
 }
 
 TEST_CASE("evaluate: a folder without results is a clear error", "[eval]") {

@@ -165,7 +165,7 @@ TEST_CASE("settle: no object moves further than the bound, however deep the coll
   CHECK(moves[0].cost_after + moves[1].cost_after < moves[0].cost_before + moves[1].cost_before);
 }
 
-TEST_CASE("settle: an object through a wall comes back inside the floor; lamps never drop", "[settle]") {
+TEST_CASE("settle: an object through a wall comes back inside the floor, lamps never drop", "[settle]") {
   const Polygon2 floor = {{-1.f, -1.f}, {1.f, -1.f}, {1.f, 1.f}, {-1.f, 1.f}};
   const Box a = box("wardrobe", {0.72f, 0.5f, 0.f}, {0.3f, 0.5f, 0.3f});  // 2 cm through x = 1
   const Box lamp = box("pendant_lamp", {0.7f, 2.2f, 0.f}, {0.2f, 0.1f, 0.2f});
@@ -259,7 +259,7 @@ TEST_CASE("last resort: two cubes that no move may part both shrink in x/z, as l
   CHECK(intersectionCount(solids[0], solids[1]) * 2 < intersectionCount(before[0], before[1]));
 }
 
-TEST_CASE("last resort move: a post through a table's top goes out from under it; the table stays", "[settle]") {
+TEST_CASE("last resort move: a post through a table's top goes out from under it, the table stays", "[settle]") {
   // A table's top 4 cm thick, 1 m x 0.6 m, and a chair's back post 4 cm thick through
   // it, 6 cm in from its edge: a step a round frees nothing until the post is out.
   const Box top = box("dining_table", {0.f, 0.72f, 0.f}, {0.5f, 0.02f, 0.3f});
@@ -393,7 +393,7 @@ TEST_CASE("support: an item sunk into a board rises onto it, one above it drops 
   CHECK(beside.position.y == 0.33f);
 }
 
-TEST_CASE("settle: furniture standing flush gets a pitch of air, both giving way; contact_ok leaves it", "[settle]") {
+TEST_CASE("settle: furniture standing flush gets a pitch of air, both giving way, contact_ok leaves it", "[settle]") {
   const Box a = box("nightstand", {0.f, 0.25f, 0.f}, {0.25f, 0.25f, 0.25f});
   const Box b = box("double_bed", {1.25f, 0.25f, 0.f}, {1.f, 0.25f, 1.f});  // touching a's +x side
   const std::vector<SettleObject> objs = {{boxMesh(a), a}, {boxMesh(b), b}};
@@ -484,7 +484,7 @@ TEST_CASE("settle: an object's own bound holds it (0: it stays), the other gives
   CHECK(moves[1].cost_after == 0);
 }
 
-TEST_CASE("fit: an exact anchor on a shelf's board is kept; a wall outside the floor is not entered", "[fit]") {
+TEST_CASE("fit: an exact anchor on a shelf's board is kept, a wall outside the floor is not entered", "[fit]") {
   const float s = 0.01f;
   const Lattice L{s, glm::vec3(0.f)};
   VoxelizeOptions vox;
@@ -521,7 +521,7 @@ TEST_CASE("fit: an exact anchor on a shelf's board is kept; a wall outside the f
   CHECK(walled.box.position.x - walled.box.size.x >= -0.3f - 0.5f * s);
 }
 
-TEST_CASE("anchor shift: a box 4% too long for its niche is not moved; the settle shrinks it in", "[settle]") {
+TEST_CASE("anchor shift: a box 4% too long for its niche is not moved, the settle shrinks it in", "[settle]") {
   // A wardrobe filling a niche 1 m wide (x in [0, 1]); the planner's box is 4% too long
   // and pokes 2 cm through both side walls. No move frees it; a shrink does.
   const Polygon2 niche = {{0.f, -1.f}, {1.f, -1.f}, {1.f, 1.f}, {0.f, 1.f}};
@@ -564,7 +564,7 @@ TEST_CASE("anchor shift: a box 4% too long for its niche is not moved; the settl
   CHECK(std::min({fin.scale.x, fin.scale.y, fin.scale.z}) * kept.scale.x >= 1.f - settle.max_shrink - 1e-5f);
 }
 
-TEST_CASE("anchor trust: crowding is the share of each model in another; a crowded scene starts solved", "[fit]") {
+TEST_CASE("anchor trust: crowding is the share of each model in another, a crowded scene starts solved", "[fit]") {
   // Boxes for models: a bed, and a table that is a top on four legs.
   const Box bed = box("double_bed", {0.f, 0.3f, 0.f}, {0.8f, 0.3f, 1.f});
   auto solidAt = [](const Box& b) { return SettleObject{boxMesh(b), b}; };
@@ -626,7 +626,7 @@ TEST_CASE("anchor trust: crowding is the share of each model in another; a crowd
   CHECK_THROWS_AS(anchorStarts(crowded, {voxels[0]}, kFloor, 0.3, opt), ConfigError);
 }
 
-TEST_CASE("settle: with structure_contact_ok an item's surface on its board is no collision; cups part on it",
+TEST_CASE("settle: with structure_contact_ok an item's surface on its board is no collision, cups part on it",
           "[settle]") {
   // A board 1 cm thick, top at y = 0.30, inside a shelf body 1 m x 0.3 m; a cup standing
   // on it, and a second cup 4 mm into the first.
@@ -657,7 +657,7 @@ TEST_CASE("settle: with structure_contact_ok an item's surface on its board is n
   CHECK(two[1].translation.x > 0.f);
 }
 
-TEST_CASE("settle: with stay_supported an item is not moved off its board; the other gives way", "[settle]") {
+TEST_CASE("settle: with stay_supported an item is not moved off its board, the other gives way", "[settle]") {
   // A board 1 cm thick, top at y = 0.30, ending at x = 0.5; a cup whose centre is 5 mm
   // from that edge, and a wider box beside it, 5 mm into it along x.
   const Mesh board = boxMesh(box("board", {0.f, 0.295f, 0.f}, {0.5f, 0.005f, 0.15f}));

@@ -25,7 +25,7 @@ TEST_CASE("I_p and OR: identical cubes collide fully, disjoint ones not at all",
   CHECK(m.colliding_pairs == 0);
 }
 
-TEST_CASE("I_p takes the larger share; OR counts the shared volume once", "[eval]") {
+TEST_CASE("I_p takes the larger share, OR counts the shared volume once", "[eval]") {
   // A 10x10x10-voxel cube and a 10x10x5 slab inside it: the slab is fully covered.
   const Mesh big = testmesh::box({0.04f, 0.04f, 0.04f}, {0.96f, 0.96f, 0.96f});
   const Mesh half = testmesh::box({0.04f, 0.04f, 0.04f}, {0.96f, 0.46f, 0.96f});

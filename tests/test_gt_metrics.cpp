@@ -78,7 +78,7 @@ TEST_CASE("gt: top-1 counts pairs whose retrieved model is the true one", "[eval
   CHECK(*m.iou() == Approx(1.0));
 }
 
-TEST_CASE("gt: matching by index; mismatches, gaps and unplaced objects are counted", "[eval][gt]") {
+TEST_CASE("gt: matching by index, mismatches, gaps and unplaced objects are counted", "[eval][gt]") {
   std::vector<ComparedObject> gen = {cube(0, glm::vec3(0.f)), cube(1, {2.f, 0.f, 0.f}), cube(2, {4.f, 0.f, 0.f}),
                                      cube(7, {6.f, 0.f, 0.f})};
   gen[1].category = "wardrobe";  // truth says nightstand

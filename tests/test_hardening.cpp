@@ -68,7 +68,7 @@ void flipByte(const fs::path& p, std::size_t at) {
 
 }  // namespace
 
-TEST_CASE("1. a scene_id that is not one path component is refused; nothing is written outside --out",
+TEST_CASE("1. a scene_id that is not one path component is refused, nothing is written outside --out",
           "[hardening]") {
   CHECK(isSafeName("synth-bedroom-s1-00741_Bedroom-741"));
   for (const std::string& bad : std::vector<std::string>{"", ".", "..", "../victim", "/abs/path", "a/b", "a\\b",
@@ -222,7 +222,8 @@ TEST_CASE("5. absurd sizes and LayoutGPT values are refused, naming the field", 
                  "--px-per-metre");
 }
 
-TEST_CASE("6. numeric flags out of range and a bad --config are refused in every command", "[hardening]") {
+TEST_CASE("6. numeric flags out of range and a bad --config are refused (voxelize-mesh, generate, shared flags)",
+          "[hardening]") {
   ScratchDir tmp("hard_flags");
   const fs::path mesh = tmp.path / "cube.obj";
   writeObj(mesh, testmesh::box({0, 0, 0}, {1, 1, 1}));

@@ -3,6 +3,8 @@
 // generate. Numbers are meaningless at this size; the plumbing is what is tested.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -90,10 +92,18 @@ TEST_CASE("LDM pipeline on the tiny fixture: train, resume, refuse, evaluate, ge
   eo.profile = "exact";
   const LdmEvalResult er = evalLdm(eo);
   CHECK(er.objects == br.blocks);
-  CHECK(er.empty_rate >= 0.0);
-  CHECK(er.empty_rate <= 1.0);
-  CHECK(er.gt_iou >= 0.0);
-  CHECK(er.context_overlap <= 1.0);
+  // A 4-step model promises no quality; what eval-ldm must be is a count and a
+  // repeatable measurement: the empty share a whole number of objects, and the same
+  // numbers from a second evaluation (seeded noise, masks and anchors).
+  const double empties = er.empty_rate * static_cast<double>(er.objects);
+  CHECK(empties == Approx(std::round(empties)).margin(1e-9));
+  CHECK(er.gt_iou_pooled >= 0.0);
+  CHECK(er.gt_iou_pooled <= 1.0);
+  const LdmEvalResult repeated = evalLdm(eo);
+  CHECK(repeated.gt_iou == er.gt_iou);
+  CHECK(repeated.gt_iou_pooled == er.gt_iou_pooled);
+  CHECK(repeated.empty_rate == er.empty_rate);
+  CHECK(repeated.context_overlap == er.context_overlap);
   // What eval-ldm and train-ldm print: one key a field, the sampler by name.
   const Json ej = toJson(er);
   CHECK(ej.at("objects").get<std::size_t>() == er.objects);

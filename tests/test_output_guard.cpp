@@ -36,9 +36,11 @@ std::set<std::string> helpSubcommands() {
   const CliResult r = runVoxscene("--help");
   REQUIRE(r.code == 0);
   std::set<std::string> names;
-  std::istringstream in(r.output.substr(r.output.find("Subcommands:")));
+  // The subcommands follow the options, under headings "1. Data: ...", "2. Training", ...
+  const std::size_t first_group = r.output.find("\n1. ");
+  REQUIRE(first_group != std::string::npos);
+  std::istringstream in(r.output.substr(first_group + 1));
   std::string line;
-  std::getline(in, line);
   while (std::getline(in, line)) {
     std::istringstream words(line);
     std::string name;

@@ -50,7 +50,7 @@ TEST_CASE("pickle: values of protocol 4, the memo shared", "[pickle]") {
   CHECK(v->get("missing") == nullptr);
 }
 
-TEST_CASE("pickle: classes are recorded, never run; numpy arrays decoded", "[pickle]") {
+TEST_CASE("pickle: classes are recorded, never run, numpy arrays decoded", "[pickle]") {
   const Pickle doc = parsePickle(readFileBytes(kPickle), kPickle.string());
   const PyValue* r = doc.root;
   REQUIRE(r->kind == PyValue::kObject);

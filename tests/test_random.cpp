@@ -14,8 +14,10 @@
 
 using namespace voxscene;
 
-TEST_CASE("hashes and seed mixing give their published values", "[random]") {
-  // voxscene's offset basis (util/random.h), then the published FNV-1a steps.
+TEST_CASE("hashes and seed mixing give their reference values", "[random]") {
+  // The 64-bit FNV-1a starts from voxscene's own offset basis, a digit short of the
+  // published one (util/random.h says why it is kept), then takes the published steps;
+  // the 32-bit one is the published FNV-1a and gives its published values.
   CHECK(fnv1a64("") == 1469598103934665603ull);
   CHECK(fnv1a64("a") == ((1469598103934665603ull ^ 'a') * 1099511628211ull));
   CHECK(fnv1a64("a") == 0x44bd8ad473cd9906ull);

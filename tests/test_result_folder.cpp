@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <fstream>
 
 #include "result_scene_sample.h"
 #include "test_scratch.h"
@@ -117,4 +118,25 @@ TEST_CASE("boxFitMatrix puts a raw mesh's bounds onto a box", "[result]") {
   CHECK(c.x == Approx(3.f));
   CHECK(c.y == Approx(0.5f));
   CHECK(c.z == Approx(1.f));
+}
+
+TEST_CASE("result folders are found the same way for every reader, at any depth up to 3", "[result]") {
+  ScratchDir tmp("find_results");
+  auto result = [&](const fs::path& rel) {
+    fs::create_directories(tmp.path / rel / "inner");  // a result folder's own folders are not searched
+    std::ofstream(tmp.path / rel / "objects.json") << "{}";
+    std::ofstream(tmp.path / rel / "inner" / "objects.json") << "{}";
+  };
+  result("bedroom/room-2");  // demo: OUT/<example>/<scene>
+  result("bedroom/room-1");
+  result("room-0");          // generate: OUT/<scene>
+  result("tables/bedroom/ours/room-3");
+  result("a/b/c/d/too-deep");
+  fs::create_directories(tmp.path / "report" / "scenes");
+  const std::vector<fs::path> found = findResultFolders(tmp.path);
+  CHECK(found == std::vector<fs::path>{tmp.path / "bedroom/room-1", tmp.path / "bedroom/room-2", tmp.path / "room-0"});
+  CHECK(findResultFolders(tmp.path / "tables").size() == 1);
+  CHECK(findResultFolders(tmp.path / "room-0") == std::vector<fs::path>{tmp.path / "room-0"});
+  CHECK_THROWS_WITH(findResultFolders(tmp.path / "report"), Catch::Contains("report") &&
+                                                                 Catch::Contains("no result folder"));
 }

@@ -152,7 +152,7 @@ TEST_CASE("a placed, rotated, voxelised chair retrieves its model and the matrix
   CHECK(placements[0].score > placements[0].top[1].score);
 }
 
-TEST_CASE("the anisotropy threshold removes stretched candidates; fallback to the least distorted", "[retrieve]") {
+TEST_CASE("the anisotropy threshold removes stretched candidates, fallback to the least distorted", "[retrieve]") {
   CHECK(anisotropy({1, 1, 1}, {2, 2, 2}) == Approx(1.f));
   CHECK(anisotropy({2, 1, 1}, {1, 1, 1}) == Approx(2.f));
   const AssetIndex index =
@@ -242,7 +242,7 @@ TEST_CASE("kd-tree and distance-transform paths give identical scores and rankin
   }
 }
 
-TEST_CASE("the pruned top-k equals scoring every candidate; the upper bound holds", "[retrieve]") {
+TEST_CASE("the pruned top-k equals scoring every candidate, the upper bound holds", "[retrieve]") {
   const GaussianTable g(1.0f, kK);
   std::vector<UnitShape> shapes;
   for (unsigned s = 0; s < 40; ++s) shapes.push_back(randomShape(kK, 0.002 + 0.01 * (s % 7), 300 + s));
@@ -271,7 +271,7 @@ TEST_CASE("the pruned top-k equals scoring every candidate; the upper bound hold
   }
 }
 
-TEST_CASE("the asset index round-trips; a stale or missing index is a clear error naming the file", "[retrieve]") {
+TEST_CASE("the asset index round-trips, a stale or missing index is a clear error naming the file", "[retrieve]") {
   ScratchDir tmp("retrieve_index");
   const fs::path cad = tmp.path / "cad";
   fs::create_directories(cad / "bed-1");
@@ -437,7 +437,7 @@ TEST_CASE("voxelize -> gt-result -> assets index -> retrieve on the tiny 3D-FRON
   }
 }
 
-TEST_CASE("a class without models takes a related class's model; none related: rejected, never placed bare",
+TEST_CASE("a class without models takes a related class's model, none related: rejected, never placed bare",
           "[retrieve][hardening]") {
   const AssetIndex index =
       AssetIndex::fromAssets({makeAsset("chair-1", chairMesh(), "chair"), makeAsset("table-1", tableMesh(), "table")}, kK);

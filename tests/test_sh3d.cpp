@@ -297,7 +297,14 @@ TEST_CASE("CLI: assets import-sh3d on the fixture", "[sh3d][cli]") {
                           (dir / "cad").string() + " > " + (dir / "summary.txt").string();
   REQUIRE(std::system(cmd.c_str()) == 0);
   CHECK(fs::is_regular_file(dir / "cad" / "model_info.json"));
-  std::stringstream s;
-  s << std::ifstream(dir / "summary.txt").rdbuf();
-  CHECK_THAT(s.str(), Catch::Contains("imported"));
+  // One JSON result on stdout (the table goes to stderr).
+  const Json summary = readJsonFile(dir / "summary.txt");
+  // The project's class table knows none of the fixture's ids: all are unclassified
+  // but the one of no size.
+  REQUIRE(summary.at("catalogs").size() == 1);
+  const Json& test = summary.at("catalogs")[0];
+  CHECK(test.at("catalog") == "Test");
+  CHECK(test.at("models") == 6);
+  CHECK(test.at("unclassified") == 5);
+  CHECK(summary.at("imported") == 0);
 }

@@ -53,7 +53,7 @@ TEST_CASE("triangle-AABB SAT: an edge axis separates a triangle past the box's c
   CHECK(triangleOverlapsAabb({4.9f, -1.f, -1.f}, {-1.f, 4.9f, -1.f}, {-1.f, -1.f, 4.9f}, box));
 }
 
-TEST_CASE("shrunkAabb: every side moves in; a thin axis collapses to its centre", "[eval][shelf]") {
+TEST_CASE("shrunkAabb: every side moves in, a thin axis collapses to its centre", "[eval][shelf]") {
   Aabb b;
   b.add({0.f, 0.f, 0.f});
   b.add({1.f, 0.01f, 0.5f});
@@ -97,7 +97,7 @@ TEST_CASE("R_f: a cup above the plinth floats, one on it does not", "[eval][shel
   CHECK(evaluateShelf({floating}, lax).R_f == 0.0);
 }
 
-TEST_CASE("R_f: a cup stacked on a box is supported by it; one outside the shelf has no support", "[eval][shelf]") {
+TEST_CASE("R_f: a cup stacked on a box is supported by it, one outside the shelf has no support", "[eval][shelf]") {
   const Mesh base = testmesh::box({-0.3f, 0.1f, -0.05f}, {-0.2f, 0.2f, 0.05f});
   const Mesh stacked = testmesh::box({-0.29f, 0.2f, -0.04f}, {-0.21f, 0.28f, 0.04f});
   ShelfMetrics m = evaluateShelf({base, stacked});

@@ -698,7 +698,9 @@ TEST_CASE("voxscene synth on the command line", "[synth][cli]") {
   const int rc = run.code;
   INFO(text);
   CHECK(rc == 0);
-  CHECK_THAT(text, Catch::Contains("3 scenes") && Catch::Contains("beds_against_wall_share"));
+  const Json result = lastJsonLine(run);
+  CHECK(result.at("scenes") == 3);
+  CHECK(result.at("stats").contains("beds_against_wall_share"));
   CHECK(fs::exists(out / "splits.json"));
   CHECK(readAnchors(out / "anchors" / "heavy.json").size() == 3);
   CHECK(readAnchors(out / "anchors" / "crowd.json").size() == 3);

@@ -40,7 +40,7 @@ TEST_CASE("closed cube voxelises to exactly its voxels", "[voxel]") {
   CHECK(g.at(g.lo) == 0);
 }
 
-TEST_CASE("hole filling alone makes a closed cube solid; off, it stays a shell", "[voxel]") {
+TEST_CASE("hole filling alone makes a closed cube solid, off, it stays a shell", "[voxel]") {
   const Mesh cube = testmesh::box({0.4f, 0.4f, 0.4f}, {5.6f, 5.6f, 5.6f});
   VoxelizeOptions opt;
   opt.parity = false;

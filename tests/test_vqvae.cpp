@@ -88,7 +88,16 @@ TEST_CASE("VQ-VAE: shapes, training lowers the loss, codebook alive, checkpoint 
   const double ppl = model.codebookPerplexity();
   INFO("perplexity " << ppl);
   CHECK(std::isfinite(ppl));
-  CHECK(ppl > 1.0);
+  // The EMA counts start at one a code, so that perplexity is above 1 even for a
+  // collapsed codebook: what shows it alive is the codes the trained model uses. The 16
+  // latent cells of two different blocks take more than one code.
+  std::map<int, int> used;
+  for (const auto c : model.reconstruct(batch).codes) ++used[static_cast<int>(c)];
+  INFO("codes used " << used.size());
+  CHECK(used.size() >= 2);
+  double entropy = 0;
+  for (const auto& [code, n] : used) entropy -= n / 16.0 * std::log(n / 16.0);
+  CHECK(std::exp(entropy) > 1.5);
 
   // Save -> load into a differently seeded model: identical outputs.
   ScratchDir scratch("vqvae_checkpoint");
@@ -114,7 +123,7 @@ TEST_CASE("VQ-VAE: shapes, training lowers the loss, codebook alive, checkpoint 
   CHECK_THROWS(wrong.load(file));
 }
 
-TEST_CASE("trainVqvae: checkpoints, resume continues, another model config is refused; evalVqvae", "[model][io]") {
+TEST_CASE("trainVqvae: checkpoints, resume continues, another model config is refused, evalVqvae", "[model][io]") {
   applyRuntimeSettings();
   namespace fs = std::filesystem;
   ScratchDir scratch("vqvae_train");

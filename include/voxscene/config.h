@@ -53,6 +53,11 @@ struct BlockConfig {
 };
 
 // CAD retrieval (Method: "Anisotropy Asset Retrieval", "Style Clustering").
+// The pitch of the paper's evaluation lattice s_e, metres: 2 cm in rooms, 1.2 cm on
+// shelves. `evaluate` scores at it, and the settle checks collisions at it, so that what
+// the settle clears is what the metrics see.
+inline float evaluationPitch(bool shelf) { return shelf ? 0.012f : 0.02f; }
+
 struct RetrieveConfig {
   // K_A: assets (and queries) are compared in the unit cube at K_A^3. The paper's
   // K_A is unstated; 32 resolves legs and backrests of the 3D-FRONT classes and

@@ -18,7 +18,9 @@ vs="${VOXSCENE:-voxscene}"
 i=$SLURM_ARRAY_TASK_ID
 n=${SLURM_ARRAY_TASK_COUNT:-$((${SLURM_ARRAY_TASK_MAX:?} - ${SLURM_ARRAY_TASK_MIN:-0} + 1))}
 args=(generate --anchors "$ANCHORS" --anchor-format "${FORMAT:-native}" --out "$OUT" --shard "$i/$n")
-[[ -n "${INDEX:-}" ]] && args+=(--retrieve "$INDEX")
+# With INDEX, retrieval from it; without, voxels only (the shards would otherwise all
+# import the default CAD database at once: make its index first, `assets index`).
+if [[ -n "${INDEX:-}" ]]; then args+=(--retrieve "$INDEX"); else args+=(--no-retrieve); fi
 [[ -n "${MODEL:-}" ]] && args+=(--model "$MODEL")
 read -r -a extra <<< "${GENERATE_FLAGS:-}"
 # One torch thread a scene, as many scenes at once as the task has CPUs (the default

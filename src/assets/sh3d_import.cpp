@@ -118,9 +118,10 @@ Sh3dClassTable readSh3dClassTable(const fs::path& path) {
 
 fs::path defaultSh3dClassTablePath() { return configsDir() / "sh3d_classes.json"; }
 
-std::vector<fs::path> defaultSh3dCatalogs() {
+std::vector<fs::path> defaultSh3dCatalogs() { return sh3dCatalogsIn(kSh3dFurnitureDir); }
+
+std::vector<fs::path> sh3dCatalogsIn(const fs::path& dir) {
   std::vector<fs::path> out;
-  const fs::path dir = "/usr/share/sweethome3d/furniture";
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return out;
   for (const auto& e : fs::directory_iterator(dir, ec))

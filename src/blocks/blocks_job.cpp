@@ -9,6 +9,7 @@
 #include "voxscene/blocks/block_shard.h"
 #include "voxscene/error.h"
 #include "voxscene/io/json_io.h"
+#include "voxscene/io/scene_splits.h"
 #include "voxscene/util/progress.h"
 #include "voxscene/voxel/vdb_io.h"
 
@@ -126,17 +127,11 @@ BlocksJobResult runBlocksJob(const BlocksJobOptions& opt) {
   std::map<std::string, std::string> split_of;
   std::string split_names;  // for messages and index.json
   for (const fs::path& file : opt.split_files) {
-    const Json s = readJsonFile(file);
-    for (const char* name : {"train", "val", "test"}) {
-      if (!s.contains(name)) continue;
-      if (!s[name].is_array()) throw FormatError(file.string() + "." + name + ": expected an array");
-      for (const auto& id : s[name]) {
-        if (!id.is_string()) throw FormatError(file.string() + "." + name + ": expected scene ids");
-        const auto [it, added] = split_of.emplace(id.get<std::string>(), name);
-        if (!added && it->second != name)
-          throw FormatError(file.string() + "." + name + ": scene '" + it->first + "' is also in split '" +
-                            it->second + "'");
-      }
+    for (const auto& [id, name] : readSceneSplits(file)) {
+      const auto [it, added] = split_of.emplace(id, name);
+      if (!added && it->second != name)
+        throw FormatError(file.string() + "." + name + ": scene '" + id + "' is also in split '" + it->second +
+                          "' of an earlier --split-file");
     }
     split_names += (split_names.empty() ? "" : ", ") + file.string();
   }

@@ -37,7 +37,20 @@ void runImportSh3d(const ImportSh3dFlags& f) {
   spdlog::info("import-sh3d: {} catalogs -> {} (classes {}, {} entries, only classified: {})", catalogs.size(),
                opt.out_dir.string(), classes.string(), opt.classes.size(), opt.only_classified);
   const Sh3dImportReport report = importSh3dCatalogs(catalogs, opt);
-  std::cout << report.toString();
+  std::cerr << report.toString();  // the table for the eye; the result on stdout
+  Json j = {{"out", opt.out_dir.string()}, {"seconds", report.seconds}, {"catalogs", Json::array()}};
+  std::size_t imported = 0;
+  for (const auto& c : report.catalogs) {
+    j["catalogs"].push_back(Json{{"catalog", c.catalog},
+                                 {"models", c.models},
+                                 {"imported", c.imported},
+                                 {"unclassified", c.unclassified},
+                                 {"skipped", c.skipped},
+                                 {"per_class", c.per_class}});
+    imported += c.imported;
+  }
+  j["imported"] = imported;
+  std::cout << j.dump() << "\n";
 }
 
 }  // namespace

@@ -28,13 +28,13 @@ Action setupDemo(CLI::App& sub, const CommonOptions& common) {
     applyRuntimeSettings(samplingThreads(common.threads, 1).torch_threads);  // sampling: one scene at a time
     opt->device = common.device;
     const DemoResult r = runDemo(*opt);
-    std::printf("\n%-12s %-40s %8s %8s  %s\n", "example", "scene", "placed", "seconds", "outputs");
+    std::fprintf(stderr, "\n%-12s %-40s %8s %8s  %s\n", "example", "scene", "placed", "seconds", "outputs");
     for (const auto& s : r.scenes) {
-      std::printf("%-12s %-40s %4zu/%-3zu %8.1f  %s\n", s.example.c_str(), s.scene_id.c_str(), s.placed, s.objects,
+      std::fprintf(stderr, "%-12s %-40s %4zu/%-3zu %8.1f  %s\n", s.example.c_str(), s.scene_id.c_str(), s.placed, s.objects,
                   s.seconds, s.glb.string().c_str());
-      for (const auto& p : s.pngs) std::printf("%75s  %s\n", "", p.string().c_str());
+      for (const auto& p : s.pngs) std::fprintf(stderr, "%75s  %s\n", "", p.string().c_str());
     }
-    std::printf("\n%zu scenes in %.1f s (set-up: CAD folder and asset index %.1f s). Open the scene.glb files in "
+    std::fprintf(stderr, "\n%zu scenes in %.1f s (set-up: CAD folder and asset index %.1f s). Open the scene.glb files in "
                 "any glTF viewer (e.g. Blender, https://gltf-viewer.donmccurdy.com).\n",
                 r.scenes.size(), r.seconds, r.setup_seconds);
     // The page to look at it all: `voxscene report` over the demo's folders.
@@ -42,13 +42,24 @@ Action setupDemo(CLI::App& sub, const CommonOptions& common) {
     ro.results = opt->out;
     ro.out = opt->out / "report";
     ro.threads = common.threads;
+    Json j = {{"out", opt->out.string()}, {"seconds", r.seconds}, {"setup_seconds", r.setup_seconds},
+              {"scenes", Json::array()}, {"report", ""}};
+    for (const auto& s : r.scenes) {
+      Json pngs = Json::array();
+      for (const auto& p : s.pngs) pngs.push_back(p.string());
+      j["scenes"].push_back(Json{{"example", s.example}, {"scene_id", s.scene_id}, {"room_type", s.room_type},
+                                 {"objects", s.objects}, {"placed", s.placed}, {"seconds", s.seconds},
+                                 {"glb", s.glb.string()}, {"pngs", pngs}});
+    }
     try {
       const ReportResult rep = writeHtmlReport(ro);
-      std::printf("Report: %s (open it in a browser: metrics, renders and a 3D viewer of each scene)\n",
-                  rep.index.string().c_str());
+      std::fprintf(stderr, "Report: %s (open it in a browser: metrics, renders and a 3D viewer of each scene)\n",
+                   rep.index.string().c_str());
+      j["report"] = rep.index.string();
     } catch (const Error& e) {
       spdlog::warn("demo: no report ({})", e.what());
     }
+    std::cout << j.dump() << "\n";
   };
 }
 

@@ -13,7 +13,7 @@ Action setupEvalVqvae(CLI::App& sub, const CommonOptions& common) {
     std::size_t max_blocks = 0;
   };
   auto opt = std::make_shared<Opt>();
-  sub.add_option("--model", opt->model, "Run folder of `voxscene train-vqvae` (checkpoint.pt)")->required();
+  sub.add_option("--model", opt->model, "Run folder of `voxscene train-vqvae`, a model package (data/models/NAME: its VQ-VAE) or a checkpoint")->required();
   sub.add_option("--data", opt->data, "Block folder (output of `voxscene blocks`)")->required();
   sub.add_option("--split", opt->split, "Split to evaluate (train | val | test)");
   sub.add_option("--batch", opt->batch, "Blocks per forward pass")

@@ -1,7 +1,8 @@
 // `voxscene generate`: anchors (native or an upstream planner's format) -> one result
 // folder per scene (docs/formats.md §5), sequential anchor-conditioned sampling.
 #include <iostream>
-#include <set>
+#include <algorithm>
+#include <map>
 
 #include <spdlog/spdlog.h>
 
@@ -12,10 +13,30 @@
 #include "voxscene/io/atomic_file.h"
 #include "voxscene/io/output_guard.h"
 #include "voxscene/io/json_io.h"
+#include "voxscene/io/scene_splits.h"
 #include "voxscene/io/upstream_anchors.h"
 #include "voxscene/util/runtime.h"
 
 namespace voxscene::cli {
+
+namespace {
+
+// What a run leaves and how to look at it (on stderr: stdout is the JSON result).
+void printWhereToLook(const std::vector<AnchorScene>& scenes, const GenerateJobOptions& job, const std::string& program) {
+  const std::vector<std::size_t> mine = shardScenes(scenes.size(), job.shard_index, job.shard_count);
+  if (mine.empty()) return;
+  const std::filesystem::path first = job.out / scenes[mine.front()].scene_id;
+  const bool retrieved = retrieves(job);
+  std::cerr << "\n" << mine.size() << " result folder" << (mine.size() == 1 ? "" : "s") << " in " << job.out.string()
+            << ", e.g. " << first.string() << ":\n"
+            << "  objects.json, layout.vdb, topdown.png"
+            << (retrieved ? ", scene.glb (open it in any glTF viewer: Blender, https://gltf-viewer.donmccurdy.com)" : "")
+            << (retrieved && job.views ? ", persp.png" : "") << "\n"
+            << "A page of them all (metrics, renders, a 3D viewer): " << program << " report " << job.out.string()
+            << " --out " << (job.out / "report").string() << "\n";
+}
+
+}  // namespace
 
 Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
   struct Opt {
@@ -24,6 +45,8 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
     std::filesystem::path split_file;
     std::string split = "test";
     GenerateJobOptions job;
+    bool no_retrieve = false;
+    std::filesystem::path cad;
   };
   auto o = std::make_shared<Opt>();
   addAnchorInputFlags(sub, o->input);
@@ -43,7 +66,18 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--steps", o->job.steps, "DDIM steps (default: the run's ldm.sample_steps)")
       ->check(CLI::Range(1, 100000));
   sub.add_option("--shard", o->shard, "i/n: generate only every n-th scene starting at i (cluster array jobs)");
-  sub.add_option("--retrieve", o->job.retrieve_index, "Asset index (`voxscene assets index`): retrieve too");
+  CLI::Option* index = sub.add_option(
+      "--retrieve", o->job.retrieve_index,
+      "Asset index (`voxscene assets index`) to retrieve from (default: the default CAD database, see --cad)");
+  CLI::Option* cad = sub.add_option(
+      "--cad", o->cad,
+      "CAD folder (3D-FUTURE layout) to retrieve from, indexed once into the cache (default: $VOXSCENE_CAD, else "
+      "data/cad, imported from the installed Sweet Home 3D catalogs the first time)");
+  sub.add_flag("--no-retrieve", o->no_retrieve, "Voxels only: no CAD models, no scene.glb, no persp.png")
+      ->excludes(index)
+      ->excludes(cad);
+  sub.add_flag("--no-views", [o](std::int64_t) { o->job.views = false; },
+               "No persp.png (shelves: front.png) of the retrieved scene (batch runs)");
   sub.add_option("--split-file", o->split_file, "splits.json of `voxscene synth`: generate only the scenes of --split");
   sub.add_option("--split", o->split, "Split of --split-file (train | val | test)");
   CLI::Option* jobs = sub.add_option("--jobs", o->job.jobs,
@@ -63,20 +97,22 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
   sub.add_flag("--overwrite", o->job.overwrite, "Redo scenes that already have a result folder");
   return [o, &common, jobs] {
     guardOutput(o->job.out, OutputKind::kResults,
-                {o->input.anchors, o->input.floors, o->job.model, o->job.vqvae, o->job.retrieve_index, o->split_file});
+                {o->input.anchors, o->input.floors, o->job.model, o->job.vqvae, o->job.retrieve_index, o->split_file,
+                 o->cad});
+    if (!o->no_retrieve && o->job.retrieve_index.empty()) {
+      o->job.cad = CadDatabaseOptions{};
+      o->job.cad->cad = o->cad;
+      o->job.cad->threads = common.threads;
+    }
     std::vector<AnchorScene> scenes = readAnchorInput(o->input);
     if (!o->split_file.empty()) {
-      const nlohmann::json sj = readJsonFile(o->split_file);
-      if (!sj.contains(o->split) || !sj[o->split].is_array())
-        throw FormatError(o->split_file.string() + ": no split '" + o->split + "' (an array of scene ids)");
-      std::set<std::string> keep;
-      for (const auto& id : sj[o->split]) {
-        if (!id.is_string()) throw FormatError(o->split_file.string() + ": " + o->split + ": expected scene id strings");
-        keep.insert(id.get<std::string>());
-      }
+      const std::map<std::string, std::string> split_of = readSceneSplits(o->split_file);
+      if (std::none_of(split_of.begin(), split_of.end(), [&](const auto& e) { return e.second == o->split; }))
+        throw FormatError(o->split_file.string() + ": no scene in split '" + o->split + "'");
       std::vector<AnchorScene> kept;
       for (auto& s : scenes)
-        if (keep.count(s.scene_id)) kept.push_back(std::move(s));
+        if (auto it = split_of.find(s.scene_id); it != split_of.end() && it->second == o->split)
+          kept.push_back(std::move(s));
       spdlog::info("generate: {} of {} scenes are in split '{}' of {}", kept.size(), scenes.size(), o->split,
                    o->split_file.string());
       scenes = std::move(kept);
@@ -93,6 +129,7 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
     Json j = toJson(r);
     j["out"] = o->job.out.string();
     std::cout << j.dump() << "\n";
+    if (!common.quiet) printWhereToLook(scenes, o->job, common.command_line.substr(0, common.command_line.find(' ')));
   };
 }
 

@@ -6,31 +6,33 @@
 #include <spdlog/spdlog.h>
 
 #include "cli/command.h"
+#include "voxscene/io/result_folder.h"
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
 #include "voxscene/io/output_guard.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/retrieve/asset_index.h"
 #include "voxscene/retrieve/result_retrieval.h"
+#include "voxscene/util/progress.h"
 
 namespace voxscene::cli {
 namespace fs = std::filesystem;
 namespace {
 
-// `dir` itself when it holds `marker`, else its sub-folders that do (sorted).
-std::vector<fs::path> foldersWith(const fs::path& dir, const char* marker) {
-  if (fs::exists(dir / marker)) return {dir};
+// `dir` itself when it is a `voxelize` room folder (grid.vdb), else its sub-folders that
+// are (sorted).
+std::vector<fs::path> roomFolders(const fs::path& dir) {
+  if (fs::exists(dir / "grid.vdb")) return {dir};
   std::vector<fs::path> out;
   if (fs::is_directory(dir))
     for (const auto& e : fs::directory_iterator(dir))
-      if (e.is_directory() && fs::exists(e.path() / marker)) out.push_back(e.path());
+      if (e.is_directory() && fs::exists(e.path() / "grid.vdb")) out.push_back(e.path());
   std::sort(out.begin(), out.end());
-  if (out.empty()) throw IoError(dir.string() + ": no " + marker + " in it or in its sub-folders");
+  if (out.empty()) throw IoError(dir.string() + ": no grid.vdb in it or in its sub-folders (not `voxelize` rooms)");
   return out;
 }
 
 }  // namespace
-
 Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
   struct Args {
     std::string result, index, method = "chamfer", distance = "edt";
@@ -71,10 +73,11 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
     opt.collision_aware = a->collision_aware;
     opt.settle_size = a->settle;
     ResultRetrievalStats total;
-    const auto dirs = foldersWith(a->result, "objects.json");
+    const auto dirs = findResultFolders(a->result);
     // A bad folder does not stop the batch: every good one is done, the bad ones are
     // listed at the end (exit 1). Each folder is rewritten atomically or not at all.
     std::vector<std::string> failed;
+    Progress progress("retrieve scenes", dirs.size(), 5.0);
     for (const auto& d : dirs) {
       try {
         total += retrieveResultFolder(d, index, cfg, opt);
@@ -82,7 +85,9 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
         spdlog::error("retrieve: {}", e.what());
         failed.push_back(d.string());
       }
+      progress.step();
     }
+    progress.done();
     Json j = toJson(total);
     j["folders"] = dirs.size();
     j["method"] = a->method;
@@ -110,7 +115,7 @@ Action setupGtResult(CLI::App& sub, const CommonOptions&) {
       ->check(CLI::ExistingFile);
   return [a] {
     guardOutput(a->out, OutputKind::kResults, {a->grid, a->anchors});
-    const auto rooms = foldersWith(a->grid, "grid.vdb");
+    const auto rooms = roomFolders(a->grid);
     std::map<std::string, AnchorScene> anchors;
     if (!a->anchors.empty())
       for (auto& s : readAnchors(a->anchors)) anchors.emplace(s.scene_id, std::move(s));
@@ -126,7 +131,7 @@ Action setupGtResult(CLI::App& sub, const CommonOptions&) {
       }
       objects += gtResultFromRoomFolder(r, single ? fs::path(a->out) : a->out / r.filename(), scene);
     }
-    std::cout << "gt-result: " << rooms.size() << " result folders (" << objects << " objects) in " << a->out << "\n";
+    std::cout << Json{{"out", a->out}, {"results", rooms.size()}, {"objects", objects}}.dump() << "\n";
   };
 }
 

@@ -37,16 +37,26 @@ Action setupSynth(CLI::App& sub, const CommonOptions& common) {
       opt->voxelize = voxelizeOptions(cfg.voxel);
     }
     const SynthResult r = runSynth(*opt);
-    std::cout << r.ascii;
+    std::cerr << r.ascii;  // pictures for the eye; the result on stdout
     int per_split[3] = {0, 0, 0};
     for (const auto& s : r.scenes) per_split[s.split == "train" ? 0 : s.split == "val" ? 1 : 2]++;
-    std::cout << "synth " << opt->room_type << ": " << r.scenes.size() << " scenes (train " << per_split[0] << ", val "
-              << per_split[1] << ", test " << per_split[2] << ") into " << opt->out.string() << " in " << std::fixed
-              << std::setprecision(2) << r.seconds << " s (" << r.scenes.size() / std::max(r.seconds, 1e-9)
-              << " scenes/s); " << r.models_used << " models, " << r.voxelizations << " voxelisations, "
-              << r.candidates << " candidates, " << r.rejected << " rejected (box test or voxel check)\n";
+    Json stats = Json::object();
     for (const auto& [k, v] : r.stats)
-      if (k.rfind("class_", 0) != 0) std::cout << "  " << k << " = " << std::setprecision(3) << v << "\n";
+      if (k.rfind("class_", 0) != 0) stats[k] = v;
+    std::cout << Json{{"room_type", opt->room_type},
+                      {"scenes", r.scenes.size()},
+                      {"train", per_split[0]},
+                      {"val", per_split[1]},
+                      {"test", per_split[2]},
+                      {"out", opt->out.string()},
+                      {"seconds", r.seconds},
+                      {"models", r.models_used},
+                      {"voxelizations", r.voxelizations},
+                      {"candidates", r.candidates},
+                      {"rejected", r.rejected},  // by the box test or the voxel check
+                      {"stats", stats}}
+                     .dump()
+              << "\n";
   };
 }
 

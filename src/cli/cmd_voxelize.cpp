@@ -35,9 +35,15 @@ Action setupVoxelize(CLI::App& sub, const CommonOptions& common) {
     opt->threads = common.threads;
     spdlog::info("config: {}", configToJson(opt->config).dump());
     const VoxelizeJobResult r = runVoxelizeJob(*opt);
-    std::cout << "voxelized " << r.rooms_written << " rooms (" << r.objects << " objects) into " << opt->out.string()
-              << "; " << r.rooms_existing << " already there, " << r.rooms_failed << " rooms and " << r.houses_failed
-              << " houses failed, " << r.objects_skipped << " furniture entries skipped\n";
+    std::cout << Json{{"out", opt->out.string()},
+                      {"rooms", r.rooms_written},
+                      {"objects", r.objects},
+                      {"rooms_existing", r.rooms_existing},
+                      {"rooms_failed", r.rooms_failed},
+                      {"houses_failed", r.houses_failed},
+                      {"furniture_skipped", r.objects_skipped}}
+                     .dump()
+              << "\n";
     if (r.rooms_failed || r.houses_failed) throw Error("some rooms failed (see the log above)");
   };
 }

@@ -29,6 +29,7 @@ struct CommonOptions {
 };
 
 struct Command {
+  const char* group;  // the heading `--help` lists it under: the stage of the pipeline
   const char* name;
   const char* summary;
   // Adds flags to `sub`; returns the action to run once parsing is complete (after
@@ -55,7 +56,7 @@ void addSamplerOption(CLI::App& sub, std::optional<Sampler>& out, const std::str
 // parse); `when` opens each help text ("" or "With --retrieve: ").
 void addPlacementOptions(CLI::App& sub, RetrieveOptions& opt, const std::string& when);
 
-// Every subcommand, in the order `--help` lists them.
+// Every subcommand, grouped by pipeline stage in pipeline order (as `--help` lists them).
 const std::vector<Command>& commandTable();
 
 // Subcommand setup functions (one per file).

@@ -87,29 +87,45 @@ void addPlacementOptions(CLI::App& sub, RetrieveOptions& opt, const std::string&
 }
 
 const std::vector<Command>& commandTable() {
+  static const char* const kData = "1. Data: CAD models, scenes, voxels, blocks";
+  static const char* const kTraining = "2. Training";
+  static const char* const kGeneration = "3. Generation: anchors to finished scenes";
+  static const char* const kEvaluation = "4. Evaluation and pictures";
+  static const char* const kTools = "5. Tools";
   static const std::vector<Command> table = {
-      {"doctor", "Print the version, the runtime settings in force (threads, BLAS, malloc) and the data folders", setupDoctor},
-      {"assets", "CAD database tools: import-sh3d", setupAssets},
-      {"voxelize", "Voxelize 3D-FRONT rooms into OpenVDB instance grids", setupVoxelize},
-      {"synth", "Synthetic 3D-FRONT scenes and anchors furnished from a CAD folder", setupSynth},
-      {"voxelize-mesh", "Voxelize one mesh into an OpenVDB occupancy grid", setupVoxelizeMesh},
-      {"evaluate", "The paper's metrics over result folders (I_p, OR, R_o, R_vo, CD, R_s, R_f, GT, KL, FID, KID)", setupEvaluate},
-      {"render", "Render a scene, result folder or voxel grid to PNG (top, front, persp)", setupRender},
-      {"retrieve", "Retrieve CAD models for the objects of result folders (Soft Chamfer)", setupRetrieve},
-      {"gt-result", "Turn voxelized ground-truth rooms into result folders (to measure retrieval)", setupGtResult},
-      {"blocks", "Extract the canonical local blocks of voxelized rooms into a sharded cache", setupBlocks},
-      {"train-vqvae", "Train the VQ-VAE of the local blocks (checkpoints, --resume, Ctrl-C saves)", setupTrainVqvae},
-      {"eval-vqvae", "Evaluate a VQ-VAE run on the validation blocks (target IoU, context accuracy)", setupEvalVqvae},
-      {"train-ldm", "Train the anchor-conditioned LDM over blocks and a VQ-VAE (checkpoints, --resume)", setupTrainLdm},
-      {"generate", "Generate scenes from anchors: sequential anchor-conditioned sampling, exclusive write-back", setupGenerate},
-      {"solve-boxes", "Push anchor boxes apart and back inside the floor (the non-learned rival; native anchors out)",
-       setupSolveBoxes},
-      {"export-model", "Pack a trained LDM and its VQ-VAE into a compact model package (data/models/)",
+      {kData, "assets", "CAD database tools: import-sh3d (Sweet Home 3D catalogs), index (for retrieval)", setupAssets},
+      {kData, "synth", "Synthetic 3D-FRONT scenes and anchors furnished from a CAD folder", setupSynth},
+      {kData, "voxelize", "Voxelize 3D-FRONT rooms into OpenVDB instance grids", setupVoxelize},
+      {kData, "voxelize-mesh", "Voxelize one mesh into an OpenVDB occupancy grid", setupVoxelizeMesh},
+      {kData, "blocks", "Extract the canonical local blocks of voxelized rooms into a sharded cache", setupBlocks},
+      {kTraining, "train-vqvae", "Train the VQ-VAE of the local blocks (checkpoints, --resume, Ctrl-C saves)",
+       setupTrainVqvae},
+      {kTraining, "eval-vqvae", "Evaluate a VQ-VAE run on the validation blocks (target IoU, context accuracy)",
+       setupEvalVqvae},
+      {kTraining, "train-ldm", "Train the anchor-conditioned LDM over blocks and a VQ-VAE (checkpoints, --resume)",
+       setupTrainLdm},
+      {kTraining, "eval-ldm", "Evaluate an LDM run at exact or noisy anchors (GT IoU, empty rate, context overlap)",
+       setupEvalLdm},
+      {kTraining, "export-model", "Pack a trained LDM and its VQ-VAE into a compact model package (data/models/)",
        setupExportModel},
-      {"demo", "Generate, retrieve and render the shipped example anchors with the shipped models", setupDemo},
-      {"report", "A static HTML page over result folders: metrics table, renders, a 3D viewer of each scene.glb",
-       setupReport},
-      {"eval-ldm", "Evaluate an LDM run at exact or noisy anchors (GT IoU, empty rate, context overlap)", setupEvalLdm},
+      {kGeneration, "generate",
+       "Anchors (any planner's file) to finished scenes: sampling, CAD retrieval, scene.glb, renders", setupGenerate},
+      {kGeneration, "retrieve", "Retrieve CAD models for the objects of result folders (Soft Chamfer) again",
+       setupRetrieve},
+      {kGeneration, "solve-boxes",
+       "Push anchor boxes apart and back inside the floor (the non-learned rival; native anchors out)",
+       setupSolveBoxes},
+      {kGeneration, "demo", "Generate, retrieve and render the shipped example anchors with the shipped models",
+       setupDemo},
+      {kEvaluation, "evaluate",
+       "The paper's metrics over result folders (I_p, OR, R_o, R_vo, CD, R_s, R_f, GT, KL, FID, KID)", setupEvaluate},
+      {kEvaluation, "gt-result", "Turn voxelized ground-truth rooms into result folders (to measure retrieval)",
+       setupGtResult},
+      {kEvaluation, "render", "Render a scene, result folder or voxel grid to PNG (top, front, persp)", setupRender},
+      {kEvaluation, "report",
+       "A static HTML page over result folders: metrics table, renders, a 3D viewer of each scene.glb", setupReport},
+      {kTools, "doctor", "Print the version, the runtime settings in force (threads, BLAS, malloc) and the data folders",
+       setupDoctor},
   };
   return table;
 }

@@ -87,6 +87,7 @@ int main(int argc, char** argv) {
   std::vector<std::pair<CLI::App*, cli::Action>> actions;
   for (const auto& cmd : cli::commandTable()) {
     CLI::App* sub = app.add_subcommand(cmd.name, cmd.summary);
+    sub->group(cmd.group);
     actions.emplace_back(sub, cmd.setup(*sub, common));
   }
 

@@ -3,24 +3,17 @@
 #include <algorithm>
 #include <chrono>
 
-#include <unistd.h>
-
 #include <spdlog/spdlog.h>
 
-#include "voxscene/assets/sh3d_import.h"
+#include "voxscene/retrieve/cad_database.h"
 #include "voxscene/config.h"
 #include "voxscene/error.h"
 #include "voxscene/generate/generate_job.h"
 #include "voxscene/io/anchors.h"
 #include "voxscene/io/class_table.h"
-#include "voxscene/io/future_db.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/result_folder.h"
 #include "voxscene/model/model_package.h"
-#include "voxscene/render/image.h"
-#include "voxscene/render/render_input.h"
-#include "voxscene/render/renderer.h"
-#include "voxscene/retrieve/asset_index.h"
 #include "voxscene/util/data_dir.h"
 
 namespace voxscene {
@@ -31,59 +24,6 @@ namespace {
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// The CAD folder: the given one, else data/cad, imported from the installed Sweet Home
-// 3D catalogs the first time (about 6 s).
-fs::path ensureCad(const DemoOptions& opt) {
-  fs::path cad = opt.cad;
-  if (cad.empty()) {
-    const fs::path shipped = dataDir() / "data" / "cad", cached = cacheDir() / "cad";
-    if (fs::is_regular_file(shipped / "model_info.json")) return shipped;
-    if (fs::is_regular_file(cached / "model_info.json")) return cached;
-    // An installed, read-only share/voxscene: the import goes to the user's cache.
-    cad = access((dataDir() / "data").c_str(), W_OK) == 0 ? shipped : cached;
-  }
-  if (fs::is_regular_file(cad / "model_info.json")) return cad;
-  const auto catalogs = defaultSh3dCatalogs();
-  if (catalogs.empty())
-    throw ConfigError("demo: no CAD folder at " + cad.string() +
-                      " and no Sweet Home 3D catalogs in /usr/share/sweethome3d/furniture to import "
-                      "(install sweethome3d-furniture, or give a CAD folder)");
-  spdlog::info("demo: importing {} Sweet Home 3D catalogs into {}", catalogs.size(), cad.string());
-  Sh3dImportOptions io;
-  io.out_dir = cad;
-  io.classes = readSh3dClassTable(defaultSh3dClassTablePath());
-  importSh3dCatalogs(catalogs, io);
-  return cad;
-}
-
-// The retrieval index of the CAD folder, built beside the outputs when missing or stale.
-fs::path ensureIndex(const fs::path& cad, const fs::path& file, int threads) {
-  const ProjectConfig cfg = loadConfig(configsDir() / "room_cpu.json");
-  if (fs::exists(file)) {
-    try {
-      AssetIndex::load(file, cfg);
-      return file;
-    } catch (const ConfigError& e) {
-      spdlog::info("demo: rebuilding the asset index ({})", e.what());
-    }
-  }
-  spdlog::info("demo: indexing the CAD folder {} -> {}", cad.string(), file.string());
-  AssetIndex::build(FutureDatabase::open(cad), cfg, threads).save(file);
-  return file;
-}
-
-void renderView(const fs::path& folder, RenderView view, int size, int threads, std::vector<fs::path>& pngs) {
-  RenderOptions ro = defaultRenderOptions();
-  ro.width = ro.height = size;
-  ro.threads = threads;
-  RenderInputOptions in;
-  const std::vector<RenderScene> scenes = loadRenderScenes(folder, in);
-  if (scenes.empty()) return;
-  const fs::path png = folder / (std::string(toString(view)) + ".png");
-  writePng(png, render(scenes.front(), view, ro));
-  pngs.push_back(png);
 }
 
 }  // namespace
@@ -120,8 +60,11 @@ DemoResult runDemo(const DemoOptions& opt) {
     for (const auto& s : scenes.back()) defaultModelFor(s.room_type, opt.models);
   }
   fs::create_directories(opt.out);
-  const fs::path cad = ensureCad(opt);
-  const fs::path index = ensureIndex(cad, opt.out / "cad.vsidx", opt.threads);
+  // The default CAD database, as `generate` uses it (retrieve/cad_database.h).
+  CadDatabaseOptions cad;
+  cad.cad = opt.cad;
+  cad.threads = opt.threads;
+  const fs::path index = ensureCadIndex(ensureCadFolder(cad), loadConfig(configsDir() / "room_cpu.json"), cad);
   res.setup_seconds = secondsSince(t0);
 
   for (std::size_t k = 0; k < files.size(); ++k) {
@@ -143,9 +86,8 @@ DemoResult runDemo(const DemoOptions& opt) {
       d.room_type = s.room_type;
       d.folder = job.out / s.scene_id;
       d.glb = d.folder / "scene.glb";
-      d.pngs.push_back(d.folder / "topdown.png");
-      renderView(d.folder, RenderView::kPersp, 512, opt.threads, d.pngs);
-      if (s.room_type == "shelf") renderView(d.folder, RenderView::kFront, 512, opt.threads, d.pngs);
+      for (const char* png : {"topdown.png", "persp.png", "front.png"})
+        if (fs::exists(d.folder / png)) d.pngs.push_back(d.folder / png);
       for (const auto& o : readResultObjects(d.folder / "objects.json").objects) {
         ++d.objects;
         d.placed += o.status == ResultStatus::kPlaced;

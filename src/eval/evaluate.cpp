@@ -12,23 +12,13 @@
 #include "voxscene/eval/geometry_metrics.h"
 #include "voxscene/io/future_db.h"
 #include "voxscene/io/obj_io.h"
+#include "voxscene/config.h"
 #include "voxscene/io/result_folder.h"
 #include "voxscene/util/progress.h"
 
 namespace voxscene {
 namespace fs = std::filesystem;
 namespace {
-
-std::vector<fs::path> listResultFolders(const fs::path& root) {
-  if (fs::is_regular_file(root / "objects.json")) return {root};
-  std::vector<fs::path> out;
-  if (fs::is_directory(root))
-    for (const auto& e : fs::directory_iterator(root))
-      if (e.is_directory() && fs::is_regular_file(e.path() / "objects.json")) out.push_back(e.path());
-  std::sort(out.begin(), out.end());
-  if (out.empty()) throw IoError(root.string() + ": no result folder (no objects.json here or one level down)");
-  return out;
-}
 
 // Meshes are shared by many scenes: read each asset once.
 class MeshCache {
@@ -111,11 +101,11 @@ Json EvaluateResult::toJson() const {
   }
   Json fails = Json::array();
   for (const auto& f : failures) fails.push_back({{"folder", f.folder}, {"stage", f.stage}, {"error", f.error}});
-  return {{"scenes", sc}, {"failures", fails}, {"summary", summary}};
+  return {{"scenes", sc}, {"failures", fails}, {"summary", summary}, {"provenance", provenance}};
 }
 
 EvaluateResult evaluateResults(const EvaluateOptions& opt) {
-  const auto folders = listResultFolders(opt.results);
+  const auto folders = findResultFolders(opt.results);
   std::map<std::string, fs::path> gt_folders;
   if (!opt.gt.empty()) gt_folders = indexGtFolders(opt.gt);
   std::optional<FutureDatabase> future;
@@ -135,7 +125,7 @@ EvaluateResult evaluateResults(const EvaluateOptions& opt) {
     try {
       const ResultScene scene = readResultObjects(objects_json);
       const bool shelf = scene.room_type == "shelf";
-      const float pitch = opt.pitch > 0.f ? opt.pitch : (shelf ? 0.012f : 0.02f);
+      const float pitch = opt.pitch > 0.f ? opt.pitch : evaluationPitch(shelf);
       const Lattice lattice{pitch, opt.lattice_origin};
       SceneMetrics m;
       m.scene_id = scene.scene_id;
@@ -286,6 +276,21 @@ EvaluateResult evaluateResults(const EvaluateOptions& opt) {
     res.summary["llm_bundles"] = bundles.size();
     res.summary["llm_bundle_failed"] = bundle_failed;
   }
+  res.provenance = {
+      {"voxscene", VOXSCENE_VERSION},
+      {"results", opt.results.string()},
+      {"pitch", opt.pitch > 0.f ? Json(opt.pitch) : Json{{"rooms", evaluationPitch(false)}, {"shelves", evaluationPitch(true)}}},
+      {"lattice_origin", {opt.lattice_origin.x, opt.lattice_origin.y, opt.lattice_origin.z}},
+      {"eta", opt.eta},
+      {"shelf", {{"open_face_margin", opt.shelf.open_face_margin},
+                 {"other_face_margin", opt.shelf.other_face_margin},
+                 {"intrusion_margin", opt.shelf.intrusion_margin},
+                 {"float_tolerance", opt.shelf.float_tolerance}}},
+      {"gt", opt.gt.string()},
+      {"future", opt.future.string()},
+      {"inception", opt.distribution.inception.string()},
+      {"kid_subsets", opt.distribution.kid_subsets},
+      {"kid_subset_size", opt.distribution.kid_subset_size}};
   return res;
 }
 

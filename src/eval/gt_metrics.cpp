@@ -42,18 +42,9 @@ Mesh boxMesh(const Box& box) {
 }
 
 std::map<std::string, fs::path> indexGtFolders(const fs::path& gt_root) {
-  std::vector<fs::path> files;
-  if (fs::is_regular_file(gt_root / "objects.json")) {
-    files.push_back(gt_root / "objects.json");
-  } else if (fs::is_directory(gt_root)) {
-    for (const auto& e : fs::directory_iterator(gt_root))
-      if (e.is_directory() && fs::is_regular_file(e.path() / "objects.json")) files.push_back(e.path() / "objects.json");
-  }
-  if (files.empty())
-    throw IoError(gt_root.string() + ": no ground-truth result folder (no objects.json here or one level down)");
-  std::sort(files.begin(), files.end());
   std::map<std::string, fs::path> out;
-  for (const auto& f : files) {
+  for (const fs::path& folder : findResultFolders(gt_root)) {
+    const fs::path f = folder / "objects.json";
     std::string id;
     try {
       const Json j = readJsonFile(f);

@@ -19,9 +19,11 @@
 #include "voxscene/render/image.h"
 #include "voxscene/render/render_scene.h"
 #include "voxscene/render/renderer.h"
+#include "voxscene/render/result_views.h"
 #include "voxscene/retrieve/asset_index.h"
 #include "voxscene/retrieve/result_retrieval.h"
 #include "voxscene/util/failpoint.h"
+#include "voxscene/util/checksum.h"
 #include "voxscene/util/progress.h"
 #include "voxscene/voxel/vdb_io.h"
 
@@ -41,11 +43,52 @@ void writeGeneratedScene(const GeneratedScene& gs, const fs::path& dir) {
   });
 }
 
+bool retrieves(const GenerateJobOptions& opt) { return !opt.retrieve_index.empty() || opt.cad.has_value(); }
+
 std::vector<std::string> requiredStages(const GenerateJobOptions& opt) {
   std::vector<std::string> stages = {kStageGenerated, kStageRendered};
-  if (!opt.retrieve_index.empty()) stages.push_back(kStageRetrieved);
+  if (retrieves(opt)) stages.push_back(kStageRetrieved);
+  if (retrieves(opt) && opt.views) stages.push_back(kStageViews);
   return stages;
 }
+
+namespace {
+
+// How the scenes of one model are generated: objects.json's "provenance.generate"
+// (docs/formats.md §5), the settings in force (the model's defaults resolved).
+Json generateRecord(const fs::path& model_path, const LdmRun& run, const GenerateJobOptions& opt) {
+  const ModelFiles files = resolveModelFiles(model_path, opt.vqvae);
+  Json model = {{"path", fs::absolute(model_path).lexically_normal().string()}, {"ldm_sha256", sha256File(files.ldm)}};
+  if (!files.vqvae.empty()) model["vqvae_sha256"] = sha256File(files.vqvae);
+  const GenerateOptions& g = opt.generate;
+  const LdmConfig& lc = run.config.ldm;
+  return {{"voxscene", VOXSCENE_VERSION},
+          {"generator", opt.learned ? "ldm" : "anchor-box"},
+          {"model", model},
+          {"sampler", samplerName(opt.sampler.value_or(lc.sampler))},
+          {"steps", opt.steps > 0 ? opt.steps : lc.sample_steps},
+          {"order", toString(g.order)},
+          {"attempts", g.attempts},
+          {"min_inside", g.min_inside},
+          {"anchor_fallback", g.anchor_fallback},
+          {"pull_inside", g.pull_inside},
+          {"pull_square_deg", g.pull_square_deg},
+          {"seed", g.seed}};
+}
+
+// Retrieval, then the views of the placed models, recorded in the manifest (written last).
+void finishResultFolder(const fs::path& dir, const AssetIndex& index, const ProjectConfig& cfg,
+                        const GenerateJobOptions& opt) {
+  retrieveResultFolder(dir, index, cfg, opt.retrieve);
+  if (!opt.views) return;
+  std::vector<std::string> stages = verifyResultManifest(dir).stages;  // before the views it does not list
+  if (stages.empty()) throw IoError(dir.string() + ": retrieval left no valid manifest.json");
+  writeResultViews(dir);
+  stages.push_back(kStageViews);
+  writeResultManifest(dir, stages);
+}
+
+}  // namespace
 
 std::vector<std::size_t> shardScenes(std::size_t n, int index, int count) {
   if (count < 1 || index < 0 || index >= count)
@@ -77,8 +120,14 @@ void generateWith(const fs::path& model_path, const std::vector<AnchorScene>& sc
   std::vector<std::unique_ptr<LdmRun>> runs;
   for (int j = 0; j < jobs; ++j) runs.push_back(std::make_unique<LdmRun>(LdmRun::load(model_path, opt.vqvae, opt.device)));
   std::unique_ptr<AssetIndex> index;
-  if (!opt.retrieve_index.empty())
-    index = std::make_unique<AssetIndex>(AssetIndex::load(opt.retrieve_index, runs.front()->config));
+  const ProjectConfig& cfg = runs.front()->config;
+  if (retrieves(opt)) {
+    const fs::path file =
+        opt.retrieve_index.empty() ? ensureCadIndex(ensureCadFolder(*opt.cad), cfg, *opt.cad) : opt.retrieve_index;
+    index = std::make_unique<AssetIndex>(AssetIndex::load(file, cfg));
+    res.index = file;
+  }
+  const Json record = generateRecord(model_path, *runs.front(), opt);
   fs::create_directories(opt.out);
   Progress progress("generate scenes (" + model_path.filename().string() + ")", todo.size(), 5.0);
   std::mutex mu;  // results, retrieval, first error
@@ -91,12 +140,13 @@ void generateWith(const fs::path& model_path, const std::vector<AnchorScene>& sc
     for (std::size_t t = next++; t < todo.size(); t = next++) {
       try {
         const AnchorScene& scene = scenes[todo[t]];
-        const GeneratedScene g = generateScene(scene, model, opt.generate);
+        GeneratedScene g = generateScene(scene, model, opt.generate);
+        g.result.provenance = Json{{"generate", record}};
         const fs::path dir = opt.out / scene.scene_id;
         writeGeneratedScene(g, dir);
         failpoint("generate-after-scene");
         std::lock_guard<std::mutex> lock(mu);
-        if (index) retrieveResultFolder(dir, *index, runs.front()->config, opt.retrieve);
+        if (index) finishResultFolder(dir, *index, cfg, opt);
         ++res.generated;
         res.objects += scene.objects.size() + scene.dropped.size();
         res.placed += g.placed;
@@ -128,6 +178,7 @@ GenerateJobResult runGenerateJob(const std::vector<AnchorScene>& scenes, const G
   const std::vector<std::size_t> mine = shardScenes(scenes.size(), opt.shard_index, opt.shard_count);
   GenerateJobResult res;
   res.scenes = mine.size();
+  if (opt.retrieve_index.empty() && opt.cad) (void)ensureCadFolder(*opt.cad);  // a missing catalog: before any work
   // Resume: what an interrupted run left is cleaned; a complete result folder is kept,
   // a broken one redone; a folder that is not a result folder is never replaced.
   std::vector<std::string> mine_ids;
@@ -176,6 +227,7 @@ Json toJson(const GenerateJobResult& r) {
   return Json{{"scenes", r.scenes},
               {"generated", r.generated},
               {"skipped", r.skipped},
+              {"index", r.index.string()},
               {"objects", r.objects},
               {"placed", r.placed},
               {"empty", r.empty},

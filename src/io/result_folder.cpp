@@ -151,6 +151,10 @@ ResultScene resultSceneFromJson(const Json& j, const std::string& origin) {
     throw FormatError(o + "version: expected " + std::to_string(kResultVersion) + ", got " + ver.dump());
 
   ResultScene s;
+  if (j.contains("provenance")) {
+    if (!j["provenance"].is_object()) throw FormatError(o + "provenance: expected an object");
+    s.provenance = j["provenance"];
+  }
   s.scene_id = requireString(j, "scene_id", origin);
   requireSafeName(s.scene_id, origin + ": scene_id");  // later stages name files by it
   s.room_type = requireString(j, "room_type", origin);
@@ -239,9 +243,11 @@ Json resultSceneToJson(const ResultScene& s) {
     if (o.matrix) jo["matrix"] = matrixToJson(*o.matrix);
     objects.push_back(std::move(jo));
   }
-  return {{"format", kResultFormat}, {"version", kResultVersion}, {"scene_id", s.scene_id},
-          {"room_type", s.room_type}, {"voxel_size", s.voxel_size}, {"floor", floor},
-          {"height", s.height},       {"structure", structure},     {"objects", objects}};
+  Json j = {{"format", kResultFormat}, {"version", kResultVersion}, {"scene_id", s.scene_id},
+            {"room_type", s.room_type}, {"voxel_size", s.voxel_size}, {"floor", floor},
+            {"height", s.height},       {"structure", structure},     {"objects", objects}};
+  if (!s.provenance.is_null()) j["provenance"] = s.provenance;
+  return j;
 }
 
 static fs::path objectsJsonPath(const fs::path& path) {
@@ -278,6 +284,31 @@ glm::mat4 boxFitMatrix(const Aabb& raw, const Box& box) {
   const glm::vec3 t = box.position - glm::mat3(m) * centre;
   m[3] = glm::vec4(t, 1.f);
   return m;
+}
+
+namespace {
+
+void collectResultFolders(const fs::path& dir, int depth, std::vector<fs::path>& out) {
+  std::error_code ec;
+  if (fs::is_regular_file(dir / "objects.json", ec)) {
+    out.push_back(dir);
+    return;
+  }
+  if (depth == 0 || !fs::is_directory(dir, ec)) return;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_directory(ec)) collectResultFolders(e.path(), depth - 1, out);
+}
+
+}  // namespace
+
+std::vector<fs::path> findResultFolders(const fs::path& root, int depth) {
+  std::vector<fs::path> out;
+  collectResultFolders(root, depth, out);
+  if (out.empty())
+    throw IoError(root.string() + ": no result folder (objects.json) here or up to " + std::to_string(depth) +
+                  " levels below");
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 bool isResultFolder(const fs::path& dir) {

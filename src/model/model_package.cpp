@@ -96,6 +96,8 @@ ModelPackageInfo readModelPackage(const fs::path& dir) {
   return packageInfoFromJson(readJsonFile(file), file.string());
 }
 
+bool isModelPackage(const fs::path& dir) { return fs::is_regular_file(dir / kPackageJson); }
+
 void verifyModelPackage(const fs::path& dir) {
   const fs::path file = dir / kPackageJson;
   const std::string where = file.string();

@@ -26,21 +26,6 @@ namespace {
 
 constexpr const char* kThreeFiles[] = {"three.min.js", "GLTFLoader.js", "OrbitControls.js"};
 
-// Result folders at `dir` or up to `depth` levels below it (a demo's out/<example>/<scene>),
-// sorted by path.
-void findResultFolders(const fs::path& dir, int depth, std::vector<fs::path>& out) {
-  if (fs::is_regular_file(dir / "objects.json")) {
-    out.push_back(dir);
-    return;
-  }
-  if (depth == 0 || !fs::is_directory(dir)) return;
-  std::vector<fs::path> subs;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_directory()) subs.push_back(e.path());
-  std::sort(subs.begin(), subs.end());
-  for (const auto& s : subs) findResultFolders(s, depth - 1, out);
-}
-
 std::string htmlEscaped(const std::string& s) {
   std::string o;
   for (char c : s) {
@@ -157,10 +142,7 @@ if (first !== undefined) show(first);
 }  // namespace
 
 ReportResult writeHtmlReport(const ReportOptions& opt) {
-  std::vector<fs::path> folders;
-  findResultFolders(opt.results, 3, folders);
-  if (folders.empty())
-    throw IoError(opt.results.string() + ": no result folder (objects.json) here or up to 3 levels below");
+  const std::vector<fs::path> folders = findResultFolders(opt.results);
   const fs::path three = opt.three.empty() ? dataDir() / "data" / "web" / "three" : opt.three;
   for (const char* f : kThreeFiles)
     if (!fs::is_regular_file(three / f))

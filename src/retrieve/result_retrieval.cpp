@@ -185,6 +185,15 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     j["anchor_trust"] = passes.anchorTrust();
   else
     j.erase("anchor_trust");
+  // How this retrieval was made, beside generate's record (docs/formats.md §5).
+  if (!j.contains("provenance") || !j["provenance"].is_object()) j["provenance"] = Json::object();
+  Json record = retrieveOptionsRecord(opt);
+  record["voxscene"] = VOXSCENE_VERSION;
+  record["index"] = {{"cad", index.futureRoot().string()},
+                     {"models", index.assets().size()},
+                     {"key", index.key()},
+                     {"model_info_hash", index.modelInfoHash()}};
+  j["provenance"]["retrieve"] = std::move(record);
   resultSceneFromJson(j, w);
   writeJsonFileAtomic(objects_path, j);
   failpoint("retrieve-after-objects");

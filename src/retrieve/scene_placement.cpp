@@ -46,7 +46,7 @@ ScenePlacement::ScenePlacement(const AssetIndex& index, const ProjectConfig& cfg
   const float layout_voxel = scene.voxel_size;
   // The evaluation's pitch; on shelves at most one layout voxel, the settle's bound, so
   // that one lattice step is within it.
-  sopt_.pitch = opt.settle_pitch > 0 ? opt.settle_pitch : (shelf_ ? std::min(0.012f, layout_voxel) : 0.02f);
+  sopt_.pitch = opt.settle_pitch > 0 ? opt.settle_pitch : (shelf_ ? std::min(evaluationPitch(true), layout_voxel) : evaluationPitch(false));
   sopt_.max_move = opt.settle_max_move > 0 ? opt.settle_max_move : layout_voxel;
   sopt_.max_shrink = opt.settle_max_shrink;
   sopt_.contact_ok = opt.settle_contact_ok;

@@ -13,6 +13,8 @@
 #include "voxscene/blocks/block_shard.h"
 #include "voxscene/error.h"
 #include "voxscene/io/json_io.h"
+#include "voxscene/model/ldm_sampling.h"
+#include "voxscene/model/model_package.h"
 #include "voxscene/train/training_run.h"
 #include "voxscene/util/progress.h"
 
@@ -118,24 +120,18 @@ VqvaeTrainResult trainVqvae(const VqvaeTrainOptions& opt) {
 
 VqvaeEvalResult evalVqvae(const fs::path& run, const fs::path& data_dir, const std::string& split,
                           Device device, int batch, std::size_t max_blocks) {
-  const fs::path ckpt = run / "checkpoint.pt";
-  const Json extra = parseJson(VqvaeModel::readCheckpointExtra(ckpt), ckpt.string());
-  const ProjectConfig cfg = configFromJson(extra.at("config"), ckpt.string() + ": config");
+  if (isModelPackage(run)) verifyModelPackage(run);
   const BlockDataset data = BlockDataset::open(data_dir);
   const BlockSetConfig& bc = data.config();
-  const Json& mk = extra.at("model");
-  if (mk.at("block_size").get<int>() != bc.size || mk.at("sdf_truncation").get<int>() != bc.sdf_truncation)
-    throw ConfigError(data_dir.string() + ": blocks of K = " + std::to_string(bc.size) + ", T = " +
-                      std::to_string(bc.sdf_truncation) + ", the model was trained on " + mk.dump());
-  VqvaeModel model(cfg.vqvae, bc.size, bc.sdf_truncation, device, 0);
-  model.load(ckpt);
+  VqvaeModel model = loadVqvaeRun(run, bc, device);  // a run folder, a package or a checkpoint
+  const VqvaeConfig& vq_cfg = model.config();
   std::vector<std::size_t> idx = data.indicesOfSplit(split);
   if (idx.empty()) throw ConfigError(data_dir.string() + ": no blocks of split '" + split + "'");
   if (max_blocks > 0 && idx.size() > max_blocks) idx.resize(max_blocks);
 
   const auto t0 = std::chrono::steady_clock::now();
   double inter = 0, uni = 0, ctx_ok = 0, ctx_n = 0, ok = 0, n = 0, l1 = 0;
-  std::vector<double> usage(cfg.vqvae.codebook_size, 0.0);
+  std::vector<double> usage(vq_cfg.codebook_size, 0.0);
   Progress progress("eval-vqvae blocks", idx.size(), 5.0);
   const int B = std::max(1, batch);
   for (std::size_t i0 = 0; i0 < idx.size(); i0 += B) {
@@ -153,7 +149,7 @@ VqvaeEvalResult evalVqvae(const fs::path& run, const fs::path& data_dir, const s
       }
       ok += (t == p);
       n += 1;
-      if (cfg.vqvae.sdf_head) l1 += std::abs(r.sdf[v] - vb.sdf[v]);
+      if (vq_cfg.sdf_head) l1 += std::abs(r.sdf[v] - vb.sdf[v]);
     }
     for (auto c : r.codes) usage[static_cast<std::size_t>(c)] += 1;
     progress.step(blocks.size());

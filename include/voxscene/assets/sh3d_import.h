@@ -36,7 +36,11 @@ using Sh3dClassTable = std::map<std::string, Sh3dClassEntry>;
 Sh3dClassTable readSh3dClassTable(const std::filesystem::path& path);
 // The project's copy: <source dir>/configs/sh3d_classes.json.
 std::filesystem::path defaultSh3dClassTablePath();
-// Every /usr/share/sweethome3d/furniture/*.sh3f, sorted (empty when not installed).
+// Where Debian's sweethome3d-furniture installs its catalogs.
+inline constexpr const char* kSh3dFurnitureDir = "/usr/share/sweethome3d/furniture";
+// Every <dir>/*.sh3f, sorted (empty when there is no such folder).
+std::vector<std::filesystem::path> sh3dCatalogsIn(const std::filesystem::path& dir);
+// sh3dCatalogsIn(kSh3dFurnitureDir).
 std::vector<std::filesystem::path> defaultSh3dCatalogs();
 
 // Stable, filesystem-safe model id from a catalog id: "sh3d-" + the lower-case id with

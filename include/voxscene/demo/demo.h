@@ -1,7 +1,7 @@
 // `voxscene demo`: the main job on the shipped defaults. The example anchors of
 // data/examples (one native file a room type) go through generate (the shipped model
-// of each room type, data/models), Soft Chamfer retrieval over the installed Sweet
-// Home 3D catalogs and the renderer; the result is one folder a scene with
+// of each room type, data/models) with its retrieval from the default CAD database (the
+// installed Sweet Home 3D catalogs) and its views; the result is one folder a scene with
 // objects.json, layout.vdb, scene.glb, topdown.png and persp.png (shelves: front.png).
 #pragma once
 
@@ -18,8 +18,7 @@ struct DemoOptions {
   std::filesystem::path out;
   std::filesystem::path examples;  // empty: dataDir()/data/examples (util/data_dir.h)
   std::filesystem::path models;    // empty: modelsDir()
-  // Empty: dataDir()/data/cad, else cacheDir()/cad; imported from the installed Sweet
-  // Home 3D catalogs when neither has one (into the data folder where it is writable).
+  // Empty: the default CAD database (retrieve/cad_database.h), imported and indexed once.
   std::filesystem::path cad;
   std::vector<std::string> only;   // example stems to run (empty: all native examples)
   std::uint64_t seed = 0;

@@ -37,7 +37,7 @@
 namespace voxscene {
 
 struct EvaluateOptions {
-  std::filesystem::path results;  // a result folder, or a folder of them
+  std::filesystem::path results;  // a result folder, or a folder of them up to 3 levels deep (findResultFolders)
   float pitch = 0.f;              // s_e, metres; 0 = 0.02 (rooms) / 0.012 (shelves)
   // Where the lattice's voxel (0, 0, 0) has its low corner (room frame, metres): another
   // scorer's phase, for every metric. Contact that shares no voxel at one phase may
@@ -80,7 +80,9 @@ struct EvaluateResult {
   std::vector<SceneMetrics> scenes;      // the scored scenes
   std::vector<EvaluateFailure> failures;
   Json summary;
-  Json toJson() const;  // {"scenes": [...], "failures": [...], "summary": {...}}
+  // How it was scored (docs/formats.md §6): the binary's version and every option.
+  Json provenance;
+  Json toJson() const;  // {"scenes": [...], "failures": [...], "summary": {...}, "provenance": {...}}
 };
 
 // Throws IoError when `results` (or `gt`) holds no objects.json. A scene that cannot be

@@ -60,8 +60,8 @@ struct ComparedObject {
   std::shared_ptr<const Mesh> mesh;     // placed in the room frame; nullptr: none
 };
 
-// scene_id -> objects.json of every result folder in `gt_root` (the folder itself or
-// one level down). Throws IoError when there is none, FormatError naming both files
+// scene_id -> objects.json of every result folder in `gt_root` (findResultFolders: the
+// folder itself or up to 3 levels down). Throws IoError when there is none, FormatError naming both files
 // when two share a scene_id; a folder whose objects.json cannot be read is logged and
 // left out.
 std::map<std::string, std::filesystem::path> indexGtFolders(const std::filesystem::path& gt_root);

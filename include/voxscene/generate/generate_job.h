@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "voxscene/retrieve/cad_database.h"
 #include "voxscene/generate/generator.h"
 #include "voxscene/retrieve/retriever.h"
 #include "voxscene/io/anchors.h"
@@ -33,7 +34,11 @@ struct GenerateJobOptions {
   std::filesystem::path models_dir; // where those packages are; empty: modelsDir() (data/models)
   std::filesystem::path vqvae;      // default: the run's
   std::filesystem::path retrieve_index;  // non-empty: retrieve after generating
+  // With no retrieve_index: retrieve from this CAD database (retrieve/cad_database.h: the
+  // default one, imported and indexed once) instead; none: voxels only.
+  std::optional<CadDatabaseOptions> cad;
   RetrieveOptions retrieve;         // how (fit to the voxels and settle: on)
+  bool views = true;                // after retrieval: persp.png (shelves: front.png too)
   GenerateOptions generate;
   // false: no model draws anything, each object takes its anchor's box (AnchorBoxGenerator,
   // `--generator anchor-box`) on the model's lattice; every later step unchanged.
@@ -48,6 +53,7 @@ struct GenerateJobOptions {
 
 struct GenerateJobResult {
   std::size_t scenes = 0, generated = 0, skipped = 0;
+  std::filesystem::path index;  // the asset index retrieved from (empty: none)
   std::size_t objects = 0, placed = 0, empty = 0, rejected = 0, resampled = 0;
   std::size_t from_anchor = 0;  // placed in their anchor's box after the model failed
   std::size_t dropped = 0;      // the planner's objects of no class, rejected unread (in `rejected` too)
@@ -56,7 +62,12 @@ struct GenerateJobResult {
   double wall_seconds_per_object = 0;     // throughput: wall clock / objects
 };
 
+// Where a retrieving run gets its CAD folder (opt.cad) is settled before any scene is
+// generated, so a missing catalog fails at once.
 GenerateJobResult runGenerateJob(const std::vector<AnchorScene>& scenes, const GenerateJobOptions& opt);
+
+// Whether the job retrieves (an index or a CAD database is given).
+bool retrieves(const GenerateJobOptions& opt);
 
 Json toJson(const GenerateJobResult& r);
 

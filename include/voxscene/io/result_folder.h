@@ -68,6 +68,10 @@ struct ResultScene {
   float height = 2.8f;       // metres, > 0
   std::vector<ResultStructure> structure;
   std::vector<ResultObject> objects;
+  // How the folder was made (docs/formats.md §5 "provenance"): an object with one key a
+  // stage ("generate", "retrieve") holding the binary's version and the options in force;
+  // null: not recorded (folders of before). Kept as read.
+  Json provenance;
 };
 
 // Parses and validates. Throws FormatError naming `origin` and the JSON path
@@ -113,6 +117,15 @@ ResultFolderCheck inspectResultFolder(const std::filesystem::path& dir, const st
 // A folder that holds objects.json, layout.vdb or manifest.json: a result folder,
 // complete or not (what is not one is kForeign above).
 bool isResultFolder(const std::filesystem::path& dir);
+
+// How deep the readers of results look: generate's OUT/<scene>, demo's
+// OUT/<example>/<scene>, a table's OUT/<room type>/<run>/<scene>.
+inline constexpr int kResultSearchDepth = 3;
+// The folders holding objects.json at `root` or up to `depth` levels below it, sorted by
+// path (a result folder's own sub-folders are not searched): what evaluate, report and
+// retrieve read. Throws IoError naming `root` when there is none.
+std::vector<std::filesystem::path> findResultFolders(const std::filesystem::path& root,
+                                                     int depth = kResultSearchDepth);
 
 // An asset or structure mesh path resolved against the folder of objects.json.
 std::filesystem::path resolveResultPath(const std::filesystem::path& objects_json, const std::string& p);

@@ -45,6 +45,8 @@ struct ModelPackageInfo {
   Json json;  // the whole file
 };
 ModelPackageInfo readModelPackage(const std::filesystem::path& dir);
+// Whether `dir` is a package (holds model.json), not a run folder.
+bool isModelPackage(const std::filesystem::path& dir);
 
 // Checks a package before its weights are trusted (resolveModelFiles calls it):
 // model.json has exactly the known keys with the right types (format voxscene-model,

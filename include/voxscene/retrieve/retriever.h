@@ -109,7 +109,37 @@ struct RetrieveOptions {
   // place nearest its anchor within the depth of its collision (collisionDepths,
   // separationOptions; fit.move too).
   bool separate = true;
+
+  // Every field once, by the name objects.json's provenance records it under.
+  template <class V>
+  void visit(V& v) {
+    v("method", method);
+    v("distance", backend);
+    v("style_cluster", style_cluster);
+    v("export_glb", export_glb);
+    v("collision_aware", collision_aware);
+    v("collision_pitch", collision_pitch);
+    v("fit_to_voxels", fit_to_voxels);
+    v("anchor_first", anchor_first);
+    v("anchor_starts", anchor_starts);
+    v("anchor_untrusted", anchor_trust.untrusted);
+    v("anchor_voxel_weight", anchor_trust.voxel_weight);
+    v("anchor_max_solver_move", anchor_trust.max_solver_move);
+    v("settle", settle);
+    v("settle_size", settle_size);
+    v("settle_max_move", settle_max_move);
+    v("settle_max_shrink", settle_max_shrink);
+    v("settle_pitch", settle_pitch);
+    v("settle_contact_ok", settle_contact_ok);
+    v("settle_max_turn_deg", settle_max_turn_deg);
+    v("last_resort", last_resort);
+    v("separate", separate);
+  }
 };
+
+// The options as {"options": every field, "non_default": the names of those that differ
+// from a default-constructed RetrieveOptions} (the provenance of a retrieval).
+Json retrieveOptionsRecord(const RetrieveOptions& opt);
 
 // Thread-safety: no state changes after construction; const methods may be called from
 // several threads at once (each call works on its own buffers).

@@ -69,7 +69,8 @@ struct VqvaeEvalResult {
   double seconds = 0;
 };
 
-// Evaluates RUN/checkpoint.pt on one split of the blocks (`max_blocks` 0: all).
+// Evaluates a VQ-VAE on one split of the blocks (`max_blocks` 0: all): `run` is a
+// train-vqvae run folder, a model package (its vqvae.pt, verified first) or a checkpoint.
 VqvaeEvalResult evalVqvae(const std::filesystem::path& run, const std::filesystem::path& data,
                           const std::string& split = "val", Device device = Device::kCpu, int batch = 16,
                           std::size_t max_blocks = 0);
