@@ -1,5 +1,7 @@
-// Ctrl-C for the training commands: the first SIGINT sets a flag the loop polls (it
-// saves a checkpoint and returns); the handler is installed only while the guard lives.
+// Stopping a training command without losing its work: the first SIGINT (Ctrl-C) or
+// SIGTERM (what Slurm and `kill` send before they kill, e.g. at a time limit) sets a flag
+// the loop polls; it saves a checkpoint and returns. The handlers are installed only
+// while the guard lives.
 #pragma once
 
 #include <atomic>
@@ -7,19 +9,25 @@
 
 namespace voxscene::cli {
 
-inline std::atomic<bool> g_sigint_stop{false};
-extern "C" inline void voxsceneOnSigint(int) { g_sigint_stop.store(true); }
+inline std::atomic<bool> g_stop_requested{false};
+extern "C" inline void voxsceneOnStopSignal(int) { g_stop_requested.store(true); }
 
-class SigintGuard {
+class StopSignalGuard {
  public:
-  SigintGuard() : previous_(std::signal(SIGINT, voxsceneOnSigint)) {}
-  ~SigintGuard() { std::signal(SIGINT, previous_); }
-  SigintGuard(const SigintGuard&) = delete;
-  SigintGuard& operator=(const SigintGuard&) = delete;
-  const std::atomic<bool>* flag() const { return &g_sigint_stop; }
+  StopSignalGuard()
+      : previous_int_(std::signal(SIGINT, voxsceneOnStopSignal)),
+        previous_term_(std::signal(SIGTERM, voxsceneOnStopSignal)) {}
+  ~StopSignalGuard() {
+    std::signal(SIGINT, previous_int_);
+    std::signal(SIGTERM, previous_term_);
+  }
+  StopSignalGuard(const StopSignalGuard&) = delete;
+  StopSignalGuard& operator=(const StopSignalGuard&) = delete;
+  const std::atomic<bool>* flag() const { return &g_stop_requested; }
 
  private:
-  void (*previous_)(int);
+  void (*previous_int_)(int);
+  void (*previous_term_)(int);
 };
 
 }  // namespace voxscene::cli
