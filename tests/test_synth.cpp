@@ -662,17 +662,18 @@ TEST_CASE("shelf rooms are selected by type", "[synth][front]") {
   CHECK_FALSE(roomTypeMatches("Bedroom", "shelf"));
 }
 
-// The same invariants on the real Sweet Home 3D models: the CAD folder $VOXSCENE_CAD,
+// The same invariants on the real Sweet Home 3D models: the CAD folder
+// $VOXSCENE_SYNTH_CHECK_CAD (not $VOXSCENE_CAD: the suite points that at the tiny fixture),
 // else data/cad (what `voxscene demo` and scripts/setup.sh make), 6 scenes a room type
 // or $VOXSCENE_SYNTH_CHECK_COUNT. Tagged [.slow]: it runs only when asked for, and then
 // a missing folder fails (with the command that makes it) rather than passing unseen.
 TEST_CASE("synth on the real CAD folder keeps the invariants", "[synth][.slow]") {
-  const char* env = std::getenv("VOXSCENE_CAD");
+  const char* env = std::getenv("VOXSCENE_SYNTH_CHECK_CAD");
   const fs::path cad = env && *env ? fs::path(env) : fs::path(VOXSCENE_SOURCE_DIR) / "data" / "cad";
   if (!fs::exists(cad / "model_info.json"))
     FAIL("no CAD folder at " << cad.string() << " (no model_info.json): make it with `build/voxscene assets "
          "import-sh3d --out " << cad.string() << "` (about 6 s; needs the Debian package sweethome3d-furniture), "
-         "or point VOXSCENE_CAD at one");
+         "or point VOXSCENE_SYNTH_CHECK_CAD at one");
   for (const char* rt : {"bedroom", "livingroom", "diningroom", "shelf"}) {
     ScratchDir scratch(std::string("synth_real_") + rt);
     const fs::path& out = scratch.path;

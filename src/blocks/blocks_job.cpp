@@ -118,23 +118,98 @@ LocalBlock extractObjectBlock(const RoomBlockSource& room, std::size_t i, const 
   return extractLocalBlock(room.grid, o.box, o.index, opt);
 }
 
-BlocksJobResult runBlocksJob(const BlocksJobOptions& opt) {
-  const auto t0 = std::chrono::steady_clock::now();
-  opt.config.validate("config");
-  if (!fs::is_directory(opt.rooms)) throw IoError(opt.rooms.string() + ": not a folder of room folders");
-  if (opt.blocks_per_shard < 1) throw ConfigError("blocks: blocks_per_shard must be at least 1");
+namespace {
 
+// Scene id -> split over every --split-file (a scene in two of them is an error).
+std::map<std::string, std::string> splitsOf(const std::vector<fs::path>& files) {
   std::map<std::string, std::string> split_of;
-  std::string split_names;  // for messages and index.json
-  for (const fs::path& file : opt.split_files) {
+  for (const fs::path& file : files)
     for (const auto& [id, name] : readSceneSplits(file)) {
       const auto [it, added] = split_of.emplace(id, name);
       if (!added && it->second != name)
         throw FormatError(file.string() + "." + name + ": scene '" + id + "' is also in split '" + it->second +
                           "' of an earlier --split-file");
     }
-    split_names += (split_names.empty() ? "" : ", ") + file.string();
+  return split_of;
+}
+
+// Whether the shard a previous run wrote holds exactly these rooms at this config (its
+// JSON is then in `sj`): resume keeps it.
+bool keptShard(const fs::path& shard_json, const fs::path& shard_file, const Json& rooms, const Json& bcfg_json,
+               Json& sj) {
+  if (!fs::exists(shard_json) || !fs::exists(shard_file)) return false;
+  bool kept = false;
+  try {
+    sj = readJsonFile(shard_json);
+    kept = sj.value("rooms", Json()) == rooms && sj.value("config", Json()) == bcfg_json &&
+           sj.value("bytes", std::uint64_t{0}) == fs::file_size(shard_file);
+  } catch (const Error& e) {
+    spdlog::warn("{}: unreadable, redoing the shard ({})", shard_json.string(), e.what());
   }
+  if (!kept) spdlog::info("{}: rooms or config changed, redoing it", shard_json.string());
+  return kept;
+}
+
+// Writes shard `shard` (its .vxb and then its JSON, which it returns) from the rooms of
+// `sp`: every non-empty object's block with its record.
+Json writeShard(int shard, const ShardPlan& sp, const Json& rooms, const Json& bcfg_json, const LocalBlockOptions& lopt,
+                const BlocksJobOptions& opt, const std::map<std::string, std::string>& split_of,
+                const std::string& split_names, Progress& progress, BlocksJobResult& res) {
+  BlockShardWriter writer(opt.out / shardFileName(shard), shard);
+  Json blocks = Json::array();
+  std::uint64_t vf = 0, vc = 0, vt = 0, clipped = 0;
+  for (const auto& pr : sp.rooms) {
+    RoomBlockSource src;
+    try {
+      src = readRoomBlockSource(pr.folder);
+    } catch (const Error& e) {
+      // A room that cannot be read fails the shard: a kept shard must hold all its rooms.
+      throw Error(std::string(e.what()) + " (shard " + std::to_string(shard) + " not written)");
+    }
+    ++res.rooms_read;
+    const auto sit = split_of.find(pr.scene_id);
+    if (!opt.split_files.empty() && sit == split_of.end()) spdlog::warn("{}: not in {}", pr.scene_id, split_names);
+    for (std::size_t i = 0; i < src.objects.size(); ++i) {
+      const auto& o = src.objects[i];
+      if (emptyObject(o)) continue;
+      const LocalBlock b = extractObjectBlock(src, i, lopt);
+      vf += b.count(kBlockFree);
+      vc += b.count(kBlockContext);
+      vt += b.count(kBlockTarget);
+      clipped += targetClipped(b);
+      BlockRecord meta;
+      meta.scene_id = pr.scene_id;
+      meta.object = o.index;
+      meta.category = o.category;
+      meta.cls = classOf(pr.class_names, o.category);
+      meta.box = o.box;
+      meta.split = sit == split_of.end() ? "" : sit->second;
+      blocks.push_back(blockRecordToJson(writer.add(b, meta)));
+      ++res.blocks_written;
+      progress.step();
+    }
+  }
+  writer.commit();
+  const Json sj = {{"file", shardFileName(shard)}, {"config", bcfg_json}, {"rooms", rooms},
+                   {"blocks", blocks},              {"bytes", writer.bytes()},
+                   {"voxels", {{"free", vf}, {"context", vc}, {"target", vt}}}, {"clipped", clipped}};
+  writeJsonFileAtomic(opt.out / shardJsonName(shard), sj);
+  ++res.shards_written;
+  res.bytes_written += writer.bytes();
+  return sj;
+}
+
+}  // namespace
+
+BlocksJobResult runBlocksJob(const BlocksJobOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  opt.config.validate("config");
+  if (!fs::is_directory(opt.rooms)) throw IoError(opt.rooms.string() + ": not a folder of room folders");
+  if (opt.blocks_per_shard < 1) throw ConfigError("blocks: blocks_per_shard must be at least 1");
+
+  const std::map<std::string, std::string> split_of = splitsOf(opt.split_files);
+  std::string split_names;  // for messages and index.json
+  for (const fs::path& file : opt.split_files) split_names += (split_names.empty() ? "" : ", ") + file.string();
 
   std::vector<fs::path> folders;
   for (const auto& e : fs::directory_iterator(opt.rooms))
@@ -187,66 +262,12 @@ BlocksJobResult runBlocksJob(const BlocksJobOptions& opt) {
     const ShardPlan& sp = plan[si];
     Json rooms = Json::array();
     for (const auto& r : sp.rooms) rooms.push_back(r.scene_id);
-    const fs::path shard_json = opt.out / shardJsonName(shard);
-    const fs::path shard_file = opt.out / shardFileName(shard);
     Json sj;
-    bool kept = false;
-    if (fs::exists(shard_json) && fs::exists(shard_file)) {
-      try {
-        sj = readJsonFile(shard_json);
-        kept = sj.value("rooms", Json()) == rooms && sj.value("config", Json()) == bcfg_json &&
-               sj.value("bytes", std::uint64_t{0}) == fs::file_size(shard_file);
-      } catch (const Error& e) {
-        spdlog::warn("{}: unreadable, redoing the shard ({})", shard_json.string(), e.what());
-      }
-      if (!kept) spdlog::info("{}: rooms or config changed, redoing it", shard_json.string());
-    }
-    if (kept) {
+    if (keptShard(opt.out / shardJsonName(shard), opt.out / shardFileName(shard), rooms, bcfg_json, sj)) {
       ++res.shards_kept;
       progress.step(sp.blocks);
     } else {
-      BlockShardWriter writer(shard_file, shard);
-      Json blocks = Json::array();
-      std::uint64_t vf = 0, vc = 0, vt = 0, clipped = 0;
-      for (const auto& pr : sp.rooms) {
-        RoomBlockSource src;
-        try {
-          src = readRoomBlockSource(pr.folder);
-        } catch (const Error& e) {
-          // A room that cannot be read fails the shard: a kept shard must hold all its rooms.
-          throw Error(std::string(e.what()) + " (shard " + std::to_string(shard) + " not written)");
-        }
-        ++res.rooms_read;
-        const auto sit = split_of.find(pr.scene_id);
-        if (!opt.split_files.empty() && sit == split_of.end())
-          spdlog::warn("{}: not in {}", pr.scene_id, split_names);
-        for (std::size_t i = 0; i < src.objects.size(); ++i) {
-          const auto& o = src.objects[i];
-          if (emptyObject(o)) continue;
-          const LocalBlock b = extractObjectBlock(src, i, lopt);
-          vf += b.count(kBlockFree);
-          vc += b.count(kBlockContext);
-          vt += b.count(kBlockTarget);
-          clipped += targetClipped(b);
-          BlockRecord meta;
-          meta.scene_id = pr.scene_id;
-          meta.object = o.index;
-          meta.category = o.category;
-          meta.cls = classOf(pr.class_names, o.category);
-          meta.box = o.box;
-          meta.split = sit == split_of.end() ? "" : sit->second;
-          blocks.push_back(blockRecordToJson(writer.add(b, meta)));
-          ++res.blocks_written;
-          progress.step();
-        }
-      }
-      writer.commit();
-      sj = {{"file", shardFileName(shard)}, {"config", bcfg_json}, {"rooms", rooms},
-            {"blocks", blocks},              {"bytes", writer.bytes()},
-            {"voxels", {{"free", vf}, {"context", vc}, {"target", vt}}}, {"clipped", clipped}};
-      writeJsonFileAtomic(shard_json, sj);
-      ++res.shards_written;
-      res.bytes_written += writer.bytes();
+      sj = writeShard(shard, sp, rooms, bcfg_json, lopt, opt, split_of, split_names, progress, res);
     }
     const Json& blocks = sj["blocks"];
     res.blocks += blocks.size();

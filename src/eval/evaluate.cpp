@@ -104,124 +104,132 @@ Json EvaluateResult::toJson() const {
   return {{"scenes", sc}, {"failures", fails}, {"summary", summary}, {"provenance", provenance}};
 }
 
-EvaluateResult evaluateResults(const EvaluateOptions& opt) {
-  const auto folders = findResultFolders(opt.results);
-  std::map<std::string, fs::path> gt_folders;
-  if (!opt.gt.empty()) gt_folders = indexGtFolders(opt.gt);
-  std::optional<FutureDatabase> future;
-  if (!opt.future.empty()) future.emplace(FutureDatabase::open(opt.future));
-  MeshCache meshes;
-  EvaluateResult res;
-  std::map<std::string, std::set<std::string>> models_per_class;
+namespace {
+
+// What the scenes add up to across a run: the counts of the summary and the inputs of
+// the distribution metrics.
+struct RunTally {
+  std::map<std::string, std::set<std::string>> models_per_class;  // for CD
   std::map<std::string, int> instances_per_class;
   int failed = 0, gt_missing = 0, gt_failed = 0, bundle_failed = 0;
   GtMetrics gt_total;
   std::vector<std::string> bundles;
-  std::vector<fs::path> evaluated_folders, matched_gt;  // for the distribution metrics
-  Progress progress("evaluate", folders.size());
-  for (const auto& folder : folders) {
-    progress.step();
-    const fs::path objects_json = folder / "objects.json";
+  std::vector<fs::path> evaluated_folders, matched_gt;
+};
+
+// The placed CAD meshes of a scene in the room frame: meshes[k] is the object
+// objects[k], raw_bounds[k] its mesh's bounds before its matrix.
+struct PlacedMeshes {
+  std::vector<Mesh> meshes;
+  std::vector<Aabb> raw_bounds;
+  std::vector<std::size_t> objects;
+};
+
+// Counts m.placed and m.evaluated; throws Error when nothing can be scored.
+PlacedMeshes placedMeshes(const ResultScene& scene, const fs::path& objects_json, MeshCache& cache, SceneMetrics& m,
+                          RunTally& tally) {
+  PlacedMeshes p;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const ResultObject& o = scene.objects[i];
+    if (o.status != ResultStatus::kPlaced) continue;
+    ++m.placed;
+    if (!o.asset || !o.matrix) continue;
+    Mesh mesh = *cache.get(resolveResultPath(objects_json, o.asset->path));
+    p.raw_bounds.push_back(mesh.bounds());
+    mesh.transform(*o.matrix);
+    p.meshes.push_back(std::move(mesh));
+    p.objects.push_back(i);
+    tally.models_per_class[o.category].insert(o.asset->model_id);
+    ++tally.instances_per_class[o.category];
+  }
+  m.evaluated = static_cast<int>(p.meshes.size());
+  if (m.evaluated == 0)
+    throw Error(m.placed ? "nothing to score: none of its " + std::to_string(m.placed) +
+                               " placed objects has a retrieved model (run `voxscene retrieve`)"
+                         : "nothing to score: no object of " + std::to_string(m.objects) + " was placed");
+  if (m.evaluated < m.placed)
+    spdlog::warn("{}: {} placed objects have no retrieved asset and are not evaluated", scene.scene_id,
+                 m.placed - m.evaluated);
+  return p;
+}
+
+// The paper's geometric metrics of one scene into `m`: collisions and the floor (rooms),
+// the shelf's volume, boards and contained objects (shelves).
+void geometricMetrics(const ResultScene& scene, const fs::path& objects_json, const std::vector<Mesh>& placed,
+                      const std::vector<OccupancyGrid>& solids, const Lattice& lattice, const EvaluateOptions& opt,
+                      SceneMetrics& m) {
+  if (scene.room_type == "shelf") {
+    const ShelfMetrics s =
+        shelfMetrics(shelfGeometryFromResult(scene, objects_json), placed, solids, lattice, opt.shelf);
+    m.I_p = 1e3 * s.I_p;
+    m.OR = 1e3 * s.OR;
+    m.R_o = s.R_o;
+    m.R_s = s.R_s;
+    m.R_f = s.R_f;
+    m.contained = static_cast<int>(s.contained);
+    for (const auto& v : s.verdicts) m.spilled += v.spill;
+    return;
+  }
+  const CollisionMetrics c = collisionMetrics(solids);
+  m.I_p = 1e3 * c.I_p;
+  m.OR = 1e3 * c.OR;
+  if (!scene.floor.empty()) {
+    const FloorMetrics f = floorMetrics(solids, lattice, normalisePolygon(scene.floor), opt.eta);
+    m.R_o = f.R_o;
+    m.R_vo = f.R_vo;
+  }
+}
+
+// Scores one result folder into res.scenes (or res.failures for its ground truth or
+// bundle); throws Error where the scene itself cannot be scored.
+void evaluateFolder(const fs::path& folder, const EvaluateOptions& opt, const std::map<std::string, fs::path>& gt,
+                    const FutureDatabase* future, MeshCache& cache, EvaluateResult& res, RunTally& tally) {
+  const fs::path objects_json = folder / "objects.json";
+  const ResultScene scene = readResultObjects(objects_json);
+  const bool shelf = scene.room_type == "shelf";
+  const Lattice lattice{opt.pitch > 0.f ? opt.pitch : evaluationPitch(shelf), opt.lattice_origin};
+  SceneMetrics m;
+  m.scene_id = scene.scene_id;
+  m.room_type = scene.room_type;
+  m.objects = static_cast<int>(scene.objects.size());
+  const PlacedMeshes placed = placedMeshes(scene, objects_json, cache, m, tally);
+  const auto solids = solidVoxelSets(placed.meshes, lattice, opt.threads);
+  geometricMetrics(scene, objects_json, placed.meshes, solids, lattice, opt, m);
+
+  const auto gt_it = gt.find(scene.scene_id);
+  if (!opt.gt.empty() && gt_it == gt.end()) {
+    spdlog::warn("{}: no ground truth with scene_id {} in {}", objects_json.string(), scene.scene_id,
+                 opt.gt.string());
+    ++tally.gt_missing;
+  } else if (!opt.gt.empty()) {
     try {
-      const ResultScene scene = readResultObjects(objects_json);
-      const bool shelf = scene.room_type == "shelf";
-      const float pitch = opt.pitch > 0.f ? opt.pitch : evaluationPitch(shelf);
-      const Lattice lattice{pitch, opt.lattice_origin};
-      SceneMetrics m;
-      m.scene_id = scene.scene_id;
-      m.room_type = scene.room_type;
-      m.objects = static_cast<int>(scene.objects.size());
-      // The placed CAD meshes in the room frame; evaluated[k]: the object of placed[k].
-      std::vector<Mesh> placed;
-      std::vector<Aabb> raw_bounds;  // of placed[k] before its matrix
-      std::vector<std::size_t> evaluated;
-      for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-        const ResultObject& o = scene.objects[i];
-        if (o.status != ResultStatus::kPlaced) continue;
-        ++m.placed;
-        if (!o.asset || !o.matrix) continue;
-        Mesh mesh = *meshes.get(resolveResultPath(objects_json, o.asset->path));
-        raw_bounds.push_back(mesh.bounds());
-        mesh.transform(*o.matrix);
-        placed.push_back(std::move(mesh));
-        evaluated.push_back(i);
-        models_per_class[o.category].insert(o.asset->model_id);
-        ++instances_per_class[o.category];
-      }
-      m.evaluated = static_cast<int>(placed.size());
-      if (m.evaluated == 0)
-        throw Error(m.placed ? "nothing to score: none of its " + std::to_string(m.placed) +
-                                   " placed objects has a retrieved model (run `voxscene retrieve`)"
-                             : "nothing to score: no object of " + std::to_string(m.objects) + " was placed");
-      if (m.evaluated < m.placed)
-        spdlog::warn("{}: {} placed objects have no retrieved asset and are not evaluated", scene.scene_id,
-                     m.placed - m.evaluated);
-      const auto solids = solidVoxelSets(placed, lattice, opt.threads);
-
-      if (shelf) {
-        // Shelves: the shelf volume, its boards, and collisions among the contained objects.
-        const ShelfMetrics s = shelfMetrics(shelfGeometryFromResult(scene, objects_json), placed, solids, lattice,
-                                            opt.shelf);
-        m.I_p = 1e3 * s.I_p;
-        m.OR = 1e3 * s.OR;
-        m.R_o = s.R_o;
-        m.R_s = s.R_s;
-        m.R_f = s.R_f;
-        m.contained = static_cast<int>(s.contained);
-        for (const auto& v : s.verdicts) m.spilled += v.spill;
-      } else {
-        const CollisionMetrics c = collisionMetrics(solids);
-        m.I_p = 1e3 * c.I_p;
-        m.OR = 1e3 * c.OR;
-        if (!scene.floor.empty()) {
-          const FloorMetrics f = floorMetrics(solids, lattice, normalisePolygon(scene.floor), opt.eta);
-          m.R_o = f.R_o;
-          m.R_vo = f.R_vo;
-        }
-      }
-
-      const auto gt_it = gt_folders.find(scene.scene_id);
-      if (!opt.gt.empty()) {
-        if (gt_it == gt_folders.end()) {
-          spdlog::warn("{}: no ground truth with scene_id {} in {}", objects_json.string(), scene.scene_id,
-                       opt.gt.string());
-          ++gt_missing;
-        } else {
-          try {
-            const auto truth = readGtObjects(gt_it->second, future ? &*future : nullptr);
-            m.gt = gtMetrics(comparedObjects(scene, placed, raw_bounds, evaluated), truth, lattice, opt.threads,
-                             objects_json.string() + " vs " + gt_it->second.string());
-            gt_total += *m.gt;
-          } catch (const Error& e) {
-            spdlog::error("{}: ground truth: {}", folder.string(), e.what());
-            res.failures.push_back({folder.string(), "ground truth", e.what()});
-            ++gt_failed;
-          }
-        }
-      }
-
-      if (!opt.llm_bundle.empty() && shelf) {
-        try {
-          m.llm_bundle = writeLlmBundle(objects_json, opt.llm_bundle, opt.bundle).string();
-          bundles.push_back(scene.scene_id);
-        } catch (const Error& e) {
-          spdlog::error("{}: LLM bundle: {}", folder.string(), e.what());
-          res.failures.push_back({folder.string(), "llm bundle", e.what()});
-          ++bundle_failed;
-        }
-      }
-      res.scenes.push_back(std::move(m));
-      evaluated_folders.push_back(folder);
-      if (gt_it != gt_folders.end()) matched_gt.push_back(gt_it->second.parent_path());  // its objects.json's folder
+      const auto truth = readGtObjects(gt_it->second, future);
+      m.gt = gtMetrics(comparedObjects(scene, placed.meshes, placed.raw_bounds, placed.objects), truth, lattice,
+                       opt.threads, objects_json.string() + " vs " + gt_it->second.string());
+      tally.gt_total += *m.gt;
     } catch (const Error& e) {
-      spdlog::error("{}: {}", folder.string(), e.what());
-      res.failures.push_back({folder.string(), "scene", e.what()});
-      ++failed;
+      spdlog::error("{}: ground truth: {}", folder.string(), e.what());
+      res.failures.push_back({folder.string(), "ground truth", e.what()});
+      ++tally.gt_failed;
     }
   }
-  progress.done();
-  if (!opt.llm_bundle.empty()) writeLlmBundleIndex(opt.llm_bundle, bundles);
+  if (!opt.llm_bundle.empty() && shelf) {
+    try {
+      m.llm_bundle = writeLlmBundle(objects_json, opt.llm_bundle, opt.bundle).string();
+      tally.bundles.push_back(scene.scene_id);
+    } catch (const Error& e) {
+      spdlog::error("{}: LLM bundle: {}", folder.string(), e.what());
+      res.failures.push_back({folder.string(), "llm bundle", e.what()});
+      ++tally.bundle_failed;
+    }
+  }
+  res.scenes.push_back(std::move(m));
+  tally.evaluated_folders.push_back(folder);
+  if (gt_it != gt.end()) tally.matched_gt.push_back(gt_it->second.parent_path());  // its objects.json's folder
+}
 
+// The means over the scored scenes and the run's counts (metrics.json "summary").
+Json summaryOf(const EvaluateResult& res, std::size_t found, const RunTally& tally, const EvaluateOptions& opt) {
   std::vector<double> ip, orr, ro, rvo, rs, rf;
   for (const auto& s : res.scenes) {
     ip.push_back(s.I_p);
@@ -237,60 +245,95 @@ EvaluateResult evaluateResults(const EvaluateOptions& opt) {
   if (!rs.empty() && !rvo.empty())
     spdlog::warn("evaluate: rooms and shelves in one run; summary R_o averages the floor-plan and the shelf version");
   std::size_t unique = 0, total = 0;
-  for (const auto& [cls, models] : models_per_class) unique += models.size();
-  for (const auto& [cls, n] : instances_per_class) total += static_cast<std::size_t>(n);
+  for (const auto& [cls, models] : tally.models_per_class) unique += models.size();
+  for (const auto& [cls, n] : tally.instances_per_class) total += static_cast<std::size_t>(n);
   // A mean over nothing is not a number: null, never the 0 of a perfect scene.
   auto meanOrNull = [](const std::vector<double>& v) { return v.empty() ? Json(nullptr) : Json(mean(v)); };
   int objects = 0, placed_objects = 0, evaluated_objects = 0;
   for (const auto& sm : res.scenes) objects += sm.objects, placed_objects += sm.placed, evaluated_objects += sm.evaluated;
-  res.summary = {{"scenes", res.scenes.size()},
-                 {"scenes_found", folders.size()},
-                 {"failed", failed},
-                 {"objects", objects},
-                 {"objects_placed", placed_objects},
-                 {"objects_evaluated", evaluated_objects},
-                 {"I_p", meanOrNull(ip)},
-                 {"OR", meanOrNull(orr)},
-                 {"R_o", meanOrNull(ro)},
-                 {"CD", total ? Json(static_cast<double>(unique) / static_cast<double>(total)) : Json(nullptr)},
-                 {"units",
-                  "I_p and OR x 10^3 (shelves: over contained objects), R_o, R_vo, R_s, R_f fractions; means over "
-                  "the `scenes` scored scenes (failed ones are listed in `failures` and left out), their "
-                  "`objects_evaluated` placed objects with a model"}};
-  if (!rvo.empty()) res.summary["R_vo"] = mean(rvo);
+  Json summary = {{"scenes", res.scenes.size()},
+                  {"scenes_found", found},
+                  {"failed", tally.failed},
+                  {"objects", objects},
+                  {"objects_placed", placed_objects},
+                  {"objects_evaluated", evaluated_objects},
+                  {"I_p", meanOrNull(ip)},
+                  {"OR", meanOrNull(orr)},
+                  {"R_o", meanOrNull(ro)},
+                  {"CD", total ? Json(static_cast<double>(unique) / static_cast<double>(total)) : Json(nullptr)},
+                  {"units",
+                   "I_p and OR x 10^3 (shelves: over contained objects), R_o, R_vo, R_s, R_f fractions; means over "
+                   "the `scenes` scored scenes (failed ones are listed in `failures` and left out), their "
+                   "`objects_evaluated` placed objects with a model"}};
+  if (!rvo.empty()) summary["R_vo"] = mean(rvo);
   if (!rs.empty()) {
-    res.summary["R_s"] = mean(rs);
-    res.summary["R_f"] = mean(rf);
+    summary["R_s"] = mean(rs);
+    summary["R_f"] = mean(rf);
   }
   if (!opt.gt.empty()) {
-    res.summary.update(gt_total.toJson(false));
-    res.summary["gt_missing"] = gt_missing;
-    res.summary["gt_failed"] = gt_failed;
-    res.summary["gt_units"] =
+    summary.update(tally.gt_total.toJson(false));
+    summary["gt_missing"] = tally.gt_missing;
+    summary["gt_failed"] = tally.gt_failed;
+    summary["gt_units"] =
         "gt_iou, gt_top1 fractions, gt_centre_error (L2 of box centres) and gt_size_error (mean per-axis |full "
         "extent difference|) metres; means over all compared objects";
   }
-  if (!matched_gt.empty() || !opt.distribution.inception.empty())
-    res.summary.update(distributionMetrics(evaluated_folders, matched_gt, opt.distribution));
   if (!opt.llm_bundle.empty()) {
-    res.summary["llm_bundles"] = bundles.size();
-    res.summary["llm_bundle_failed"] = bundle_failed;
+    summary["llm_bundles"] = tally.bundles.size();
+    summary["llm_bundle_failed"] = tally.bundle_failed;
   }
-  res.provenance = {
-      {"voxscene", VOXSCENE_VERSION},
-      {"results", opt.results.string()},
-      {"pitch", opt.pitch > 0.f ? Json(opt.pitch) : Json{{"rooms", evaluationPitch(false)}, {"shelves", evaluationPitch(true)}}},
-      {"lattice_origin", {opt.lattice_origin.x, opt.lattice_origin.y, opt.lattice_origin.z}},
-      {"eta", opt.eta},
-      {"shelf", {{"open_face_margin", opt.shelf.open_face_margin},
-                 {"other_face_margin", opt.shelf.other_face_margin},
-                 {"intrusion_margin", opt.shelf.intrusion_margin},
-                 {"float_tolerance", opt.shelf.float_tolerance}}},
-      {"gt", opt.gt.string()},
-      {"future", opt.future.string()},
-      {"inception", opt.distribution.inception.string()},
-      {"kid_subsets", opt.distribution.kid_subsets},
-      {"kid_subset_size", opt.distribution.kid_subset_size}};
+  return summary;
+}
+
+// How the run was scored (metrics.json "provenance").
+Json provenanceOf(const EvaluateOptions& opt) {
+  const Json pitch = opt.pitch > 0.f ? Json(opt.pitch)
+                                     : Json{{"rooms", evaluationPitch(false)}, {"shelves", evaluationPitch(true)}};
+  return {{"voxscene", VOXSCENE_VERSION},
+          {"results", opt.results.string()},
+          {"pitch", pitch},
+          {"lattice_origin", {opt.lattice_origin.x, opt.lattice_origin.y, opt.lattice_origin.z}},
+          {"eta", opt.eta},
+          {"shelf",
+           {{"open_face_margin", opt.shelf.open_face_margin},
+            {"other_face_margin", opt.shelf.other_face_margin},
+            {"intrusion_margin", opt.shelf.intrusion_margin},
+            {"float_tolerance", opt.shelf.float_tolerance}}},
+          {"gt", opt.gt.string()},
+          {"future", opt.future.string()},
+          {"inception", opt.distribution.inception.string()},
+          {"kid_subsets", opt.distribution.kid_subsets},
+          {"kid_subset_size", opt.distribution.kid_subset_size}};
+}
+
+}  // namespace
+
+EvaluateResult evaluateResults(const EvaluateOptions& opt) {
+  const auto folders = findResultFolders(opt.results);
+  std::map<std::string, fs::path> gt_folders;
+  if (!opt.gt.empty()) gt_folders = indexGtFolders(opt.gt);
+  std::optional<FutureDatabase> future;
+  if (!opt.future.empty()) future.emplace(FutureDatabase::open(opt.future));
+  MeshCache meshes;
+  EvaluateResult res;
+  RunTally tally;
+  Progress progress("evaluate", folders.size());
+  for (const auto& folder : folders) {
+    progress.step();
+    try {
+      evaluateFolder(folder, opt, gt_folders, future ? &*future : nullptr, meshes, res, tally);
+    } catch (const Error& e) {
+      spdlog::error("{}: {}", folder.string(), e.what());
+      res.failures.push_back({folder.string(), "scene", e.what()});
+      ++tally.failed;
+    }
+  }
+  progress.done();
+  if (!opt.llm_bundle.empty()) writeLlmBundleIndex(opt.llm_bundle, tally.bundles);
+  res.summary = summaryOf(res, folders.size(), tally, opt);
+  if (!tally.matched_gt.empty() || !opt.distribution.inception.empty())
+    res.summary.update(distributionMetrics(tally.evaluated_folders, tally.matched_gt, opt.distribution));
+  res.provenance = provenanceOf(opt);
   return res;
 }
 

@@ -201,63 +201,83 @@ Placement parsePlacement(const Json& child, const std::string& where) {
   return pl;
 }
 
-std::vector<RoomScene> readHouse(const fs::path& path, const Json& j, const FutureDatabase& db,
-                                 const ClassTable& table, const FrontReadOptions& opt,
-                                 FrontReadReport& report) {
-  const std::string file = path.string();
-  if (!j.is_object()) throw FormatError(file + ": expected a JSON object (a 3D-FRONT house)");
-  const std::string house_id = optionalString(j, "uid").value_or(path.stem().string());
+// One house JSON read into the rooms of one type: the architecture meshes give each
+// room its frame (floor outline, centroid, height), its furniture children become
+// objects (or structure).
+class HouseReader {
+ public:
+  HouseReader(const fs::path& path, const Json& j, const FutureDatabase& db, const ClassTable& table,
+              const FrontReadOptions& opt, FrontReadReport& report)
+      : file_(path.string()), j_(j), db_(db), table_(table), opt_(opt), report_(report) {
+    if (!j.is_object()) throw FormatError(file_ + ": expected a JSON object (a 3D-FRONT house)");
+    house_id_ = optionalString(j, "uid").value_or(path.stem().string());
+    furniture_idx_ = indexByUid("furniture");
+    mesh_idx_ = indexByUid("mesh");
+  }
 
+  std::vector<RoomScene> rooms() {
+    const Json& scene = requireKey(j_, "scene", file_);
+    const Json& rooms = requireKey(scene, "room", file_ + ": scene");
+    if (!rooms.is_array()) throw FormatError(file_ + ": scene.room: expected a list");
+    std::vector<RoomScene> result;
+    for (std::size_t r = 0; r < rooms.size(); ++r) {
+      const std::string rpath = "scene.room[" + std::to_string(r) + "]";
+      const Json& room = rooms[r];
+      if (!room.is_object()) throw FormatError(file_ + ": " + rpath + ": expected an object");
+      ++report_.rooms_seen;
+      const std::string raw_type = optionalString(room, "type").value_or("");
+      if (!roomTypeMatches(raw_type, opt_.room_type)) continue;
+      RoomScene rs;
+      rs.room_type = opt_.room_type;
+      rs.raw_type = raw_type;
+      rs.scene_id = house_id_ + "_" + optionalString(room, "instanceid").value_or("room" + std::to_string(r));
+      const Json* children = findKey(room, "children");
+      if (children && !children->is_array()) throw FormatError(file_ + ": " + rpath + ".children: expected a list");
+      static const Json kNone = Json::array();
+      if (!roomFrame(children ? *children : kNone, rpath, rs)) {
+        report_.rooms_without_floor.push_back(rs.scene_id);
+        continue;
+      }
+      FrontRoomCount counts{rs.scene_id, raw_type, 0, 0};
+      if (children)
+        for (std::size_t c = 0; c < children->size(); ++c)
+          furniture((*children)[c], rpath + ".children[" + std::to_string(c) + "]", rs, counts);
+      report_.rooms.push_back(counts);
+      result.push_back(std::move(rs));
+    }
+    return result;
+  }
+
+ private:
   // uid -> index for furniture and architecture meshes.
-  auto indexByUid = [&](const char* key) {
+  std::unordered_map<std::string, std::size_t> indexByUid(const char* key) const {
     std::unordered_map<std::string, std::size_t> idx;
-    const Json* list = findKey(j, key);
+    const Json* list = findKey(j_, key);
     if (!list) return idx;
-    if (!list->is_array()) throw FormatError(file + ": " + key + ": expected a list");
+    if (!list->is_array()) throw FormatError(file_ + ": " + key + ": expected a list");
     for (std::size_t i = 0; i < list->size(); ++i)
       if (auto uid = optionalString((*list)[i], "uid")) idx.emplace(*uid, i);
     return idx;
-  };
-  const auto furniture_idx = indexByUid("furniture");
-  const auto mesh_idx = indexByUid("mesh");
-  std::unordered_map<std::size_t, ArchMesh> meshes;  // parsed on first reference
-  auto archMesh = [&](std::size_t i) -> const ArchMesh& {
-    auto it = meshes.find(i);
-    if (it != meshes.end()) return it->second;
-    return meshes.emplace(i, parseArchMesh(j["mesh"][i], file + ": mesh[" + std::to_string(i) + "]"))
+  }
+
+  const ArchMesh& archMesh(std::size_t i) {  // parsed on first reference
+    auto it = meshes_.find(i);
+    if (it != meshes_.end()) return it->second;
+    return meshes_.emplace(i, parseArchMesh(j_["mesh"][i], file_ + ": mesh[" + std::to_string(i) + "]"))
         .first->second;
-  };
+  }
 
-  const Json& scene = requireKey(j, "scene", file);
-  const Json& rooms = requireKey(scene, "room", file + ": scene");
-  if (!rooms.is_array()) throw FormatError(file + ": scene.room: expected a list");
-
-  std::vector<RoomScene> result;
-  for (std::size_t r = 0; r < rooms.size(); ++r) {
-    const std::string rpath = "scene.room[" + std::to_string(r) + "]";
-    const Json& room = rooms[r];
-    if (!room.is_object()) throw FormatError(file + ": " + rpath + ": expected an object");
-    ++report.rooms_seen;
-    const std::string raw_type = optionalString(room, "type").value_or("");
-    if (!roomTypeMatches(raw_type, opt.room_type)) continue;
-
-    RoomScene rs;
-    rs.room_type = opt.room_type;
-    rs.raw_type = raw_type;
-    rs.scene_id = house_id + "_" + optionalString(room, "instanceid").value_or("room" + std::to_string(r));
-    const Json* children = findKey(room, "children");
-    if (children && !children->is_array())
-      throw FormatError(file + ": " + rpath + ".children: expected a list");
-    const std::size_t nchildren = children ? children->size() : 0;
-
-    // Architecture first: floor, centroid and height define the room frame.
+  // The room's frame from its architecture children: the floor outline about the floor's
+  // centroid and the height. False where it has no floor; FormatError where the outline
+  // is not a simple polygon.
+  bool roomFrame(const Json& children, const std::string& rpath, RoomScene& rs) {
     std::vector<const ArchMesh*> floors;
     float height = -std::numeric_limits<float>::max();
-    for (std::size_t c = 0; c < nchildren; ++c) {
-      const auto ref = optionalString((*children)[c], "ref");
+    for (const Json& child : children) {
+      const auto ref = optionalString(child, "ref");
       if (!ref) continue;
-      auto it = mesh_idx.find(*ref);
-      if (it == mesh_idx.end()) continue;
+      auto it = mesh_idx_.find(*ref);
+      if (it == mesh_idx_.end()) continue;
       const ArchMesh& m = archMesh(it->second);
       if (m.type == "Floor") floors.push_back(&m);
       if (m.type == "Ceiling" || m.type == "WallInner" || m.type == "WallOuter")
@@ -266,13 +286,10 @@ std::vector<RoomScene> readHouse(const fs::path& path, const Json& j, const Futu
     Aabb floor_box;
     for (const ArchMesh* m : floors)
       for (const auto& v : m->xyz) floor_box.add(v);
-    if (floor_box.empty()) {
-      report.rooms_without_floor.push_back(rs.scene_id);
-      continue;
-    }
+    if (floor_box.empty()) return false;
     const glm::vec3 centroid(floor_box.centre().x, 0.f, floor_box.centre().z);
     rs.floor_centroid = centroid;
-    rs.height = height > 0.f ? height : opt.default_height;
+    rs.height = height > 0.f ? height : opt_.default_height;
     for (const auto& q : floorOutline(floors))
       rs.floor.emplace_back(static_cast<float>(q.x - centroid.x), static_cast<float>(q.y - centroid.z));
     // The loop may pass a vertex twice (folded or overlapping triangles), which the
@@ -282,90 +299,82 @@ std::vector<RoomScene> readHouse(const fs::path& path, const Json& j, const Futu
               [](const glm::vec2& a, const glm::vec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
     const bool repeats = std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end();
     if (rs.floor.size() < 3 || repeats || !isSimplePolygon(rs.floor))
-      throw FormatError(file + ": house " + house_id + ", room " + rpath + " (" + rs.scene_id +
+      throw FormatError(file_ + ": house " + house_id_ + ", room " + rpath + " (" + rs.scene_id +
                         "): the floor outline is not a simple polygon (" + std::to_string(rs.floor.size()) +
                         " vertices)");
-
-    // Furniture.
-    FrontRoomCount counts{rs.scene_id, raw_type, 0, 0};
-    for (std::size_t c = 0; c < nchildren; ++c) {
-      const std::string cpath = rpath + ".children[" + std::to_string(c) + "]";
-      const Json& child = (*children)[c];
-      auto skip = [&](FrontSkipReason why, const std::string& ref, const std::string& jid,
-                      const std::string& detail) {
-        report.skipped.push_back({rs.scene_id, cpath, ref, jid, why, detail});
-        ++counts.skipped;
-      };
-      const auto ref = optionalString(child, "ref");
-      if (!ref) {
-        skip(FrontSkipReason::kUnresolvedRef, "", "", "no ref");
-        continue;
-      }
-      if (mesh_idx.count(*ref)) continue;
-      auto fit = furniture_idx.find(*ref);
-      if (fit == furniture_idx.end()) {
-        skip(FrontSkipReason::kUnresolvedRef, *ref, "", "not a furniture or mesh uid");
-        continue;
-      }
-      const Placement pl = parsePlacement(child, file + ": " + cpath);
-      const Json& f = j["furniture"][fit->second];
-      const Json* valid = findKey(f, "valid");
-      const auto jid = optionalString(f, "jid");
-      if (!valid || !valid->is_boolean() || !valid->get<bool>() || !jid || jid->empty()) {
-        skip(FrontSkipReason::kInvalid, *ref, jid.value_or(""),
-             !jid ? "no jid" : (valid ? "valid: " + valid->dump() : "no valid flag"));
-        continue;
-      }
-      const FutureModel* model = db.find(*jid);
-      if (!model) {
-        skip(FrontSkipReason::kMissingJid, *ref, *jid, "not in " + db.root().string());
-        continue;
-      }
-      const auto cls = table.classOf(model->category);
-      if (!cls) {
-        skip(FrontSkipReason::kUnknownCategory, *ref, *jid, model->category);
-        continue;
-      }
-
-      SceneObject obj;
-      Aabb raw;
-      try {
-        if (opt.load_meshes) {
-          obj.mesh = db.loadMesh(*jid);
-          raw = obj.mesh->bounds();
-        } else {
-          raw = db.modelBounds(*jid);
-        }
-      } catch (const Error& e) {
-        skip(FrontSkipReason::kMeshUnreadable, *ref, *jid, e.what());
-        continue;
-      }
-      if (raw.empty()) {
-        skip(FrontSkipReason::kMeshUnreadable, *ref, *jid, "no vertex");
-        continue;
-      }
-      obj.category = *cls;
-      obj.model_id = *jid;
-      obj.mesh_path = model->obj_path.string();
-      obj.instance_id = optionalString(child, "instanceid").value_or(*ref);
-      const glm::mat4 rot = glm::mat4_cast(pl.rot);
-      obj.transform = glm::translate(glm::mat4(1.f), pl.pos - centroid) * rot *
-                      glm::scale(glm::mat4(1.f), pl.scale);
-      obj.box.position = glm::vec3(obj.transform * glm::vec4(raw.centre(), 1.f));
-      obj.box.size = 0.5f * raw.extent() * glm::abs(pl.scale);
-      obj.box.angle = yawFromMatrix(glm::mat3(rot));
-      obj.box.category = *cls;
-      if (isStructureClass(opt.room_type, *cls)) {
-        rs.structure.push_back(std::move(obj));
-        continue;
-      }
-      rs.objects.push_back(std::move(obj));
-      ++counts.objects;
-    }
-    report.rooms.push_back(counts);
-    result.push_back(std::move(rs));
+    return true;
   }
-  return result;
+
+  // One child of a room: a furniture piece of a class becomes an object (or structure)
+  // of `rs`; anything that is not is skipped with its reason (architecture silently).
+  void furniture(const Json& child, const std::string& cpath, RoomScene& rs, FrontRoomCount& counts) {
+    auto skip = [&](FrontSkipReason why, const std::string& ref, const std::string& jid, const std::string& detail) {
+      report_.skipped.push_back({rs.scene_id, cpath, ref, jid, why, detail});
+      ++counts.skipped;
+    };
+    const auto ref = optionalString(child, "ref");
+    if (!ref) return skip(FrontSkipReason::kUnresolvedRef, "", "", "no ref");
+    if (mesh_idx_.count(*ref)) return;
+    auto fit = furniture_idx_.find(*ref);
+    if (fit == furniture_idx_.end()) return skip(FrontSkipReason::kUnresolvedRef, *ref, "", "not a furniture or mesh uid");
+    const Placement pl = parsePlacement(child, file_ + ": " + cpath);
+    const Json& f = j_["furniture"][fit->second];
+    const Json* valid = findKey(f, "valid");
+    const auto jid = optionalString(f, "jid");
+    if (!valid || !valid->is_boolean() || !valid->get<bool>() || !jid || jid->empty())
+      return skip(FrontSkipReason::kInvalid, *ref, jid.value_or(""),
+                  !jid ? "no jid" : (valid ? "valid: " + valid->dump() : "no valid flag"));
+    const FutureModel* model = db_.find(*jid);
+    if (!model) return skip(FrontSkipReason::kMissingJid, *ref, *jid, "not in " + db_.root().string());
+    const auto cls = table_.classOf(model->category);
+    if (!cls) return skip(FrontSkipReason::kUnknownCategory, *ref, *jid, model->category);
+
+    SceneObject obj;
+    Aabb raw;
+    try {
+      if (opt_.load_meshes) {
+        obj.mesh = db_.loadMesh(*jid);
+        raw = obj.mesh->bounds();
+      } else {
+        raw = db_.modelBounds(*jid);
+      }
+    } catch (const Error& e) {
+      return skip(FrontSkipReason::kMeshUnreadable, *ref, *jid, e.what());
+    }
+    if (raw.empty()) return skip(FrontSkipReason::kMeshUnreadable, *ref, *jid, "no vertex");
+    obj.category = *cls;
+    obj.model_id = *jid;
+    obj.mesh_path = model->obj_path.string();
+    obj.instance_id = optionalString(child, "instanceid").value_or(*ref);
+    const glm::mat4 rot = glm::mat4_cast(pl.rot);
+    obj.transform =
+        glm::translate(glm::mat4(1.f), pl.pos - rs.floor_centroid) * rot * glm::scale(glm::mat4(1.f), pl.scale);
+    obj.box.position = glm::vec3(obj.transform * glm::vec4(raw.centre(), 1.f));
+    obj.box.size = 0.5f * raw.extent() * glm::abs(pl.scale);
+    obj.box.angle = yawFromMatrix(glm::mat3(rot));
+    obj.box.category = *cls;
+    if (isStructureClass(opt_.room_type, *cls)) {
+      rs.structure.push_back(std::move(obj));
+      return;
+    }
+    rs.objects.push_back(std::move(obj));
+    ++counts.objects;
+  }
+
+  const std::string file_;
+  const Json& j_;
+  const FutureDatabase& db_;
+  const ClassTable& table_;
+  const FrontReadOptions& opt_;
+  FrontReadReport& report_;
+  std::string house_id_;
+  std::unordered_map<std::string, std::size_t> furniture_idx_, mesh_idx_;
+  std::unordered_map<std::size_t, ArchMesh> meshes_;
+};
+
+std::vector<RoomScene> readHouse(const fs::path& path, const Json& j, const FutureDatabase& db,
+                                 const ClassTable& table, const FrontReadOptions& opt, FrontReadReport& report) {
+  return HouseReader(path, j, db, table, opt, report).rooms();
 }
 
 }  // namespace

@@ -51,179 +51,8 @@ class Unpickler {
         case '2':  // DUP
           push(top());
           break;
-        case 'N':
-          push(make(PyValue::kNone));
-          break;
-        case 0x88:
-        case 0x89: {
-          auto v = make(PyValue::kBool);
-          v->b = op == 0x88;
-          push(v);
-          break;
-        }
-        case 'J':
-          pushInt(static_cast<std::int32_t>(le(take(4), 4)));
-          break;
-        case 'K':
-          pushInt(take(1)[0]);
-          break;
-        case 'M':
-          pushInt(static_cast<std::int64_t>(le(take(2), 2)));
-          break;
-        case 0x8a:  // LONG1
-        case 0x8b: {  // LONG4
-          const std::uint64_t len = op == 0x8a ? take(1)[0] : le(take(4), 4);
-          if (len > 8) fail("an integer of " + std::to_string(len) + " bytes (at most 8 are read)");
-          const unsigned char* d = take(static_cast<std::size_t>(len));
-          std::uint64_t u = le(d, static_cast<int>(len));
-          if (len > 0 && len < 8 && (d[len - 1] & 0x80)) u |= ~std::uint64_t(0) << (8 * len);  // sign-extend
-          std::int64_t x;
-          std::memcpy(&x, &u, sizeof x);
-          pushInt(x);
-          break;
-        }
-        case 'G': {  // BINFLOAT, big-endian
-          const unsigned char* d = take(8);
-          std::uint64_t u = 0;
-          for (int k = 0; k < 8; ++k) u = (u << 8) | d[k];
-          auto v = make(PyValue::kFloat);
-          std::memcpy(&v->f, &u, sizeof v->f);
-          push(v);
-          break;
-        }
-        case 0x8c:
-          pushText(PyValue::kStr, take(1)[0]);
-          break;
-        case 'X':
-          pushText(PyValue::kStr, le(take(4), 4));
-          break;
-        case 0x8d:
-          pushText(PyValue::kStr, le(take(8), 8));
-          break;
-        case 'C':
-        case 'U':  // SHORT_BINSTRING (Python 2 str): bytes
-          pushText(PyValue::kBytes, take(1)[0]);
-          break;
-        case 'B':
-        case 'T':
-          pushText(PyValue::kBytes, le(take(4), 4));
-          break;
-        case 0x8e:
-        case 0x96:  // BYTEARRAY8
-          pushText(PyValue::kBytes, le(take(8), 8));
-          break;
-        case ']':
-          push(make(PyValue::kList));
-          break;
-        case ')':
-          push(make(PyValue::kTuple));
-          break;
-        case '}':
-          push(make(PyValue::kDict));
-          break;
-        case 0x8f:
-          push(make(PyValue::kSet));
-          break;
-        case 'l':
-        case 't':
-        case 0x91: {  // LIST, TUPLE, FROZENSET: from the mark
-          auto v = make(op == 'l' ? PyValue::kList : op == 't' ? PyValue::kTuple : PyValue::kSet);
-          v->items = popMark();
-          push(v);
-          break;
-        }
-        case 0x85:
-        case 0x86:
-        case 0x87: {  // TUPLE1..3
-          const std::size_t k = op - 0x84;
-          if (stack_.size() < k + floor()) fail("stack underflow");
-          auto v = make(PyValue::kTuple);
-          v->items.assign(stack_.end() - static_cast<std::ptrdiff_t>(k), stack_.end());
-          stack_.resize(stack_.size() - k);
-          push(v);
-          break;
-        }
-        case 'a': {  // APPEND
-          PyRef x = pop();
-          container(PyValue::kList).items.push_back(x);
-          break;
-        }
-        case 'e':  // APPENDS
-        case 0x90: {  // ADDITEMS
-          std::vector<PyRef> xs = popMark();
-          PyValue& c = container(op == 'e' ? PyValue::kList : PyValue::kSet);
-          c.items.insert(c.items.end(), xs.begin(), xs.end());
-          break;
-        }
-        case 'd': {  // DICT from the mark
-          std::vector<PyRef> xs = popMark();
-          auto v = make(PyValue::kDict);
-          setItems(*v, xs);
-          push(v);
-          break;
-        }
-        case 's': {  // SETITEM
-          PyRef value = pop(), key = pop();
-          container(PyValue::kDict).dict.emplace_back(key, value);
-          break;
-        }
-        case 'u': {  // SETITEMS
-          std::vector<PyRef> xs = popMark();
-          setItems(container(PyValue::kDict), xs);
-          break;
-        }
-        case 'c': {  // GLOBAL "module\nname\n"
-          const std::string module = line(), name = line();
-          pushGlobal(module, name);
-          break;
-        }
-        case 0x93: {  // STACK_GLOBAL
-          PyRef name = pop(), module = pop();
-          if (module->kind != PyValue::kStr || name->kind != PyValue::kStr) fail("STACK_GLOBAL of non-strings");
-          pushGlobal(module->s, name->s);
-          break;
-        }
-        case 'R':     // REDUCE: callable(*args)
-        case 0x81: {  // NEWOBJ: cls.__new__(cls, *args)
-          PyRef args = pop(), callable = pop();
-          push(object(*callable, *args));
-          break;
-        }
-        case 0x92: {  // NEWOBJ_EX: cls, args, kwargs
-          pop();  // kwargs (ignored)
-          PyRef args = pop(), cls = pop();
-          push(object(*cls, *args));
-          break;
-        }
-        case 'b': {  // BUILD: obj.__setstate__(state)
-          PyRef state = pop();
-          PyValue& obj = *top();
-          if (obj.kind != PyValue::kObject) fail(std::string("BUILD on a ") + obj.kindName());
-          obj.state = state;
-          break;
-        }
-        case 0x94:  // MEMOIZE
-          memo_[static_cast<std::uint32_t>(memo_.size())] = top();
-          break;
-        case 'q':
-          memo_[take(1)[0]] = top();
-          break;
-        case 'r':
-          memo_[static_cast<std::uint32_t>(le(take(4), 4))] = top();
-          break;
-        case 'h':
-          get(take(1)[0]);
-          break;
-        case 'j':
-          get(static_cast<std::uint32_t>(le(take(4), 4)));
-          break;
-        case 'P':
-        case 'Q':
-          fail("a persistent id (objects pickled by reference, e.g. torch tensors) cannot be read");
-        case 0x97:
-        case 0x98:
-          fail("an out-of-band buffer (protocol 5 with buffer_callback) cannot be read");
         default: {
+          if (scalarOp(op) || collectionOp(op) || objectOp(op)) break;
           char hex[8];
           std::snprintf(hex, sizeof hex, "0x%02x", op);
           fail(std::string("opcode ") + hex +
@@ -234,6 +63,206 @@ class Unpickler {
   }
 
  private:
+  // Opcodes that push a scalar: None, bools, ints, floats, strings, bytes. False for others.
+  bool scalarOp(unsigned char op) {
+    switch (op) {
+      case 'N':
+        push(make(PyValue::kNone));
+        break;
+      case 0x88:
+      case 0x89: {
+        auto v = make(PyValue::kBool);
+        v->b = op == 0x88;
+        push(v);
+        break;
+      }
+      case 'J':
+        pushInt(static_cast<std::int32_t>(le(take(4), 4)));
+        break;
+      case 'K':
+        pushInt(take(1)[0]);
+        break;
+      case 'M':
+        pushInt(static_cast<std::int64_t>(le(take(2), 2)));
+        break;
+      case 0x8a:  // LONG1
+      case 0x8b: {  // LONG4
+        const std::uint64_t len = op == 0x8a ? take(1)[0] : le(take(4), 4);
+        if (len > 8) fail("an integer of " + std::to_string(len) + " bytes (at most 8 are read)");
+        const unsigned char* d = take(static_cast<std::size_t>(len));
+        std::uint64_t u = le(d, static_cast<int>(len));
+        if (len > 0 && len < 8 && (d[len - 1] & 0x80)) u |= ~std::uint64_t(0) << (8 * len);  // sign-extend
+        std::int64_t x;
+        std::memcpy(&x, &u, sizeof x);
+        pushInt(x);
+        break;
+      }
+      case 'G': {  // BINFLOAT, big-endian
+        const unsigned char* d = take(8);
+        std::uint64_t u = 0;
+        for (int k = 0; k < 8; ++k) u = (u << 8) | d[k];
+        auto v = make(PyValue::kFloat);
+        std::memcpy(&v->f, &u, sizeof v->f);
+        push(v);
+        break;
+      }
+      case 0x8c:
+        pushText(PyValue::kStr, take(1)[0]);
+        break;
+      case 'X':
+        pushText(PyValue::kStr, le(take(4), 4));
+        break;
+      case 0x8d:
+        pushText(PyValue::kStr, le(take(8), 8));
+        break;
+      case 'C':
+      case 'U':  // SHORT_BINSTRING (Python 2 str): bytes
+        pushText(PyValue::kBytes, take(1)[0]);
+        break;
+      case 'B':
+      case 'T':
+        pushText(PyValue::kBytes, le(take(4), 4));
+        break;
+      case 0x8e:
+      case 0x96:  // BYTEARRAY8
+        pushText(PyValue::kBytes, le(take(8), 8));
+        break;
+      default:
+        return false;
+    }
+    return true;
+  }
+
+  // Opcodes that make or fill a list, tuple, set or dict. False for others.
+  bool collectionOp(unsigned char op) {
+    switch (op) {
+      case ']':
+        push(make(PyValue::kList));
+        break;
+      case ')':
+        push(make(PyValue::kTuple));
+        break;
+      case '}':
+        push(make(PyValue::kDict));
+        break;
+      case 0x8f:
+        push(make(PyValue::kSet));
+        break;
+      case 'l':
+      case 't':
+      case 0x91: {  // LIST, TUPLE, FROZENSET: from the mark
+        auto v = make(op == 'l' ? PyValue::kList : op == 't' ? PyValue::kTuple : PyValue::kSet);
+        v->items = popMark();
+        push(v);
+        break;
+      }
+      case 0x85:
+      case 0x86:
+      case 0x87: {  // TUPLE1..3
+        const std::size_t k = op - 0x84;
+        if (stack_.size() < k + floor()) fail("stack underflow");
+        auto v = make(PyValue::kTuple);
+        v->items.assign(stack_.end() - static_cast<std::ptrdiff_t>(k), stack_.end());
+        stack_.resize(stack_.size() - k);
+        push(v);
+        break;
+      }
+      case 'a': {  // APPEND
+        PyRef x = pop();
+        container(PyValue::kList).items.push_back(x);
+        break;
+      }
+      case 'e':  // APPENDS
+      case 0x90: {  // ADDITEMS
+        std::vector<PyRef> xs = popMark();
+        PyValue& c = container(op == 'e' ? PyValue::kList : PyValue::kSet);
+        c.items.insert(c.items.end(), xs.begin(), xs.end());
+        break;
+      }
+      case 'd': {  // DICT from the mark
+        std::vector<PyRef> xs = popMark();
+        auto v = make(PyValue::kDict);
+        setItems(*v, xs);
+        push(v);
+        break;
+      }
+      case 's': {  // SETITEM
+        PyRef value = pop(), key = pop();
+        container(PyValue::kDict).dict.emplace_back(key, value);
+        break;
+      }
+      case 'u': {  // SETITEMS
+        std::vector<PyRef> xs = popMark();
+        setItems(container(PyValue::kDict), xs);
+        break;
+      }
+      default:
+        return false;
+    }
+    return true;
+  }
+
+  // Opcodes of globals, objects (REDUCE, NEWOBJ, BUILD) and the memo; the refused ones
+  // (persistent ids, out-of-band buffers) fail. False for others.
+  bool objectOp(unsigned char op) {
+    switch (op) {
+      case 'c': {  // GLOBAL "module\nname\n"
+        const std::string module = line(), name = line();
+        pushGlobal(module, name);
+        break;
+      }
+      case 0x93: {  // STACK_GLOBAL
+        PyRef name = pop(), module = pop();
+        if (module->kind != PyValue::kStr || name->kind != PyValue::kStr) fail("STACK_GLOBAL of non-strings");
+        pushGlobal(module->s, name->s);
+        break;
+      }
+      case 'R':     // REDUCE: callable(*args)
+      case 0x81: {  // NEWOBJ: cls.__new__(cls, *args)
+        PyRef args = pop(), callable = pop();
+        push(object(*callable, *args));
+        break;
+      }
+      case 0x92: {  // NEWOBJ_EX: cls, args, kwargs
+        pop();  // kwargs (ignored)
+        PyRef args = pop(), cls = pop();
+        push(object(*cls, *args));
+        break;
+      }
+      case 'b': {  // BUILD: obj.__setstate__(state)
+        PyRef state = pop();
+        PyValue& obj = *top();
+        if (obj.kind != PyValue::kObject) fail(std::string("BUILD on a ") + obj.kindName());
+        obj.state = state;
+        break;
+      }
+      case 0x94:  // MEMOIZE
+        memo_[static_cast<std::uint32_t>(memo_.size())] = top();
+        break;
+      case 'q':
+        memo_[take(1)[0]] = top();
+        break;
+      case 'r':
+        memo_[static_cast<std::uint32_t>(le(take(4), 4))] = top();
+        break;
+      case 'h':
+        get(take(1)[0]);
+        break;
+      case 'j':
+        get(static_cast<std::uint32_t>(le(take(4), 4)));
+        break;
+      case 'P':
+      case 'Q':
+        fail("a persistent id (objects pickled by reference, e.g. torch tensors) cannot be read");
+      case 0x97:
+      case 0x98:
+        fail("an out-of-band buffer (protocol 5 with buffer_callback) cannot be read");
+      default:
+        return false;
+    }
+    return true;
+  }
+
   [[noreturn]] void fail(const std::string& what) const {
     throw FormatError(where_ + ": pickle byte " + std::to_string(op_at_) + ": " + what);
   }

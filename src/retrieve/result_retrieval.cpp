@@ -51,6 +51,21 @@ ResultRetrievalStats& ResultRetrievalStats::operator+=(const ResultRetrievalStat
   return *this;
 }
 
+namespace {
+
+// objects.json's "provenance.retrieve": the binary, every option, the index retrieved from.
+Json retrievalRecord(const RetrieveOptions& opt, const AssetIndex& index) {
+  Json record = retrieveOptionsRecord(opt);
+  record["voxscene"] = VOXSCENE_VERSION;
+  record["index"] = {{"cad", index.futureRoot().string()},
+                     {"models", index.assets().size()},
+                     {"key", index.key()},
+                     {"model_info_hash", index.modelInfoHash()}};
+  return record;
+}
+
+}  // namespace
+
 ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex& index, const ProjectConfig& cfg,
                                           const RetrieveOptions& opt) {
   const fs::path objects_path = dir / "objects.json";
@@ -187,13 +202,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     j.erase("anchor_trust");
   // How this retrieval was made, beside generate's record (docs/formats.md §5).
   if (!j.contains("provenance") || !j["provenance"].is_object()) j["provenance"] = Json::object();
-  Json record = retrieveOptionsRecord(opt);
-  record["voxscene"] = VOXSCENE_VERSION;
-  record["index"] = {{"cad", index.futureRoot().string()},
-                     {"models", index.assets().size()},
-                     {"key", index.key()},
-                     {"model_info_hash", index.modelInfoHash()}};
-  j["provenance"]["retrieve"] = std::move(record);
+  j["provenance"]["retrieve"] = retrievalRecord(opt, index);
   resultSceneFromJson(j, w);
   writeJsonFileAtomic(objects_path, j);
   failpoint("retrieve-after-objects");
