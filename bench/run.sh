@@ -6,7 +6,9 @@
 #   - voxelization: bench/voxelize.sh (72 catalog models, 64 voxels, 1 thread), median ms;
 #   - block cache: bench/blocks.sh (K = 32, 1 thread), us/block to extract, encode, decode;
 #   - generation: `generate` on N shelves and N bedrooms (jitter anchors), s/object,
-#     s/scene, peak RSS; retrieval: `retrieve` on those results, 1 thread, ms/object;
+#     s/scene, peak RSS, and the wall time per object one scene a worker and with
+#     --batch-scenes 8 (throughput); 64^3 sampling per object at batch 1 (latency) and
+#     in batches of 8 (throughput); retrieval: `retrieve` on those results, 1 thread, ms/object;
 #     end to end = generation + retrieval per scene;
 #   - training: 10 steps of train-vqvae and train-ldm with the CPU defaults
 #     (configs/shelf_cpu.json) and with the paper's 64^3 settings
@@ -40,6 +42,9 @@ for room in shelf bedroom; do
     --anchors "$work/synth_$room/anchors/jitter.json" --out "$work/gen_$room" > "$work/gen_$room.json"
   tm "$work/ret_$room.time" "$vs" --quiet --threads 1 retrieve --result "$work/gen_$room" \
     --index "$work/cad.vsidx" > "$work/ret_$room.json"
+  # The same scenes, their k-th objects sampled in batches of 8 (batch throughput).
+  "$vs" --quiet --threads "$threads" generate --no-retrieve --batch-scenes 8 \
+    --anchors "$work/synth_$room/anchors/jitter.json" --out "$work/genb_$room" > "$work/genb_$room.json"
 done
 
 # Training memory and time per step: the CPU defaults, then the paper's 64^3 settings.
@@ -95,6 +100,9 @@ for room, rooms, paper in (("shelf", "shelves", True), ("bedroom", "bedrooms", F
     label = f"{rooms} ({g['generated']} scenes, {g['objects']} objects)"
     row(f"{label}: generation s/object", f"{g['seconds_per_object']:.2f}", "2.86" if paper else "", "")
     row(f"{rooms}: generation s/scene", f"{g['seconds_per_scene']:.2f}", "23.15" if paper else "", "")
+    gb = json.load(open(f"{w}/genb_{room}.json"))
+    row(f"{rooms}: generation wall s/object, one scene a worker", f"{g['wall_seconds_per_object']:.2f}", "", "")
+    row(f"{rooms}: generation wall s/object, --batch-scenes 8", f"{gb['wall_seconds_per_object']:.2f}", "", "")
     row(f"{rooms}: retrieval ms/object (1 thread, ranking)", f"{r['ms_per_object']:.2f}", "", "")
     row(f"{rooms}: retrieval s/object (1 thread, whole run)", f"{rsec / obj:.3f}", "2.50" if paper else "", "")
     e2e = g["seconds_per_scene"] + ret_sc
@@ -104,10 +112,15 @@ for room, rooms, paper in (("shelf", "shelves", True), ("bedroom", "bedrooms", F
     row(f"{rooms}: placed / empty / rejected", f"{g['placed']}/{g['empty']}/{g['rejected']}", "", "")
 if os.path.exists(f"{w}/paper_sampling.txt"):
     for line in open(f"{w}/paper_sampling.txt"):
-        if line.startswith("{") and json.loads(line)["what"].startswith("LDM DDIM") and "(batch 1)" in line:
-            t = json.loads(line)["rate"]
+        if not (line.startswith("{") and json.loads(line)["what"].startswith("LDM DDIM")):
+            continue
+        t = json.loads(line)["rate"]
+        if "(batch 1)" in line:  # single-scene latency: one object at a time
             row("64^3 (paper_3dfront) DDIM s/object, 1 thread", f"{t:.2f}", "", "")
             row("64^3 DDIM s/object, 2 cores (--jobs 2)", f"{t / 2:.2f}", "2.86", "")
+        elif "(batch 8)" in line:  # batch throughput: --batch-scenes 8, the U-Net's batches
+            row("64^3 DDIM s/object, batches of 8, 1 thread", f"{t:.2f}", "", "")
+            row("64^3 DDIM s/object, 2 cores (--jobs 2 --batch-scenes 8)", f"{t / 2:.2f}", "2.86", "")
 for name, label in (("cpu", "CPU defaults (32^3 blocks)"), ("paper", "paper settings (64^3 blocks)")):
     d = f"{w}/train_{name}"
     if not os.path.exists(f"{d}/ldm.time"):

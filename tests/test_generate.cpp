@@ -4,6 +4,7 @@
 #include <set>
 
 #include "test_boxes.h"
+#include "test_cli_run.h"
 #include "test_scratch.h"
 #include "test_stand_in_generator.h"
 #include "voxscene/error.h"
@@ -11,7 +12,9 @@
 #include "voxscene/eval/gt_metrics.h"
 #include "voxscene/generate/generator.h"
 #include "voxscene/io/obj_io.h"
+#include "voxscene/io/atomic_file.h"
 #include "voxscene/io/class_table.h"
+#include "voxscene/io/json_io.h"
 #include "voxscene/voxel/room_voxelizer.h"
 #include "voxscene/voxel/vdb_io.h"
 
@@ -365,4 +368,41 @@ TEST_CASE("generate: result folder written whole, shards partition a file, resum
   job.overwrite = true;
   CHECK_THROWS(runGenerateJob({room("r0", {})}, job));  // now it must load the model
   CHECK_THROWS_AS(runGenerateJob({room("a", {}), room("a", {})}, GenerateJobOptions{}), FormatError);
+}
+
+// --batch-scenes: the k-th objects of several scenes drawn as one batch of the real model
+// give each scene what it gets alone (the same seeds), to the byte.
+TEST_CASE("generate --batch-scenes gives the results of one scene at a time", "[generate][cli]") {
+  ScratchDir tmp("batch_scenes");
+  Json a = readJsonFile(std::string(VOXSCENE_SOURCE_DIR) + "/data/examples/bedroom.json");
+  const Json scene = a["scenes"][0];
+  a["scenes"] = Json::array();
+  for (int k = 0; k < 3; ++k) {
+    Json s = scene;
+    s["scene_id"] = "room-" + std::to_string(k);
+    a["scenes"].push_back(s);
+  }
+  writeJsonFileAtomic(tmp.path / "anchors.json", a);
+  auto run = [&](const std::string& out, const std::string& flags) {
+    const CliResult r = runVoxscene("--threads 1 generate --no-retrieve --steps 2 --jobs 1 --anchors " +
+                                    (tmp.path / "anchors.json").string() + " --out " + (tmp.path / out).string() +
+                                    " " + flags);
+    INFO(r.output);
+    REQUIRE(r.code == 0);
+    CHECK(lastJsonLine(r).at("generated") == 3);
+  };
+  run("one", "");
+  run("batched", "--batch-scenes 3");
+  for (int k = 0; k < 3; ++k) {
+    const std::string id = "room-" + std::to_string(k);
+    CAPTURE(id);
+    Json one = readJsonFile(tmp.path / "one" / id / "objects.json");
+    Json batched = readJsonFile(tmp.path / "batched" / id / "objects.json");
+    CHECK(batched.at("provenance").at("generate").at("batch_scenes") == 3);
+    one.erase("provenance");
+    batched.erase("provenance");
+    CHECK(one == batched);
+    CHECK(readInstanceGridVdb(tmp.path / "one" / id / "layout.vdb").ids().data ==
+          readInstanceGridVdb(tmp.path / "batched" / id / "layout.vdb").ids().data);
+  }
 }

@@ -84,6 +84,10 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
                  "Scenes generated at once, one model copy each (default: one a core; with --threads unset each "
                  "scene samples on one torch thread, which holds its speed beside other processes)")
       ->check(CLI::Range(1, 1024));
+  sub.add_option("--batch-scenes", o->job.batch_scenes,
+                 "Scenes each worker generates in lockstep, the k-th object of each sampled in one batch (the same "
+                 "results; higher throughput, each scene waits for its group)")
+      ->check(CLI::Range(1, 4096));
   sub.add_option_function<std::string>(
          "--generator", [o](const std::string& g) { o->job.learned = g == "ldm"; },
          "ldm (default: the model samples each object) | anchor-box (no model: each object takes its anchor's "

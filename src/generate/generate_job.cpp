@@ -73,7 +73,8 @@ Json generateRecord(const fs::path& model_path, const LdmRun& run, const Generat
           {"anchor_fallback", g.anchor_fallback},
           {"pull_inside", g.pull_inside},
           {"pull_square_deg", g.pull_square_deg},
-          {"seed", g.seed}};
+          {"seed", g.seed},
+          {"batch_scenes", opt.batch_scenes}};
 }
 
 // Retrieval, then the views of the placed models, recorded in the manifest (written last).
@@ -137,30 +138,37 @@ void generateWith(const fs::path& model_path, const std::vector<AnchorScene>& sc
     const LdmGenerator ldm(*runs[static_cast<std::size_t>(j)], opt.sampler, opt.steps);
     const AnchorBoxGenerator anchor_boxes(ldm);
     const ObjectGenerator& model = opt.learned ? static_cast<const ObjectGenerator&>(ldm) : anchor_boxes;
-    for (std::size_t t = next++; t < todo.size(); t = next++) {
+    // A worker takes batch_scenes scenes at a time and generates them in lockstep.
+    const std::size_t batch = static_cast<std::size_t>(std::max(1, opt.batch_scenes));
+    for (std::size_t t = next.fetch_add(batch); t < todo.size(); t = next.fetch_add(batch)) {
       try {
-        const AnchorScene& scene = scenes[todo[t]];
-        GeneratedScene g = generateScene(scene, model, opt.generate);
-        g.result.provenance = Json{{"generate", record}};
-        const fs::path dir = opt.out / scene.scene_id;
-        writeGeneratedScene(g, dir);
-        failpoint("generate-after-scene");
-        std::lock_guard<std::mutex> lock(mu);
-        if (index) finishResultFolder(dir, *index, cfg, opt);
-        ++res.generated;
-        res.objects += scene.objects.size() + scene.dropped.size();
-        res.placed += g.placed;
-        res.empty += g.empty;
-        res.rejected += g.rejected;
-        res.resampled += g.resampled;
-        res.from_anchor += static_cast<std::size_t>(g.from_anchor);
-        res.dropped += static_cast<std::size_t>(g.dropped);
-        object_seconds += g.seconds;
-        progress.step();
+        std::vector<const AnchorScene*> group;
+        for (std::size_t u = t; u < std::min(todo.size(), t + batch); ++u) group.push_back(&scenes[todo[u]]);
+        std::vector<GeneratedScene> generated = generateScenes(group, model, opt.generate);
+        for (std::size_t u = 0; u < group.size(); ++u) {
+          const AnchorScene& scene = *group[u];
+          GeneratedScene& g = generated[u];
+          g.result.provenance = Json{{"generate", record}};
+          const fs::path dir = opt.out / scene.scene_id;
+          writeGeneratedScene(g, dir);
+          failpoint("generate-after-scene");
+          std::lock_guard<std::mutex> lock(mu);
+          if (index) finishResultFolder(dir, *index, cfg, opt);
+          ++res.generated;
+          res.objects += scene.objects.size() + scene.dropped.size();
+          res.placed += g.placed;
+          res.empty += g.empty;
+          res.rejected += g.rejected;
+          res.resampled += g.resampled;
+          res.from_anchor += static_cast<std::size_t>(g.from_anchor);
+          res.dropped += static_cast<std::size_t>(g.dropped);
+          object_seconds += g.seconds;
+          progress.step();
+        }
       } catch (...) {
         std::lock_guard<std::mutex> lock(mu);
         if (!error) error = std::current_exception();
-        next = todo.size();  // the others stop after their scene
+        next = todo.size();  // the others stop after their scenes
       }
     }
   };

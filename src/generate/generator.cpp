@@ -229,42 +229,30 @@ ObjectSample AnchorBoxGenerator::sample(const LocalBlock&, const ClassBox&, cons
   throw Error("generator anchor-box draws no sample (generateScene places every object in its anchor's box)");
 }
 
-GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& model, const GenerateOptions& opt) {
-  const auto t0 = std::chrono::steady_clock::now();
-  LdmClasses classes;
-  classes.names = model.classNames();
-  // The scene's vocabulary must be the model's (the class channels index it).
+namespace {
+
+// The scene's vocabulary must be the model's (the class channels index it), and every
+// anchor's category one of its classes. Returns the room type's classes.
+std::vector<std::string> checkVocabulary(const AnchorScene& scene, const ObjectGenerator& model,
+                                         const LdmClasses& classes) {
   const ClassTable table = ClassTable::load(scene.room_type);
-  std::vector<std::string> vocab = table.classes();
-  {
-    std::vector<std::string> with_structure = vocab;
-    with_structure.push_back(kStructureClass);
-    if (with_structure != model.classNames())
-      throw ConfigError(scene.scene_id + ": room type '" + scene.room_type + "' has " + std::to_string(vocab.size()) +
-                        " classes, the model was trained on another vocabulary (" +
-                        std::to_string(classes.objectClasses()) + " classes): a model of another room type?");
-  }
+  const std::vector<std::string> vocab = table.classes();
+  std::vector<std::string> with_structure = vocab;
+  with_structure.push_back(kStructureClass);
+  if (with_structure != model.classNames())
+    throw ConfigError(scene.scene_id + ": room type '" + scene.room_type + "' has " + std::to_string(vocab.size()) +
+                      " classes, the model was trained on another vocabulary (" +
+                      std::to_string(classes.objectClasses()) + " classes): a model of another room type?");
   for (std::size_t i = 0; i < scene.objects.size(); ++i)
     if (classes.classOf(scene.objects[i].category) < 0)
       throw FormatError(scene.scene_id + ": objects[" + std::to_string(i) + "]: category '" +
                         scene.objects[i].category + "' is not a class of the model");
+  return vocab;
+}
 
-  ProjectConfig cfg = model.config();
-  const float s = model.voxelSize();
-  cfg.voxel.voxel_size = s;
-  const glm::ivec3 E = cfg.block.shift_extent;
-  const int K = model.blockSize();
-  const RoomScene rs = structureScene(scene);
-  Aabb extra;
-  if (scene.floor.empty())
-    for (const Box& b : scene.objects)
-      for (const auto& c : b.corners()) extra.add(c);
-  RoomGrid rg = voxelizeRoom(rs, cfg.voxel, vocab, 1, &extra);
-
-  GeneratedScene out;
-  out.grid = std::move(rg.grid);
-  InstanceGrid& g = out.grid;
-  // The anchors generation conditions on: the file's, moved back inside the floor.
+// The anchors generation conditions on: the file's, moved back inside the floor (the
+// box solver's bounds step) unless pull_inside is off.
+AnchorScene anchorsInside(const AnchorScene& scene, const RoomScene& rs, const GenerateOptions& opt) {
   AnchorScene inside = scene;
   if (opt.pull_inside) {
     if (const int moved = pullInsideBounds(inside, {}, glm::radians(opt.pull_square_deg)))
@@ -278,7 +266,102 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
         spdlog::warn("{}: objects[{}] ({}): anchor centre outside the floor", scene.scene_id, i, b.category);
     }
   }
-  ResultScene& r = out.result;
+  return inside;
+}
+
+// The fallback's shifts of an anchor, by whole voxels: within E, nearest first; then, on
+// a shelf, within the item's own size, up but not down (an anchor cut by a board deeper
+// than E goes onto it; under it, it would hang in the air). In a room no further than E:
+// a box on top of another is a planner's duplicate, not an object to put a bed's length
+// away.
+std::vector<glm::vec3> fallbackShifts(const Box& a, const glm::ivec3& E, float s, bool shelf) {
+  const glm::ivec3 r = shelf ? glm::max(E, glm::ivec3(glm::ceil(2.f * a.size / s - 1e-4f))) : E;
+  std::vector<glm::ivec3> near, far;
+  for (int z = -r.z; z <= r.z; ++z)
+    for (int y = -r.y; y <= r.y; ++y)
+      for (int x = -r.x; x <= r.x; ++x) {
+        const glm::ivec3 d(x, y, z);
+        if (glm::all(glm::lessThanEqual(glm::abs(d), E)))
+          near.push_back(d);
+        else if (d.y >= -E.y)
+          far.push_back(d);
+      }
+  auto nearest = [](const glm::ivec3& u, const glm::ivec3& v) {
+    return u.x * u.x + u.y * u.y + u.z * u.z < v.x * v.x + v.y * v.y + v.z * v.z;
+  };
+  std::stable_sort(near.begin(), near.end(), nearest);
+  std::stable_sort(far.begin(), far.end(), nearest);
+  near.insert(near.end(), far.begin(), far.end());
+  std::vector<glm::vec3> out;
+  for (const glm::ivec3& d : near) out.push_back(glm::vec3(d) * s);
+  return out;
+}
+
+// One scene's generation, an object at a time, in phases so that several scenes can
+// go in lockstep and share the model's batches (generateScenes): begin() an object, its
+// draws (nextDraw() / take(), the rejection policy), finish() it (the fallback, else
+// empty or rejected). G_o, the result and the counts are in `out`.
+class SceneGeneration {
+ public:
+  SceneGeneration(const AnchorScene& scene, const ObjectGenerator& model, const GenerateOptions& opt);
+
+  std::size_t objects() const { return order_.size(); }
+  // Starts the n-th object of the generation order: its conditions (the G_o block at its
+  // anchor, the later anchors pending).
+  void begin(std::size_t n);
+  // The draw the current object wants next, if any (it is not placed and has draws left).
+  std::optional<SampleRequest> nextDraw() const;
+  // The model's sample for that draw: placed when accepted, else the reason kept.
+  void take(const ObjectSample& sample);
+  // The fallback for an object no draw placed, else its status; the counts.
+  void finish();
+  // The dropped anchors listed, the time; the scene's result.
+  GeneratedScene done(double seconds);
+
+ private:
+  // Writes the object's voxels into G_o and gives it its box (`at`: the anchor, or the
+  // shift of it the fallback found free).
+  void claim(const WriteBack& wb, const Box& at);
+  // The anchor's box where at least half of it is free, else the nearest shift of it
+  // (fallbackShifts) that is.
+  bool fallback();
+
+  const AnchorScene& scene_;
+  const ObjectGenerator& model_;
+  const GenerateOptions& opt_;
+  LdmClasses classes_;
+  ProjectConfig cfg_;  // the model's, at its voxel size
+  AnchorScene inside_;  // the anchors generated at (anchorsInside)
+  GeneratedScene out_;
+  std::uint64_t scene_seed_ = 0;
+  LocalBlockOptions block_options_;
+  glm::vec3 grow_{0.f};  // the acceptance box's growth: E plus the surface band
+  std::vector<std::size_t> order_;
+  // The current object.
+  std::size_t k_ = 0;
+  ClassBox target_;
+  std::vector<ClassBox> pending_;
+  LocalBlock block_;
+  int attempt_ = 0, draws_ = 0;
+  std::string reason_;
+  bool placed_ = false, was_empty_ = true;  // was_empty: the last draw left no free voxel
+};
+
+SceneGeneration::SceneGeneration(const AnchorScene& scene, const ObjectGenerator& model, const GenerateOptions& opt)
+    : scene_(scene), model_(model), opt_(opt) {
+  classes_.names = model.classNames();
+  const std::vector<std::string> vocab = checkVocabulary(scene, model, classes_);
+  cfg_ = model.config();
+  const float s = model.voxelSize();
+  cfg_.voxel.voxel_size = s;
+  const RoomScene rs = structureScene(scene);
+  Aabb extra;
+  if (scene.floor.empty())
+    for (const Box& b : scene.objects)
+      for (const auto& c : b.corners()) extra.add(c);
+  out_.grid = std::move(voxelizeRoom(rs, cfg_.voxel, vocab, 1, &extra).grid);
+  inside_ = anchorsInside(scene, rs, opt);
+  ResultScene& r = out_.result;
   r.scene_id = scene.scene_id;
   r.room_type = scene.room_type;
   r.voxel_size = s;
@@ -286,128 +369,118 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
   r.height = scene.height;
   for (const auto& st : scene.structure) r.structure.push_back(ResultStructure{st.box, st.mesh});
   r.objects.resize(scene.objects.size());
-
-  const std::uint64_t scene_seed = splitmix64(opt.seed ^ libstdcxx::stringHash(scene.scene_id));
-  const std::vector<std::size_t> order = generationOrder(scene, opt.order, scene_seed);
-  LocalBlockOptions lo;
-  lo.size = K;
-  lo.sdf_truncation = cfg.block.sdf_truncation;
+  scene_seed_ = splitmix64(opt.seed ^ libstdcxx::stringHash(scene.scene_id));
+  block_options_.size = model.blockSize();
+  block_options_.sdf_truncation = cfg_.block.sdf_truncation;
   // The acceptance box: the anchor grown by E (the shift the model was trained to
   // correct) plus the surface band b (true object voxels reach b voxels beyond the
   // mesh box: without it thin objects, ceiling lamps above all, fail by one voxel).
-  const glm::vec3 grow = (glm::vec3(E) + cfg.voxel.surface_band) * s;
-  // The fallback's shifts of an anchor, by whole voxels: within E, nearest first; then,
-  // on a shelf, within the item's own size, up but not down (an anchor cut by a board
-  // deeper than E goes onto it; under it, it would hang in the air). In a room no
-  // further than E: a box on top of another is a planner's duplicate, not an object
-  // to put a bed's length away.
-  const bool shelf = scene.room_type == "shelf";
-  auto fallbackShifts = [&](const Box& a) {
-    const glm::ivec3 r = shelf ? glm::max(E, glm::ivec3(glm::ceil(2.f * a.size / s - 1e-4f))) : E;
-    std::vector<glm::ivec3> near, far;
-    for (int z = -r.z; z <= r.z; ++z)
-      for (int y = -r.y; y <= r.y; ++y)
-        for (int x = -r.x; x <= r.x; ++x) {
-          const glm::ivec3 d(x, y, z);
-          if (glm::all(glm::lessThanEqual(glm::abs(d), E)))
-            near.push_back(d);
-          else if (d.y >= -E.y)
-            far.push_back(d);
-        }
-    auto nearest = [](const glm::ivec3& u, const glm::ivec3& v) {
-      return u.x * u.x + u.y * u.y + u.z * u.z < v.x * v.x + v.y * v.y + v.z * v.z;
-    };
-    std::stable_sort(near.begin(), near.end(), nearest);
-    std::stable_sort(far.begin(), far.end(), nearest);
-    near.insert(near.end(), far.begin(), far.end());
-    std::vector<glm::vec3> out;
-    for (const glm::ivec3& d : near) out.push_back(glm::vec3(d) * s);
-    return out;
-  };
-  for (std::size_t n = 0; n < order.size(); ++n) {
-    const std::size_t k = order[n];
-    const Box& anchor = inside.objects[k];
-    ResultObject& ro = r.objects[k];
-    ro.index = static_cast<int>(k);
-    ro.category = anchor.category;
-    ro.anchor = scene.objects[k];
-    if (anchor.position != ro.anchor.position || anchor.angle != ro.anchor.angle) ro.anchor_inside = anchor;
-    std::vector<ClassBox> pending;
-    for (std::size_t m = n + 1; m < order.size(); ++m) {
-      const Box& p = inside.objects[order[m]];
-      pending.push_back(ClassBox{p, classes.classOf(p.category)});
-    }
-    const ClassBox target{anchor, classes.classOf(anchor.category)};
-    const LocalBlock block = extractLocalBlock(g, anchor, static_cast<int>(k), lo);
-    // Writes the object's voxels into G_o and gives it its box (`at`: the anchor, or
-    // the shift of it the fallback found free).
-    auto claim = [&](const WriteBack& wb, const Box& at) {
-      const auto cls = static_cast<std::int16_t>(target.cls);
-      for (const auto& v : wb.voxels) g.set(v, static_cast<std::int32_t>(k + 1), cls);
-      ro.status = ResultStatus::kPlaced;
-      ro.voxels = wb.voxels.size();
-      ro.box = voxelBox(wb.voxels, g.lattice(), at, cfg.voxel.surface_band);
-      restOnSupport(*ro.box, at, g, static_cast<std::int32_t>(k + 1), !scene.floor.empty());
-    };
-    std::string reason;
-    bool placed = false, was_empty = true;  // was_empty: the last draw left no free voxel
-    const int draws = model.samples() ? std::max(1, opt.attempts) : 0;
-    if (!model.samples()) reason = "no model: generator anchor-box";
-    for (int attempt = 0; attempt < draws && !placed; ++attempt) {
-      const std::uint64_t seed = splitmix64(scene_seed + 1000003ull * (k + 1) + static_cast<std::uint64_t>(attempt));
-      const ObjectSample sm = model.sample(block, target, pending, seed);
-      const WriteBack wb = collectWriteBack(g, anchor, sm.state, K, grow);
-      if (attempt > 0) ++out.resampled;
-      was_empty = wb.voxels.empty();
-      if (wb.voxels.empty()) {
-        reason = "no free voxel generated (" + std::to_string(sm.target_voxels) + " target voxels sampled, " +
-                 std::to_string(attempt + 1) + " draws)";
-        continue;
-      }
-      const double share = static_cast<double>(wb.inside) / wb.voxels.size();
-      if (share < opt.min_inside) {
-        reason = "far from its anchor: " + std::to_string(static_cast<int>(100 * share)) +
-                 "% of its voxels inside the anchor box grown by 2E and the band (needs " +
-                 std::to_string(static_cast<int>(100 * opt.min_inside)) + "%), " + std::to_string(attempt + 1) +
-                 " draws";
-        continue;
-      }
-      claim(wb, anchor);
-      placed = true;
-    }
-    // The anchor's box where at least half of it is free, else the nearest shift of it
-    // by at most E voxels (the shift the model was trained to correct) that is, else
-    // the nearest within its own size.
-    const std::vector<glm::vec3> fallback_shifts =
-        !placed && (opt.anchor_fallback || !model.samples()) ? fallbackShifts(anchor) : std::vector<glm::vec3>{};
-    for (std::size_t d = 0; d < fallback_shifts.size() && !placed; ++d) {
-      Box at = anchor;
-      at.position += fallback_shifts[d];
-      std::size_t total = 0;
-      const WriteBack wb = anchorBoxVoxels(g, at, cfg.voxel.surface_band, &total);
-      if (wb.voxels.empty() || 2 * wb.voxels.size() < total) continue;
-      claim(wb, at);
-      const glm::vec3& m = fallback_shifts[d];
-      ro.reason = (d == 0 ? std::string("placed in its anchor's box")
-                          : fmt::format("placed in its anchor's box moved by ({:.3f}, {:.3f}, {:.3f}) m", m.x, m.y, m.z)) +
-                  (model.samples() ? " after the model's draws failed (" + reason + ")" : " (" + reason + ")");
-      placed = true;
-      ++out.from_anchor;
-      spdlog::log(model.samples() ? spdlog::level::info : spdlog::level::debug, "{}: object {} ({}) {}",
-                  scene.scene_id, k, anchor.category, ro.reason);
-    }
-    if (placed) {
-      ++out.placed;
-    } else {
-      ro.status = was_empty ? ResultStatus::kEmpty : ResultStatus::kRejected;
-      ro.reason = model.samples() ? reason : "its anchor's box and each shift of it are mostly taken (" + reason + ")";
-      ro.voxels = 0;
-      (was_empty ? out.empty : out.rejected) += 1;
-      spdlog::warn("{}: object {} ({}) {}: {}", scene.scene_id, k, anchor.category, toString(ro.status), reason);
-    }
+  grow_ = (glm::vec3(cfg_.block.shift_extent) + cfg_.voxel.surface_band) * s;
+  order_ = generationOrder(scene, opt.order, scene_seed_);
+  draws_ = model.samples() ? std::max(1, opt.attempts) : 0;
+}
+
+void SceneGeneration::begin(std::size_t n) {
+  k_ = order_[n];
+  const Box& anchor = inside_.objects[k_];
+  ResultObject& ro = out_.result.objects[k_];
+  ro.index = static_cast<int>(k_);
+  ro.category = anchor.category;
+  ro.anchor = scene_.objects[k_];
+  if (anchor.position != ro.anchor.position || anchor.angle != ro.anchor.angle) ro.anchor_inside = anchor;
+  pending_.clear();
+  for (std::size_t m = n + 1; m < order_.size(); ++m) {
+    const Box& p = inside_.objects[order_[m]];
+    pending_.push_back(ClassBox{p, classes_.classOf(p.category)});
   }
+  target_ = ClassBox{anchor, classes_.classOf(anchor.category)};
+  block_ = extractLocalBlock(out_.grid, anchor, static_cast<int>(k_), block_options_);
+  reason_ = model_.samples() ? "" : "no model: generator anchor-box";
+  attempt_ = 0;
+  placed_ = false;
+  was_empty_ = true;
+}
+
+std::optional<SampleRequest> SceneGeneration::nextDraw() const {
+  if (placed_ || attempt_ >= draws_) return std::nullopt;
+  const std::uint64_t seed = splitmix64(scene_seed_ + 1000003ull * (k_ + 1) + static_cast<std::uint64_t>(attempt_));
+  return SampleRequest{&block_, target_, &pending_, seed};
+}
+
+void SceneGeneration::take(const ObjectSample& sm) {
+  const Box& anchor = inside_.objects[k_];
+  const WriteBack wb = collectWriteBack(out_.grid, anchor, sm.state, model_.blockSize(), grow_);
+  if (attempt_ > 0) ++out_.resampled;
+  ++attempt_;
+  was_empty_ = wb.voxels.empty();
+  if (wb.voxels.empty()) {
+    reason_ = "no free voxel generated (" + std::to_string(sm.target_voxels) + " target voxels sampled, " +
+              std::to_string(attempt_) + " draws)";
+    return;
+  }
+  const double share = static_cast<double>(wb.inside) / wb.voxels.size();
+  if (share < opt_.min_inside) {
+    reason_ = "far from its anchor: " + std::to_string(static_cast<int>(100 * share)) +
+              "% of its voxels inside the anchor box grown by 2E and the band (needs " +
+              std::to_string(static_cast<int>(100 * opt_.min_inside)) + "%), " + std::to_string(attempt_) + " draws";
+    return;
+  }
+  claim(wb, anchor);
+  placed_ = true;
+}
+
+void SceneGeneration::claim(const WriteBack& wb, const Box& at) {
+  InstanceGrid& g = out_.grid;
+  ResultObject& ro = out_.result.objects[k_];
+  const auto cls = static_cast<std::int16_t>(target_.cls);
+  for (const auto& v : wb.voxels) g.set(v, static_cast<std::int32_t>(k_ + 1), cls);
+  ro.status = ResultStatus::kPlaced;
+  ro.voxels = wb.voxels.size();
+  ro.box = voxelBox(wb.voxels, g.lattice(), at, cfg_.voxel.surface_band);
+  restOnSupport(*ro.box, at, g, static_cast<std::int32_t>(k_ + 1), !scene_.floor.empty());
+}
+
+bool SceneGeneration::fallback() {
+  const Box& anchor = inside_.objects[k_];
+  ResultObject& ro = out_.result.objects[k_];
+  const std::vector<glm::vec3> shifts =
+      fallbackShifts(anchor, cfg_.block.shift_extent, model_.voxelSize(), scene_.room_type == "shelf");
+  for (std::size_t d = 0; d < shifts.size(); ++d) {
+    Box at = anchor;
+    at.position += shifts[d];
+    std::size_t total = 0;
+    const WriteBack wb = anchorBoxVoxels(out_.grid, at, cfg_.voxel.surface_band, &total);
+    if (wb.voxels.empty() || 2 * wb.voxels.size() < total) continue;
+    claim(wb, at);
+    const glm::vec3& m = shifts[d];
+    ro.reason = (d == 0 ? std::string("placed in its anchor's box")
+                        : fmt::format("placed in its anchor's box moved by ({:.3f}, {:.3f}, {:.3f}) m", m.x, m.y, m.z)) +
+                (model_.samples() ? " after the model's draws failed (" + reason_ + ")" : " (" + reason_ + ")");
+    ++out_.from_anchor;
+    spdlog::log(model_.samples() ? spdlog::level::info : spdlog::level::debug, "{}: object {} ({}) {}",
+                scene_.scene_id, k_, anchor.category, ro.reason);
+    return true;
+  }
+  return false;
+}
+
+void SceneGeneration::finish() {
+  if (placed_ || ((opt_.anchor_fallback || !model_.samples()) && fallback())) {
+    ++out_.placed;
+    return;
+  }
+  ResultObject& ro = out_.result.objects[k_];
+  ro.status = was_empty_ ? ResultStatus::kEmpty : ResultStatus::kRejected;
+  ro.reason = model_.samples() ? reason_ : "its anchor's box and each shift of it are mostly taken (" + reason_ + ")";
+  ro.voxels = 0;
+  (was_empty_ ? out_.empty : out_.rejected) += 1;
+  spdlog::warn("{}: object {} ({}) {}: {}", scene_.scene_id, k_, ro.category, toString(ro.status), reason_);
+}
+
+GeneratedScene SceneGeneration::done(double seconds) {
   // Objects of the planner's file that are no class: listed, never generated.
-  for (const DroppedAnchor& d : scene.dropped) {
+  ResultScene& r = out_.result;
+  for (const DroppedAnchor& d : scene_.dropped) {
     ResultObject ro;
     ro.index = static_cast<int>(r.objects.size());
     ro.category = d.name;
@@ -416,11 +489,70 @@ GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& mo
     ro.reason = d.reason;
     ro.voxels = 0;
     r.objects.push_back(std::move(ro));
-    ++out.rejected;
-    ++out.dropped;
+    ++out_.rejected;
+    ++out_.dropped;
   }
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out_.seconds = seconds;
+  return std::move(out_);
+}
+
+}  // namespace
+
+std::vector<ObjectSample> ObjectGenerator::sampleMany(const std::vector<SampleRequest>& requests) const {
+  std::vector<ObjectSample> out;
+  for (const SampleRequest& r : requests) out.push_back(sample(*r.block, r.target, *r.pending, r.seed));
   return out;
+}
+
+std::vector<ObjectSample> LdmGenerator::sampleMany(const std::vector<SampleRequest>& requests) const {
+  // Everything already in G_o is generated or structure.
+  std::vector<ObjectRequest> rq;
+  for (const SampleRequest& r : requests)
+    rq.push_back(run_.request(
+        *r.block, r.target, *r.pending, [](std::int32_t) { return true; }, r.seed));
+  return run_.sampleObjects(rq, sampler_, steps_);
+}
+
+std::vector<GeneratedScene> generateScenes(const std::vector<const AnchorScene*>& scenes, const ObjectGenerator& model,
+                                           const GenerateOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::unique_ptr<SceneGeneration>> gens;
+  std::size_t most = 0;
+  for (const AnchorScene* s : scenes) {
+    gens.push_back(std::make_unique<SceneGeneration>(*s, model, opt));
+    most = std::max(most, gens.back()->objects());
+  }
+  // The n-th object of every scene at once: each round of draws is one batch.
+  for (std::size_t n = 0; n < most; ++n) {
+    std::vector<SceneGeneration*> now;
+    for (auto& g : gens)
+      if (n < g->objects()) {
+        g->begin(n);
+        now.push_back(g.get());
+      }
+    while (true) {
+      std::vector<SceneGeneration*> asking;
+      std::vector<SampleRequest> requests;
+      for (SceneGeneration* g : now)
+        if (auto r = g->nextDraw()) {
+          asking.push_back(g);
+          requests.push_back(*r);
+        }
+      if (requests.empty()) break;
+      const std::vector<ObjectSample> samples = model.sampleMany(requests);
+      for (std::size_t i = 0; i < asking.size(); ++i) asking[i]->take(samples[i]);
+    }
+    for (SceneGeneration* g : now) g->finish();
+  }
+  // Each scene waited for the whole group: its latency is the group's time.
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::vector<GeneratedScene> out;
+  for (auto& g : gens) out.push_back(g->done(seconds));
+  return out;
+}
+
+GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& model, const GenerateOptions& opt) {
+  return std::move(generateScenes({&scene}, model, opt).front());
 }
 
 }  // namespace voxscene

@@ -48,6 +48,9 @@ struct GenerateJobOptions {
   int shard_index = 0, shard_count = 1;
   bool overwrite = false;           // else scenes with a finished folder are skipped
   int jobs = 1;                     // scenes generated concurrently (one model copy each)
+  // Scenes each worker generates in lockstep, their k-th objects sampled as one batch
+  // (generateScenes): the same results as one by one, more objects a second on a CPU.
+  int batch_scenes = 1;
   Device device = Device::kCpu;
 };
 

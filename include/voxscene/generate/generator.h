@@ -69,6 +69,15 @@ struct GeneratedScene {
   double seconds = 0;
 };
 
+// One draw asked of a model: the G_o block at the target's anchor, the target, the
+// pending anchors, the seed (the pointers live as long as the call).
+struct SampleRequest {
+  const LocalBlock* block;
+  ClassBox target;
+  const std::vector<ClassBox>* pending;
+  std::uint64_t seed;
+};
+
 // What the loop needs from a model: its lattice and vocabulary, and one sample of the
 // object at `target` given the current G_o block (in the anchor frame, shift 0) and
 // the pending anchors. LdmGenerator is the real one; tests substitute their own.
@@ -83,6 +92,9 @@ class ObjectGenerator {
   virtual const ProjectConfig& config() const = 0;  // voxel, block (E, T) sections
   virtual ObjectSample sample(const LocalBlock& block, const ClassBox& target, const std::vector<ClassBox>& pending,
                               std::uint64_t seed) const = 0;
+  // Several draws at once, each as sample() would give it (seeded per request): one
+  // batch through the model where it can (LdmGenerator), else one by one.
+  virtual std::vector<ObjectSample> sampleMany(const std::vector<SampleRequest>& requests) const;
   // false: nothing is drawn; every object takes its anchor's box as the fallback places it.
   virtual bool samples() const { return true; }
 };
@@ -116,6 +128,7 @@ class LdmGenerator : public ObjectGenerator {
   const ProjectConfig& config() const override { return run_.config; }
   ObjectSample sample(const LocalBlock& block, const ClassBox& target, const std::vector<ClassBox>& pending,
                       std::uint64_t seed) const override;
+  std::vector<ObjectSample> sampleMany(const std::vector<SampleRequest>& requests) const override;
 
  private:
   const LdmRun& run_;
@@ -126,5 +139,11 @@ class LdmGenerator : public ObjectGenerator {
 // Throws FormatError naming the scene and object for categories outside the model's
 // vocabulary, ConfigError when the scene's room type has another vocabulary.
 GeneratedScene generateScene(const AnchorScene& scene, const ObjectGenerator& model, const GenerateOptions& opt);
+// Several scenes in lockstep: the k-th object of each is drawn in one batch
+// (ObjectGenerator::sampleMany), the same draws with the same seeds as one by one, so
+// each result is generateScene's (up to the float rounding of a batched convolution).
+// Each scene's `seconds` is the group's time (its latency).
+std::vector<GeneratedScene> generateScenes(const std::vector<const AnchorScene*>& scenes, const ObjectGenerator& model,
+                                           const GenerateOptions& opt);
 
 }  // namespace voxscene
