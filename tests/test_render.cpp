@@ -339,7 +339,7 @@ TEST_CASE("voxscene render: the fixture house, a voxel grid, bad input", "[rende
   // Bad input: one line naming the problem, non-zero exit, no output file.
   r = runVoxscene("render " + house + " --view top --out " + (d / "x.png").string());
   CHECK(r.code != 0);
-  CHECK(r.output.find("room_type") != std::string::npos);
+  CHECK(r.output.find("--room-type") != std::string::npos);  // the flag the user gives
   CHECK_FALSE(fs::exists(d / "x.png"));
 }
 

@@ -145,8 +145,8 @@ std::vector<RenderScene> loadRenderScenes(const fs::path& path, const RenderInpu
       out.push_back(gridScene(fs::is_directory(path) ? gridFileIn(path) : path, opt.grid));
       break;
     case RenderInputKind::kFrontHouse: {
-      if (opt.future.empty()) throw ConfigError("render: a 3D-FRONT house needs future (the 3D-FUTURE folder)");
-      if (opt.room_type.empty()) throw ConfigError("render: a 3D-FRONT house needs room_type");
+      if (opt.future.empty()) throw ConfigError("render: a 3D-FRONT house needs its 3D-FUTURE folder (--future)");
+      if (opt.room_type.empty()) throw ConfigError("render: a 3D-FRONT house needs the room type to draw (--room-type)");
       const FutureDatabase db = FutureDatabase::open(opt.future);
       const ClassTable table = ClassTable::load(opt.room_type);
       FrontReadOptions fo;
