@@ -10,6 +10,7 @@
 #include "test_scratch.h"
 #include "voxscene/error.h"
 #include "voxscene/io/class_table.h"
+#include "voxscene/io/atomic_file.h"
 #include "voxscene/io/gltf_io.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/result_manifest.h"
@@ -140,4 +141,48 @@ TEST_CASE("generate with no --retrieve finishes the scene from the default CAD d
   const CliResult both = runCommand(gen + (tmp.path / "both").string() + " --no-retrieve --cad " + kFixtureCad.string());
   CHECK(both.code == 1);
   CHECK_THAT(both.output, Catch::Contains("excludes"));
+}
+
+TEST_CASE("placement options from the config file's placement section, a flag given winning", "[cad][retrieve]") {
+  RetrieveOptions opt;
+  const Json section = {{"settle", false}, {"settle_max_move", 0.2}, {"anchor_starts", "solved"}};
+  applyPlacementConfig(section, "cfg.json: placement", {"settle_max_move"}, opt);
+  CHECK_FALSE(opt.settle);
+  CHECK(opt.anchor_starts == AnchorStartMode::kSolved);
+  CHECK(opt.settle_max_move == RetrieveOptions{}.settle_max_move);  // kept: a flag set it
+  CHECK_THROWS_WITH(applyPlacementConfig(Json{{"setle", false}}, "cfg.json: placement", {}, opt),
+                    Catch::Contains("cfg.json: placement") && Catch::Contains("unknown key 'setle'"));
+  CHECK_THROWS_WITH(applyPlacementConfig(Json{{"settle", "no"}}, "cfg.json: placement", {}, opt),
+                    Catch::Contains("placement.settle") && Catch::Contains("true or false"));
+  CHECK_THROWS_WITH(applyPlacementConfig(Json{{"anchor_starts", "somewhere"}}, "cfg.json: placement", {}, opt),
+                    Catch::Contains("placement.anchor_starts"));
+}
+
+TEST_CASE("generate takes placement from --config, records it, and a flag overrides it", "[cad][cli]") {
+  ScratchDir tmp("cad_placement_config");
+  writeJsonFileAtomic(tmp.path / "cfg.json", Json{{"placement", {{"settle", false}, {"settle_max_turn_deg", 5}}}});
+  const std::string env = "XDG_CACHE_HOME=" + (tmp.path / "cache").string() + " VOXSCENE_CAD=" + kFixtureCad.string() + " ";
+  auto run = [&](const std::string& out, const std::string& flags) {
+    const CliResult r = runCommand(env + VOXSCENE_BINARY + " --quiet --threads 1 --config " +
+                                   (tmp.path / "cfg.json").string() + " generate --steps 2 --no-views --anchors " +
+                                   kSource + "/data/examples/bedroom.json --out " + (tmp.path / out).string() + " " +
+                                   flags);
+    INFO(r.output);
+    REQUIRE(r.code == 0);
+    for (const auto& e : fs::directory_iterator(tmp.path / out))
+      if (e.is_directory()) return readJsonFile(e.path() / "objects.json").at("provenance").at("retrieve");
+    FAIL("no result folder");
+    return Json();
+  };
+  const Json from_file = run("file", "");
+  CHECK(from_file.at("non_default") == Json{"settle", "settle_max_turn_deg"});
+  CHECK(from_file.at("options").at("settle") == false);
+  const Json flag_wins = run("flag", "--settle-turn 7");
+  CHECK(flag_wins.at("options").at("settle_max_turn_deg") == 7);
+  CHECK(flag_wins.at("options").at("settle") == false);
+  // A bad section is refused in every command, before any work.
+  writeJsonFileAtomic(tmp.path / "bad.json", Json{{"placement", {{"setle", false}}}});
+  const CliResult bad = runVoxscene("--config " + (tmp.path / "bad.json").string() + " doctor");
+  CHECK(bad.code == 1);
+  CHECK_THAT(bad.output, Catch::Contains("bad.json: placement") && Catch::Contains("'setle'"));
 }

@@ -201,8 +201,14 @@ struct ProjectConfig {
 };
 
 // Reads a config file over the defaults. Throws ConfigError naming the file and key
-// for unknown keys, wrong types and out-of-range values.
+// for unknown keys, wrong types and out-of-range values. Its "placement" section is not
+// part of the ProjectConfig (it is no property of a model, and no run saves it):
+// placementSection reads it for `retrieve` and `generate` (retrieve/retriever.h).
 ProjectConfig loadConfig(const std::filesystem::path& path);
+inline constexpr const char* kPlacementSection = "placement";
+// The config file's "placement" object ({} without one or for an empty path); its keys
+// are checked where they are applied (applyPlacementConfig). ConfigError naming the file.
+Json placementSection(const std::filesystem::path& path);
 // Same, from JSON already parsed; `origin` names it in errors.
 ProjectConfig configFromJson(const Json& j, const std::string& origin);
 // The resolved config as JSON (every field, defaults included).

@@ -47,6 +47,7 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
     GenerateJobOptions job;
     bool no_retrieve = false;
     std::filesystem::path cad;
+    PlacementFlags placement;
   };
   auto o = std::make_shared<Opt>();
   addAnchorInputFlags(sub, o->input);
@@ -97,12 +98,13 @@ Action setupGenerate(CLI::App& sub, const CommonOptions& common) {
                "Leave an object the model fails on empty/rejected instead of placing it in its anchor's box");
   sub.add_flag("--no-pull-inside", [o](std::int64_t) { o->job.generate.pull_inside = false; },
                "Generate at the anchors as given, even where they poke out of the floor (the paper)");
-  addPlacementOptions(sub, o->job.retrieve, "With --retrieve: ");
+  addPlacementOptions(sub, o->job.retrieve, "With retrieval: ", o->placement);
   sub.add_flag("--overwrite", o->job.overwrite, "Redo scenes that already have a result folder");
   return [o, &common, jobs] {
     guardOutput(o->job.out, OutputKind::kResults,
                 {o->input.anchors, o->input.floors, o->job.model, o->job.vqvae, o->job.retrieve_index, o->split_file,
                  o->cad});
+    applyConfigPlacement(common, o->placement, o->job.retrieve);
     if (!o->no_retrieve && o->job.retrieve_index.empty()) {
       o->job.cad = CadDatabaseOptions{};
       o->job.cad->cad = o->cad;

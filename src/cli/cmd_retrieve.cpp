@@ -41,20 +41,27 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
     bool collision_aware = false;
     bool settle = false;
     RetrieveOptions placement;  // the flags of addPlacementOptions
+    PlacementFlags flags;       // which option each flag sets
   };
   auto a = std::make_shared<Args>();
   sub.add_option("--result", a->result, "Result folder, or a folder of them")->required();
   sub.add_option("--index", a->index, "Asset index (voxscene assets index)")->required();
-  sub.add_option("--method", a->method, "chamfer (Soft Chamfer, the paper) | size (nearest half size)")
-      ->check(CLI::IsMember({"chamfer", "size"}));
-  sub.add_option("--distance", a->distance, "edt (distance transforms, default) | flann (kd-tree reference)")
-      ->check(CLI::IsMember({"edt", "flann"}));
-  sub.add_flag("--no-style-cluster", a->no_style_cluster, "Disable style clustering (ablation)");
-  sub.add_flag("--no-glb", a->no_glb, "Do not write scene.glb");
-  sub.add_flag("--collision-aware", a->collision_aware,
-               "Among the top-k, take the model that collides least with what is already placed");
-  addPlacementOptions(sub, a->placement, "");
-  sub.add_flag("--settle", a->settle, "Settle the size method's placements too (off by default: the baseline)");
+  PlacementFlags& f = a->flags;
+  f.add(sub.add_option("--method", a->method, "chamfer (Soft Chamfer, the paper) | size (nearest half size)")
+            ->check(CLI::IsMember({"chamfer", "size"})),
+        "method");
+  f.add(sub.add_option("--distance", a->distance, "edt (distance transforms, default) | flann (kd-tree reference)")
+            ->check(CLI::IsMember({"edt", "flann"})),
+        "distance");
+  f.add(sub.add_flag("--no-style-cluster", a->no_style_cluster, "Disable style clustering (ablation)"),
+        "style_cluster");
+  f.add(sub.add_flag("--no-glb", a->no_glb, "Do not write scene.glb"), "export_glb");
+  f.add(sub.add_flag("--collision-aware", a->collision_aware,
+                     "Among the top-k, take the model that collides least with what is already placed"),
+        "collision_aware");
+  addPlacementOptions(sub, a->placement, "", f);
+  f.add(sub.add_flag("--settle", a->settle, "Settle the size method's placements too (off by default: the baseline)"),
+        "settle_size");
   return [a, &common] {
     // Rewritten in place: the folders must be result folders (and writable) before the
     // index is loaded.
@@ -72,6 +79,7 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
     opt.export_glb = !a->no_glb;
     opt.collision_aware = a->collision_aware;
     opt.settle_size = a->settle;
+    applyConfigPlacement(common, a->flags, opt);  // the --config file's, where no flag says
     ResultRetrievalStats total;
     const auto dirs = findResultFolders(a->result);
     // A bad folder does not stop the batch: every good one is done, the bad ones are

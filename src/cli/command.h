@@ -51,10 +51,19 @@ unsigned long long parseSeed(const std::string& value);
 
 // --sampler ddim|ddpm into `out` (left empty when the flag is not given).
 void addSamplerOption(CLI::App& sub, std::optional<Sampler>& out, const std::string& help);
+// The placement flags, each with the option it sets (RetrieveOptions::visit's name): a
+// flag given wins over the --config file's "placement" section (applyConfigPlacement).
+struct PlacementFlags {
+  std::vector<std::pair<const CLI::Option*, std::string>> keys;
+  void add(const CLI::Option* flag, std::string key) { keys.emplace_back(flag, std::move(key)); }
+};
 // The flags of how retrieved models are placed (fit, anchor starts, settle, last resort),
 // one set for `retrieve` and `generate --retrieve`, into `opt` (which must outlive the
 // parse); `when` opens each help text ("" or "With --retrieve: ").
-void addPlacementOptions(CLI::App& sub, RetrieveOptions& opt, const std::string& when);
+void addPlacementOptions(CLI::App& sub, RetrieveOptions& opt, const std::string& when, PlacementFlags& flags);
+// `opt` with the --config file's "placement" section applied, but for the options of the
+// flags given. ConfigError naming the file and key for a bad section.
+void applyConfigPlacement(const CommonOptions& common, const PlacementFlags& flags, RetrieveOptions& opt);
 
 // Every subcommand, grouped by pipeline stage in pipeline order (as `--help` lists them).
 const std::vector<Command>& commandTable();

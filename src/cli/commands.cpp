@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "voxscene/error.h"
@@ -47,43 +48,54 @@ void addSamplerOption(CLI::App& sub, std::optional<Sampler>& out, const std::str
       "--sampler", [&out](const std::string& name) { out = parseSampler(name, "--sampler"); }, help);
 }
 
-void addPlacementOptions(CLI::App& sub, RetrieveOptions& opt, const std::string& when) {
+void addPlacementOptions(CLI::App& sub, RetrieveOptions& opt, const std::string& when, PlacementFlags& flags) {
   // "Stretch ..." for retrieve, "With --retrieve: stretch ..." for generate.
   auto help = [&when](std::string text) {
     if (!when.empty()) text[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(text[0])));
     return when + text;
   };
-  sub.add_flag("--no-fit", [&opt](std::int64_t) { opt.fit_to_voxels = false; },
-               help("Stretch each model to its voxels' bounding box (the paper) instead of fitting it to the voxels"));
-  sub.add_flag("--no-anchor-first", [&opt](std::int64_t) { opt.anchor_first = false; },
-               help("Fit every model to its voxels, even where its anchor's box is free"));
-  sub.add_option_function<std::string>(
-         "--anchor-starts", [&opt](const std::string& v) { opt.anchor_starts = anchorStartModeFromString(v); },
-         help("Where each model starts from: auto (its anchor, unless the scene's anchors crowd each other: then "
-              "their separation by the box solver, moved half way to the voxels), anchors (always the anchor), "
-              "solved (always the separation)"))
-      ->check(CLI::IsMember({"auto", "anchors", "solved"}));
-  sub.add_flag("--no-settle", [&opt](std::int64_t) { opt.settle = false; },
-               help("No final settle of the placed models (the paper's pipeline)"));
-  sub.add_option("--settle-move", opt.settle_max_move,
-                 help("Settle: the largest translation of an object, metres (default: one layout voxel)"))
-      ->check(finiteIn(0, 1));
-  sub.add_option("--settle-shrink", opt.settle_max_shrink,
-                 help("Settle: the largest shrink per axis, a share of the extent (default 0.05)"))
-      ->check(finiteIn(0, 0.5));
-  sub.add_option("--settle-turn", opt.settle_max_turn_deg,
-                 help("Settle: the largest turn that squares an object with a wall, degrees (default 10; 0: none)"))
-      ->check(finiteIn(0, 45));
-  sub.add_flag("--settle-contact-ok", opt.settle_contact_ok,
-               help("Settle: surface layers that touch are not a collision (only cores meeting are)"));
-  sub.add_flag("--no-last-resort", [&opt](std::int64_t) { opt.last_resort = false; },
-               help("After the settle, leave a model at its planner's size that still collides as it is, instead "
-                    "of shrinking it in x/z as far as that is worth it and then moving it to the nearest place of "
-                    "fewer collisions within E layout voxels (ablation)"));
-  sub.add_flag("--no-separate", [&opt](std::int64_t) { opt.separate = false; },
-               help("After the last resort, leave a model that collides more deeply than E layout voxels as it "
-                    "is, instead of moving it to the nearest free place within the depth of its collision "
-                    "(ablation)"));
+  auto off = [&](const char* flag, bool& field, const char* key, const std::string& text) {
+    flags.add(sub.add_flag(flag, [&field](std::int64_t) { field = false; }, help(text)), key);
+  };
+  auto number = [&](const char* flag, float& field, const char* key, const std::string& text, double hi) {
+    flags.add(sub.add_option(flag, field, help(text))->check(finiteIn(0, hi)), key);
+  };
+  off("--no-fit", opt.fit_to_voxels, "fit_to_voxels",
+      "Stretch each model to its voxels' bounding box (the paper) instead of fitting it to the voxels");
+  off("--no-anchor-first", opt.anchor_first, "anchor_first",
+      "Fit every model to its voxels, even where its anchor's box is free");
+  flags.add(sub.add_option_function<std::string>(
+                   "--anchor-starts",
+                   [&opt](const std::string& v) { opt.anchor_starts = anchorStartModeFromString(v); },
+                   help("Where each model starts from: auto (its anchor, unless the scene's anchors crowd each "
+                        "other: then their separation by the box solver, moved half way to the voxels), anchors "
+                        "(always the anchor), solved (always the separation)"))
+                ->check(CLI::IsMember({"auto", "anchors", "solved"})),
+            "anchor_starts");
+  off("--no-settle", opt.settle, "settle", "No final settle of the placed models (the paper's pipeline)");
+  number("--settle-move", opt.settle_max_move, "settle_max_move",
+         "Settle: the largest translation of an object, metres (default: one layout voxel)", 1);
+  number("--settle-shrink", opt.settle_max_shrink, "settle_max_shrink",
+         "Settle: the largest shrink per axis, a share of the extent (default 0.05)", 0.5);
+  number("--settle-turn", opt.settle_max_turn_deg, "settle_max_turn_deg",
+         "Settle: the largest turn that squares an object with a wall, degrees (default 10; 0: none)", 45);
+  flags.add(sub.add_flag("--settle-contact-ok", opt.settle_contact_ok,
+                         help("Settle: surface layers that touch are not a collision (only cores meeting are)")),
+            "settle_contact_ok");
+  off("--no-last-resort", opt.last_resort, "last_resort",
+      "After the settle, leave a model at its planner's size that still collides as it is, instead of shrinking it "
+      "in x/z as far as that is worth it and then moving it to the nearest place of fewer collisions within E "
+      "layout voxels (ablation)");
+  off("--no-separate", opt.separate, "separate",
+      "After the last resort, leave a model that collides more deeply than E layout voxels as it is, instead of "
+      "moving it to the nearest free place within the depth of its collision (ablation)");
+}
+
+void applyConfigPlacement(const CommonOptions& common, const PlacementFlags& flags, RetrieveOptions& opt) {
+  std::set<std::string> given;
+  for (const auto& [flag, key] : flags.keys)
+    if (flag->count() > 0) given.insert(key);
+  applyPlacementConfig(placementSection(common.config), common.config + ": " + kPlacementSection, given, opt);
 }
 
 const std::vector<Command>& commandTable() {

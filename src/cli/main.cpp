@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include "cli/command.h"
+#include "voxscene/retrieve/retriever.h"
 #include "voxscene/error.h"
 #include "voxscene/util/limits.h"
 #include "voxscene/util/runtime.h"
@@ -97,7 +98,11 @@ int main(int argc, char** argv) {
     applyRuntimeSettings(common.threads);
     // A given --config is checked in every command, also those that take their config
     // from a model package or a result folder: a typo must not pass unnoticed.
-    if (!common.config.empty()) (void)cli::resolveConfig(common);
+    if (!common.config.empty()) {
+      (void)cli::resolveConfig(common);
+      RetrieveOptions placement;  // and its placement section, wherever it is used
+      applyPlacementConfig(placementSection(common.config), common.config + ": " + kPlacementSection, {}, placement);
+    }
     for (auto& [sub, action] : actions)
       if (sub->parsed()) action();
   } catch (const CLI::ParseError& e) {

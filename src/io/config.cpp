@@ -181,6 +181,11 @@ void ProjectConfig::validate(const std::string& w) const {
 
 ProjectConfig configFromJson(const Json& j, const std::string& origin) {
   ProjectConfig cfg;
+  if (j.is_object() && j.contains(kPlacementSection)) {  // not the model's: read by retrieve and generate
+    Json rest = j;
+    rest.erase(kPlacementSection);
+    return configFromJson(rest, origin);
+  }
   Reader r(j, origin);
   cfg.visit(r);
   r.finish();
@@ -196,6 +201,20 @@ ProjectConfig loadConfig(const std::filesystem::path& path) {
     throw ConfigError(std::string("config: ") + e.what());
   }
   return configFromJson(j, path.string());
+}
+
+Json placementSection(const std::filesystem::path& path) {
+  if (path.empty()) return Json::object();
+  Json j;
+  try {
+    j = readJsonFile(path);
+  } catch (const IoError& e) {
+    throw ConfigError(std::string("config: ") + e.what());
+  }
+  if (!j.is_object() || !j.contains(kPlacementSection)) return Json::object();
+  if (!j[kPlacementSection].is_object())
+    throw ConfigError(path.string() + "." + kPlacementSection + ": expected an object of placement options");
+  return j[kPlacementSection];
 }
 
 Json configToJson(const ProjectConfig& cfg) {

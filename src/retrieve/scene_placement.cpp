@@ -5,6 +5,7 @@
 
 #include "voxscene/io/obj_io.h"
 #include "voxscene/retrieve/anchor_trust.h"
+#include "voxscene/voxel/room_voxelizer.h"
 
 namespace voxscene {
 namespace fs = std::filesystem;
@@ -57,9 +58,7 @@ ScenePlacement::ScenePlacement(const AssetIndex& index, const ProjectConfig& cfg
   // An anchor is shifted at most by what the model was trained to correct (E voxels).
   const glm::ivec3 E = cfg.block.shift_extent;
   anchor_reach_ = static_cast<float>(std::max(1, std::max(E.x, E.z))) * layout_voxel;
-  vox_.surface_band = cfg.voxel.surface_band;
-  vox_.parity = cfg.voxel.parity;
-  vox_.hole_fill = cfg.voxel.hole_fill;
+  vox_ = voxelizeOptions(cfg.voxel);
 }
 
 const Mesh& ScenePlacement::rawMesh(int asset) {

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -140,6 +141,11 @@ struct RetrieveOptions {
 // The options as {"options": every field, "non_default": the names of those that differ
 // from a default-constructed RetrieveOptions} (the provenance of a retrieval).
 Json retrieveOptionsRecord(const RetrieveOptions& opt);
+// Sets the options a config file's "placement" section names (by the names of visit)
+// except those in `keep` (given by flag: a flag wins over the file). ConfigError naming
+// `where` and the key for an unknown key or a value of the wrong type.
+void applyPlacementConfig(const Json& section, const std::string& where, const std::set<std::string>& keep,
+                          RetrieveOptions& opt);
 
 // Thread-safety: no state changes after construction; const methods may be called from
 // several threads at once (each call works on its own buffers).
