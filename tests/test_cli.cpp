@@ -267,15 +267,7 @@ TEST_CASE("the installed binary runs the demo from any folder on its own files",
 TEST_CASE("the Slurm batch run as local processes: sharded generate and retrieve, one merged evaluate", "[cli]") {
   ScratchDir tmp("cli_shards");
   const std::string src = VOXSCENE_SOURCE_DIR;
-  Json a = readJsonFile(src + "/data/examples/bedroom.json");
-  const Json scene = a["scenes"][0];
-  a["scenes"] = Json::array();
-  for (int k = 0; k < 3; ++k) {
-    Json s = scene;
-    s["scene_id"] = "room-" + std::to_string(k);
-    a["scenes"].push_back(s);
-  }
-  std::ofstream(tmp.path / "anchors.json") << a.dump();
+  std::ofstream(tmp.path / "anchors.json") << exampleBedroomCopies(3).dump();
   const std::string index = (tmp.path / "cad.vsidx").string();
   REQUIRE(runVoxscene("--quiet assets index --future " + kData + "/front_tiny/future --config " + kConfigs +
                       "/room_cpu.json --out " + index)

@@ -31,6 +31,20 @@ inline CliResult runCommand(const std::string& command) {
 
 inline CliResult runVoxscene(const std::string& args) { return runCommand(std::string(VOXSCENE_BINARY) + " " + args); }
 
+// The shipped example bedroom (data/examples/bedroom.json) as `n` scenes room-0 ..
+// room-(n-1): an anchors file of several scenes for the batch tests.
+inline voxscene::Json exampleBedroomCopies(int n) {
+  voxscene::Json a = voxscene::readJsonFile(std::string(VOXSCENE_SOURCE_DIR) + "/data/examples/bedroom.json");
+  const voxscene::Json scene = a["scenes"][0];
+  a["scenes"] = voxscene::Json::array();
+  for (int k = 0; k < n; ++k) {
+    voxscene::Json s = scene;
+    s["scene_id"] = "room-" + std::to_string(k);
+    a["scenes"].push_back(s);
+  }
+  return a;
+}
+
 // The last line of a command's output that is a JSON object (what the commands print
 // last); fails the test where there is none.
 inline voxscene::Json lastJsonLine(const CliResult& r) {

@@ -374,15 +374,7 @@ TEST_CASE("generate: result folder written whole, shards partition a file, resum
 // give each scene what it gets alone (the same seeds), to the byte.
 TEST_CASE("generate --batch-scenes gives the results of one scene at a time", "[generate][cli]") {
   ScratchDir tmp("batch_scenes");
-  Json a = readJsonFile(std::string(VOXSCENE_SOURCE_DIR) + "/data/examples/bedroom.json");
-  const Json scene = a["scenes"][0];
-  a["scenes"] = Json::array();
-  for (int k = 0; k < 3; ++k) {
-    Json s = scene;
-    s["scene_id"] = "room-" + std::to_string(k);
-    a["scenes"].push_back(s);
-  }
-  writeJsonFileAtomic(tmp.path / "anchors.json", a);
+  writeJsonFileAtomic(tmp.path / "anchors.json", exampleBedroomCopies(3));
   auto run = [&](const std::string& out, const std::string& flags) {
     const CliResult r = runVoxscene("--threads 1 generate --no-retrieve --steps 2 --jobs 1 --anchors " +
                                     (tmp.path / "anchors.json").string() + " --out " + (tmp.path / out).string() +
