@@ -47,4 +47,7 @@ catch_discover_tests(voxscene_tests TEST_SPEC "[parallel]~[.]" EXTRA_ARGS --orde
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME include_layers COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check_layers.py ${CMAKE_SOURCE_DIR})
+  # ... and no function in src/ runs over 150 lines.
+  add_test(NAME function_length
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check_function_length.py ${CMAKE_SOURCE_DIR})
 endif()
