@@ -198,8 +198,8 @@ GenerateJobResult runGenerateJob(const std::vector<AnchorScene>& scenes, const G
     const fs::path dir = opt.out / scenes[i].scene_id;
     const ResultFolderCheck found = inspectResultFolder(dir, scenes[i].scene_id, requiredStages(opt));
     if (found.state == ResultFolderState::kForeign)
-      throw IoError(dir.string() + " " + found.detail + "; move it away" +
-                    (opt.overwrite ? "" : " or set overwrite"));
+      throw IoError(dir.string() + " " + found.detail +
+                    "; move it away (generate replaces result folders only, not with --overwrite either)");
     if (!opt.overwrite && found.state == ResultFolderState::kComplete) {
       ++res.skipped;
       continue;
