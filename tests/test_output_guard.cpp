@@ -158,3 +158,23 @@ TEST_CASE("output guard: what a command may write over", "[guard]") {
   CHECK_THROWS_WITH(guardOutput(empty / "notes.txt", OutputKind::kPng, {}), Catch::Contains("not a PNG"));
   CHECK_THROWS_WITH(guardOutput(empty, OutputKind::kPng, {}), Catch::Contains("is a folder"));
 }
+
+// A block cache of real size: its index.json lists thousands of blocks before the
+// "format" key (keys sorted), well past the first MB; a rerun of `blocks` (the training
+// script's resume) writes into it again.
+TEST_CASE("output guard: a large block cache is still the blocks command's own", "[guard]") {
+  ScratchDir tmp("guard_large_blocks");
+  const fs::path cache = tmp.path / "blocks";
+  fs::create_directories(cache);
+  Json blocks = Json::array();
+  for (int i = 0; i < 20000; ++i) blocks.push_back(Json{{"scene_id", "synth-bedroom-s1-" + std::to_string(i)}, {"object", i}});
+  const Json index = {{"blocks", blocks}, {"class_names", Json::array()}, {"format", "voxscene-blocks"}};
+  writeJsonFileAtomic(cache / "index.json", index);
+  REQUIRE(fs::file_size(cache / "index.json") > (1u << 20));
+  std::ofstream(cache / "shard-00000.json") << "{}";
+  std::ofstream(cache / "shard-00000.vxb") << "x";
+  CHECK_NOTHROW(guardOutput(cache, OutputKind::kBlocks, {}));
+  // Without the format key it is not ours.
+  writeJsonFileAtomic(cache / "index.json", Json{{"blocks", blocks}});
+  CHECK_THROWS_WITH(guardOutput(cache, OutputKind::kBlocks, {}), Catch::Contains("not a block cache"));
+}

@@ -13,21 +13,32 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The first `n` bytes of a regular file ("" when it is not one or cannot be read).
-std::string head(const fs::path& file, std::size_t n) {
+// `n` bytes of a regular file from `from_end` bytes before its end (0: its start); ""
+// when it is not one or cannot be read.
+std::string bytesOf(const fs::path& file, std::size_t n, bool from_end = false) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) return {};
   std::ifstream f(file, std::ios::binary);
+  if (from_end) {
+    const auto size = fs::file_size(file, ec);
+    if (ec) return {};
+    f.seekg(static_cast<std::streamoff>(size > n ? size - n : 0));
+  }
   std::string bytes(n, '\0');
   f.read(bytes.data(), static_cast<std::streamsize>(n));
   bytes.resize(static_cast<std::size_t>(f.gcount()));
   return bytes;
 }
+std::string head(const fs::path& file, std::size_t n) { return bytesOf(file, n); }
 
-// A JSON file of ours naming `format` ("format": "voxscene-...") near its start; the
-// files are small, their keys sorted, so 1 MB holds the key wherever it sorts.
+// A JSON file of ours naming `format` ("format": "voxscene-..."). Its keys are sorted, so
+// the key is near the start, or near the end after a long list that sorts before it (a
+// block cache's index.json: "blocks" first, thousands of them): the first MB and the
+// last 64 KB are read, never the whole file.
 bool hasFormat(const fs::path& file, const std::string& format) {
-  return head(file, 1 << 20).find("\"" + format + "\"") != std::string::npos;
+  const std::string key = "\"" + format + "\"";
+  return head(file, 1 << 20).find(key) != std::string::npos ||
+         bytesOf(file, 1 << 16, true).find(key) != std::string::npos;
 }
 
 // What may lie in any output beside the command's own files: the temporaries of an
