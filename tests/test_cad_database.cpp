@@ -71,12 +71,15 @@ TEST_CASE("CAD database: a named folder is indexed once into the cache, again wh
   opt.threads = 1;
   const ProjectConfig cfg = loadConfig(configsDir() / "room_cpu.json");
   REQUIRE(ensureCadFolder(opt) == opt.cad);
-  const fs::path index = ensureCadIndex(opt.cad, cfg, opt);
+  fs::path index;
+  (void)loadCadIndex(opt.cad, cfg, opt, &index);
   CHECK(index == cadIndexPath(opt.cad, cfg, opt));
   CHECK(index.parent_path() == opt.cache / "index");
   REQUIRE(fs::is_regular_file(index));
   const auto built = fs::last_write_time(index);
-  CHECK(ensureCadIndex(opt.cad, cfg, opt) == index);
+  fs::path again;
+  CHECK(loadCadIndex(opt.cad, cfg, opt, &again).assets().size() == 3);
+  CHECK(again == index);
   CHECK(fs::last_write_time(index) == built);  // reused
   // Another folder of the same name keeps its own index.
   CHECK(cadIndexPath(tmp.path / "other" / "cad", cfg, opt) != index);
@@ -85,7 +88,7 @@ TEST_CASE("CAD database: a named folder is indexed once into the cache, again wh
   info.erase(info.size() - 1);
   writeJsonFileAtomic(opt.cad / "model_info.json", info);
   fs::last_write_time(index, built - std::chrono::seconds(10));
-  ensureCadIndex(opt.cad, cfg, opt);
+  CHECK(loadCadIndex(opt.cad, cfg, opt).assets().size() == 3);
   CHECK(fs::last_write_time(index) != built - std::chrono::seconds(10));
 }
 

@@ -64,7 +64,8 @@ DemoResult runDemo(const DemoOptions& opt) {
   CadDatabaseOptions cad;
   cad.cad = opt.cad;
   cad.threads = opt.threads;
-  const fs::path index = ensureCadIndex(ensureCadFolder(cad), loadConfig(configsDir() / "room_cpu.json"), cad);
+  fs::path index;  // made (or checked) once here: the set-up time; each model's job loads it
+  (void)loadCadIndex(ensureCadFolder(cad), loadConfig(configsDir() / "room_cpu.json"), cad, &index);
   res.setup_seconds = secondsSince(t0);
 
   for (std::size_t k = 0; k < files.size(); ++k) {

@@ -82,11 +82,8 @@ void finishResultFolder(const fs::path& dir, const AssetIndex& index, const Proj
                         const GenerateJobOptions& opt) {
   retrieveResultFolder(dir, index, cfg, opt.retrieve);
   if (!opt.views) return;
-  std::vector<std::string> stages = verifyResultManifest(dir).stages;  // before the views it does not list
-  if (stages.empty()) throw IoError(dir.string() + ": retrieval left no valid manifest.json");
   writeResultViews(dir);
-  stages.push_back(kStageViews);
-  writeResultManifest(dir, stages);
+  writeResultManifest(dir, requiredStages(opt));  // every stage of this job is now done
 }
 
 }  // namespace
@@ -122,11 +119,11 @@ void generateWith(const fs::path& model_path, const std::vector<AnchorScene>& sc
   for (int j = 0; j < jobs; ++j) runs.push_back(std::make_unique<LdmRun>(LdmRun::load(model_path, opt.vqvae, opt.device)));
   std::unique_ptr<AssetIndex> index;
   const ProjectConfig& cfg = runs.front()->config;
-  if (retrieves(opt)) {
-    const fs::path file =
-        opt.retrieve_index.empty() ? ensureCadIndex(ensureCadFolder(*opt.cad), cfg, *opt.cad) : opt.retrieve_index;
-    index = std::make_unique<AssetIndex>(AssetIndex::load(file, cfg));
-    res.index = file;
+  if (!opt.retrieve_index.empty()) {
+    index = std::make_unique<AssetIndex>(AssetIndex::load(opt.retrieve_index, cfg));
+    res.index = opt.retrieve_index;
+  } else if (opt.cad) {
+    index = std::make_unique<AssetIndex>(loadCadIndex(ensureCadFolder(*opt.cad), cfg, *opt.cad, &res.index));
   }
   const Json record = generateRecord(model_path, *runs.front(), opt);
   fs::create_directories(opt.out);

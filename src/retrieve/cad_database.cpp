@@ -78,12 +78,13 @@ fs::path cadIndexPath(const fs::path& folder, const ProjectConfig& cfg, const Ca
   return cacheOf(opt) / "index" / (name + "-" + hash.substr(0, 8) + "-" + assetIndexKey(cfg) + ".vsidx");
 }
 
-fs::path ensureCadIndex(const fs::path& folder, const ProjectConfig& cfg, const CadDatabaseOptions& opt) {
+AssetIndex loadCadIndex(const fs::path& folder, const ProjectConfig& cfg, const CadDatabaseOptions& opt,
+                        fs::path* file_out) {
   const fs::path file = cadIndexPath(folder, cfg, opt);
+  if (file_out) *file_out = file;
   if (fs::exists(file)) {
     try {
-      AssetIndex::load(file, cfg);
-      return file;
+      return AssetIndex::load(file, cfg);
     } catch (const Error& e) {
       spdlog::info("CAD database: rebuilding the index ({})", e.what());
     }
@@ -91,9 +92,10 @@ fs::path ensureCadIndex(const fs::path& folder, const ProjectConfig& cfg, const 
   spdlog::info("CAD database: indexing {} into {} (once; later runs reuse it)", folder.string(), file.string());
   fs::create_directories(file.parent_path());
   AssetIndexBuildReport rep;
-  AssetIndex::build(FutureDatabase::open(folder), cfg, opt.threads, &rep).save(file);
+  AssetIndex index = AssetIndex::build(FutureDatabase::open(folder), cfg, opt.threads, &rep);
+  index.save(file);
   spdlog::info("CAD database: {} of {} models indexed in {:.1f} s", rep.indexed, rep.models, rep.seconds);
-  return file;
+  return index;
 }
 
 }  // namespace voxscene

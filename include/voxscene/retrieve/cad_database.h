@@ -14,6 +14,7 @@
 #include <string>
 
 #include "voxscene/config.h"
+#include "voxscene/retrieve/asset_index.h"
 
 namespace voxscene {
 
@@ -30,10 +31,11 @@ struct CadDatabaseOptions {
 // folder exists but is not a CAD folder (no model_info.json).
 std::filesystem::path ensureCadFolder(const CadDatabaseOptions& opt);
 
-// The index of `folder` for retrieval under `cfg` (assetIndexKey), built and saved
-// (atomically) where missing or stale; returns its path.
-std::filesystem::path ensureCadIndex(const std::filesystem::path& folder, const ProjectConfig& cfg,
-                                     const CadDatabaseOptions& opt);
+// The index of `folder` for retrieval under `cfg` (assetIndexKey): loaded from the cache,
+// or built and saved there (atomically) where missing or stale; `file` (optional)
+// receives its path. Read once: the index a run retrieves with.
+AssetIndex loadCadIndex(const std::filesystem::path& folder, const ProjectConfig& cfg, const CadDatabaseOptions& opt,
+                        std::filesystem::path* file = nullptr);
 
 // Where that index is kept: under opt.cache, else cacheDir().
 std::filesystem::path cadIndexPath(const std::filesystem::path& folder, const ProjectConfig& cfg,
