@@ -73,8 +73,8 @@ Action setupRetrieve(CLI::App& sub, const CommonOptions& common) {
     spdlog::info("retrieve: index {} ({} models, K={}) loaded in {:.0f} ms", a->index, index.assets().size(),
                  index.resolution(), ms_load);
     RetrieveOptions opt = a->placement;
-    opt.method = a->method == "size" ? RetrievalMethod::kSize : RetrievalMethod::kChamfer;
-    opt.backend = a->distance == "flann" ? DistanceBackend::kKdTree : DistanceBackend::kDistanceTransform;
+    opt.method = parseRetrievalMethod(a->method, "--method");
+    opt.backend = parseDistanceBackend(a->distance, "--distance");
     opt.style_cluster = !a->no_style_cluster;
     opt.export_glb = !a->no_glb;
     opt.collision_aware = a->collision_aware;

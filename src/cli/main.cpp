@@ -11,7 +11,6 @@
 #include <spdlog/spdlog.h>
 
 #include "cli/command.h"
-#include "voxscene/retrieve/retriever.h"
 #include "voxscene/error.h"
 #include "voxscene/util/limits.h"
 #include "voxscene/util/runtime.h"
@@ -101,7 +100,7 @@ int main(int argc, char** argv) {
     if (!common.config.empty()) {
       (void)cli::resolveConfig(common);
       RetrieveOptions placement;  // and its placement section, wherever it is used
-      applyPlacementConfig(placementSection(common.config), common.config + ": " + kPlacementSection, {}, placement);
+      cli::applyConfigPlacement(common, cli::PlacementFlags{}, placement);
     }
     for (auto& [sub, action] : actions)
       if (sub->parsed()) action();

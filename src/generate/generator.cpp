@@ -218,10 +218,7 @@ LdmGenerator::LdmGenerator(const LdmRun& run, std::optional<Sampler> sampler, in
 
 ObjectSample LdmGenerator::sample(const LocalBlock& block, const ClassBox& target, const std::vector<ClassBox>& pending,
                                   std::uint64_t seed) const {
-  // Everything already in G_o is generated or structure.
-  const ObjectRequest rq = run_.request(
-      block, target, pending, [](std::int32_t) { return true; }, seed);
-  return run_.sampleObjects({rq}, sampler_, steps_).front();
+  return sampleMany({SampleRequest{&block, target, &pending, seed}}).front();
 }
 
 ObjectSample AnchorBoxGenerator::sample(const LocalBlock&, const ClassBox&, const std::vector<ClassBox>&,

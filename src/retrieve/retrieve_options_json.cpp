@@ -9,6 +9,16 @@
 
 namespace voxscene {
 
+RetrievalMethod parseRetrievalMethod(const std::string& s, const std::string& where) {
+  if (s == "chamfer" || s == "size") return s == "size" ? RetrievalMethod::kSize : RetrievalMethod::kChamfer;
+  throw ConfigError(where + ": '" + s + "' is neither chamfer nor size");
+}
+
+DistanceBackend parseDistanceBackend(const std::string& s, const std::string& where) {
+  if (s == "edt" || s == "flann") return s == "flann" ? DistanceBackend::kKdTree : DistanceBackend::kDistanceTransform;
+  throw ConfigError(where + ": '" + s + "' is neither edt nor flann");
+}
+
 namespace {
 
 const char* name(RetrievalMethod m) { return m == RetrievalMethod::kSize ? "size" : "chamfer"; }
@@ -56,12 +66,10 @@ struct FromJson {
   }
 
   static RetrievalMethod parse(const std::string& s, const std::string& w, RetrievalMethod) {
-    if (s == "chamfer" || s == "size") return s == "size" ? RetrievalMethod::kSize : RetrievalMethod::kChamfer;
-    throw ConfigError(w + ": '" + s + "' is neither chamfer nor size");
+    return parseRetrievalMethod(s, w);
   }
   static DistanceBackend parse(const std::string& s, const std::string& w, DistanceBackend) {
-    if (s == "edt" || s == "flann") return s == "flann" ? DistanceBackend::kKdTree : DistanceBackend::kDistanceTransform;
-    throw ConfigError(w + ": '" + s + "' is neither edt nor flann");
+    return parseDistanceBackend(s, w);
   }
   static AnchorStartMode parse(const std::string& s, const std::string& w, AnchorStartMode) {
     try {

@@ -138,6 +138,11 @@ struct RetrieveOptions {
   }
 };
 
+// "chamfer" | "size", "edt" | "flann" (the flags' and the config's names); ConfigError
+// naming `where` otherwise.
+RetrievalMethod parseRetrievalMethod(const std::string& s, const std::string& where);
+DistanceBackend parseDistanceBackend(const std::string& s, const std::string& where);
+
 // The options as {"options": every field, "non_default": the names of those that differ
 // from a default-constructed RetrieveOptions} (the provenance of a retrieval).
 Json retrieveOptionsRecord(const RetrieveOptions& opt);
