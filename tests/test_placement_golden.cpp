@@ -9,14 +9,14 @@
 //   VOXSCENE_UPDATE_GOLDEN=1 build/tests/voxscene_tests "[golden]"
 // and the diff of the golden files then shows what it changed.
 #include <catch2/catch.hpp>
+
 #include <cstdlib>
 #include <fstream>
-#include <sstream>
+
+#include <glm/glm.hpp>
 
 #include "test_cli_run.h"
 #include "test_scratch.h"
-#include <glm/glm.hpp>
-
 #include "voxscene/io/atomic_file.h"
 #include "voxscene/io/json_io.h"
 
@@ -55,13 +55,6 @@ void writeCrowded(const fs::path& example, const fs::path& out) {
   writeJsonFileAtomic(out, a);
 }
 
-std::string readText(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 }  // namespace
 
 TEST_CASE("placement golden: the example bedroom and shelf place exactly as recorded", "[cli][golden]") {
@@ -90,7 +83,7 @@ TEST_CASE("placement golden: the example bedroom and shelf place exactly as reco
       continue;
     }
     REQUIRE(fs::is_regular_file(golden));
-    const bool same = now == readText(golden);
+    const bool same = now == readFileBytes(golden);
     if (!same) {
       const fs::path got = fs::path(VOXSCENE_BUILD_DIR) / "test-tmp" / (example + "_objects.now.json");
       std::ofstream(got) << now;
