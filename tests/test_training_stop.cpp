@@ -1,6 +1,7 @@
 // A training run stopped by a signal keeps its work: SIGTERM (what Slurm sends at a time
 // limit, before it kills) and SIGINT (Ctrl-C) both make train-vqvae save a checkpoint at
-// the step it reached and exit 0, and --resume continues from there.
+// the step it reached and exit 128 + the signal (so a script stops there), and --resume
+// continues from there.
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <fstream>
@@ -9,6 +10,7 @@
 #include "test_cli_run.h"
 #include "test_scratch.h"
 #include "tiny_blocks_fixture.h"
+#include "voxscene/io/atomic_file.h"
 #include "voxscene/io/json_io.h"
 
 using namespace voxscene;
@@ -35,7 +37,10 @@ TEST_CASE("training: SIGTERM and SIGINT save a checkpoint at the step reached, a
                                " $pid; wait $pid)";
     const CliResult r = runCommand("bash -c '" + script + "'");
     INFO(r.output);
-    CHECK(r.code == 0);
+    CHECK(r.code == (std::string(signal) == "TERM" ? 143 : 130));
+    CliResult printed;
+    printed.output = readFileBytes(root / "out.txt");
+    CHECK(lastJsonLine(printed).at("interrupted").get<bool>());
     REQUIRE(fs::is_regular_file(run / "checkpoint.pt"));
     const CliResult resumed = runCommand(train + " --steps 1 --resume");
     INFO(resumed.output);

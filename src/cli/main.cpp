@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include "cli/command.h"
+#include "cli/stop_signal.h"
 #include "voxscene/error.h"
 #include "voxscene/util/limits.h"
 #include "voxscene/util/runtime.h"
@@ -104,6 +105,8 @@ int main(int argc, char** argv) {
     }
     for (auto& [sub, action] : actions)
       if (sub->parsed()) action();
+  } catch (const cli::StoppedBySignal& stopped) {
+    return stopped.code;  // the work is saved and the result printed
   } catch (const CLI::ParseError& e) {
     // CLI11 prints the message; a bad flag is a user error like any other: exit 1.
     return app.exit(e) == 0 ? 0 : 1;

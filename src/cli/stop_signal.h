@@ -1,7 +1,9 @@
 // Stopping a training command without losing its work: the first SIGINT (Ctrl-C) or
 // SIGTERM (what Slurm and `kill` send before they kill, e.g. at a time limit) sets a flag
-// the loop polls; it saves a checkpoint and returns. The handlers are installed only
-// while the guard lives.
+// the loop polls; it saves a checkpoint and returns. The command then exits 128 + the
+// signal (130, 143), as a killed program would, so a script running it stops instead of
+// taking the half-trained run for a finished one. The handlers are installed only while
+// the guard lives.
 #pragma once
 
 #include <atomic>
@@ -10,7 +12,17 @@
 namespace voxscene::cli {
 
 inline std::atomic<bool> g_stop_requested{false};
-extern "C" inline void voxsceneOnStopSignal(int) { g_stop_requested.store(true); }
+inline std::atomic<int> g_stop_signal{0};
+extern "C" inline void voxsceneOnStopSignal(int signal) {
+  g_stop_signal.store(signal);
+  g_stop_requested.store(true);
+}
+
+// Thrown after a stopped command has saved its work and printed its result; main returns
+// `code` without an error message.
+struct StoppedBySignal {
+  int code;
+};
 
 class StopSignalGuard {
  public:
@@ -24,6 +36,8 @@ class StopSignalGuard {
   StopSignalGuard(const StopSignalGuard&) = delete;
   StopSignalGuard& operator=(const StopSignalGuard&) = delete;
   const std::atomic<bool>* flag() const { return &g_stop_requested; }
+  // The exit status of a program killed by the signal received (143 if none was).
+  int exitCode() const { return 128 + (g_stop_signal.load() ? g_stop_signal.load() : SIGTERM); }
 
  private:
   void (*previous_int_)(int);

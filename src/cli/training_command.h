@@ -1,10 +1,12 @@
 // What train-vqvae and train-ldm share: the flags --data, --out, --steps, --batch,
 // --resume and the launch flags; then the run itself: the shared options, the stop
-// signals (a checkpoint at the step reached) and the one JSON result.
+// signals (a checkpoint at the step reached, then exit 130/143) and the one JSON result.
 #pragma once
 
 #include <iostream>
 #include <string>
+
+#include <spdlog/spdlog.h>
 
 #include "cli/command.h"
 #include "cli/launch_flags.h"
@@ -34,9 +36,15 @@ void runTraining(Options& opt, const LaunchRequest& launch, const CommonOptions&
   opt.command_line = common.command_line;
   StopSignalGuard stop;
   opt.stop = stop.flag();
-  Json out = toJson(train(opt));
+  const auto result = train(opt);
+  Json out = toJson(result);
   out["out"] = opt.out.string();
   std::cout << out.dump() << "\n";
+  if (result.interrupted) {
+    spdlog::warn("stopped by a signal at step {}: checkpoint saved in {}; --resume continues", result.last_step,
+                 opt.out.string());
+    throw StoppedBySignal{stop.exitCode()};
+  }
 }
 
 }  // namespace voxscene::cli
