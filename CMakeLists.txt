@@ -63,6 +63,21 @@ find_package(spdlog REQUIRED)
 find_package(flann REQUIRED)
 find_package(OpenImageIO REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+# MuJoCo (libmujoco-dev) runs `voxscene simulate`; without it everything else builds and
+# the command says how to get it.
+find_package(mujoco CONFIG QUIET)
+if(mujoco_FOUND)
+  # Debian's config names /usr/include/libqhull_r/, which only libqhull-dev installs and
+  # MuJoCo's public headers do not include: keep the include folders that exist.
+  get_target_property(_mujoco_includes mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+  set(_mujoco_existing "")
+  foreach(_dir IN LISTS _mujoco_includes)
+    if(EXISTS "${_dir}")
+      list(APPEND _mujoco_existing "${_dir}")
+    endif()
+  endforeach()
+  set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mujoco_existing}")
+endif()
 
 # The core library: every subcommand is a call into it. Sources are globbed so that
 # a new concept is a new file pair, nothing else to edit.
@@ -80,6 +95,13 @@ target_link_libraries(voxscene_core
   PRIVATE voxscene_warnings ${TORCH_LIBRARIES} OpenVDB::openvdb TBB::tbb embree TinyGLTF::TinyGLTF
           tinyobjloader::tinyobjloader PkgConfig::LIBZIP flann::flann_cpp OpenImageIO::OpenImageIO
           OpenSSL::Crypto)
+if(mujoco_FOUND)
+  target_link_libraries(voxscene_core PRIVATE mujoco::mujoco)
+  set_property(SOURCE src/physics/mujoco_engine.cpp APPEND PROPERTY COMPILE_DEFINITIONS VOXSCENE_HAVE_MUJOCO)
+  message(STATUS "voxscene: MuJoCo ${mujoco_VERSION}: simulate is built")
+else()
+  message(STATUS "voxscene: MuJoCo not found (apt-get install libmujoco-dev): simulate will say so")
+endif()
 
 # The binary: thin subcommands over the core.
 file(GLOB VOXSCENE_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)

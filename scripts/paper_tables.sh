@@ -12,6 +12,9 @@
 # (R_o, R_vo), the share placed and fidelity (median centre error and box/true volume,
 # gt_iou); then the per-class size calibration (placed box / true box) and the ablation
 # rows of Table 4. FID and KID need an Inception file (INCEPTION); they are in metrics.json.
+# Then each run settled under gravity in MuJoCo (`simulate`, where the build has it): the
+# stable share and displacements of the ground truth (its true models at the true boxes),
+# the planner's boxes, the box solver, no model and ours.
 #   scripts/paper_tables.sh [WORK (default out/tables)]
 # Env:
 #   ROOMS     room types (default "bedroom livingroom diningroom shelf")
@@ -50,6 +53,14 @@ config_of() { [[ $1 == shelf ]] && echo "$root/configs/shelf_cpu.json" || echo "
 evaluate_run() {
   $B --quiet --threads "$T" evaluate --results "$2" --gt "$d/gt" --future "$d/synth/future" "${inc[@]}" \
     --out "$d/$1.metrics.json" > /dev/null
+}
+
+# simulate_run NAME RESULTS [FLAGS]: settles a result folder set under gravity (MuJoCo).
+simulate_run() {
+  [[ -f $d/$1.physics.json ]] && return
+  $B --help 2>/dev/null | grep -q " simulate " || return 0
+  $B --quiet --threads 1 simulate "$2" "${@:3}" --out "$d/$1.physics.json" > /dev/null ||
+    echo "paper_tables: simulate $1 failed (its scenes are in $d/$1.physics.json where written)" >&2
 }
 
 for room in $rooms; do
@@ -117,6 +128,8 @@ PY
       $B --quiet --threads 1 --config "$cfg" retrieve --result "$d/$name" --index "$idx" ${variant#*:} > /dev/null
       evaluate_run "$name" "$d/$name"
     done
+    # Under gravity: the rows the physics table compares (after the variants copied ours).
+    for name in base solver nomodel ours; do [[ -d $d/${name}_$p ]] && simulate_run "${name}_$p" "$d/${name}_$p"; done
     # Ablation models (bedrooms only, where given).
     if [[ $room == bedroom && -n ${ABLATIONS:-} ]]; then
       for ab in no_sdf_head no_anchor_shift no_pending; do
@@ -127,6 +140,7 @@ PY
       done
     fi
   done
+  simulate_run gt "$d/gt" --future "$d/synth/future"
 done
 
 python3 - "$work" "$rooms" "$profiles" "$shard" "$(git -C "$root" rev-parse --short HEAD)" <<'PY'
@@ -172,6 +186,27 @@ for p in profiles:
             s = load("shelf", f"{name}_{p}")
             if s is not None: print(f"| {label} | {fmt(s, 'R_f', 3)} | {fmt(s, 'R_s', 3)} |")
         print()
+def physics(room, name):
+    f = f"{work}/{room}/{name}.physics.json"
+    return json.load(open(f))["summary"] if os.path.exists(f) else None
+if any(physics(r, "gt") for r in rooms):
+    print("### Under gravity: MuJoCo, 2 s (`voxscene simulate`)\n")
+    print("Share of free objects that moved < 2 cm and turned < 5°; mean and largest displacement; the share that "
+          "dropped (floated, R_f) and that were thrown; the ground truth is its true models at the true boxes.\n")
+    print("| room | profile | method | stable | mean move (cm) | max move (cm) | dropped | thrown | objects | s/scene |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    rows = (("planner boxes + size retrieval", "base"), ("box solver + size retrieval", "solver"),
+            ("no model (anchor boxes) + ours' placement", "nomodel"), ("**ours**", "ours"))
+    for r in rooms:
+        for p, label, name in [("-", "ground truth", "gt")] + [(p, l, f"{n}_{p}") for p in profiles for l, n in rows]:
+            s = physics(r, name)
+            if s is None: continue
+            n = max(1, s["free_objects"])
+            v = s.get("verdicts", {})
+            print(f"| {names[r]} | {p} | {label} | {s['stable_share']:.3f} | {100 * s['mean_move']:.2f} | "
+                  f"{100 * s['max_move']:.1f} | {v.get('dropped', 0) / n:.3f} | {v.get('thrown', 0) / n:.3f} | "
+                  f"{s['free_objects']} | {s['mean_scene_s']:.2f} |")
+    print()
 print("### Object size calibration: placed box / true box, per class (paper retrieval, fitted, ours)\n")
 print("Median volume ratio, then the median [25th–75th percentile] of the full extents per axis; classes with "
       "at least 10 test objects.\n")

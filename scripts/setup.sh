@@ -15,6 +15,7 @@ PACKAGES=(
   libopenimageio-dev openimageio-tools libopencv-core-dev
   nlohmann-json3-dev catch2 libcli11-dev libspdlog-dev libzip-dev libssl-dev
   sweethome3d-furniture
+  libmujoco-dev libmujoco-samples
   chromium
   clang-14 libclang-rt-14-dev llvm-14
 )

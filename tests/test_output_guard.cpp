@@ -98,6 +98,8 @@ TEST_CASE("output guard: every subcommand refuses an unrelated folder and its ow
       {"demo", "demo --examples {IN} --out {OUT}", ""},
       {"report", "report {IN} --out {OUT}", ""},
       {"eval-ldm", "eval-ldm --model {IN} --data {IN}", "-"},
+      {"simulate", "simulate {IN} --write-settled {OUT}", ""},
+      {"simulate", "simulate {IN} --out {OUT}", "keep.txt"},
   };
   std::set<std::string> covered;
   for (const auto& r : rows) covered.insert(r.command);

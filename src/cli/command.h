@@ -89,5 +89,6 @@ Action setupExportModel(CLI::App& sub, const CommonOptions& common);
 Action setupDemo(CLI::App& sub, const CommonOptions& common);
 Action setupReport(CLI::App& sub, const CommonOptions& common);
 Action setupSolveBoxes(CLI::App& sub, const CommonOptions& common);
+Action setupSimulate(CLI::App& sub, const CommonOptions& common);
 
 }  // namespace voxscene::cli

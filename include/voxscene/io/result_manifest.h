@@ -15,6 +15,7 @@ inline constexpr const char* kStageGenerated = "generated";  // objects.json, la
 inline constexpr const char* kStageRendered = "rendered";    // topdown.png
 inline constexpr const char* kStageRetrieved = "retrieved";  // assets in objects.json, scene.glb
 inline constexpr const char* kStageViews = "views";          // persp.png (shelves: front.png)
+inline constexpr const char* kStagePhysics = "physics";      // scene.xml, physics.json (simulate)
 
 // Writes `dir`/manifest.json (atomically) over every regular file in `dir` but itself
 // and the temporaries of atomic writes, with `stages` (kept in the order given,

@@ -1,0 +1,40 @@
+// An object's collision geometry for a physics engine: its solid voxels (the
+// evaluation's voxelisation, solid_voxels.h) merged into a few boxes. A mesh geom would
+// collide as its convex hull (a chair as a block); boxes keep the legs, the seat and the
+// gap under a table.
+#pragma once
+
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "voxscene/geometry/mesh.h"
+#include "voxscene/voxel/dense_grid.h"
+
+namespace voxscene {
+
+struct CollisionBox {
+  glm::vec3 centre{0.f};  // metres, in the frame of the mesh it was made from
+  glm::vec3 half{0.f};    // half extents along that frame's axes
+};
+
+struct CollisionCompound {
+  std::vector<CollisionBox> boxes;
+  float pitch = 0.f;    // the voxel size the boxes were merged at (faces: exact to the asked pitch)
+  double volume = 0.0;  // m^3, the boxes' sum (they do not overlap)
+};
+
+// The solid voxels of `solid` (on `lattice`) as disjoint boxes covering exactly them:
+// greedily from the lowest voxel, each box grown along x, then z, then y.
+std::vector<CollisionBox> mergeVoxelBoxes(const OccupancyGrid& solid, const Lattice& lattice);
+
+// The mesh's solid voxels at `pitch` on the lattice whose origin is the mesh's lowest
+// corner, merged into at most `max_boxes` boxes: merged at k times the pitch for the
+// smallest k that fits (`pitch` of the result), each box then trimmed to the solid voxels
+// it holds at `pitch`, its faces drawn in by half a voxel (surface voxels stand out that
+// much) and clipped to the mesh's bounds (so the compound's bottom is the mesh's bottom;
+// along an axis where the mesh is thinner than a voxel the boxes keep one voxel). An
+// empty mesh gives no box.
+CollisionCompound collisionCompound(const Mesh& mesh, float pitch, int max_boxes);
+
+}  // namespace voxscene

@@ -1,0 +1,175 @@
+#include "voxscene/physics/simulate_job.h"
+
+#include <algorithm>
+#include <chrono>
+#include <optional>
+
+#include <spdlog/spdlog.h>
+
+#include "voxscene/error.h"
+#include "voxscene/io/atomic_file.h"
+#include "voxscene/io/json_io.h"
+#include "voxscene/io/result_folder.h"
+#include "voxscene/io/result_manifest.h"
+#include "voxscene/io/scene_export.h"
+#include "voxscene/physics/mjcf_export.h"
+#include "voxscene/physics/simulation.h"
+#include "voxscene/render/result_views.h"
+
+namespace voxscene {
+namespace fs = std::filesystem;
+namespace {
+
+// What simulate adds to a result folder; a settled copy leaves them out.
+bool isPhysicsFile(const std::string& name) { return name == "scene.xml" || name == "physics.json"; }
+
+// The folder `dir` again, in `dest`, with every simulated object's matrix moved by its
+// body's motion (T_end * T_start^-1 * matrix): objects.json, scene.glb and the views are
+// new, layout.vdb and topdown.png stay those of the generation.
+void writeSettledCopy(const fs::path& dir, const fs::path& dest, const SceneSimulation& sim, const Json& physics,
+                      const std::vector<std::string>& stages, const SimulateJobOptions& opt) {
+  Json objects = readJsonFile(dir / "objects.json");
+  const ResultScene scene = resultSceneFromJson(objects, (dir / "objects.json").string());
+  for (const ObjectMotion& m : sim.objects) {
+    if (m.fixed) continue;
+    auto frame = [](const glm::mat3& turn, const glm::vec3& at) {
+      glm::mat4 t(turn);
+      t[3] = glm::vec4(at, 1.f);
+      return t;
+    };
+    const glm::mat4 motion = frame(m.end_turn, m.end) * glm::inverse(frame(m.start_turn, m.start));
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+      if (scene.objects[i].index != m.index || !scene.objects[i].matrix) continue;
+      const glm::mat4 moved = motion * *scene.objects[i].matrix;
+      Json rows = Json::array();
+      for (int r = 0; r < 3; ++r) rows.push_back({moved[0][r], moved[1][r], moved[2][r], moved[3][r]});
+      rows.push_back({0, 0, 0, 1});
+      objects["objects"][i]["matrix"] = rows;
+      // The asset path stays valid from the copy's folder.
+      objects["objects"][i]["asset"]["path"] = resolveResultPath(dir / "objects.json", scene.objects[i].asset->path).string();
+    }
+  }
+  for (std::size_t i = 0; i < scene.structure.size(); ++i)
+    if (!scene.structure[i].mesh.empty())
+      objects["structure"][i]["mesh"] = resolveResultPath(dir / "objects.json", scene.structure[i].mesh).string();
+  if (!objects.contains("provenance") || !objects["provenance"].is_object()) objects["provenance"] = Json::object();
+  objects["provenance"]["simulate"] = {{"voxscene", VOXSCENE_VERSION},
+                                       {"engine", physicsEngineVersion()},
+                                       {"seconds", sim.simulated_s},
+                                       {"source", fs::absolute(dir).lexically_normal().string()}};
+  writeFolderAtomically(dest, [&](const fs::path& staged) {
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string name = e.path().filename().string();
+      if (!e.is_regular_file() || isTemporaryName(name) || isPhysicsFile(name) || name == "manifest.json" ||
+          name == "objects.json" || name == "scene.glb" || name == "persp.png" || name == "front.png")
+        continue;
+      fs::copy_file(e.path(), staged / name);
+    }
+    resultSceneFromJson(objects, (dest / "objects.json").string());
+    writeJsonFileAtomic(staged / "objects.json", objects);
+    writeJsonFileAtomic(staged / "physics.json", physics);
+    std::vector<std::string> kept;
+    for (const auto& s : stages)
+      if (s != kStagePhysics && s != kStageViews && s != kStageRetrieved) kept.push_back(s);
+    if (std::find(stages.begin(), stages.end(), kStageRetrieved) != stages.end()) {
+      exportSceneGlb(staged);
+      kept.push_back(kStageRetrieved);
+      if (opt.views) {
+        writeResultViews(staged, 512, opt.threads);
+        kept.push_back(kStageViews);
+      }
+    }
+    writeResultManifest(staged, kept);
+  });
+}
+
+struct Pooled {
+  int scenes = 0, free_objects = 0, stable = 0, dropped = 0, skipped = 0;
+  double move_sum = 0, max_move = 0, wall_sum = 0, wall_max = 0;
+  Json verdicts = Json::object();
+
+  void add(const SceneSimulation& s, double scene_s) {
+    ++scenes;
+    free_objects += s.free_objects;
+    stable += s.stable;
+    skipped += s.skipped;
+    for (const ObjectMotion& m : s.objects) {
+      verdicts[m.verdict] = verdicts.value(m.verdict, 0) + 1;
+      if (m.fixed) continue;
+      dropped += m.verdict == "dropped";
+      move_sum += m.move;
+    }
+    max_move = std::max(max_move, s.max_move);
+    wall_sum += scene_s;
+    wall_max = std::max(wall_max, scene_s);
+  }
+  Json toJson() const {
+    const double n = std::max(1, free_objects);
+    return {{"scenes", scenes},
+            {"free_objects", free_objects},
+            {"stable_share", free_objects ? stable / n : 1.0},
+            {"floating_share", dropped / n},
+            {"mean_move", move_sum / n},
+            {"max_move", max_move},
+            {"verdicts", verdicts},
+            {"skipped", skipped},
+            {"mean_scene_s", scenes ? wall_sum / scenes : 0.0},
+            {"max_scene_s", wall_max}};
+  }
+};
+
+}  // namespace
+
+Json runSimulateJob(const SimulateJobOptions& opt) {
+  if (!physicsEngineAvailable())
+    throw Error("simulate: this voxscene was built without MuJoCo; install it (apt-get install libmujoco-dev, or "
+                "scripts/setup.sh) and rebuild");
+  std::vector<fs::path> folders;
+  for (const auto& root : opt.results)
+    for (const auto& f : findResultFolders(root)) folders.push_back(f);
+  std::optional<FutureDatabase> future;
+  if (!opt.future.empty()) future = FutureDatabase::open(opt.future);
+  Json scenes = Json::array(), failures = Json::array();
+  Pooled pooled;
+  for (const fs::path& dir : folders) {
+    try {
+      const auto t0 = std::chrono::steady_clock::now();
+      const ManifestCheck before = verifyResultManifest(dir);
+      const PhysicsScene scene = buildPhysicsScene(dir, opt.settings, future ? &*future : nullptr);
+      const fs::path xml = writeSceneMjcf(dir, scene, opt.settings, opt.mesh_dir);
+      const SceneSimulation sim = simulateScene(xml, scene, opt.settings);
+      const Json physics = toJson(sim, opt.settings);
+      writeJsonFileAtomic(dir / "physics.json", physics);
+      if (before.ok) {
+        std::vector<std::string> stages = before.stages;
+        stages.push_back(kStagePhysics);
+        writeResultManifest(dir, stages);
+      } else {
+        spdlog::warn("{}: its manifest did not match before ({}); left as it was", dir.string(), before.detail);
+      }
+      if (!opt.settled.empty())
+        writeSettledCopy(dir, opt.settled / scene.scene_id, sim, physics, before.ok ? before.stages : std::vector<std::string>{},
+                         opt);
+      const double scene_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      Json line = physics["summary"];
+      line["scene_s"] = scene_s;
+      line["folder"] = dir.string();
+      line["scene_id"] = sim.scene_id;
+      line["room_type"] = sim.room_type;
+      scenes.push_back(line);
+      pooled.add(sim, scene_s);
+      spdlog::info("simulate {}: {}/{} stable, mean move {:.3f} m, {:.2f} s", sim.scene_id, sim.stable,
+                   sim.free_objects, sim.mean_move, scene_s);
+    } catch (const Error& e) {
+      if (folders.size() == 1) throw;
+      spdlog::error("{}", e.what());
+      failures.push_back({{"folder", dir.string()}, {"error", e.what()}});
+    }
+  }
+  Json out = {{"scenes", scenes}, {"failures", failures}, {"summary", pooled.toJson()},
+              {"engine", physicsEngineVersion()}, {"settings", toJson(opt.settings)}};
+  if (!opt.summary.empty()) writeJsonFileAtomic(opt.summary, out);
+  return out;
+}
+
+}  // namespace voxscene
