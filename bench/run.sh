@@ -9,7 +9,8 @@
 #     s/scene, peak RSS, and the wall time per object one scene a worker and with
 #     --batch-scenes 8 (throughput); 64^3 sampling per object at batch 1 (latency) and
 #     in batches of 8 (throughput); retrieval: `retrieve` on those results, 1 thread, ms/object;
-#     end to end = generation + retrieval per scene;
+#     end to end = generation + retrieval per scene; `simulate` on those results (MuJoCo,
+#     2 s of settling, one thread): s/scene with the objects and boxes a scene, stable share;
 #   - training: 10 steps of train-vqvae and train-ldm with the CPU defaults
 #     (configs/shelf_cpu.json) and with the paper's 64^3 settings
 #     (configs/paper_shelf.json: 4 steps of batch 4, the paper's), peak RSS and s/step.
@@ -42,6 +43,7 @@ for room in shelf bedroom; do
     --anchors "$work/synth_$room/anchors/jitter.json" --out "$work/gen_$room" > "$work/gen_$room.json"
   tm "$work/ret_$room.time" "$vs" --quiet --threads 1 retrieve --result "$work/gen_$room" \
     --index "$work/cad.vsidx" > "$work/ret_$room.json"
+  "$vs" --quiet --threads 1 simulate "$work/gen_$room" --out "$work/sim_$room.json" > /dev/null
   # The same scenes, their k-th objects sampled in batches of 8 (batch throughput).
   "$vs" --quiet --threads "$threads" generate --no-retrieve --batch-scenes 8 \
     --anchors "$work/synth_$room/anchors/jitter.json" --out "$work/genb_$room" > "$work/genb_$room.json"
@@ -109,6 +111,13 @@ for room, rooms, paper in (("shelf", "shelves", True), ("bedroom", "bedrooms", F
     row(f"{rooms}: end to end s/scene", f"{e2e:.2f}", "43.41" if paper else "", "612.14" if paper else "")
     row(f"{rooms}: end to end s/object", f"{e2e * sc / obj:.2f}", "5.37" if paper else "", "107.58" if paper else "")
     row(f"{rooms}: generate peak RSS", f"{grss:.0f} MiB", "", "")
+    sim = json.load(open(f"{w}/sim_{room}.json"))
+    ss = sim["summary"]
+    per = lambda k: sum(x[k] for x in sim["scenes"]) / max(1, len(sim["scenes"]))
+    row(f"{rooms}: simulate s/scene ({per('objects'):.1f} objects, {per('boxes'):.0f} boxes)",
+        f"{ss['mean_scene_s']:.2f}", "", "")
+    row(f"{rooms}: simulate slowest scene s", f"{ss['max_scene_s']:.2f}", "", "")
+    row(f"{rooms}: stable share under gravity", f"{ss['stable_share']:.3f}", "", "")
     row(f"{rooms}: placed / empty / rejected", f"{g['placed']}/{g['empty']}/{g['rejected']}", "", "")
 if os.path.exists(f"{w}/paper_sampling.txt"):
     for line in open(f"{w}/paper_sampling.txt"):

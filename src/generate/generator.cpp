@@ -175,11 +175,7 @@ std::optional<float> supportHeight(const InstanceGrid& g, const glm::vec3& p, fl
 // voxel above it; a CAD model scaled into the box alone would float. The box then
 // reaches down to the support under its centre.
 void restOnSupport(Box& box, const Box& anchor, const InstanceGrid& g, std::int32_t self, bool room) {
-  // Ceiling and pendant lamps hang from the ceiling: whatever is below them is no support.
-  const std::string& c = anchor.category;
-  if (c.find("lamp") != std::string::npos &&
-      (c.find("ceiling") != std::string::npos || c.find("pendant") != std::string::npos))
-    return;
+  if (hangsFromCeiling(anchor.category)) return;  // whatever is below it is no support
   const float s = g.lattice().voxel_size;
   const float bottom = box.position.y - box.size.y, top = box.position.y + box.size.y;
   const auto support = supportHeight(g, box.position, bottom, self, room);

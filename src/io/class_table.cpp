@@ -218,4 +218,9 @@ ClassTable::NearestClass ClassTable::nearestClass(const std::string& name) const
   return best;
 }
 
+bool hangsFromCeiling(const std::string& cls) {
+  return cls.find("lamp") != std::string::npos &&
+         (cls.find("ceiling") != std::string::npos || cls.find("pendant") != std::string::npos);
+}
+
 }  // namespace voxscene

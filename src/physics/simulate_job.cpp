@@ -27,7 +27,7 @@ bool isPhysicsFile(const std::string& name) { return name == "scene.xml" || name
 // body's motion (T_end * T_start^-1 * matrix): objects.json, scene.glb and the views are
 // new, layout.vdb and topdown.png stay those of the generation.
 void writeSettledCopy(const fs::path& dir, const fs::path& dest, const SceneSimulation& sim, const Json& physics,
-                      const std::vector<std::string>& stages, const SimulateJobOptions& opt) {
+                      const SimulateJobOptions& opt) {
   Json objects = readJsonFile(dir / "objects.json");
   const ResultScene scene = resultSceneFromJson(objects, (dir / "objects.json").string());
   for (const ObjectMotion& m : sim.objects) {
@@ -68,10 +68,14 @@ void writeSettledCopy(const fs::path& dir, const fs::path& dest, const SceneSimu
     resultSceneFromJson(objects, (dest / "objects.json").string());
     writeJsonFileAtomic(staged / "objects.json", objects);
     writeJsonFileAtomic(staged / "physics.json", physics);
+    // The stages the copy has done, from what it holds (the source's manifest may be
+    // from an older version).
     std::vector<std::string> kept;
-    for (const auto& s : stages)
-      if (s != kStagePhysics && s != kStageViews && s != kStageRetrieved) kept.push_back(s);
-    if (std::find(stages.begin(), stages.end(), kStageRetrieved) != stages.end()) {
+    if (fs::exists(staged / "layout.vdb")) kept.push_back(kStageGenerated);
+    if (fs::exists(staged / "topdown.png")) kept.push_back(kStageRendered);
+    const bool retrieved = std::any_of(scene.objects.begin(), scene.objects.end(),
+                                       [](const ResultObject& o) { return o.asset.has_value(); });
+    if (retrieved) {
       exportSceneGlb(staged);
       kept.push_back(kStageRetrieved);
       if (opt.views) {
@@ -136,8 +140,13 @@ Json runSimulateJob(const SimulateJobOptions& opt) {
       const auto t0 = std::chrono::steady_clock::now();
       const ManifestCheck before = verifyResultManifest(dir);
       const PhysicsScene scene = buildPhysicsScene(dir, opt.settings, future ? &*future : nullptr);
+      const auto t1 = std::chrono::steady_clock::now();
       const fs::path xml = writeSceneMjcf(dir, scene, opt.settings, opt.mesh_dir);
+      const auto t2 = std::chrono::steady_clock::now();
       const SceneSimulation sim = simulateScene(xml, scene, opt.settings);
+      spdlog::debug("simulate {}: bodies {:.2f} s, scene.xml {:.2f} s, MuJoCo {:.2f} s", scene.scene_id,
+                    std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count(),
+                    sim.wall_s);
       const Json physics = toJson(sim, opt.settings);
       writeJsonFileAtomic(dir / "physics.json", physics);
       if (before.ok) {
@@ -148,8 +157,7 @@ Json runSimulateJob(const SimulateJobOptions& opt) {
         spdlog::warn("{}: its manifest did not match before ({}); left as it was", dir.string(), before.detail);
       }
       if (!opt.settled.empty())
-        writeSettledCopy(dir, opt.settled / scene.scene_id, sim, physics, before.ok ? before.stages : std::vector<std::string>{},
-                         opt);
+        writeSettledCopy(dir, opt.settled / scene.scene_id, sim, physics, opt);
       const double scene_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       Json line = physics["summary"];
       line["scene_s"] = scene_s;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "voxscene/io/class_table.h"
 #include "voxscene/io/obj_io.h"
 #include "voxscene/retrieve/anchor_trust.h"
 #include "voxscene/voxel/room_voxelizer.h"
@@ -92,6 +93,31 @@ const std::vector<const Mesh*>& ScenePlacement::supports() {
   return boards_;
 }
 
+// How far above the floor a room's object may start and still be taken to stand on it: a
+// planner's size error lifts a tall object's bottom by up to a few tenths of its height
+// (15 % of a 2 m wardrobe is 30 cm); anything higher is mounted or stands on something.
+constexpr float kFloorReach = 0.4f;
+
+void ScenePlacement::standOnWhatIsUnder(Box& box, const std::string& category) {
+  if (shelf_) {
+    standOnSupport(box, supports());
+    return;
+  }
+  // In a room, what does not hang stands on the floor: floating, it would drop; sunk
+  // into it, a physics engine throws it up (docs/placement.md). Its top stays where the
+  // planner put it where that changes its height by less than half (the box reaches
+  // down or up to the floor, which halves a size error's effect on the centre); else
+  // the box moves down or up whole. Exact anchors stand on it already and are left as
+  // they are, to the bit.
+  const float bottom = box.position.y - box.size.y, top = box.position.y + box.size.y;
+  if (hangsFromCeiling(category) || bottom > kFloorReach || std::abs(bottom) <= 1e-3f) return;
+  const float stretch = top / std::max(1e-6f, top - bottom);
+  if (stretch > 1.f / 1.5f && stretch < 1.5f)
+    box.position.y = box.size.y = 0.5f * top;
+  else
+    box.position.y = box.size.y;
+}
+
 std::vector<SettleObject> ScenePlacement::settleObjectsOf(const std::vector<Box>& boxes,
                                                           std::vector<std::size_t>& of) {
   std::vector<SettleObject> so;
@@ -161,7 +187,7 @@ void ScenePlacement::fit() {
   // surface of the structure under its centre, at or below that centre (the
   // evaluation's support, shelf_metrics.h); a planner's height error sinks an item
   // into a board or lifts it off, and no move in x/z mends either.
-  for (Box& b : starts.boxes) standOnSupport(b, supports());
+  for (std::size_t n = 0; n < starts.boxes.size(); ++n) standOnWhatIsUnder(starts.boxes[n], anchors_[n].category);
   for (std::size_t n = 0; n < placed_.size(); ++n) {
     const int a = placed_[n].asset;
     if (a < 0) continue;
@@ -169,7 +195,7 @@ void ScenePlacement::fit() {
     const Box& anchor = starts.boxes[n];
     fits_[n] = fitToVoxels(fineSolidOf(a), asset.centre, asset.half_size, grid_, ids_[n], queries_[n].box,
                            vox_.surface_band, scene_.floor, fit_opt, opt_.anchor_first ? &anchor : nullptr);
-    standOnSupport(fits_[n]->box, supports());  // on what is under it where it went
+    standOnWhatIsUnder(fits_[n]->box, anchors_[n].category);  // on what is under it where it went
     anchor_boxes[n] = fits_[n]->box;
     if (fits_[n]->placement == FitPlacement::kAnchor || fits_[n]->placement == FitPlacement::kAnchorShifted) {
       // The anchor's box as the fit made it (on its support), back at the anchor.

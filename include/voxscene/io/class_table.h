@@ -32,6 +32,10 @@ std::string normaliseCategory(const std::string& category);
 // ends: "Double Bed" -> "double_bed", "floor-lamp" -> "floor_lamp".
 std::string snakeCase(const std::string& s);
 
+// Ceiling and pendant lamps (any class naming a lamp and "ceiling" or "pendant"): they
+// hang from the ceiling, so what is under them is no support and the floor not theirs.
+bool hangsFromCeiling(const std::string& cls);
+
 // Room-type selection by substring of the lower-cased dataset type (docs/formats.md §2):
 // bedroom <- "bed", livingroom <- "living", diningroom <- "dining", library <- "library",
 // shelf <- "shelf". "LivingDiningRoom" matches both livingroom and diningroom. Any other
