@@ -4,6 +4,7 @@
 
 #include "voxscene/error.h"
 #include "voxscene/voxel/solid_voxels.h"
+#include "voxscene/voxel/voxelizer.h"
 
 namespace voxscene {
 namespace {
@@ -86,14 +87,16 @@ std::vector<CollisionBox> mergeVoxelBoxes(const OccupancyGrid& solid, const Latt
   return boxes;
 }
 
-CollisionCompound collisionCompound(const Mesh& mesh, float pitch, int max_boxes) {
+CollisionCompound collisionCompound(const Mesh& mesh, float pitch, int max_boxes, bool fill_interior) {
   if (!(pitch > 0.f)) throw ConfigError("collision pitch must be > 0 (got " + std::to_string(pitch) + ")");
   if (max_boxes < 1) throw ConfigError("collision boxes per object must be >= 1");
   CollisionCompound c;
   if (mesh.empty()) return c;
   const Aabb b = mesh.bounds();
   const Lattice lattice{pitch, b.lo};
-  const OccupancyGrid fine = solidVoxels(mesh, lattice);
+  VoxelizeOptions surface_only;
+  surface_only.parity = surface_only.hole_fill = false;
+  const OccupancyGrid fine = fill_interior ? solidVoxels(mesh, lattice) : voxelizeMesh(mesh, lattice, surface_only);
   // Merged at k times the pitch until the boxes fit the cap, then each box trimmed to the
   // fine voxels it holds: the faces stay as exact as the pitch wherever the shape is boxy.
   std::vector<VoxelRange> ranges;

@@ -118,12 +118,16 @@ std::string mjcfText(const PhysicsScene& scene, const PhysicsSettings& s, const 
   x << "  </asset>\n  <worldbody>\n";
   x << "    <light name=\"sun\" directional=\"true\" pos=\"0 0 " << 2.f * scene.height << "\" dir=\"0.3 0.2 -1\"/>\n";
   x << "    <geom name=\"floor\" type=\"plane\" size=\"0 0 0.05\" rgba=\"" << rgba(palette.floor(), 1.f) << "\"/>\n";
+  // Each static box its own body welded to the world: MuJoCo 2.2 prunes collisions body
+  // by body, and tests every geom of a body against a body it meets, so one world body of
+  // hundreds of boards and walls made every step test each of them against each object's
+  // boxes.
   for (const StaticBox& st : scene.statics) {
     const bool wall = st.name.rfind("wall_", 0) == 0;
-    x << "    <geom name=\"" << xmlEscaped(st.name) << "\" type=\"box\" pos=\"" << vec(toMjcfFrame(st.box.centre))
-      << "\" quat=\"" << yawQuat(st.yaw) << "\" size=\"" << halfSize(st.box.half) << "\" group=\""
-      << (wall ? "2" : "0") << "\" rgba=\"" << (wall ? rgba(palette.structure(), 0.15f) : rgba(palette.structure(), 1.f))
-      << "\"/>\n";
+    x << "    <body name=\"" << xmlEscaped(st.name) << "\" pos=\"" << vec(toMjcfFrame(st.box.centre)) << "\" quat=\""
+      << yawQuat(st.yaw) << "\"><geom name=\"" << xmlEscaped(st.name) << "\" type=\"box\" size=\""
+      << halfSize(st.box.half) << "\" group=\"" << (wall ? "2" : "0") << "\" rgba=\""
+      << (wall ? rgba(palette.structure(), 0.15f) : rgba(palette.structure(), 1.f)) << "\"/></body>\n";
   }
   for (std::size_t i = 0; i < scene.bodies.size(); ++i) writeBody(x, scene.bodies[i], s, visuals[i], palette);
   x << "  </worldbody>\n</mujoco>\n";

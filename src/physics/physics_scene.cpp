@@ -17,7 +17,7 @@ namespace voxscene {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr int kStructureMaxBoxes = 1024;  // a shelf's boards are few boxes; this only bounds a bad mesh
+constexpr int kStructureMaxBoxes = 1024;  // a shelf body is a few hundred; this bounds a bad mesh
 
 class MeshCache {
  public:
@@ -83,8 +83,9 @@ PhysicsBody objectBody(const ResultObject& o, const Mesh& raw, const fs::path& m
   return body;
 }
 
-// The structure (a shelf's body) as static boxes of its mesh's solid voxels; an entry
-// without a mesh is its box.
+// The structure (a shelf's body) as static boxes of its mesh's surface voxels (filled,
+// a closed compartment would be solid where its items stand); an entry without a mesh is
+// its box.
 void addStructure(const ResultScene& scene, const fs::path& objects_json, const PhysicsSettings& s,
                   MeshCache& meshes, PhysicsScene& out) {
   for (std::size_t i = 0; i < scene.structure.size(); ++i) {
@@ -97,7 +98,8 @@ void addStructure(const ResultScene& scene, const fs::path& objects_json, const 
     Mesh mesh = *meshes.get(resolveResultPath(objects_json, st.mesh));
     mesh.transform(boxFitMatrix(mesh.bounds(), st.box));
     const CollisionCompound c =
-        collisionCompound(unturned(std::move(mesh), st.box.angle, st.box.position), s.structure_pitch, kStructureMaxBoxes);
+        collisionCompound(unturned(std::move(mesh), st.box.angle, st.box.position), s.structure_pitch, kStructureMaxBoxes,
+                          /*fill_interior=*/false);
     const glm::mat3 turn = yawMatrix(st.box.angle);
     for (std::size_t k = 0; k < c.boxes.size(); ++k)
       out.statics.push_back({name + "_" + std::to_string(k),

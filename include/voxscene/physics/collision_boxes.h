@@ -34,7 +34,9 @@ std::vector<CollisionBox> mergeVoxelBoxes(const OccupancyGrid& solid, const Latt
 // it holds at `pitch`, its faces drawn in by half a voxel (surface voxels stand out that
 // much) and clipped to the mesh's bounds (so the compound's bottom is the mesh's bottom;
 // along an axis where the mesh is thinner than a voxel the boxes keep one voxel). An
-// empty mesh gives no box.
-CollisionCompound collisionCompound(const Mesh& mesh, float pitch, int max_boxes);
+// empty mesh gives no box. `fill_interior` false: the surface voxels only (no hole
+// filling), for structure that encloses space meant for objects (a shelf's compartments
+// behind doors or a closed front would fill up).
+CollisionCompound collisionCompound(const Mesh& mesh, float pitch, int max_boxes, bool fill_interior = true);
 
 }  // namespace voxscene

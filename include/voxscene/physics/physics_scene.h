@@ -2,7 +2,7 @@
 // placed model's centre, turned by its yaw, colliding as the compound of its model's
 // solid voxels, weighing their volume times its class's density; the floor, walls along
 // the floor polygon up to the room's height, and the structure (a shelf's boards, as
-// boxes of its mesh's solid voxels) static. Room frame, metres, +Y up.
+// boxes of its mesh's surface voxels) static. Room frame, metres, +Y up.
 #pragma once
 
 #include <filesystem>
