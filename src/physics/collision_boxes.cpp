@@ -75,6 +75,52 @@ VoxelRange occupiedBounds(const OccupancyGrid& fine, const VoxelRange& r) {
   return b;
 }
 
+// The part of `fine` inside `r` as a grid of its own.
+OccupancyGrid cropped(const OccupancyGrid& fine, const VoxelRange& r) {
+  OccupancyGrid out(glm::ivec3(0), r.hi - r.lo, 0);
+  for (int z = r.lo.z; z < r.hi.z; ++z)
+    for (int y = r.lo.y; y < r.hi.y; ++y)
+      for (int x = r.lo.x; x < r.hi.x; ++x)
+        out.data[out.offset(x - r.lo.x, y - r.lo.y, z - r.lo.z)] = fine.data[fine.offset(x, y, z)];
+  return out;
+}
+
+std::size_t occupied(const OccupancyGrid& g) { return static_cast<std::size_t>(std::count(g.data.begin(), g.data.end(), 1)); }
+
+// Coarse boxes (fine indices, trimmed) hold air where the shape is not boxy: under a
+// bed's frame, between a chair's legs. While the cap allows, the box holding the most air
+// is replaced by the exact boxes of its fine voxels.
+void refineEmptiest(const OccupancyGrid& fine, int max_boxes, std::vector<VoxelRange>& ranges) {
+  struct Candidate {
+    std::size_t index;
+    long long air;
+  };
+  std::vector<Candidate> order;
+  for (std::size_t i = 0; i < ranges.size(); ++i) {
+    const glm::ivec3 d = ranges[i].hi - ranges[i].lo;
+    const long long volume = static_cast<long long>(d.x) * d.y * d.z;
+    order.push_back({i, volume - static_cast<long long>(occupied(cropped(fine, ranges[i])))});
+  }
+  std::sort(order.begin(), order.end(), [](const Candidate& a, const Candidate& b) { return a.air > b.air; });
+  std::vector<VoxelRange> added;
+  std::vector<bool> replaced(ranges.size(), false);
+  std::size_t count = ranges.size();
+  for (const Candidate& c : order) {
+    if (c.air <= 0) break;
+    const VoxelRange& r = ranges[c.index];
+    std::vector<VoxelRange> exact = mergeRanges(cropped(fine, r));
+    if (count - 1 + exact.size() > static_cast<std::size_t>(max_boxes)) continue;
+    count += exact.size() - 1;
+    replaced[c.index] = true;
+    for (VoxelRange& e : exact) added.push_back({e.lo + r.lo, e.hi + r.lo});
+  }
+  std::vector<VoxelRange> out;
+  for (std::size_t i = 0; i < ranges.size(); ++i)
+    if (!replaced[i]) out.push_back(ranges[i]);
+  out.insert(out.end(), added.begin(), added.end());
+  ranges = std::move(out);
+}
+
 }  // namespace
 
 std::vector<CollisionBox> mergeVoxelBoxes(const OccupancyGrid& solid, const Lattice& lattice) {
@@ -98,12 +144,14 @@ CollisionCompound collisionCompound(const Mesh& mesh, float pitch, int max_boxes
   surface_only.parity = surface_only.hole_fill = false;
   const OccupancyGrid fine = fill_interior ? solidVoxels(mesh, lattice) : voxelizeMesh(mesh, lattice, surface_only);
   // Merged at k times the pitch until the boxes fit the cap, then each box trimmed to the
-  // fine voxels it holds: the faces stay as exact as the pitch wherever the shape is boxy.
+  // fine voxels it holds (the faces stay as exact as the pitch wherever the shape is
+  // boxy), and the boxes holding the most air made exact while the cap allows.
   std::vector<VoxelRange> ranges;
   for (int k = 1;; ++k) {
     ranges = mergeRanges(k == 1 ? fine : coarsened(fine, k));
     if (static_cast<int>(ranges.size()) <= max_boxes) {
       for (VoxelRange& r : ranges) r = occupiedBounds(fine, {r.lo * k, glm::min(r.hi * k, fine.dims)});
+      if (k > 1) refineEmptiest(fine, max_boxes, ranges);
       c.pitch = pitch * static_cast<float>(k);
       break;
     }

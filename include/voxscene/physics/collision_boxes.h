@@ -31,7 +31,8 @@ std::vector<CollisionBox> mergeVoxelBoxes(const OccupancyGrid& solid, const Latt
 // The mesh's solid voxels at `pitch` on the lattice whose origin is the mesh's lowest
 // corner, merged into at most `max_boxes` boxes: merged at k times the pitch for the
 // smallest k that fits (`pitch` of the result), each box then trimmed to the solid voxels
-// it holds at `pitch`, its faces drawn in by half a voxel (surface voxels stand out that
+// it holds at `pitch` (and, while the cap allows, those holding the most air replaced by
+// the exact boxes of their voxels), its faces drawn in by half a voxel (surface voxels stand out that
 // much) and clipped to the mesh's bounds (so the compound's bottom is the mesh's bottom;
 // along an axis where the mesh is thinner than a voxel the boxes keep one voxel). An
 // empty mesh gives no box. `fill_interior` false: the surface voxels only (no hole
