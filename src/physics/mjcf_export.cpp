@@ -13,6 +13,7 @@
 #include "voxscene/render/palette.h"
 #include "voxscene/util/checksum.h"
 #include "voxscene/util/data_dir.h"
+#include "voxscene/util/text.h"
 
 namespace voxscene {
 namespace fs = std::filesystem;
@@ -47,28 +48,13 @@ std::string rgba(Rgb8 c, float alpha) {
   return o.str();
 }
 
-std::string xmlEscaped(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      case '\'': o += "&apos;"; break;
-      default: o += c;
-    }
-  }
-  return o;
-}
-
 void writeBody(std::ostream& x, const PhysicsBody& b, const PhysicsSettings& s, const fs::path& visual,
                const Palette& palette) {
   const std::string name = "object_" + std::to_string(b.index);
   const Rgb8 colour = palette.colour(b.category);
   x << "    <body name=\"" << name << "\" pos=\"" << vec(toMjcfFrame(b.position)) << "\" quat=\"" << yawQuat(b.yaw)
     << "\">\n";
-  x << "      <!-- " << xmlEscaped(b.category) << ": " << b.compound.boxes.size() << " boxes at "
+  x << "      <!-- " << markupEscaped(b.category) << ": " << b.compound.boxes.size() << " boxes at "
     << b.compound.pitch << " m, " << b.mass << " kg" << (b.fixed ? ", fixed" : "") << " -->\n";
   if (!b.fixed) x << "      <freejoint name=\"" << name << "\"/>\n";
   const double density = s.densityOf(b.category);
@@ -101,8 +87,8 @@ std::string mjcfText(const PhysicsScene& scene, const PhysicsSettings& s, const 
   for (const PhysicsBody& b : scene.bodies) boxes += b.compound.boxes.size();
   const std::size_t contacts = 100 + 2 * boxes;
   std::ostringstream x;
-  x << "<mujoco model=\"" << xmlEscaped(scene.scene_id) << "\">\n"
-    << "  <!-- voxscene " << VOXSCENE_VERSION << ": " << xmlEscaped(scene.room_type)
+  x << "<mujoco model=\"" << markupEscaped(scene.scene_id) << "\">\n"
+    << "  <!-- voxscene " << VOXSCENE_VERSION << ": " << markupEscaped(scene.room_type)
     << ". z up: the room frame's (x, y, z) is (x, -z, y) here. Groups: 1 visual meshes, 2 walls, "
        "3 collision boxes. -->\n"
     << "  <compiler angle=\"radian\"/>\n"
@@ -113,7 +99,7 @@ std::string mjcfText(const PhysicsScene& scene, const PhysicsSettings& s, const 
   x << "  <asset>\n";
   for (std::size_t i = 0; i < scene.bodies.size(); ++i)
     if (!visuals[i].empty())
-      x << "    <mesh name=\"object_" << scene.bodies[i].index << "\" file=\"" << xmlEscaped(visuals[i].string())
+      x << "    <mesh name=\"object_" << scene.bodies[i].index << "\" file=\"" << markupEscaped(visuals[i].string())
         << "\" scale=\"" << vec(scene.bodies[i].visual_scale) << "\"/>\n";
   x << "  </asset>\n  <worldbody>\n";
   x << "    <light name=\"sun\" directional=\"true\" pos=\"0 0 " << 2.f * scene.height << "\" dir=\"0.3 0.2 -1\"/>\n";
@@ -124,8 +110,8 @@ std::string mjcfText(const PhysicsScene& scene, const PhysicsSettings& s, const 
   // boxes.
   for (const StaticBox& st : scene.statics) {
     const bool wall = st.name.rfind("wall_", 0) == 0;
-    x << "    <body name=\"" << xmlEscaped(st.name) << "\" pos=\"" << vec(toMjcfFrame(st.box.centre)) << "\" quat=\""
-      << yawQuat(st.yaw) << "\"><geom name=\"" << xmlEscaped(st.name) << "\" type=\"box\" size=\""
+    x << "    <body name=\"" << markupEscaped(st.name) << "\" pos=\"" << vec(toMjcfFrame(st.box.centre)) << "\" quat=\""
+      << yawQuat(st.yaw) << "\"><geom name=\"" << markupEscaped(st.name) << "\" type=\"box\" size=\""
       << halfSize(st.box.half) << "\" group=\"" << (wall ? "2" : "0") << "\" rgba=\""
       << (wall ? rgba(palette.structure(), 0.15f) : rgba(palette.structure(), 1.f)) << "\"/></body>\n";
   }

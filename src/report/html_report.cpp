@@ -18,6 +18,7 @@
 #include "voxscene/render/render_scene.h"
 #include "voxscene/render/renderer.h"
 #include "voxscene/util/data_dir.h"
+#include "voxscene/util/text.h"
 
 namespace voxscene {
 namespace fs = std::filesystem;
@@ -25,20 +26,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kThreeFiles[] = {"three.min.js", "GLTFLoader.js", "OrbitControls.js"};
-
-std::string htmlEscaped(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
-    }
-  }
-  return o;
-}
 
 std::string base64(const std::string& bytes) {
   static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -202,7 +189,7 @@ ReportResult writeHtmlReport(const ReportOptions& opt) {
     std::ostringstream h;
     h << "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>voxscene report</title><style>" << kStyle
       << "</style></head>\n<body>\n<h1>voxscene report</h1>\n<p>" << rows.size() << " scenes from <code>"
-      << htmlEscaped(opt.results.string())
+      << markupEscaped(opt.results.string())
       << "</code>. Metrics as <code>voxscene evaluate</code> computes them (I_p and OR &times; 10&sup3;; R_o the "
          "share of objects out of the room; R_vo of their volume); status as <code>generate</code> left it.</p>\n"
       << "<div id=\"viewer\"><canvas id=\"view\" width=\"720\" height=\"420\"></canvas>"
@@ -213,7 +200,7 @@ ReportResult writeHtmlReport(const ReportOptions& opt) {
     for (std::size_t k = 0; k < rows.size(); ++k) {
       const SceneRow& r = rows[k];
       const auto m = [&](double SceneMetrics::*f, int d) { return r.metrics ? fixed((*r.metrics).*f, d) : "-"; };
-      h << "<tr data-scene=\"" << k << "\"><td><a href=\"#scene-" << k << "\">" << htmlEscaped(r.scene_id)
+      h << "<tr data-scene=\"" << k << "\"><td><a href=\"#scene-" << k << "\">" << markupEscaped(r.scene_id)
         << "</a></td><td>" << r.room_type << "</td><td>" << r.objects << "</td><td>" << r.placed << "</td><td>"
         << r.empty << "</td><td>" << r.rejected << "</td><td>" << m(&SceneMetrics::I_p, 2) << "</td><td>"
         << m(&SceneMetrics::OR, 2) << "</td><td>" << m(&SceneMetrics::R_o, 3) << "</td><td>"
@@ -225,8 +212,8 @@ ReportResult writeHtmlReport(const ReportOptions& opt) {
     for (std::size_t k = 0; k < rows.size(); ++k) {
       const SceneRow& r = rows[k];
       const std::string p = "scenes/" + std::to_string(k);
-      h << "<section id=\"scene-" << k << "\"><h2>" << htmlEscaped(r.scene_id) << "</h2><p><code>"
-        << htmlEscaped(r.folder) << "</code></p><div class=\"row\">"
+      h << "<section id=\"scene-" << k << "\"><h2>" << markupEscaped(r.scene_id) << "</h2><p><code>"
+        << markupEscaped(r.folder) << "</code></p><div class=\"row\">"
         << "<figure><img src=\"" << p << "_anchors.png\"><figcaption>anchors (the planner's boxes), from above"
         << "</figcaption></figure><figure><img src=\"" << p << "_result.png\"><figcaption>result, from above"
         << "</figcaption></figure><figure><img src=\"" << p << "_persp.png\"><figcaption>result</figcaption></figure>"

@@ -1,4 +1,5 @@
-// Small text helpers shared by the readers: ASCII case folding and trimming. ASCII only
+// Small text helpers shared by the readers and writers: ASCII case folding, trimming, and
+// escaping for XML and HTML. ASCII only
 // on purpose: file formats' keys, class names and extensions are ASCII, and
 // std::tolower's locale must not change what a file means.
 #pragma once
@@ -33,6 +34,22 @@ inline std::string shortLine(const std::string& s, std::size_t max_bytes = 200) 
   }
   if (out.size() < s.size() && s.find('\n') != out.size()) out += "...";
   return out;
+}
+
+// `s` safe inside XML or HTML text and attribute values: & < > " ' as entities.
+inline std::string markupEscaped(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      case '\'': o += "&#39;"; break;
+      default: o += c;
+    }
+  }
+  return o;
 }
 
 }  // namespace voxscene
