@@ -54,8 +54,9 @@ class ScenePlacement {
   const FineSolid& fineSolidOf(int asset);
   const std::vector<Mesh>& structureMeshes();
   const std::vector<const Mesh*>& supports();  // what a shelf's items stand on
-  // `box` of a `category` on what is under it: a shelf's item on the board below, a
-  // room's furniture on the floor.
+  // A fitted `box` of a `category` on what is under it: a shelf's item on the board
+  // below, a room's furniture on the floor (the starts keep the planner's heights: the
+  // anchor trust and the fit were chosen on them).
   void standOnWhatIsUnder(Box& box, const std::string& category);
   // The chosen models as settle objects (those with a model), each placed in boxes[n];
   // `of[k]`: the object of the k-th.
