@@ -16,7 +16,7 @@ LAYERS = [
     ["assets", "voxel", "layout"],  # the CAD database; grids, voxelisers, distance transforms; anchor boxes
     ["render", "blocks", "synth"],  # pictures; local blocks; synthetic scenes and noise
     ["retrieve", "model"],          # CAD retrieval, fit, settle; the VQ-VAE and the LDM
-    ["eval", "train"],              # the paper's metrics; trainers and their evaluation
+    ["eval", "train", "physics"],   # the paper's metrics; trainers and their evaluation; MuJoCo
     ["generate"],                   # sequential generation and the generate job
     ["demo", "report"],             # the demo job; the HTML report
     ["cli"],                        # the voxscene binary

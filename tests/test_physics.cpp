@@ -195,7 +195,7 @@ fs::path writeRoom(const fs::path& root, const std::string& id) {
 
 }  // namespace
 
-TEST_CASE("simulate: a room settles in MuJoCo; what stands, drops and hangs is told apart", "[physics][cli]") {
+TEST_CASE("simulate: a room settles in MuJoCo, and what stands, drops and hangs is told apart", "[physics][cli]") {
   if (!engineOrSkip()) return;
   ScratchDir tmp("physics_room");
   const fs::path dir = writeRoom(tmp.path / "results", "room");
