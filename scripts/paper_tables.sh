@@ -140,7 +140,10 @@ PY
       done
     fi
   done
-  simulate_run gt "$d/gt" --future "$d/synth/future"
+  # The true models at the true boxes, with the anchors' structure (a shelf's body; gt/ has none).
+  [[ -d $d/gt_standing ]] || $B --quiet gt-result --grid "$d/rooms" --anchors "$d/synth/anchors/gt.json" \
+    --out "$d/gt_standing" > /dev/null
+  simulate_run gt "$d/gt_standing" --future "$d/synth/future"
 done
 
 python3 - "$work" "$rooms" "$profiles" "$shard" "$(git -C "$root" rev-parse --short HEAD)" <<'PY'
