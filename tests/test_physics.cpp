@@ -240,6 +240,26 @@ TEST_CASE("simulate: a room settles in MuJoCo, and what stands, drops and hangs 
   CHECK(readJsonFile(tmp.path / "settled" / "room" / "objects.json").at("provenance").contains("simulate"));
 }
 
+TEST_CASE("simulate: the example bedroom, generated and furnished, loads and steps in MuJoCo", "[physics][cli]") {
+  if (!engineOrSkip()) return;
+  ScratchDir tmp("physics_example");
+  const std::string env = "VOXSCENE_CAD=" + (fs::path(VOXSCENE_TEST_DATA) / "front_tiny" / "future").string() + " ";
+  const CliResult gen = runCommand(env + VOXSCENE_BINARY + " --threads 1 generate --steps 2 --no-views --anchors " +
+                                   std::string(VOXSCENE_SOURCE_DIR) + "/data/examples/bedroom.json --out " +
+                                   (tmp.path / "out").string());
+  INFO(gen.output);
+  REQUIRE(gen.code == 0);
+  const CliResult sim = runVoxscene("--threads 1 simulate " + (tmp.path / "out").string());
+  INFO(sim.output);
+  REQUIRE(sim.code == 0);
+  const fs::path dir = tmp.path / "out" / "synth-bedroom-s1-00741_Bedroom-741";
+  const Json physics = readJsonFile(dir / "physics.json");
+  CHECK(physics.at("summary").at("simulated_s").get<double>() == Approx(2.0));
+  CHECK(physics.at("summary").at("free_objects").get<int>() >= 2);
+  CHECK(physics.at("summary").at("engine_warnings") == 0);
+  CHECK(readFileBytes(dir / "scene.xml").find("<freejoint") != std::string::npos);
+}
+
 TEST_CASE("simulate: a missing mesh, an absurd density, 10 000 objects: one line and exit 1", "[physics][cli]") {
   ScratchDir tmp("physics_bad");
   const fs::path dir = writeRoom(tmp.path, "room");
