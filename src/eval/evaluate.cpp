@@ -20,21 +20,6 @@ namespace voxscene {
 namespace fs = std::filesystem;
 namespace {
 
-// Meshes are shared by many scenes: read each asset once.
-class MeshCache {
- public:
-  std::shared_ptr<const Mesh> get(const fs::path& p) {
-    auto it = cache_.find(p);
-    if (it != cache_.end()) return it->second;
-    auto m = std::make_shared<const Mesh>(readObj(p));
-    cache_.emplace(p, m);
-    return m;
-  }
-
- private:
-  std::map<fs::path, std::shared_ptr<const Mesh>> cache_;
-};
-
 double mean(const std::vector<double>& v) {
   double s = 0;
   for (double x : v) s += x;

@@ -148,4 +148,10 @@ void writeObj(const fs::path& path, const Mesh& mesh) {
   writeFileAtomic(path, o.str());
 }
 
+std::shared_ptr<const Mesh> MeshCache::get(const fs::path& path) {
+  auto it = meshes_.find(path);
+  if (it == meshes_.end()) it = meshes_.emplace(path, std::make_shared<const Mesh>(readObj(path))).first;
+  return it->second;
+}
+
 }  // namespace voxscene

@@ -32,12 +32,6 @@ glm::mat4 matrixFromJson(const Json& j, const std::string& where) {
   return m;
 }
 
-Json matrixToJson(const glm::mat4& m) {
-  Json rows = Json::array();
-  for (int r = 0; r < 4; ++r) rows.push_back({m[0][r], m[1][r], m[2][r], m[3][r]});
-  return rows;
-}
-
 Polygon2 floorFromJson(const Json& j, const std::string& where) {
   if (!j.is_array()) throw FormatError(where + ": expected a list of [x, z] pairs");
   Polygon2 poly;
@@ -105,6 +99,12 @@ void validateScene(const ResultScene& s, const std::string& origin) {
 }
 
 }  // namespace
+
+Json matrixToJson(const glm::mat4& m) {
+  Json rows = Json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back({m[0][r], m[1][r], m[2][r], m[3][r]});
+  return rows;
+}
 
 // {position, size, angle}; sizes are half extents and must not be negative.
 Box boxFromJson(const Json& j, const std::string& where) {

@@ -1,8 +1,5 @@
 #include "voxscene/io/scene_export.h"
 
-#include <map>
-#include <memory>
-
 #include "voxscene/error.h"
 #include "voxscene/io/gltf_io.h"
 #include "voxscene/io/obj_io.h"
@@ -14,14 +11,7 @@ namespace fs = std::filesystem;
 SceneExportReport exportSceneGlb(const fs::path& dir) {
   const fs::path objects_json = dir / "objects.json";
   const ResultScene scene = readResultObjects(objects_json);
-  std::map<fs::path, std::shared_ptr<const Mesh>> cache;  // assets repeat within a scene
-  auto load = [&](const fs::path& p) {
-    auto it = cache.find(p);
-    if (it != cache.end()) return it->second;
-    auto m = std::make_shared<const Mesh>(readObj(p));
-    cache.emplace(p, m);
-    return m;
-  };
+  MeshCache meshes;  // assets repeat within a scene
 
   SceneExportReport rep;
   std::vector<GltfNode> nodes;
@@ -33,7 +23,7 @@ SceneExportReport exportSceneGlb(const fs::path& dir) {
     }
     GltfNode n;
     n.name = std::to_string(o.index) + "_" + o.category;
-    n.mesh = *load(resolveResultPath(objects_json, o.asset->path));
+    n.mesh = *meshes.get(resolveResultPath(objects_json, o.asset->path));
     n.mesh.transform(*o.matrix);
     nodes.push_back(std::move(n));
     ++rep.objects;
@@ -43,7 +33,7 @@ SceneExportReport exportSceneGlb(const fs::path& dir) {
     if (s.mesh.empty()) continue;
     GltfNode n;
     n.name = "structure_" + std::to_string(i);
-    n.mesh = *load(resolveResultPath(objects_json, s.mesh));
+    n.mesh = *meshes.get(resolveResultPath(objects_json, s.mesh));
     n.mesh.transform(boxFitMatrix(n.mesh.bounds(), s.box));
     nodes.push_back(std::move(n));
     ++rep.structure;

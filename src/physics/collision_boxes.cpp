@@ -85,8 +85,6 @@ OccupancyGrid cropped(const OccupancyGrid& fine, const VoxelRange& r) {
   return out;
 }
 
-std::size_t occupied(const OccupancyGrid& g) { return static_cast<std::size_t>(std::count(g.data.begin(), g.data.end(), 1)); }
-
 // Coarse boxes (fine indices, trimmed) hold air where the shape is not boxy: under a
 // bed's frame, between a chair's legs. While the cap allows, the box holding the most air
 // is replaced by the exact boxes of its fine voxels.
@@ -99,7 +97,7 @@ void refineEmptiest(const OccupancyGrid& fine, int max_boxes, std::vector<VoxelR
   for (std::size_t i = 0; i < ranges.size(); ++i) {
     const glm::ivec3 d = ranges[i].hi - ranges[i].lo;
     const long long volume = static_cast<long long>(d.x) * d.y * d.z;
-    order.push_back({i, volume - static_cast<long long>(occupied(cropped(fine, ranges[i])))});
+    order.push_back({i, volume - static_cast<long long>(voxelCount(cropped(fine, ranges[i])))});
   }
   std::sort(order.begin(), order.end(), [](const Candidate& a, const Candidate& b) { return a.air > b.air; });
   std::vector<VoxelRange> added;

@@ -1,6 +1,5 @@
 #include "voxscene/physics/mjcf_export.h"
 
-#include <fstream>
 #include <iomanip>
 #include <sstream>
 
@@ -76,13 +75,14 @@ void writeBody(std::ostream& x, const PhysicsBody& b, const PhysicsSettings& s, 
 
 glm::vec3 toMjcfFrame(const glm::vec3& room) { return kToMjcf * room; }
 glm::vec3 fromMjcfFrame(const glm::vec3& mjcf) { return glm::transpose(kToMjcf) * mjcf; }
+glm::mat3 fromMjcfFrame(const glm::mat3& mjcf_turn) { return glm::transpose(kToMjcf) * mjcf_turn * kToMjcf; }
 
 std::string mjcfText(const PhysicsScene& scene, const PhysicsSettings& s, const std::vector<fs::path>& visuals) {
   VOX_CHECK(visuals.size() == scene.bodies.size());
   const Palette palette = Palette::load();
   // MuJoCo 2.2 preallocates its contacts (a full buffer drops contacts and objects fall
   // through the floor) and constraint rows (4 a contact; memory grows with their square):
-  // two contacts a box is what settled rooms use (simulation.cpp doubles it where not).
+  // two contacts a box is what settled rooms use (mujoco_engine.cpp doubles it where not).
   std::size_t boxes = scene.statics.size();
   for (const PhysicsBody& b : scene.bodies) boxes += b.compound.boxes.size();
   const std::size_t contacts = 100 + 2 * boxes;

@@ -23,16 +23,21 @@ namespace fs = std::filesystem;
 bool physicsEngineAvailable() { return false; }
 std::string physicsEngineVersion() { return "none"; }
 
-SceneSimulation simulateScene(const fs::path& xml, const PhysicsScene&, const PhysicsSettings&) {
-  throw Error(xml.string() +
-              ": this voxscene was built without MuJoCo; install it (apt-get install libmujoco-dev, or "
+void requirePhysicsEngine() {
+  throw Error("simulate: this voxscene was built without MuJoCo; install it (apt-get install libmujoco-dev, or "
               "scripts/setup.sh) and rebuild");
+}
+
+SceneSimulation simulateScene(const fs::path&, const PhysicsScene&, const PhysicsSettings&) {
+  requirePhysicsEngine();
+  return {};
 }
 
 #else
 
 bool physicsEngineAvailable() { return true; }
 std::string physicsEngineVersion() { return std::string("MuJoCo ") + mj_versionString(); }
+void requirePhysicsEngine() {}
 
 namespace {
 
@@ -48,8 +53,7 @@ glm::mat3 roomTurn(const mjtNum* xmat) {
   glm::mat3 r;
   for (int row = 0; row < 3; ++row)
     for (int col = 0; col < 3; ++col) r[col][row] = static_cast<float>(xmat[3 * row + col]);
-  const glm::mat3 to = glm::mat3(glm::vec3(1, 0, 0), glm::vec3(0, 0, 1), glm::vec3(0, -1, 0));
-  return glm::transpose(to) * r * to;
+  return fromMjcfFrame(r);
 }
 
 glm::vec3 roomPosition(const mjtNum* xpos) {
@@ -135,8 +139,6 @@ SceneSimulation simulateScene(const fs::path& xml, const PhysicsScene& scene, co
   }
   sim.simulated_s = steps * model->opt.timestep;
 
-  double move_sum = 0;
-  int dropped = 0;
   for (std::size_t i = 0; i < body_ids.size(); ++i) {
     ObjectMotion& m = sim.objects[i];
     m.end = roomPosition(data->xpos + 3 * body_ids[i]);
@@ -147,18 +149,8 @@ SceneSimulation simulateScene(const fs::path& xml, const PhysicsScene& scene, co
     const glm::vec3 up0 = m.start_turn * glm::vec3(0, 1, 0), up1 = m.end_turn * glm::vec3(0, 1, 0);
     m.tilt_deg = std::acos(std::clamp(double(glm::dot(up0, up1)), -1.0, 1.0)) * 180.0 / M_PI;
     m.verdict = judgeMotion(m, settings);
-    if (m.fixed) continue;
-    ++sim.free_objects;
-    sim.stable += m.verdict == "stable";
-    dropped += m.verdict == "dropped";
-    move_sum += m.move;
-    sim.max_move = std::max(sim.max_move, m.move);
   }
-  if (sim.free_objects > 0) {
-    sim.stable_share = double(sim.stable) / sim.free_objects;
-    sim.floating_share = double(dropped) / sim.free_objects;
-    sim.mean_move = move_sum / sim.free_objects;
-  }
+  summarise(sim);
   sim.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sim;
 }

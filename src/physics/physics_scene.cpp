@@ -1,8 +1,6 @@
 #include "voxscene/physics/physics_scene.h"
 
 #include <cmath>
-#include <map>
-#include <memory>
 
 #include <spdlog/spdlog.h>
 
@@ -18,21 +16,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr int kStructureMaxBoxes = 1024;  // a shelf body is a few hundred; this bounds a bad mesh
-
-class MeshCache {
- public:
-  std::shared_ptr<const Mesh> get(const fs::path& p) {
-    auto it = cache_.find(p);
-    if (it != cache_.end()) return it->second;
-    if (!fs::is_regular_file(p)) throw IoError(p.string() + ": mesh not found");
-    auto m = std::make_shared<const Mesh>(readObj(p));
-    cache_.emplace(p, m);
-    return m;
-  }
-
- private:
-  std::map<fs::path, std::shared_ptr<const Mesh>> cache_;
-};
 
 // `mesh` (room frame) in the frame turned by `yaw` about +Y through `origin`.
 Mesh unturned(Mesh mesh, float yaw, const glm::vec3& origin) {
@@ -54,8 +37,7 @@ void placeVisual(PhysicsBody& body, const glm::mat4& matrix, const fs::path& mes
   bool orthonormal = true;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) orthonormal = orthonormal && std::abs(gram[c][r] - (r == c ? 1.f : 0.f)) < 1e-3f;
-  body.visual_mirrored = glm::determinant(linear) < 0.f;
-  if (!orthonormal || body.visual_mirrored) return;
+  if (!orthonormal || glm::determinant(linear) < 0.f) return;  // MuJoCo refuses a mirrored mesh
   const glm::mat3 back = yawMatrix(-body.yaw);
   body.visual_mesh = mesh_path;
   body.visual_rotation = back * rotation;
@@ -72,12 +54,12 @@ PhysicsBody objectBody(const ResultObject& o, const Mesh& raw, const fs::path& m
   placed.transform(*o.matrix);
   body.yaw = yawFromMatrix(glm::mat3(*o.matrix));
   // The body's origin: the centre of the placed model's bounds in its own turned frame.
-  const Mesh turned = unturned(placed, body.yaw, glm::vec3(0.f));
-  const Aabb b = turned.bounds();
+  Mesh local = unturned(std::move(placed), body.yaw, glm::vec3(0.f));
+  const Aabb b = local.bounds();
   const glm::vec3 centre = 0.5f * (b.lo + b.hi);
+  for (auto& v : local.vertices) v -= centre;
   body.position = yawMatrix(body.yaw) * centre;
-  body.compound = collisionCompound(unturned(std::move(placed), body.yaw, body.position), s.objectPitch(shelf),
-                                    s.max_boxes);
+  body.compound = collisionCompound(local, s.objectPitch(shelf), s.max_boxes);
   body.mass = body.compound.volume * s.densityOf(o.category);
   placeVisual(body, *o.matrix, mesh_path);
   return body;

@@ -40,11 +40,10 @@ void writeSettledCopy(const fs::path& dir, const fs::path& dest, const SceneSimu
     const glm::mat4 motion = frame(m.end_turn, m.end) * glm::inverse(frame(m.start_turn, m.start));
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
       if (scene.objects[i].index != m.index || !scene.objects[i].matrix) continue;
-      const glm::mat4 moved = motion * *scene.objects[i].matrix;
-      Json rows = Json::array();
-      for (int r = 0; r < 3; ++r) rows.push_back({moved[0][r], moved[1][r], moved[2][r], moved[3][r]});
-      rows.push_back({0, 0, 0, 1});
-      objects["objects"][i]["matrix"] = rows;
+      glm::mat4 moved = motion * *scene.objects[i].matrix;
+      moved[0][3] = moved[1][3] = moved[2][3] = 0.f;  // exactly affine again (the inverse rounds)
+      moved[3][3] = 1.f;
+      objects["objects"][i]["matrix"] = matrixToJson(moved);
       // The asset path stays valid from the copy's folder.
       objects["objects"][i]["asset"]["path"] = resolveResultPath(dir / "objects.json", scene.objects[i].asset->path).string();
     }
@@ -87,47 +86,38 @@ void writeSettledCopy(const fs::path& dir, const fs::path& dest, const SceneSimu
   });
 }
 
+// The run as one scene of every scene's objects, summarised like each.
 struct Pooled {
-  int scenes = 0, free_objects = 0, stable = 0, dropped = 0, skipped = 0;
-  double move_sum = 0, max_move = 0, wall_sum = 0, wall_max = 0;
-  Json verdicts = Json::object();
+  int scenes = 0;
+  double scene_s_sum = 0, scene_s_max = 0;
+  SceneSimulation all;
 
   void add(const SceneSimulation& s, double scene_s) {
     ++scenes;
-    free_objects += s.free_objects;
-    stable += s.stable;
-    skipped += s.skipped;
-    for (const ObjectMotion& m : s.objects) {
-      verdicts[m.verdict] = verdicts.value(m.verdict, 0) + 1;
-      if (m.fixed) continue;
-      dropped += m.verdict == "dropped";
-      move_sum += m.move;
-    }
-    max_move = std::max(max_move, s.max_move);
-    wall_sum += scene_s;
-    wall_max = std::max(wall_max, scene_s);
+    all.objects.insert(all.objects.end(), s.objects.begin(), s.objects.end());
+    all.skipped += s.skipped;
+    scene_s_sum += scene_s;
+    scene_s_max = std::max(scene_s_max, scene_s);
   }
-  Json toJson() const {
-    const double n = std::max(1, free_objects);
+  Json toJson() {
+    summarise(all);
     return {{"scenes", scenes},
-            {"free_objects", free_objects},
-            {"stable_share", free_objects ? stable / n : 1.0},
-            {"floating_share", dropped / n},
-            {"mean_move", move_sum / n},
-            {"max_move", max_move},
-            {"verdicts", verdicts},
-            {"skipped", skipped},
-            {"mean_scene_s", scenes ? wall_sum / scenes : 0.0},
-            {"max_scene_s", wall_max}};
+            {"free_objects", all.free_objects},
+            {"stable_share", all.stable_share},
+            {"floating_share", all.floating_share},
+            {"mean_move", all.mean_move},
+            {"max_move", all.max_move},
+            {"verdicts", verdictCounts(all.objects)},
+            {"skipped", all.skipped},
+            {"mean_scene_s", scenes ? scene_s_sum / scenes : 0.0},
+            {"max_scene_s", scene_s_max}};
   }
 };
 
 }  // namespace
 
 Json runSimulateJob(const SimulateJobOptions& opt) {
-  if (!physicsEngineAvailable())
-    throw Error("simulate: this voxscene was built without MuJoCo; install it (apt-get install libmujoco-dev, or "
-                "scripts/setup.sh) and rebuild");
+  requirePhysicsEngine();  // before anything is written
   std::vector<fs::path> folders;
   for (const auto& root : opt.results)
     for (const auto& f : findResultFolders(root)) folders.push_back(f);

@@ -21,6 +21,31 @@ std::string judgeMotion(const ObjectMotion& m, const PhysicsSettings& s) {
   return "turned";
 }
 
+void summarise(SceneSimulation& s) {
+  int dropped = 0;
+  double move_sum = 0;
+  s.free_objects = s.stable = 0;
+  s.max_move = 0;
+  for (const ObjectMotion& m : s.objects) {
+    if (m.fixed) continue;
+    ++s.free_objects;
+    s.stable += m.verdict == "stable";
+    dropped += m.verdict == "dropped";
+    move_sum += m.move;
+    s.max_move = std::max(s.max_move, m.move);
+  }
+  const double n = std::max(1, s.free_objects);
+  s.stable_share = s.free_objects ? s.stable / n : 1.0;
+  s.floating_share = dropped / n;
+  s.mean_move = move_sum / n;
+}
+
+Json verdictCounts(const std::vector<ObjectMotion>& objects) {
+  Json counts = Json::object();
+  for (const ObjectMotion& m : objects) counts[m.verdict] = counts.value(m.verdict, 0) + 1;
+  return counts;
+}
+
 namespace {
 
 Json vec3(const glm::vec3& v) { return Json::array({v.x, v.y, v.z}); }
@@ -44,8 +69,6 @@ Json toJson(const SceneSimulation& s, const PhysicsSettings& settings) {
                        {"tilt_deg", round4(m.tilt_deg)},
                        {"peak_horizontal_speed", round4(m.peak_horizontal_speed)},
                        {"verdict", m.verdict}});
-  Json verdicts = Json::object();
-  for (const ObjectMotion& m : s.objects) verdicts[m.verdict] = verdicts.value(m.verdict, 0) + 1;
   return {{"format", "voxscene-physics"},
           {"version", 1},
           {"scene_id", s.scene_id},
@@ -60,7 +83,7 @@ Json toJson(const SceneSimulation& s, const PhysicsSettings& settings) {
             {"floating_share", round4(s.floating_share)},
             {"mean_move", round4(s.mean_move)},
             {"max_move", round4(s.max_move)},
-            {"verdicts", verdicts},
+            {"verdicts", verdictCounts(s.objects)},
             {"skipped", s.skipped},
             {"walls_moved", round4(s.walls_moved)},
             {"boxes", s.boxes},

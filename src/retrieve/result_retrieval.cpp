@@ -27,12 +27,6 @@ Box generatedAnchor(const Json& o, const std::string& where) {
   return boxFromJson(requireKey(o, "anchor", where), where + ".anchor");
 }
 
-Json matrixJson(const glm::mat4& m) {
-  Json rows = Json::array();
-  for (int r = 0; r < 4; ++r) rows.push_back({m[0][r], m[1][r], m[2][r], m[3][r]});  // glm: m[col][row]
-  return rows;
-}
-
 }  // namespace
 
 ResultRetrievalStats& ResultRetrievalStats::operator+=(const ResultRetrievalStats& o) {
@@ -169,7 +163,7 @@ ResultRetrievalStats retrieveResultFolder(const fs::path& dir, const AssetIndex&
     st.clustered += (!p.top.empty() && p.top[0].asset != p.asset);
     o["asset"] = {{"model_id", a.model_id}, {"path", a.obj_path.string()}, {"score", p.score}};
     if (!p.model_class.empty()) o["asset"]["category"] = p.model_class;  // a model of a related class
-    o["matrix"] = matrixJson(p.matrix);
+    o["matrix"] = matrixToJson(p.matrix);
     if (fits[n]) {
       o["fit"] = {{"iou", fits[n]->iou},
                   {"initial_iou", fits[n]->initial_iou},

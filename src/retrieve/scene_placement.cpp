@@ -187,8 +187,7 @@ void ScenePlacement::fit() {
   // surface of the structure under its centre, at or below that centre (the
   // evaluation's support, shelf_metrics.h); a planner's height error sinks an item
   // into a board or lifts it off, and no move in x/z mends either.
-  if (shelf_)
-    for (Box& b : starts.boxes) standOnSupport(b, supports());
+  for (Box& b : starts.boxes) standOnSupport(b, supports());
   for (std::size_t n = 0; n < placed_.size(); ++n) {
     const int a = placed_[n].asset;
     if (a < 0) continue;

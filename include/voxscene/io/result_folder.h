@@ -91,6 +91,8 @@ Json resultSceneToJson(const ResultScene& scene);
 // negative half extents.
 Box boxFromJson(const Json& j, const std::string& where);
 Json boxToJson(const Box& b);
+// A `matrix` of these files: 4 rows of 4 numbers, row-major.
+Json matrixToJson(const glm::mat4& m);
 
 // `<folder>/objects.json`, or the file itself when `path` names a .json file.
 // Throws IoError when missing/unreadable, FormatError as above.

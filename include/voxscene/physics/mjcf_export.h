@@ -17,6 +17,8 @@ namespace voxscene {
 // The room frame's point or direction in MJCF's z-up frame.
 glm::vec3 toMjcfFrame(const glm::vec3& room);
 glm::vec3 fromMjcfFrame(const glm::vec3& mjcf);
+// An orientation given in MJCF's frame, in the room frame.
+glm::mat3 fromMjcfFrame(const glm::mat3& mjcf_turn);
 
 // The MJCF text of `scene`; visual meshes are the files named by `visuals` (a body index
 // -> OBJ path that MuJoCo loads; bodies without one get visible boxes instead).

@@ -27,11 +27,11 @@ struct PhysicsBody {
   CollisionCompound compound;  // in the body frame
   double mass = 0.0;           // kg
   // The visual: the asset's raw_model.obj through `visual_rotation * diag(visual_scale)`,
-  // then `visual_offset`, lands in the body frame.
+  // then `visual_offset`, lands in the body frame; empty where its matrix mirrors or
+  // shears (what an MJCF mesh cannot take).
   std::filesystem::path visual_mesh;
   glm::mat3 visual_rotation{1.f};
   glm::vec3 visual_scale{1.f}, visual_offset{0.f};
-  bool visual_mirrored = false;  // its matrix mirrors: no visual (MuJoCo refuses those)
 };
 
 // Something that does not move: a wall, a board of a shelf (room frame).

@@ -49,9 +49,17 @@ struct SceneSimulation {
   int engine_warnings = 0;      // MuJoCo's warnings (an unstable step, too many contacts)
 };
 
-// Whether this build has MuJoCo (found by CMake at configure time), and its version.
+// Whether this build has MuJoCo (found by CMake at configure time), and its version;
+// requirePhysicsEngine throws Error saying how to get it where it has not.
 bool physicsEngineAvailable();
 std::string physicsEngineVersion();
+void requirePhysicsEngine();
+
+// The counts, shares and moves of `s` from its objects' verdicts: free_objects, stable,
+// stable_share, floating_share, mean_move, max_move.
+void summarise(SceneSimulation& s);
+// {"stable": 9, "fixed": 1, ...}: how many objects got each verdict.
+Json verdictCounts(const std::vector<ObjectMotion>& objects);
 
 // Loads `xml` (written by writeSceneMjcf for `scene`) in MuJoCo and steps it for
 // settings.seconds. Throws Error naming `xml` with MuJoCo's message where it does not
