@@ -162,6 +162,7 @@ fs::path writeRoom(const fs::path& root, const std::string& id) {
   fs::create_directories(dir);
   writeObj(dir / "cube.obj", testmesh::box({-0.25f, 0.f, -0.25f}, {0.25f, 0.5f, 0.25f}));
   writeObj(dir / "table.obj", tableMesh());
+  writeObj(root / "lamp.obj", testmesh::box({-0.25f, 0.f, -0.25f}, {0.25f, 0.5f, 0.25f}));  // outside the folder
   ResultScene s;
   s.scene_id = id;
   s.room_type = "bedroom";
@@ -173,7 +174,7 @@ fs::path writeRoom(const fs::path& root, const std::string& id) {
     glm::vec3 at;
   } objects[] = {{"nightstand", "cube.obj", {1.f, 0.f, 1.f}},
                  {"cabinet", "cube.obj", {-1.f, 0.1f, -1.f}},
-                 {"ceiling_lamp", "cube.obj", {0.f, 2.1f, 0.f}},
+                 {"ceiling_lamp", "../lamp.obj", {0.f, 2.1f, 0.f}},
                  {"table", "table.obj", {1.f, 0.f, -1.f}}};
   int i = 0;
   for (const auto& spec : objects) {
@@ -238,6 +239,9 @@ TEST_CASE("simulate: a room settles in MuJoCo, and what stands, drops and hangs 
   CHECK(fs::is_regular_file(tmp.path / "settled" / "room" / "scene.glb"));
   CHECK(fs::is_regular_file(tmp.path / "settled" / "room" / "persp.png"));
   CHECK(readJsonFile(tmp.path / "settled" / "room" / "objects.json").at("provenance").contains("simulate"));
+  // Every asset path still leads to its mesh from the copy, the fixed lamp's included.
+  for (const ResultObject& o : settled.objects)
+    CHECK(fs::is_regular_file(resolveResultPath(tmp.path / "settled" / "room" / "objects.json", o.asset->path)));
 }
 
 TEST_CASE("simulate: the example bedroom, generated and furnished, loads and steps in MuJoCo", "[physics][cli]") {

@@ -44,10 +44,13 @@ void writeSettledCopy(const fs::path& dir, const fs::path& dest, const SceneSimu
       moved[0][3] = moved[1][3] = moved[2][3] = 0.f;  // exactly affine again (the inverse rounds)
       moved[3][3] = 1.f;
       objects["objects"][i]["matrix"] = matrixToJson(moved);
-      // The asset path stays valid from the copy's folder.
-      objects["objects"][i]["asset"]["path"] = resolveResultPath(dir / "objects.json", scene.objects[i].asset->path).string();
     }
   }
+  // Paths that stay valid from the copy's folder: every asset's (a fixed lamp's too) and
+  // the structure's.
+  for (std::size_t i = 0; i < scene.objects.size(); ++i)
+    if (scene.objects[i].asset)
+      objects["objects"][i]["asset"]["path"] = resolveResultPath(dir / "objects.json", scene.objects[i].asset->path).string();
   for (std::size_t i = 0; i < scene.structure.size(); ++i)
     if (!scene.structure[i].mesh.empty())
       objects["structure"][i]["mesh"] = resolveResultPath(dir / "objects.json", scene.structure[i].mesh).string();
