@@ -159,36 +159,44 @@ def placed(s):
     if s is None or not s.get("gt_pairs"): return "-"
     return f"{(s['gt_pairs'] - s['gt_unplaced']) / s['gt_pairs']:.3f}"
 names = {"bedroom": "Bedroom", "livingroom": "Living room", "diningroom": "Dining room", "shelf": "Shelf"}
-methods = (("planner boxes + size retrieval", "base"), ("box solver + size retrieval", "solver"),
-           ("ours, paper retrieval (stretched to the voxels' box)", "ours_paper"),
-           ("ours, fitted to the voxels", "ours_fit"), ("ours, anchor first + fit, no settle", "ours_nosettle"),
-           ("ours, always from the anchors (never solved)", "ours_anchors"),
-           ("no model (anchor boxes) + ours' placement", "nomodel"),
-           ("**ours** (anchor first + fit + settle)", "ours"))
+rows = (("planner boxes + size retrieval", "base"), ("box solver + size retrieval", "solver"),
+        ("no model (anchor boxes)", "nomodel"), ("**ours**", "ours"), ("the paper's pipeline", "ours_paper"))
+steps = (("paper (`--no-fit --no-settle`)", "ours_paper"), ("fitted to the voxels (`--no-anchor-first --no-settle`)",
+         "ours_fit"), ("anchor first + fit (`--no-settle`)", "ours_nosettle"),
+         ("always from the anchors (`--anchor-starts anchors`)", "ours_anchors"), ("ours", "ours"))
 print(f"Synthetic test splits (`SHARD={shard}`), commit `{commit}`. I_p and OR x 10^3; centre error "
       "and volume ratio are medians over placed objects (placed box vs true box).\n")
-for p in profiles:
-    print(f"### `{p}` anchors: collisions, floor and fidelity\n")
-    print("| room | method | I_p | OR | R_o | R_vo | placed | centre err (m) | box/true volume | gt_iou | GT model top-1 "
-          "| CD | scenes |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
-    for r in rooms:
-        for label, name in methods:
+for r in rooms:
+    shelf = r == "shelf"
+    print(f"### {names[r]}\n")
+    head = "| anchors | result | I_p | OR | R_o | R_vo | placed | centre err (m) | box/true vol | gt_iou | GT top-1 " \
+           "| chamfer (cm) | CD |" + (" R_f | R_s |" if shelf else "")
+    print(head)
+    print("|" + " --- |" * (head.count("|") - 1))
+    for p in profiles:
+        for label, name in rows:
             s = load(r, f"{name}_{p}")
             if s is None: continue
-            print(f"| {names[r]} | {label} | {fmt(s, 'I_p')} | {fmt(s, 'OR')} | {fmt(s, 'R_o', 3)} | {fmt(s, 'R_vo', 4)} | "
-                  f"{placed(s)} | {fmt(s, 'gt_centre_error_median', 3)} | {fmt(s, 'gt_volume_ratio_median', 2)} | "
-                  f"{fmt(s, 'gt_iou', 3)} | {fmt(s, 'gt_top1', 3)} | {fmt(s, 'CD')} | {fmt(s, 'scenes', 0)} |")
+            line = (f"| `{p}` | {label} | {fmt(s, 'I_p')} | {fmt(s, 'OR')} | {fmt(s, 'R_o', 3)} | {fmt(s, 'R_vo', 4)} | "
+                    f"{placed(s)} | {fmt(s, 'gt_centre_error_median', 3)} | {fmt(s, 'gt_volume_ratio_median', 2)} | "
+                    f"{fmt(s, 'gt_iou', 3)} | {fmt(s, 'gt_top1', 3)} | {fmt(s, 'gt_chamfer', 1, 100)} | {fmt(s, 'CD')} |")
+            print(line + (f" {fmt(s, 'R_f', 3)} | {fmt(s, 'R_s', 3)} |" if shelf else ""))
     print()
-    shelf = load("shelf", f"ours_{p}") if "shelf" in rooms else None
-    if shelf is not None:
-        print(f"Shelves (`{p}`): R_f, R_s\n")
-        print("| method | R_f | R_s |")
-        print("| --- | --- | --- |")
-        for label, name in methods:
-            s = load("shelf", f"{name}_{p}")
-            if s is not None: print(f"| {label} | {fmt(s, 'R_f', 3)} | {fmt(s, 'R_s', 3)} |")
-        print()
+if any(load(r, f"{n}_{p}") for r in rooms for p in profiles for _, n in steps[1:4]):
+    print("### The placement's steps: the same generated voxels through each retrieval variant\n")
+    print("I_p / OR x 10^3, R_o, centre err (m), box/true vol, gt_iou:\n")
+    print("| room | anchors | " + " | ".join(l for l, _ in steps) + " |")
+    print("|" + " --- |" * (len(steps) + 2))
+    for r in rooms:
+        for p in profiles:
+            cells = []
+            for _, n in steps:
+                s = load(r, f"{n}_{p}")
+                cells.append("-" if s is None else f"{fmt(s, 'I_p')} / {fmt(s, 'OR')}, {fmt(s, 'R_o', 3)}, "
+                             f"{fmt(s, 'gt_centre_error_median', 3)}, {fmt(s, 'gt_volume_ratio_median', 2)}, "
+                             f"{fmt(s, 'gt_iou', 3)}")
+            if any(c != "-" for c in cells[:-1]): print(f"| {names[r]} | {p} | " + " | ".join(cells) + " |")
+    print()
 def physics(room, name):
     f = f"{work}/{room}/{name}.physics.json"
     return json.load(open(f))["summary"] if os.path.exists(f) else None
@@ -198,10 +206,10 @@ if any(physics(r, "gt") for r in rooms):
           "dropped (floated, R_f) and that were thrown; the ground truth is its true models at the true boxes.\n")
     print("| room | profile | method | stable | mean move (cm) | max move (cm) | dropped | thrown | objects | s/scene |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
-    rows = (("planner boxes + size retrieval", "base"), ("box solver + size retrieval", "solver"),
-            ("no model (anchor boxes) + ours' placement", "nomodel"), ("**ours**", "ours"))
+    sim_rows = (("planner boxes + size retrieval", "base"), ("box solver + size retrieval", "solver"),
+                ("no model (anchor boxes) + ours' placement", "nomodel"), ("**ours**", "ours"))
     for r in rooms:
-        for p, label, name in [("-", "ground truth", "gt")] + [(p, l, f"{n}_{p}") for p in profiles for l, n in rows]:
+        for p, label, name in [("-", "ground truth", "gt")] + [(p, l, f"{n}_{p}") for p in profiles for l, n in sim_rows]:
             s = physics(r, name)
             if s is None: continue
             n = max(1, s["free_objects"])

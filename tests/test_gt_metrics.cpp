@@ -44,6 +44,9 @@ TEST_CASE("gt: an object identical to its ground truth has IoU 1 and no error", 
   CHECK(*m.top1() == 1.0);
   CHECK(*m.centreError() == Approx(0.0).margin(1e-9));
   CHECK(*m.sizeError() == Approx(0.0).margin(1e-9));
+  REQUIRE(m.chamfer());
+  // The same surface: the sample spacing only, about half of sqrt(area / 4096) = 0.035 m.
+  CHECK(*m.chamfer() < 0.025);
 }
 
 TEST_CASE("gt: a cube shifted by half its side has IoU 1/3", "[eval][gt]") {
@@ -54,6 +57,9 @@ TEST_CASE("gt: a cube shifted by half its side has IoU 1/3", "[eval][gt]") {
   CHECK(*m.sizeError() == Approx(0.0).margin(1e-9));
   REQUIRE(m.objects.size() == 1);
   CHECK(*m.objects[0].iou == Approx(1.0 / 3.0));
+  REQUIRE(m.chamfer());
+  CHECK(*m.chamfer() > 0.1);  // about 0.19: a sixth of each surface is 0.5 from the other
+  CHECK(*m.chamfer() < 0.3);
 }
 
 TEST_CASE("gt: size error is the mean per-axis error of the full extents", "[eval][gt]") {
@@ -105,6 +111,7 @@ TEST_CASE("gt: a true object without a mesh is compared as its box", "[eval][gt]
   const GtMetrics m = compare({cube(0, glm::vec3(0.f))}, {t});
   CHECK(*m.iou() == Approx(1.0));  // the box is the same cube
   CHECK(m.objects[0].gt_from_box);
+  CHECK(!m.chamfer());  // a box is not the true surface
   // Pooling two scenes sums the pairs.
   GtMetrics total = m;
   total += compare({cube(0, {0.5f, 0.f, 0.f})}, {cube(0, glm::vec3(0.f))});

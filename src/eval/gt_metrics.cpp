@@ -8,6 +8,7 @@
 
 #include "voxscene/error.h"
 #include "voxscene/eval/geometry_metrics.h"
+#include "voxscene/eval/surface_chamfer.h"
 #include "voxscene/io/obj_io.h"
 #include "voxscene/io/result_folder.h"
 
@@ -112,6 +113,9 @@ std::optional<double> GtMetrics::iou() const {
 std::optional<double> GtMetrics::top1() const {
   return top1_n ? std::optional<double>(static_cast<double>(top1_hits) / static_cast<double>(top1_n)) : std::nullopt;
 }
+std::optional<double> GtMetrics::chamfer() const {
+  return chamfer_n ? std::optional<double>(chamfer_sum / static_cast<double>(chamfer_n)) : std::nullopt;
+}
 std::optional<double> GtMetrics::centreError() const {
   return box_n ? std::optional<double>(centre_sum / static_cast<double>(box_n)) : std::nullopt;
 }
@@ -160,6 +164,8 @@ GtMetrics& GtMetrics::operator+=(const GtMetrics& o) {
   iou_sum += o.iou_sum;
   centre_sum += o.centre_sum;
   size_sum += o.size_sum;
+  chamfer_sum += o.chamfer_sum;
+  chamfer_n += o.chamfer_n;
   iou_n += o.iou_n;
   box_n += o.box_n;
   top1_hits += o.top1_hits;
@@ -170,6 +176,7 @@ GtMetrics& GtMetrics::operator+=(const GtMetrics& o) {
 Json GtMetrics::toJson(bool with_objects) const {
   Json j = {{"gt_iou", optionalJson(iou())},
             {"gt_top1", optionalJson(top1())},
+            {"gt_chamfer", optionalJson(chamfer())},
             {"gt_centre_error", optionalJson(centreError())},
             {"gt_size_error", optionalJson(sizeError())},
             {"gt_centre_error_median", optionalJson(centreErrorMedian())},
@@ -178,6 +185,7 @@ Json GtMetrics::toJson(bool with_objects) const {
             {"gt_iou_pairs", iou_n},
             {"gt_top1_known", top1_n},
             {"gt_top1_hits", top1_hits},
+            {"gt_chamfer_pairs", chamfer_n},
             {"gt_unplaced", unplaced},
             {"gt_category_mismatch", category_mismatch},
             {"gt_missing_generated", missing_generated},
@@ -200,6 +208,7 @@ Json GtMetrics::toJson(bool with_objects) const {
                 {"category", o.category},
                 {"iou", optionalJson(o.iou)},
                 {"top1", o.top1 ? Json(*o.top1) : Json(nullptr)},
+                {"chamfer", optionalJson(o.chamfer)},
                 {"centre_error", optionalJson(o.centre_error)},
                 {"size_error", optionalJson(o.size_error)}};
       if (o.size_ratio) e["size_ratio"] = {o.size_ratio->x, o.size_ratio->y, o.size_ratio->z};
@@ -254,6 +263,13 @@ GtMetrics gtMetrics(const std::vector<ComparedObject>& generated, const std::vec
       ++r.box_n;
       r.centre_sum += *m.centre_error;
       r.size_sum += *m.size_error;
+    }
+    if (g.mesh && t->mesh) {
+      m.chamfer = surfaceChamfer(*g.mesh, *t->mesh);
+      if (m.chamfer) {
+        r.chamfer_sum += *m.chamfer;
+        ++r.chamfer_n;
+      }
     }
     if (g.mesh && (t->mesh || t->box)) {
       m.gt_from_box = !t->mesh;

@@ -11,6 +11,9 @@
 //                   is placed with an asset mesh.
 //   gt_top1         share of pairs with a retrieved model and a known true model whose
 //                   retrieved model_id equals the true one.
+//   gt_chamfer      metres: the Chamfer distance of the placed CAD mesh's surface to the
+//                   true object's (surface_chamfer.h, 4096 points each), over placed
+//                   pairs whose true geometry is a mesh (rules 1–2 below, not its box).
 //   gt_centre_error ‖c_g − c_t‖₂, metres, of the box centres (generated: the box its
 //                   CAD model was fitted into, from asset + matrix, else `box`; true:
 //                   the ground-truth `box`), over placed pairs with both boxes.
@@ -75,7 +78,7 @@ std::vector<ComparedObject> readGtObjects(const std::filesystem::path& objects_j
 struct GtObjectMetrics {
   int index = 0;
   std::string category;
-  std::optional<double> iou, centre_error, size_error;
+  std::optional<double> iou, centre_error, size_error, chamfer;
   std::optional<glm::dvec3> size_ratio;  // placed / true full extent per canonical axis
   std::optional<bool> top1;
   bool gt_from_box = false;  // the true geometry is its box (rule 3)
@@ -89,8 +92,8 @@ struct GtMetrics {
   std::size_t missing_generated = 0;     // true objects without a generated one
   std::size_t extra_generated = 0;       // generated objects without a true one
   // Sums and counts behind the means (so scenes pool exactly).
-  double iou_sum = 0, centre_sum = 0, size_sum = 0;
-  std::size_t iou_n = 0, box_n = 0, top1_hits = 0, top1_n = 0;
+  double iou_sum = 0, centre_sum = 0, size_sum = 0, chamfer_sum = 0;
+  std::size_t iou_n = 0, box_n = 0, top1_hits = 0, top1_n = 0, chamfer_n = 0;
   // Per-pair box figures of every scene added (for medians and per-class ratios).
   struct BoxRecord {
     std::string category;
@@ -101,13 +104,14 @@ struct GtMetrics {
 
   std::optional<double> iou() const;
   std::optional<double> top1() const;
+  std::optional<double> chamfer() const;
   std::optional<double> centreError() const;
   std::optional<double> sizeError() const;
   std::optional<double> centreErrorMedian() const;
   std::optional<double> volumeRatioMedian() const;
   // Adds another scene's pairs (counts, sums and box records; not the object list).
   GtMetrics& operator+=(const GtMetrics& o);
-  // {"gt_iou", "gt_top1", "gt_centre_error", "gt_size_error", "gt_centre_error_median",
+  // {"gt_iou", "gt_top1", "gt_chamfer", "gt_centre_error", "gt_size_error", "gt_centre_error_median",
   // "gt_volume_ratio_median", "gt_box_ratio"} (null where nothing was compared) and the
   // counts; with `objects`, the per-pair list as "gt_objects".
   Json toJson(bool with_objects) const;
