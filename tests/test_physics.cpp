@@ -307,3 +307,84 @@ TEST_CASE("simulate: a missing mesh, an absurd density, 10 000 objects: one line
   CHECK_THAT(many.output, Catch::Contains("10000 objects") && Catch::Contains("--max-objects"));
   CHECK(errorLines(many) == 1);
 }
+
+namespace {
+
+// Two staircases meeting along a diagonal, 5–6 cm apart: three steps of about 21 cm
+// along x, one object's depth along z growing by 30 cm a step, the other starting after
+// it ends. Every face lies in the middle of a voxel (of each mesh's lattice, whose origin
+// is its lowest corner), so that the voxels keep it. Each is three boxes; at a cap of two
+// it is merged coarser, and a box spanning two steps reaches 30 cm past the shallower
+// one, into the other staircase.
+Mesh staircase(bool front) {
+  const float x[] = {0.f, 0.21f, 0.43f, 0.65f}, depth[] = {0.31f, 0.61f, 0.91f}, gap[] = {0.05f, 0.06f, 0.06f};
+  Mesh m;
+  for (int i = 0; i < 3; ++i)
+    m.append(front ? testmesh::box({x[i], 0.f, 0.f}, {x[i + 1], 0.3f, depth[i]})
+                   : testmesh::box({x[i], 0.f, depth[i] + gap[i]}, {x[i + 1], 0.3f, 1.5f}));
+  return m;
+}
+
+fs::path writeStaircases(const fs::path& root, bool both) {
+  const fs::path dir = root / (both ? "both" : "alone");
+  fs::create_directories(dir);
+  writeObj(dir / "front.obj", staircase(true));
+  writeObj(dir / "back.obj", staircase(false));
+  ResultScene s;
+  s.scene_id = dir.filename().string();
+  s.room_type = "bedroom";
+  s.floor = {{-1.f, -1.f}, {2.f, -1.f}, {2.f, 2.f}, {-1.f, 2.f}};
+  for (int i = 0; i < (both ? 2 : 1); ++i) {
+    ResultObject o;
+    o.index = i;
+    o.category = "cabinet";
+    o.anchor.size = glm::vec3(0.5f);
+    const std::string mesh = i == 0 ? "front.obj" : "back.obj";
+    o.asset = ResultAsset{mesh, mesh, 1.f};
+    o.matrix = glm::mat4(1.f);
+    s.objects.push_back(o);
+  }
+  writeResultObjects(dir / "objects.json", s);
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("physics: a compound merged coarse where it reaches into a neighbour's is merged again finer",
+          "[physics]") {
+  PhysicsSettings settings;
+  settings.max_boxes = 2;
+  settings.max_boxes_touching = 8;
+  // The volume where two compounds overlap (each one's boxes are disjoint, so the pairs'
+  // overlaps add up to it).
+  auto shared = [](const CollisionCompound& a, glm::vec3 at_a, const CollisionCompound& b, glm::vec3 at_b) {
+    double v = 0;
+    for (const CollisionBox& f : a.boxes)
+      for (const CollisionBox& k : b.boxes) {
+        const glm::vec3 lo = glm::max(at_a + f.centre - f.half, at_b + k.centre - k.half);
+        const glm::vec3 hi = glm::min(at_a + f.centre + f.half, at_b + k.centre + k.half);
+        if (glm::all(glm::greaterThan(hi, lo))) v += double(hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z);
+      }
+    return v;
+  };
+  // The premise: at the cap both are coarse and reach into each other.
+  const CollisionCompound front = collisionCompound(staircase(true), settings.room_pitch, settings.max_boxes);
+  const CollisionCompound back = collisionCompound(staircase(false), settings.room_pitch, settings.max_boxes);
+  REQUIRE(front.pitch > settings.room_pitch);
+  REQUIRE(shared(front, glm::vec3(0.f), back, glm::vec3(0.f)) > 0.005);
+
+  const ScratchDir scratch("physics_touching");
+  const PhysicsScene alone = buildPhysicsScene(writeStaircases(scratch.path, false), settings);
+  REQUIRE(alone.bodies.size() == 1);
+  CHECK(alone.bodies[0].compound.pitch == Approx(front.pitch));  // nothing near: as merged
+
+  const PhysicsScene both = buildPhysicsScene(writeStaircases(scratch.path, true), settings);
+  REQUIRE(both.bodies.size() == 2);
+  for (const PhysicsBody& b : both.bodies) {
+    CHECK(b.compound.pitch == Approx(settings.room_pitch));
+    CHECK(b.compound.boxes.size() == 3);
+    CHECK(b.mass == Approx(b.compound.volume * settings.densityOf("cabinet")));
+  }
+  CHECK(shared(both.bodies[0].compound, both.bodies[0].position, both.bodies[1].compound, both.bodies[1].position) ==
+        Approx(0.0).margin(1e-6));
+}

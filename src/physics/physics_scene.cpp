@@ -1,5 +1,6 @@
 #include "voxscene/physics/physics_scene.h"
 
+#include <array>
 #include <cmath>
 
 #include <spdlog/spdlog.h>
@@ -44,8 +45,10 @@ void placeVisual(PhysicsBody& body, const glm::mat4& matrix, const fs::path& mes
   body.visual_offset = back * (glm::vec3(matrix[3]) - body.position);
 }
 
+// The body of a placed object, and (`local`) its placed model in the body frame, for
+// refineTouching.
 PhysicsBody objectBody(const ResultObject& o, const Mesh& raw, const fs::path& mesh_path, bool shelf,
-                       const PhysicsSettings& s) {
+                       const PhysicsSettings& s, Mesh& local) {
   PhysicsBody body;
   body.index = o.index;
   body.category = o.category;
@@ -54,7 +57,7 @@ PhysicsBody objectBody(const ResultObject& o, const Mesh& raw, const fs::path& m
   placed.transform(*o.matrix);
   body.yaw = yawFromMatrix(glm::mat3(*o.matrix));
   // The body's origin: the centre of the placed model's bounds in its own turned frame.
-  Mesh local = unturned(std::move(placed), body.yaw, glm::vec3(0.f));
+  local = unturned(std::move(placed), body.yaw, glm::vec3(0.f));
   const Aabb b = local.bounds();
   const glm::vec3 centre = 0.5f * (b.lo + b.hi);
   for (auto& v : local.vertices) v -= centre;
@@ -63,6 +66,65 @@ PhysicsBody objectBody(const ResultObject& o, const Mesh& raw, const fs::path& m
   body.mass = body.compound.volume * s.densityOf(o.category);
   placeVisual(body, *o.matrix, mesh_path);
   return body;
+}
+
+// A box of a body's compound as a box of the room frame.
+Box roomBox(const PhysicsBody& body, const CollisionBox& c) {
+  Box b;
+  b.position = body.position + yawMatrix(body.yaw) * c.centre;
+  b.size = c.half;
+  b.angle = body.yaw;
+  return b;
+}
+
+// Whether two boxes turned about +Y interpenetrate by more than `tolerance` (metres):
+// their y ranges and their footprints along each footprint's two axes.
+bool interpenetrate(const Box& a, const Box& b, float tolerance) {
+  if (std::abs(a.position.y - b.position.y) > a.size.y + b.size.y - tolerance) return false;
+  // Each box's footprint axes (x, z of its turned frame) and half extents along them.
+  auto footprint = [](const Box& x) {
+    const glm::mat3 r = yawMatrix(x.angle);
+    return std::array<glm::vec2, 2>{glm::vec2(r[0].x, r[0].z) * x.size.x, glm::vec2(r[2].x, r[2].z) * x.size.z};
+  };
+  const auto fa = footprint(a), fb = footprint(b);
+  const glm::vec2 d(b.position.x - a.position.x, b.position.z - a.position.z);
+  for (const auto& f : {fa, fb})
+    for (const glm::vec2& half_axis : f) {
+      const float len = glm::length(half_axis);
+      if (len <= 0.f) continue;
+      const glm::vec2 n = half_axis / len;
+      float reach = 0.f;
+      for (const glm::vec2& e : fa) reach += std::abs(glm::dot(n, e));
+      for (const glm::vec2& e : fb) reach += std::abs(glm::dot(n, e));
+      if (std::abs(glm::dot(d, n)) > reach - tolerance) return false;
+    }
+  return true;
+}
+
+// Whether a box of `a` reaches into a box of `b`.
+bool compoundsInterpenetrate(const PhysicsBody& a, const PhysicsBody& b, float tolerance) {
+  for (const CollisionBox& x : a.compound.boxes)
+    for (const CollisionBox& y : b.compound.boxes)
+      if (interpenetrate(roomBox(a, x), roomBox(b, y), tolerance)) return true;
+  return false;
+}
+
+// A compound merged coarser than `pitch` is up to a few centimetres bigger than its
+// model where the model is curved; where such boxes reach into a neighbour's, the
+// first step pushes the two apart. Each such body whose compound reaches into another's
+// is merged again with up to settings.max_boxes_touching boxes.
+void refineTouching(std::vector<PhysicsBody>& bodies, const std::vector<Mesh>& local, float pitch,
+                    const PhysicsSettings& s) {
+  constexpr float kTolerance = 1e-3f;  // a millimetre: resting contact is not a conflict
+  std::vector<char> touching(bodies.size(), 0);
+  for (std::size_t i = 0; i < bodies.size(); ++i)
+    for (std::size_t j = i + 1; j < bodies.size(); ++j)
+      if (compoundsInterpenetrate(bodies[i], bodies[j], kTolerance)) touching[i] = touching[j] = 1;
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    if (!touching[i] || bodies[i].compound.pitch <= pitch) continue;
+    bodies[i].compound = collisionCompound(local[i], pitch, s.max_boxes_touching);
+    bodies[i].mass = bodies[i].compound.volume * s.densityOf(bodies[i].category);
+  }
 }
 
 // The structure (a shelf's body) as static boxes of its mesh's surface voxels (filled,
@@ -163,6 +225,7 @@ PhysicsScene buildPhysicsScene(const fs::path& dir, const PhysicsSettings& setti
   out.height = scene.height;
   const bool shelf = scene.room_type == "shelf";
   MeshCache meshes;
+  std::vector<Mesh> local_meshes;  // each body's model in its frame, for refineTouching
   for (const ResultObject& o : scene.objects) {
     if (o.status != ResultStatus::kPlaced) continue;
     if (!o.asset || !o.matrix) {
@@ -170,7 +233,8 @@ PhysicsScene buildPhysicsScene(const fs::path& dir, const PhysicsSettings& setti
       continue;
     }
     const fs::path mesh_path = resolveResultPath(objects_json, o.asset->path);
-    PhysicsBody body = objectBody(o, *meshes.get(mesh_path), mesh_path, shelf, settings);
+    Mesh local;
+    PhysicsBody body = objectBody(o, *meshes.get(mesh_path), mesh_path, shelf, settings, local);
     if (body.compound.boxes.empty()) {
       spdlog::warn("{}: objects[{}] ({}): its model has no solid voxel; not simulated", objects_json.string(),
                    o.index, o.category);
@@ -178,7 +242,9 @@ PhysicsScene buildPhysicsScene(const fs::path& dir, const PhysicsSettings& setti
       continue;
     }
     out.bodies.push_back(std::move(body));
+    local_meshes.push_back(std::move(local));
   }
+  refineTouching(out.bodies, local_meshes, settings.objectPitch(shelf), settings);
   if (!shelf) {
     const Polygon2 floor = normalisePolygon(scene.floor);
     out.statics = wallBoxes(floor, scene.height, settings.wall_thickness);

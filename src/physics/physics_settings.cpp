@@ -41,8 +41,8 @@ double PhysicsSettings::densityOf(const std::string& category) const {
 
 PhysicsSettings physicsSettingsFromJson(const Json& j, const std::string& origin) {
   refuseUnknownKeys(j,
-                    {"format", "seconds", "timestep", "friction", "pitch", "max_boxes", "wall_thickness", "density",
-                     "fixed", "stable", "fell_over_deg", "thrown"},
+                    {"format", "seconds", "timestep", "friction", "pitch", "max_boxes", "max_boxes_touching",
+                     "wall_thickness", "density", "fixed", "stable", "fell_over_deg", "thrown"},
                     origin);
   if (j.contains("format") && j.at("format") != "voxscene-physics-settings")
     throw ConfigError(origin + ".format: expected \"voxscene-physics-settings\", got " + j.at("format").dump());
@@ -50,11 +50,13 @@ PhysicsSettings physicsSettingsFromJson(const Json& j, const std::string& origin
   readNumber(j, "seconds", origin, 0, 60, true, s.seconds);
   readNumber(j, "timestep", origin, 0, 0.05, true, s.timestep);
   readNumber(j, "friction", origin, 0, 10, true, s.friction);
-  double max_boxes = s.max_boxes, wall = s.wall_thickness, fell = s.fell_over_deg;
+  double max_boxes = s.max_boxes, touching = s.max_boxes_touching, wall = s.wall_thickness, fell = s.fell_over_deg;
   readNumber(j, "max_boxes", origin, 1, 4096, false, max_boxes);
+  readNumber(j, "max_boxes_touching", origin, 1, 4096, false, touching);
   readNumber(j, "wall_thickness", origin, 0, 10, true, wall);
   readNumber(j, "fell_over_deg", origin, 0, 180, true, fell);
   s.max_boxes = static_cast<int>(max_boxes);
+  s.max_boxes_touching = static_cast<int>(touching);
   s.wall_thickness = static_cast<float>(wall);
   s.fell_over_deg = fell;
   if (j.contains("pitch")) {
@@ -111,6 +113,7 @@ Json toJson(const PhysicsSettings& s) {
           {"friction", s.friction},
           {"pitch", {{"room", s.room_pitch}, {"shelf", s.shelf_pitch}, {"structure", s.structure_pitch}}},
           {"max_boxes", s.max_boxes},
+          {"max_boxes_touching", s.max_boxes_touching},
           {"wall_thickness", s.wall_thickness},
           {"density", density},
           {"fixed", s.fixed},

@@ -1,6 +1,6 @@
 // A result folder as rigid bodies (docs/formats.md §5c): each placed object a body at its
 // placed model's centre, turned by its yaw, colliding as the compound of its model's
-// solid voxels, weighing their volume times its class's density; the floor, walls along
+// solid voxels (merged finer where a coarse one reaches into a neighbour's), weighing their volume times its class's density; the floor, walls along
 // the floor polygon up to the room's height, and the structure (a shelf's boards, as
 // boxes of its mesh's surface voxels) static. Room frame, metres, +Y up.
 #pragma once

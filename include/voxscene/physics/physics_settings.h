@@ -19,6 +19,7 @@ struct PhysicsSettings {
   double friction = 0.8;   // sliding friction of every contact
   float room_pitch = 0.02f, shelf_pitch = 0.005f, structure_pitch = 0.005f;  // metres
   int max_boxes = 48;      // per object; the pitch coarsens until they fit
+  int max_boxes_touching = 192;  // per object whose coarse boxes reach into a neighbour's
   float wall_thickness = 0.1f;
   double default_density = 250;           // kg per m^3 of solid voxels
   std::map<std::string, double> density;  // per class
