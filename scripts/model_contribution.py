@@ -5,7 +5,9 @@ in WORK (default out/tables). One row a room type and profile: I_p and OR x 10^3
 share of objects placed, the median centre error and gt_iou of both, and the sign test of
 ours against the no-model row with its two-sided p: for the centre error over the objects
 placed in both runs (ours nearer / farther by more than 5 mm), for the IoU over every
-object (better / worse by more than 0.01; an object a run left unplaced counts 0).
+object (better / worse by more than 0.01; an object a run left unplaced counts 0), for
+the Chamfer distance of the placed CAD surface to the true one over the objects placed
+in both (nearer / farther by more than 5 mm).
    python3 scripts/model_contribution.py [WORK]"""
 import json, math, os, sys
 
@@ -69,8 +71,9 @@ def fmt(s, key, digits=2):
 
 
 print("| room | anchors | placed, no model / ours | I_p / OR, no model | I_p / OR, ours | centre err (m), no model / ours "
-      "| nearer / farther (p) | gt_iou of the placed, no model / ours | gt_iou of all (unplaced 0) | better / worse (p) |")
-print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+      "| nearer / farther (p) | gt_iou of the placed, no model / ours | gt_iou of all (unplaced 0) | better / worse (p) "
+      "| chamfer (cm), no model / ours | nearer / farther (p) |")
+print("|" + " --- |" * 12)
 for room in rooms:
     for p in profiles:
         ours, none = metrics(room, f"ours_{p}"), metrics(room, f"nomodel_{p}")
@@ -80,6 +83,10 @@ for room in rooms:
         a, b = matched(ours), matched(none)
         cw, cl, cp = paired(a, b, "centre_error", 0.005, True)
         iw, il, ip = paired(a, b, "iou", 0.01, False, missing=0.0)
+        hw, hl, hp = paired(a, b, "chamfer", 0.005, True)
+        cd = "-" if so.get("gt_chamfer") is None or sn.get("gt_chamfer") is None else \
+            f"{100 * sn['gt_chamfer']:.1f} / {100 * so['gt_chamfer']:.1f}"
         print(f"| {room} | {p} | {placed(sn)} / {placed(so)} | {fmt(sn, 'I_p')} / {fmt(sn, 'OR')} | {fmt(so, 'I_p')} / {fmt(so, 'OR')} | "
               f"{fmt(sn, 'gt_centre_error_median', 3)} / {fmt(so, 'gt_centre_error_median', 3)} | {cw} / {cl} ({cp:.2g}) | "
-              f"{fmt(sn, 'gt_iou', 3)} / {fmt(so, 'gt_iou', 3)} | {iou_all(sn)} / {iou_all(so)} | {iw} / {il} ({ip:.2g}) |")
+              f"{fmt(sn, 'gt_iou', 3)} / {fmt(so, 'gt_iou', 3)} | {iou_all(sn)} / {iou_all(so)} | {iw} / {il} ({ip:.2g}) | "
+              f"{cd} | {hw} / {hl} ({hp:.2g}) |")

@@ -169,16 +169,16 @@ print(f"Synthetic test splits (`SHARD={shard}`), commit `{commit}`. I_p and OR x
 for r in rooms:
     shelf = r == "shelf"
     print(f"### {names[r]}\n")
-    head = "| anchors | result | I_p | OR | R_o | R_vo | placed | centre err (m) | box/true vol | gt_iou | GT top-1 " \
-           "| chamfer (cm) | CD |" + (" R_f | R_s |" if shelf else "")
+    head = "| anchors | result | I_p | OR | R_o | " + ("" if shelf else "R_vo | ") + \
+           "placed | centre err (m) | box/true vol | gt_iou | GT top-1 | chamfer (cm) | CD |" + (" R_f | R_s |" if shelf else "")
     print(head)
     print("|" + " --- |" * (head.count("|") - 1))
     for p in profiles:
         for label, name in rows:
             s = load(r, f"{name}_{p}")
             if s is None: continue
-            line = (f"| `{p}` | {label} | {fmt(s, 'I_p')} | {fmt(s, 'OR')} | {fmt(s, 'R_o', 3)} | {fmt(s, 'R_vo', 4)} | "
-                    f"{placed(s)} | {fmt(s, 'gt_centre_error_median', 3)} | {fmt(s, 'gt_volume_ratio_median', 2)} | "
+            line = (f"| `{p}` | {label} | {fmt(s, 'I_p')} | {fmt(s, 'OR')} | {fmt(s, 'R_o', 3)} | "
+                    + ("" if shelf else f"{fmt(s, 'R_vo', 4)} | ") + f"{placed(s)} | {fmt(s, 'gt_centre_error_median', 3)} | {fmt(s, 'gt_volume_ratio_median', 2)} | "
                     f"{fmt(s, 'gt_iou', 3)} | {fmt(s, 'gt_top1', 3)} | {fmt(s, 'gt_chamfer', 1, 100)} | {fmt(s, 'CD')} |")
             print(line + (f" {fmt(s, 'R_f', 3)} | {fmt(s, 'R_s', 3)} |" if shelf else ""))
     print()
@@ -202,21 +202,25 @@ def physics(room, name):
     return json.load(open(f))["summary"] if os.path.exists(f) else None
 if any(physics(r, "gt") for r in rooms):
     print("### Under gravity: MuJoCo, 2 s (`voxscene simulate`)\n")
-    print("Share of free objects that moved < 2 cm and turned < 5°; mean and largest displacement; the share that "
-          "dropped (floated, R_f) and that were thrown; the ground truth is its true models at the true boxes.\n")
-    print("| room | profile | method | stable | mean move (cm) | max move (cm) | dropped | thrown | objects | s/scene |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
-    sim_rows = (("planner boxes + size retrieval", "base"), ("box solver + size retrieval", "solver"),
-                ("no model (anchor boxes) + ours' placement", "nomodel"), ("**ours**", "ours"))
+    print("A cell: the share of free objects moved < 2 cm and turned < 5° (mean move cm; share dropped = R_f; "
+          "share thrown); the ground truth is its true models at the true boxes.\n")
+    sim_rows = (("planner + size retrieval", "base"), ("box solver + size retrieval", "solver"),
+                ("no model + our placement", "nomodel"), ("**ours**", "ours"))
+    print("| room | anchors | ground truth | " + " | ".join(l for l, _ in sim_rows) + " | s/scene (ours) |")
+    print("|" + " --- |" * (len(sim_rows) + 4))
+    def cell(s):
+        if s is None: return "-"
+        n, v = max(1, s["free_objects"]), s.get("verdicts", {})
+        return (f"{s['stable_share']:.3f} ({100 * s['mean_move']:.1f}; {v.get('dropped', 0) / n:.2f}; "
+                f"{v.get('thrown', 0) / n:.2f})")
     for r in rooms:
-        for p, label, name in [("-", "ground truth", "gt")] + [(p, l, f"{n}_{p}") for p in profiles for l, n in sim_rows]:
-            s = physics(r, name)
-            if s is None: continue
-            n = max(1, s["free_objects"])
-            v = s.get("verdicts", {})
-            print(f"| {names[r]} | {p} | {label} | {s['stable_share']:.3f} | {100 * s['mean_move']:.2f} | "
-                  f"{100 * s['max_move']:.1f} | {v.get('dropped', 0) / n:.3f} | {v.get('thrown', 0) / n:.3f} | "
-                  f"{s['free_objects']} | {s['mean_scene_s']:.2f} |")
+        for i, p in enumerate(profiles):
+            ours = physics(r, f"ours_{p}")
+            cells = [cell(physics(r, f"{n}_{p}")) for _, n in sim_rows]
+            cells[-1] = f"**{cells[-1]}**" if ours else "-"
+            gt = cell(physics(r, "gt")) if i == 0 else "″"
+            t = f"{ours['mean_scene_s']:.2f}" if ours else "-"
+            print(f"| {names[r].lower()} | {p} | {gt} | " + " | ".join(cells) + f" | {t} |")
     print()
 print("### Object size calibration: placed box / true box, per class (paper retrieval, fitted, ours)\n")
 print("Median volume ratio, then the median [25th–75th percentile] of the full extents per axis; classes with "
