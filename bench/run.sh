@@ -10,7 +10,8 @@
 #     --batch-scenes 8 (throughput); 64^3 sampling per object at batch 1 (latency) and
 #     in batches of 8 (throughput); retrieval: `retrieve` on those results, 1 thread, ms/object;
 #     end to end = generation + retrieval per scene; `simulate` on those results (MuJoCo,
-#     2 s of settling, one thread): s/scene with the objects and boxes a scene, stable share;
+#     2 s of settling, one thread): s/scene with the objects and boxes a scene, stable share,
+#     and two scenes at once on two cores (--jobs 2: wall time / scenes);
 #   - training: 10 steps of train-vqvae and train-ldm with the CPU defaults
 #     (configs/shelf_cpu.json) and with the paper's 64^3 settings
 #     (configs/paper_shelf.json: 4 steps of batch 4, the paper's), peak RSS and s/step.
@@ -44,6 +45,7 @@ for room in shelf bedroom; do
   tm "$work/ret_$room.time" "$vs" --quiet --threads 1 retrieve --result "$work/gen_$room" \
     --index "$work/cad.vsidx" > "$work/ret_$room.json"
   "$vs" --quiet --threads 1 simulate "$work/gen_$room" --out "$work/sim_$room.json" > /dev/null
+  "$vs" --quiet --threads 2 simulate "$work/gen_$room" --jobs 2 --out "$work/sim2_$room.json" > /dev/null
   # The same scenes, their k-th objects sampled in batches of 8 (batch throughput).
   "$vs" --quiet --threads "$threads" generate --no-retrieve --batch-scenes 8 \
     --anchors "$work/synth_$room/anchors/jitter.json" --out "$work/genb_$room" > "$work/genb_$room.json"
@@ -117,6 +119,9 @@ for room, rooms, paper in (("shelf", "shelves", True), ("bedroom", "bedrooms", F
     row(f"{rooms}: simulate s/scene ({per('objects'):.1f} objects, {per('boxes'):.0f} boxes)",
         f"{ss['mean_scene_s']:.2f}", "", "")
     row(f"{rooms}: simulate slowest scene s", f"{ss['max_scene_s']:.2f}", "", "")
+    s2 = json.load(open(f"{w}/sim2_{room}.json"))["summary"]
+    row(f"{rooms}: simulate s/scene on two cores (2 scenes at once, wall / scenes)",
+        f"{s2['run_s'] / max(1, s2['scenes']):.2f}", "", "")
     row(f"{rooms}: stable share under gravity", f"{ss['stable_share']:.3f}", "", "")
     row(f"{rooms}: placed / empty / rejected", f"{g['placed']}/{g['empty']}/{g['rejected']}", "", "")
 if os.path.exists(f"{w}/paper_sampling.txt"):

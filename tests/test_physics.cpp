@@ -244,6 +244,30 @@ TEST_CASE("simulate: a room settles in MuJoCo, and what stands, drops and hangs 
     CHECK(fs::is_regular_file(resolveResultPath(tmp.path / "settled" / "room" / "objects.json", o.asset->path)));
 }
 
+TEST_CASE("simulate: scenes simulated at once come out as one at a time, in the same order", "[physics][cli]") {
+  if (!engineOrSkip()) return;
+  ScratchDir tmp("physics_jobs");
+  for (const char* run : {"one", "three"})
+    for (const char* id : {"room_a", "room_b", "room_c"}) writeRoom(tmp.path / run, id);
+  for (const auto& [run, jobs] : {std::pair<std::string, int>{"one", 1}, {"three", 3}}) {
+    const CliResult r = runVoxscene("--threads 1 simulate " + (tmp.path / run).string() + " --jobs " +
+                                    std::to_string(jobs) + " --out " + (tmp.path / (run + ".json")).string());
+    INFO(r.output);
+    REQUIRE(r.code == 0);
+  }
+  const Json one = readJsonFile(tmp.path / "one.json"), three = readJsonFile(tmp.path / "three.json");
+  CHECK(three.at("summary").at("jobs") == 3);
+  REQUIRE(three.at("scenes").size() == 3);
+  for (int i = 0; i < 3; ++i) {
+    const std::string id = one.at("scenes")[i].at("scene_id");
+    CHECK(three.at("scenes")[i].at("scene_id") == id);
+    // Every object's motion and verdict to the bit (MuJoCo is deterministic per scene).
+    CHECK(readJsonFile(tmp.path / "one" / id / "physics.json").at("objects") ==
+          readJsonFile(tmp.path / "three" / id / "physics.json").at("objects"));
+  }
+  CHECK(one.at("summary").at("stable_share") == three.at("summary").at("stable_share"));
+}
+
 TEST_CASE("simulate: the example bedroom, generated and furnished, loads and steps in MuJoCo", "[physics][cli]") {
   if (!engineOrSkip()) return;
   ScratchDir tmp("physics_example");

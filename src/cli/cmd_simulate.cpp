@@ -12,6 +12,7 @@ Action setupSimulate(CLI::App& sub, const CommonOptions& common) {
     std::vector<std::string> results;
     std::string physics, summary, settled, mesh_dir, future;
     double seconds = 0;
+    int jobs = 0;
     bool no_views = false;
   };
   auto a = std::make_shared<Args>();
@@ -28,6 +29,8 @@ Action setupSimulate(CLI::App& sub, const CommonOptions& common) {
   sub.add_option("--future", a->future,
                  "Ground truth (gt-result folders): the 3D-FUTURE folder whose models stand at the true boxes");
   sub.add_flag("--no-views", a->no_views, "--write-settled: no persp.png / front.png");
+  sub.add_option("--jobs", a->jobs, "Scenes simulated at once, one thread each (default: --threads, all cores)")
+      ->check(CLI::Range(1, 1024));
   return [a, &common] {
     std::vector<std::filesystem::path> inputs(a->results.begin(), a->results.end());
     if (!a->future.empty()) inputs.push_back(a->future);
@@ -43,6 +46,7 @@ Action setupSimulate(CLI::App& sub, const CommonOptions& common) {
     opt.future = a->future;
     opt.views = !a->no_views;
     opt.threads = common.threads;
+    opt.jobs = a->jobs > 0 ? a->jobs : common.threads;
     const Json out = runSimulateJob(opt);
     std::cout << Json{{"summary", out["summary"]}, {"failures", out["failures"]}, {"out", a->summary}}.dump() << "\n";
     if (!out["failures"].empty())

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <mutex>
 
 #include <spdlog/spdlog.h>
 
@@ -97,9 +98,17 @@ bool runSteps(const mjModel* model, mjData* data, long steps, const std::vector<
 
 SceneSimulation simulateScene(const fs::path& xml, const PhysicsScene& scene, const PhysicsSettings& settings) {
   const auto t0 = std::chrono::steady_clock::now();
-  mju_user_warning = logMujocoWarning;
   char error[1024] = "";
-  std::unique_ptr<mjModel, ModelDeleter> model(mj_loadXML(xml.string().c_str(), nullptr, error, sizeof error));
+  std::unique_ptr<mjModel, ModelDeleter> model;
+  {
+    // MuJoCo's warning hook is one global and its XML loader is not documented as
+    // thread-safe; scenes simulated at once load one at a time (milliseconds) and step
+    // in parallel (each has its own model and data).
+    static std::mutex loading;
+    const std::lock_guard<std::mutex> lock(loading);
+    mju_user_warning = logMujocoWarning;
+    model.reset(mj_loadXML(xml.string().c_str(), nullptr, error, sizeof error));
+  }
   if (!model) throw Error(xml.string() + ": MuJoCo cannot load it: " + error);
 
   SceneSimulation sim;

@@ -5,6 +5,8 @@
 #include <optional>
 
 #include <spdlog/spdlog.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "voxscene/error.h"
 #include "voxscene/io/atomic_file.h"
@@ -15,6 +17,7 @@
 #include "voxscene/physics/mjcf_export.h"
 #include "voxscene/physics/simulation.h"
 #include "voxscene/render/result_views.h"
+#include "voxscene/util/cores.h"
 
 namespace voxscene {
 namespace fs = std::filesystem;
@@ -119,6 +122,52 @@ struct Pooled {
 
 }  // namespace
 
+namespace {
+
+// One folder simulated: its summary line, or the error that stopped it.
+struct FolderRun {
+  std::optional<SceneSimulation> sim;
+  Json line;
+  double scene_s = 0;
+  std::string error;
+};
+
+FolderRun simulateFolder(const fs::path& dir, const SimulateJobOptions& opt, const FutureDatabase* future) {
+  FolderRun run;
+  const auto t0 = std::chrono::steady_clock::now();
+  const ManifestCheck before = verifyResultManifest(dir);
+  const PhysicsScene scene = buildPhysicsScene(dir, opt.settings, future);
+  const auto t1 = std::chrono::steady_clock::now();
+  const fs::path xml = writeSceneMjcf(dir, scene, opt.settings, opt.mesh_dir);
+  const auto t2 = std::chrono::steady_clock::now();
+  SceneSimulation sim = simulateScene(xml, scene, opt.settings);
+  spdlog::debug("simulate {}: bodies {:.2f} s, scene.xml {:.2f} s, MuJoCo {:.2f} s", scene.scene_id,
+                std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count(),
+                sim.wall_s);
+  const Json physics = toJson(sim, opt.settings);
+  writeJsonFileAtomic(dir / "physics.json", physics);
+  if (before.ok) {
+    std::vector<std::string> stages = before.stages;
+    stages.push_back(kStagePhysics);
+    writeResultManifest(dir, stages);
+  } else {
+    spdlog::warn("{}: its manifest did not match before ({}); left as it was", dir.string(), before.detail);
+  }
+  if (!opt.settled.empty()) writeSettledCopy(dir, opt.settled / scene.scene_id, sim, physics, opt);
+  run.scene_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  run.line = physics["summary"];
+  run.line["scene_s"] = run.scene_s;
+  run.line["folder"] = dir.string();
+  run.line["scene_id"] = sim.scene_id;
+  run.line["room_type"] = sim.room_type;
+  spdlog::info("simulate {}: {}/{} stable, mean move {:.3f} m, {:.2f} s", sim.scene_id, sim.stable, sim.free_objects,
+               sim.mean_move, run.scene_s);
+  run.sim = std::move(sim);
+  return run;
+}
+
+}  // namespace
+
 Json runSimulateJob(const SimulateJobOptions& opt) {
   requirePhysicsEngine();  // before anything is written
   std::vector<fs::path> folders;
@@ -126,48 +175,36 @@ Json runSimulateJob(const SimulateJobOptions& opt) {
     for (const auto& f : findResultFolders(root)) folders.push_back(f);
   std::optional<FutureDatabase> future;
   if (!opt.future.empty()) future = FutureDatabase::open(opt.future);
+  const auto t0 = std::chrono::steady_clock::now();
+  // Scenes are independent (a model and its data each): `jobs` of them at once.
+  std::vector<FolderRun> runs(folders.size());
+  const int jobs = std::max(1, std::min(threadsOr(opt.jobs), static_cast<int>(folders.size())));
+  tbb::task_arena arena(jobs);
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t(0), folders.size(), [&](std::size_t i) {
+      try {
+        runs[i] = simulateFolder(folders[i], opt, future ? &*future : nullptr);
+      } catch (const Error& e) {
+        if (folders.size() == 1) throw;
+        spdlog::error("{}", e.what());
+        runs[i].error = e.what();
+      }
+    });
+  });
   Json scenes = Json::array(), failures = Json::array();
   Pooled pooled;
-  for (const fs::path& dir : folders) {
-    try {
-      const auto t0 = std::chrono::steady_clock::now();
-      const ManifestCheck before = verifyResultManifest(dir);
-      const PhysicsScene scene = buildPhysicsScene(dir, opt.settings, future ? &*future : nullptr);
-      const auto t1 = std::chrono::steady_clock::now();
-      const fs::path xml = writeSceneMjcf(dir, scene, opt.settings, opt.mesh_dir);
-      const auto t2 = std::chrono::steady_clock::now();
-      const SceneSimulation sim = simulateScene(xml, scene, opt.settings);
-      spdlog::debug("simulate {}: bodies {:.2f} s, scene.xml {:.2f} s, MuJoCo {:.2f} s", scene.scene_id,
-                    std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count(),
-                    sim.wall_s);
-      const Json physics = toJson(sim, opt.settings);
-      writeJsonFileAtomic(dir / "physics.json", physics);
-      if (before.ok) {
-        std::vector<std::string> stages = before.stages;
-        stages.push_back(kStagePhysics);
-        writeResultManifest(dir, stages);
-      } else {
-        spdlog::warn("{}: its manifest did not match before ({}); left as it was", dir.string(), before.detail);
-      }
-      if (!opt.settled.empty())
-        writeSettledCopy(dir, opt.settled / scene.scene_id, sim, physics, opt);
-      const double scene_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      Json line = physics["summary"];
-      line["scene_s"] = scene_s;
-      line["folder"] = dir.string();
-      line["scene_id"] = sim.scene_id;
-      line["room_type"] = sim.room_type;
-      scenes.push_back(line);
-      pooled.add(sim, scene_s);
-      spdlog::info("simulate {}: {}/{} stable, mean move {:.3f} m, {:.2f} s", sim.scene_id, sim.stable,
-                   sim.free_objects, sim.mean_move, scene_s);
-    } catch (const Error& e) {
-      if (folders.size() == 1) throw;
-      spdlog::error("{}", e.what());
-      failures.push_back({{"folder", dir.string()}, {"error", e.what()}});
+  for (std::size_t i = 0; i < folders.size(); ++i) {
+    if (!runs[i].sim) {
+      failures.push_back({{"folder", folders[i].string()}, {"error", runs[i].error}});
+      continue;
     }
+    scenes.push_back(runs[i].line);
+    pooled.add(*runs[i].sim, runs[i].scene_s);
   }
-  Json out = {{"scenes", scenes}, {"failures", failures}, {"summary", pooled.toJson()},
+  Json summary = pooled.toJson();
+  summary["jobs"] = jobs;
+  summary["run_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Json out = {{"scenes", scenes}, {"failures", failures}, {"summary", summary},
               {"engine", physicsEngineVersion()}, {"settings", toJson(opt.settings)}};
   if (!opt.summary.empty()) writeJsonFileAtomic(opt.summary, out);
   return out;

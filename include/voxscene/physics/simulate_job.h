@@ -23,9 +23,11 @@ struct SimulateJobOptions {
   std::filesystem::path future;     // ground truth: the 3D-FUTURE folder of the true models
   bool views = true;                // the settled copies' persp.png (shelves front.png)
   int threads = 0;                  // for the views
+  int jobs = 0;                     // scenes simulated at once (0: one a core); each on one thread
 };
 
-// {"scenes": [summary of each], "failures": [{"folder", "error"}], "summary": {pooled}}.
+// {"scenes": [summary of each], "failures": [{"folder", "error"}], "summary": {pooled}},
+// the scenes in the order of `results`, whatever `jobs`.
 // Throws Error before anything is written where the build has no MuJoCo; a scene that
 // fails is in "failures" (the caller exits 1).
 Json runSimulateJob(const SimulateJobOptions& opt);
