@@ -82,8 +82,10 @@ std::string mjcfText(const PhysicsScene& scene, const PhysicsSettings& s, const 
   const Palette palette = Palette::load();
   // MuJoCo 2.2 preallocates its contacts (a full buffer drops contacts and objects fall
   // through the floor) and constraint rows (4 a contact; memory grows with their square):
-  // two contacts a box is what settled rooms use (mujoco_engine.cpp doubles it where not).
-  std::size_t boxes = scene.statics.size();
+  // two contacts a moving box is what settled rooms and shelves use (mujoco_engine.cpp
+  // doubles it where not). Static boxes never touch each other: a shelf's thousand
+  // board boxes would make the buffers gigabytes that every scene allocates and clears.
+  std::size_t boxes = 0;
   for (const PhysicsBody& b : scene.bodies) boxes += b.compound.boxes.size();
   const std::size_t contacts = 100 + 2 * boxes;
   std::ostringstream x;
