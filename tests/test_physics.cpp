@@ -18,6 +18,7 @@
 #include "voxscene/io/result_folder.h"
 #include "voxscene/io/result_manifest.h"
 #include "voxscene/physics/collision_boxes.h"
+#include "voxscene/physics/mjcf_export.h"
 #include "voxscene/physics/physics_scene.h"
 #include "voxscene/physics/physics_settings.h"
 #include "voxscene/physics/simulation.h"
@@ -411,4 +412,21 @@ TEST_CASE("physics: a compound merged coarse where it reaches into a neighbour's
   }
   CHECK(shared(both.bodies[0].compound, both.bodies[0].position, both.bodies[1].compound, both.bodies[1].position) ==
         Approx(0.0).margin(1e-6));
+}
+
+TEST_CASE("physics: scene.xml preallocates contacts for the moving boxes, never past what MuJoCo can hold",
+          "[physics]") {
+  PhysicsScene scene;
+  scene.scene_id = "many_boxes";
+  PhysicsBody body;
+  body.category = "cabinet";
+  body.compound.boxes.assign(40, CollisionBox{glm::vec3(0.f), glm::vec3(0.01f)});
+  scene.bodies.push_back(body);
+  scene.statics.assign(1000, StaticBox{"structure_0", {glm::vec3(0.f), glm::vec3(0.1f)}, 0.f, glm::vec2(0.f)});
+  const PhysicsSettings settings;
+  // Two a moving box and a hundred more; the thousand static boxes add none.
+  CHECK_THAT(mjcfText(scene, settings, {fs::path()}), Catch::Contains("nconmax=\"180\" njmax=\"720\""));
+  scene.bodies[0].compound.boxes.resize(5000);
+  CHECK_THAT(mjcfText(scene, settings, {fs::path()}),
+             Catch::Contains("nconmax=\"" + std::to_string(kMaxMujocoContacts) + "\""));
 }

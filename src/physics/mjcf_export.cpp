@@ -1,5 +1,6 @@
 #include "voxscene/physics/mjcf_export.h"
 
+#include <algorithm>
 #include <iomanip>
 #include <sstream>
 
@@ -87,7 +88,7 @@ std::string mjcfText(const PhysicsScene& scene, const PhysicsSettings& s, const 
   // board boxes would make the buffers gigabytes that every scene allocates and clears.
   std::size_t boxes = 0;
   for (const PhysicsBody& b : scene.bodies) boxes += b.compound.boxes.size();
-  const std::size_t contacts = 100 + 2 * boxes;
+  const std::size_t contacts = std::min<std::size_t>(100 + 2 * boxes, kMaxMujocoContacts);
   std::ostringstream x;
   x << "<mujoco model=\"" << markupEscaped(scene.scene_id) << "\">\n"
     << "  <!-- voxscene " << VOXSCENE_VERSION << ": " << markupEscaped(scene.room_type)

@@ -138,13 +138,13 @@ SceneSimulation simulateScene(const fs::path& xml, const PhysicsScene& scene, co
   // MuJoCo 2.2 preallocates contacts and constraint rows (the latter squared, so not
   // generously): where they ran full, again with twice the room.
   std::unique_ptr<mjData, DataDeleter> data;
-  for (int attempt = 0;; ++attempt) {
+  for (;;) {
     data.reset(mj_makeData(model.get()));
     if (!data) throw Error(xml.string() + ": MuJoCo could not allocate the simulation of " + std::to_string(sim.boxes) + " boxes");
-    if (runSteps(model.get(), data.get(), steps, body_ids, dof, sim) || attempt == 3) break;
+    if (runSteps(model.get(), data.get(), steps, body_ids, dof, sim) || model->nconmax >= kMaxMujocoContacts) break;
     spdlog::info("{}: MuJoCo's contact buffer ran full; again with twice the room", xml.string());
-    model->nconmax *= 2;
-    model->njmax *= 2;
+    model->nconmax = std::min(2 * model->nconmax, kMaxMujocoContacts);
+    model->njmax = 4 * model->nconmax;
   }
   sim.simulated_s = steps * model->opt.timestep;
 

@@ -20,6 +20,12 @@ glm::vec3 fromMjcfFrame(const glm::vec3& mjcf);
 // An orientation given in MJCF's frame, in the room frame.
 glm::mat3 fromMjcfFrame(const glm::mat3& mjcf_turn);
 
+// The most contacts a scene.xml preallocates. MuJoCo 2.2 allocates its constraint rows
+// (4 a contact) squared: 3000 contacts are 1.2 GB; a few more and it cannot make the
+// simulation's data at all (its sizes overflow). Where a scene runs past them, contacts
+// are dropped and physics.json counts MuJoCo's warnings.
+constexpr int kMaxMujocoContacts = 3000;
+
 // The MJCF text of `scene`; visual meshes are the files named by `visuals` (a body index
 // -> OBJ path that MuJoCo loads; bodies without one get visible boxes instead).
 std::string mjcfText(const PhysicsScene& scene, const PhysicsSettings& settings,
