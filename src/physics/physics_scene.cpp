@@ -1,6 +1,5 @@
 #include "voxscene/physics/physics_scene.h"
 
-#include <array>
 #include <cmath>
 
 #include <spdlog/spdlog.h>
@@ -10,6 +9,7 @@
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/obj_io.h"
 #include "voxscene/io/result_folder.h"
+#include "voxscene/layout/box_solver.h"
 #include "voxscene/util/limits.h"
 
 namespace voxscene {
@@ -68,44 +68,26 @@ PhysicsBody objectBody(const ResultObject& o, const Mesh& raw, const fs::path& m
   return body;
 }
 
-// A box of a body's compound as a box of the room frame.
-Box roomBox(const PhysicsBody& body, const CollisionBox& c) {
-  Box b;
-  b.position = body.position + yawMatrix(body.yaw) * c.centre;
-  b.size = c.half;
-  b.angle = body.yaw;
-  return b;
+// A body's compound as boxes of the room frame.
+std::vector<Box> roomBoxes(const PhysicsBody& body) {
+  std::vector<Box> out;
+  const glm::mat3 turn = yawMatrix(body.yaw);
+  for (const CollisionBox& c : body.compound.boxes) {
+    Box b;
+    b.position = body.position + turn * c.centre;
+    b.size = c.half;
+    b.angle = body.yaw;
+    out.push_back(b);
+  }
+  return out;
 }
 
-// Whether two boxes turned about +Y interpenetrate by more than `tolerance` (metres):
-// their y ranges and their footprints along each footprint's two axes.
-bool interpenetrate(const Box& a, const Box& b, float tolerance) {
-  if (std::abs(a.position.y - b.position.y) > a.size.y + b.size.y - tolerance) return false;
-  // Each box's footprint axes (x, z of its turned frame) and half extents along them.
-  auto footprint = [](const Box& x) {
-    const glm::mat3 r = yawMatrix(x.angle);
-    return std::array<glm::vec2, 2>{glm::vec2(r[0].x, r[0].z) * x.size.x, glm::vec2(r[2].x, r[2].z) * x.size.z};
-  };
-  const auto fa = footprint(a), fb = footprint(b);
-  const glm::vec2 d(b.position.x - a.position.x, b.position.z - a.position.z);
-  for (const auto& f : {fa, fb})
-    for (const glm::vec2& half_axis : f) {
-      const float len = glm::length(half_axis);
-      if (len <= 0.f) continue;
-      const glm::vec2 n = half_axis / len;
-      float reach = 0.f;
-      for (const glm::vec2& e : fa) reach += std::abs(glm::dot(n, e));
-      for (const glm::vec2& e : fb) reach += std::abs(glm::dot(n, e));
-      if (std::abs(glm::dot(d, n)) > reach - tolerance) return false;
-    }
-  return true;
-}
-
-// Whether a box of `a` reaches into a box of `b`.
-bool compoundsInterpenetrate(const PhysicsBody& a, const PhysicsBody& b, float tolerance) {
-  for (const CollisionBox& x : a.compound.boxes)
-    for (const CollisionBox& y : b.compound.boxes)
-      if (interpenetrate(roomBox(a, x), roomBox(b, y), tolerance)) return true;
+// Whether a box of one reaches more than `tolerance` (metres) into a box of the other
+// (boxPenetration: the y range and the footprints' separating axes).
+bool compoundsInterpenetrate(const std::vector<Box>& a, const std::vector<Box>& b, float tolerance) {
+  for (const Box& x : a)
+    for (const Box& y : b)
+      if (boxPenetration(x, y, /*with_y=*/true) > tolerance) return true;
   return false;
 }
 
@@ -116,12 +98,18 @@ bool compoundsInterpenetrate(const PhysicsBody& a, const PhysicsBody& b, float t
 void refineTouching(std::vector<PhysicsBody>& bodies, const std::vector<Mesh>& local, float pitch,
                     const PhysicsSettings& s) {
   constexpr float kTolerance = 1e-3f;  // a millimetre: resting contact is not a conflict
-  std::vector<char> touching(bodies.size(), 0);
+  std::vector<std::vector<Box>> boxes;
+  std::vector<char> coarse, touching(bodies.size(), 0);
+  for (const PhysicsBody& b : bodies) {
+    boxes.push_back(roomBoxes(b));
+    coarse.push_back(b.compound.pitch > pitch);
+  }
   for (std::size_t i = 0; i < bodies.size(); ++i)
     for (std::size_t j = i + 1; j < bodies.size(); ++j)
-      if (compoundsInterpenetrate(bodies[i], bodies[j], kTolerance)) touching[i] = touching[j] = 1;
+      if ((coarse[i] || coarse[j]) && compoundsInterpenetrate(boxes[i], boxes[j], kTolerance))
+        touching[i] = touching[j] = 1;
   for (std::size_t i = 0; i < bodies.size(); ++i) {
-    if (!touching[i] || bodies[i].compound.pitch <= pitch) continue;
+    if (!touching[i] || !coarse[i]) continue;
     bodies[i].compound = collisionCompound(local[i], pitch, s.max_boxes_touching);
     bodies[i].mass = bodies[i].compound.volume * s.densityOf(bodies[i].category);
   }
