@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include <flann/flann.hpp>
 
+#include "voxscene/geometry/point_kdtree.h"
 #include "voxscene/util/random.h"
 
 namespace voxscene {
@@ -12,23 +12,8 @@ namespace {
 
 // Mean distance from every point of `query` to its nearest point of `data`.
 double meanNearest(const std::vector<glm::vec3>& data, const std::vector<glm::vec3>& query) {
-  // flann::Matrix takes a non-const pointer but an index only reads its data.
-  std::vector<float> coords(3 * data.size()), q(3 * query.size());
-  for (std::size_t i = 0; i < data.size(); ++i)
-    for (int a = 0; a < 3; ++a) coords[3 * i + a] = data[i][a];
-  for (std::size_t i = 0; i < query.size(); ++i)
-    for (int a = 0; a < 3; ++a) q[3 * i + a] = query[i][a];
-  flann::Index<flann::L2_Simple<float>> index(flann::Matrix<float>(coords.data(), data.size(), 3),
-                                              flann::KDTreeSingleIndexParams(10));
-  index.buildIndex();
-  std::vector<std::size_t> idx(query.size());
-  std::vector<float> dist(query.size());
-  flann::Matrix<std::size_t> im(idx.data(), query.size(), 1);
-  flann::Matrix<float> dm(dist.data(), query.size(), 1);
-  index.knnSearch(flann::Matrix<float>(q.data(), query.size(), 3), im, dm, 1,
-                  flann::SearchParams(flann::FLANN_CHECKS_UNLIMITED, 0.0f, false));
   double sum = 0;
-  for (float d2 : dist) sum += std::sqrt(static_cast<double>(std::max(d2, 0.0f)));  // L2_Simple: squared
+  for (float d2 : PointKdTree(data).nearestSquared(query)) sum += std::sqrt(static_cast<double>(std::max(d2, 0.0f)));
   return sum / static_cast<double>(query.size());
 }
 

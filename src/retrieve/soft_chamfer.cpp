@@ -10,7 +10,6 @@
 #include <cmath>
 #include <functional>
 
-#include <flann/flann.hpp>
 
 #include "voxscene/error.h"
 
@@ -123,48 +122,22 @@ std::vector<ScoredCandidate> topSoftChamfer(const UnitShape& q, const std::vecto
   return out;
 }
 
-struct KdTreeShape::Impl {
-  std::vector<float> coords;  // [N,3] cell coordinates
-  std::unique_ptr<flann::Index<flann::L2_Simple<float>>> index;
-};
-
 namespace {
-std::vector<float> cellCoords(const UnitShape& s) {
+// The occupied cells' coordinates (cells of the unit space).
+std::vector<glm::vec3> cellPoints(const UnitShape& s) {
   const std::uint32_t k = static_cast<std::uint32_t>(s.resolution);
-  std::vector<float> c;
-  c.reserve(3 * s.points.size());
-  for (std::uint32_t p : s.points) {
-    c.push_back(static_cast<float>(p % k));
-    c.push_back(static_cast<float>((p / k) % k));
-    c.push_back(static_cast<float>(p / (k * k)));
-  }
+  std::vector<glm::vec3> c;
+  c.reserve(s.points.size());
+  for (std::uint32_t p : s.points)
+    c.emplace_back(static_cast<float>(p % k), static_cast<float>((p / k) % k), static_cast<float>(p / (k * k)));
   return c;
 }
 }  // namespace
 
-KdTreeShape::KdTreeShape(const UnitShape& shape) : shape_(&shape), impl_(std::make_unique<Impl>()) {
-  if (shape.empty()) return;
-  impl_->coords = cellCoords(shape);
-  flann::Matrix<float> data(impl_->coords.data(), shape.points.size(), 3);
-  impl_->index = std::make_unique<flann::Index<flann::L2_Simple<float>>>(data, flann::KDTreeSingleIndexParams(10));
-  impl_->index->buildIndex();
-}
-KdTreeShape::KdTreeShape(KdTreeShape&&) noexcept = default;
-KdTreeShape& KdTreeShape::operator=(KdTreeShape&&) noexcept = default;
-KdTreeShape::~KdTreeShape() = default;
+KdTreeShape::KdTreeShape(const UnitShape& shape) : shape_(&shape), tree_(cellPoints(shape)) {}
 
 std::vector<float> KdTreeShape::nearestSquared(const UnitShape& other) const {
-  if (!impl_->index || other.empty()) return {};
-  std::vector<float> q = cellCoords(other);
-  const std::size_t n = other.points.size();
-  std::vector<std::size_t> idx(n);
-  std::vector<float> dist(n);
-  flann::Matrix<float> qm(q.data(), n, 3);
-  flann::Matrix<std::size_t> im(idx.data(), n, 1);
-  flann::Matrix<float> dm(dist.data(), n, 1);
-  flann::SearchParams sp(flann::FLANN_CHECKS_UNLIMITED, 0.0f, false);
-  impl_->index->knnSearch(qm, im, dm, 1, sp);
-  return dist;  // L2_Simple: squared distances
+  return tree_.nearestSquared(cellPoints(other));
 }
 
 double softChamfer(const KdTreeShape& q, const KdTreeShape& c, const GaussianTable& g) {

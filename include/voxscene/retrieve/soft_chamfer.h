@@ -8,13 +8,13 @@
 // centres are integers and both paths sum the same table entries in the same order):
 //  - distance transforms: one lookup per point in the other shape's `sq_dist` (fast,
 //    the default);
-//  - kd-trees (KdTreeShape, FLANN behind a pimpl): the exact reference, also the path
+//  - kd-trees (KdTreeShape over a PointKdTree): the exact reference, also the path
 //    for point sets that are not on the grid.
 #pragma once
 
-#include <memory>
 #include <vector>
 
+#include "voxscene/geometry/point_kdtree.h"
 #include "voxscene/retrieve/unit_shape.h"
 
 namespace voxscene {
@@ -57,9 +57,6 @@ std::vector<ScoredCandidate> topSoftChamfer(const UnitShape& q, const std::vecto
 class KdTreeShape {
  public:
   explicit KdTreeShape(const UnitShape& shape);
-  KdTreeShape(KdTreeShape&&) noexcept;
-  KdTreeShape& operator=(KdTreeShape&&) noexcept;
-  ~KdTreeShape();
 
   const UnitShape& shape() const { return *shape_; }
   // Squared distance (cells^2) from every occupied cell of `other` (in its `points`
@@ -67,9 +64,8 @@ class KdTreeShape {
   std::vector<float> nearestSquared(const UnitShape& other) const;
 
  private:
-  struct Impl;
   const UnitShape* shape_;  // not owned; must outlive the tree
-  std::unique_ptr<Impl> impl_;
+  PointKdTree tree_;
 };
 
 // Kd-tree path: the same score as softChamfer(q.shape(), c.shape(), g).
