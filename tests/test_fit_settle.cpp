@@ -294,7 +294,7 @@ TEST_CASE("last resort move: a post through a table's top goes out from under it
   CHECK(held[0].cost_after == 0);
 }
 
-TEST_CASE("separation: a collision deeper than the reach is parted at its depth, a shallow one is not", "[settle]") {
+TEST_CASE("separation: a deep collision is parted at its depth, never to a place that still collides", "[settle]") {
   // A coffee table 1 m x 0.5 m, 45 cm high, and a loveseat pulled 30 cm into it in x.
   const Box table = box("coffee_table", {0.f, 0.225f, 0.f}, {0.5f, 0.225f, 0.25f});
   const Box seat = box("loveseat", {0.9f, 0.4f, 0.f}, {0.7f, 0.4f, 0.45f});
@@ -368,6 +368,36 @@ TEST_CASE("separation: a collision deeper than the reach is parted at its depth,
   CHECK(bounded[0].translation == glm::vec3(0.f));
   CHECK(bounded[1].translation == glm::vec3(0.f));
   CHECK(bounded[0].cost_after == bounded[0].cost_before);
+}
+
+TEST_CASE("separation: a shallow collision whose way out is blocked is parted beside it, within its reach", "[settle]") {
+  // A cabinet 1.2 m x 0.5 m whose corner is 6 cm into a bed in z (well within E: the
+  // bounded passes' reach), and a wardrobe 6 cm behind the cabinet: the shortest way out
+  // (+z, the depth) runs into the wardrobe, so the nearest free place is past the bed's
+  // side, in x.
+  const float pitch = 0.02f;
+  const Box bed = box("double_bed", {0.f, 0.3f, 0.f}, {0.8f, 0.3f, 1.f});
+  const Box cabinet = box("cabinet", {1.26f, 0.4f, 1.19f}, {0.6f, 0.4f, 0.25f});
+  const Box wardrobe = box("wardrobe", {0.8f, 1.f, 1.8f}, {1.f, 1.f, 0.3f});
+  std::vector<SettleObject> objs = {{boxMesh(bed), bed}, {boxMesh(cabinet), cabinet}, {boxMesh(wardrobe), wardrobe}};
+  const std::vector<CollisionDepth> depth = collisionDepths(objs, kFloor, pitch, 0.01f);
+  REQUIRE(depth[1].deepest > 0.f);
+  CHECK(depth[1].deepest < 0.15f);  // shallow
+  CHECK(depth[2].deepest == 0.f);    // the wardrobe collides with nothing
+  // A reach of the way out and a pitch finds no free place; separationReach does.
+  objs[0].max_move = objs[2].max_move = 0.f;
+  objs[1].max_move = depth[1].clear + pitch;
+  const auto short_reach = settleObjects(objs, kFloor, {}, separationOptions(SettleOptions{}, objs[1].max_move, 3));
+  CHECK(short_reach[1].translation == glm::vec3(0.f));
+  objs[1].max_move = separationReach(depth[1], pitch);
+  CHECK(objs[1].max_move == Approx(2.f * depth[1].clear + pitch));  // one partner: its way out, twice
+  // One voxel into a wall and a chair, with the way out of both across the room: the
+  // reach stays at four times the depth.
+  CHECK(separationReach(CollisionDepth{0.02f, 1.28f}, pitch) == Approx(4.f * 0.02f + pitch));
+  const auto moves = settleObjects(objs, kFloor, {}, separationOptions(SettleOptions{}, objs[1].max_move, 3));
+  CHECK(moves[1].cost_after == 0);
+  CHECK(moves[1].translation.x > 0.f);  // out past the bed's side, beside the wardrobe's
+  CHECK(glm::length(moves[1].translation) <= objs[1].max_move + 1e-5f);
 }
 
 TEST_CASE("support: an item sunk into a board rises onto it, one above it drops onto it", "[fit]") {

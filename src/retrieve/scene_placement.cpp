@@ -336,13 +336,13 @@ void ScenePlacement::lastResortMove() {
              of);
 }
 
-// A model that still collides after the last resort, deeper than its move could reach
-// (a planner's error of several E: a loveseat pulled into its coffee table, a bottle
-// inside a jar), moves to the free place nearest its anchor within the depth of its
-// collision (collisionDepths), one model at a time, the one whose free place is nearest
-// first (separationOptions): the box solver's push along the least penetration, at the
-// solids, and only where it ends the collision. A collision within E is not deep: what
-// the bounded passes could not free there stays (flush furniture sharing a voxel).
+// A model that still collides after the last resort moves to the free place nearest its
+// anchor within twice the depth of its collision (separationReach), one model at a time,
+// the one whose free place is nearest first (separationOptions): the box solver's push
+// along the least penetration, at the solids, and only where it ends the collision. Deep
+// ones are a planner's error of several E (a loveseat pulled into its coffee table, a
+// bottle inside a jar); shallow ones are what the bounded passes left (a cabinet's
+// corner in a bed, each moved E towards its anchor): a physics engine throws both apart.
 void ScenePlacement::separate() {
   std::vector<std::size_t> of;
   std::vector<SettleObject> at = settledTowardsAnchors(of);
@@ -350,7 +350,7 @@ void ScenePlacement::separate() {
   const std::vector<CollisionDepth> depth = collisionDepths(at, bounds_, sopt_.pitch, sopt_.floor_margin);
   float reach = 0.f;
   for (std::size_t k = 0; k < at.size(); ++k) {
-    at[k].max_move = stuck(of[k]) && depth[k].deepest > anchor_reach_ ? depth[k].clear + sopt_.pitch : 0.f;
+    at[k].max_move = stuck(of[k]) ? separationReach(depth[k], sopt_.pitch) : 0.f;
     reach = std::max(reach, at[k].max_move);
   }
   if (reach == 0.f) return;

@@ -81,6 +81,10 @@ SettleOptions separationOptions(const SettleOptions& settle, float reach, std::s
   return o;
 }
 
+float separationReach(const CollisionDepth& depth, float pitch) {
+  return std::min(2.f * depth.clear, 4.f * depth.deepest) + pitch;
+}
+
 float remainingShrink(const glm::vec3& scale, float max_shrink) {
   const float smallest = std::min({scale.x, scale.y, scale.z});
   return smallest > 0 ? std::max(0.f, 1.f - (1.f - max_shrink) / smallest) : 0.f;

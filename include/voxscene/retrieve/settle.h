@@ -125,10 +125,9 @@ SettleOptions lastResortOptions(const SettleOptions& settle, float max_shrink);
 // two rounds an object of `objects`.
 SettleOptions lastResortMoveOptions(const SettleOptions& settle, float reach, std::size_t objects);
 // The options of retrieve's separation (scene_placement.h): a model still colliding
-// after the last resort, more deeply than its move's reach could mend, moves in x/z to
-// the free place nearest where it would rather be, within `reach` (the caller's
-// SettleObject::max_move: the depth of its collision), one model a round (jumps,
-// free_only).
+// after the last resort moves in x/z to the free place nearest where it would rather be,
+// within `reach` (the caller's SettleObject::max_move: separationReach), one model a
+// round (jumps, free_only).
 SettleOptions separationOptions(const SettleOptions& settle, float reach, std::size_t objects);
 // The shrink bound left after a shrink to `scale` (per canonical axis), out of
 // `max_shrink`: what keeps the smallest axis within 1 − max_shrink of its extent.
@@ -149,6 +148,13 @@ struct CollisionDepth {
 };
 std::vector<CollisionDepth> collisionDepths(const std::vector<SettleObject>& objects, const Polygon2& floor,
                                             float pitch, float floor_margin);
+
+// How far the separation may move a model that still collides: twice the shortest way
+// out of everything it collides with (`depth.clear`; that way often ends in a wall or a
+// third model, and the nearest free place lies beside it), but no more than four times
+// its depth in its deepest partner (a desk that shares a voxel with a wall and a chair
+// does not cross the room), and a pitch.
+float separationReach(const CollisionDepth& depth, float pitch);
 
 // `floor`: room frame (x, z), empty for none (shelves); `structure`: fixed meshes in the
 // room frame (a shelf's body), may be empty.
