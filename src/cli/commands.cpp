@@ -87,8 +87,8 @@ void addPlacementOptions(CLI::App& sub, RetrieveOptions& opt, const std::string&
       "in x/z as far as that is worth it and then moving it to the nearest place of fewer collisions within E "
       "layout voxels (ablation)");
   off("--no-separate", opt.separate, "separate",
-      "After the last resort, leave a model that collides more deeply than E layout voxels as it is, instead of "
-      "moving it to the nearest free place within the depth of its collision (ablation)");
+      "After the last resort, leave a model that still collides as it is, instead of moving it to the nearest free "
+      "place within twice the way out of its collision (at most four times its depth) (ablation)");
 }
 
 void applyConfigPlacement(const CommonOptions& common, const PlacementFlags& flags, RetrieveOptions& opt) {
