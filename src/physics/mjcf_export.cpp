@@ -96,7 +96,7 @@ std::string mjcfText(const PhysicsScene& scene, const PhysicsSettings& s, const 
        "3 collision boxes. -->\n"
     << "  <compiler angle=\"radian\"/>\n"
     << "  <option timestep=\"" << s.timestep << "\" gravity=\"0 0 -9.81\"/>\n"
-    << "  <size nconmax=\"" << contacts << "\" njmax=\"" << 4 * contacts << "\"/>\n"
+    << "  <size nconmax=\"" << contacts << "\" njmax=\"" << kMujocoRowsPerContact * contacts << "\"/>\n"
     << "  <default><geom friction=\"" << s.friction << " 0.005 0.0001\"/></default>\n"
     << "  <visual><headlight ambient=\"0.4 0.4 0.4\" diffuse=\"0.6 0.6 0.6\"/></visual>\n";
   x << "  <asset>\n";

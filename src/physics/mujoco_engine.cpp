@@ -144,7 +144,7 @@ SceneSimulation simulateScene(const fs::path& xml, const PhysicsScene& scene, co
     if (runSteps(model.get(), data.get(), steps, body_ids, dof, sim) || model->nconmax >= kMaxMujocoContacts) break;
     spdlog::info("{}: MuJoCo's contact buffer ran full; again with twice the room", xml.string());
     model->nconmax = std::min(2 * model->nconmax, kMaxMujocoContacts);
-    model->njmax = 4 * model->nconmax;
+    model->njmax = kMujocoRowsPerContact * model->nconmax;
   }
   sim.simulated_s = steps * model->opt.timestep;
 

@@ -25,6 +25,8 @@ glm::mat3 fromMjcfFrame(const glm::mat3& mjcf_turn);
 // simulation's data at all (its sizes overflow). Where a scene runs past them, contacts
 // are dropped and physics.json counts MuJoCo's warnings.
 constexpr int kMaxMujocoContacts = 3000;
+// MuJoCo's constraint rows preallocated a contact (njmax = this times nconmax).
+constexpr int kMujocoRowsPerContact = 4;
 
 // The MJCF text of `scene`; visual meshes are the files named by `visuals` (a body index
 // -> OBJ path that MuJoCo loads; bodies without one get visible boxes instead).
