@@ -337,7 +337,7 @@ void ScenePlacement::lastResortMove() {
 }
 
 // A model that still collides after the last resort moves to the free place nearest its
-// anchor within twice the depth of its collision (separationReach), one model at a time,
+// anchor within twice its way out of the collision (separationReach), one model at a time,
 // the one whose free place is nearest first (separationOptions): the box solver's push
 // along the least penetration, at the solids, and only where it ends the collision. Deep
 // ones are a planner's error of several E (a loveseat pulled into its coffee table, a
