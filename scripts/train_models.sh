@@ -4,7 +4,8 @@
 #   scripts/train_models.sh [bedroom|livingdining|shelf|all (default)] [OUT (default data/models)]
 # Data goes to data/gen/<name>, runs to runs/<name>; every step resumes, so a stopped
 # run continues where it was. RES=64 trains at the paper's resolution instead
-# (configs/paper_3dfront.json, paper_shelf.json: 64^3 blocks; data, runs and the default
+# (configs/room64_cpu.json, shelf64_cpu.json: the paper's 64^3 blocks, pitch and U-Net
+# width, at the 32^3 runs' learning rate, not the paper's 1e-5 for 450 GPU epochs; data, runs and the default
 # OUT get a _64 suffix so both resolutions can live side by side). Times on 2 cores: bedroom ~1 h 45 min, livingdining
 # ~1 h 15 min (its VQ-VAE starts from the bedroom one), shelf ~1 h.
 # Env: VOXSCENE (binary, default build/voxscene), THREADS (default 2), VQ_START (for
@@ -16,7 +17,7 @@ which=${1:-all}
 res=${RES:-32}
 case $res in
   32) sfx="" room_cfg=configs/room_cpu.json shelf_cfg=configs/shelf_cpu.json ;;
-  64) sfx=_64 room_cfg=configs/paper_3dfront.json shelf_cfg=configs/paper_shelf.json ;;
+  64) sfx=_64 room_cfg=configs/room64_cpu.json shelf_cfg=configs/shelf64_cpu.json ;;
   *) echo "RES=$res: only 32 and 64 are configured" >&2; exit 1 ;;
 esac
 out=${2:-data/models$sfx}
