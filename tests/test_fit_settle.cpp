@@ -302,7 +302,7 @@ TEST_CASE("separation: a deep collision is parted at its depth, never to a place
   const float pitch = 0.02f;
   // The overlap is 30 cm along x (and 70 cm along z): parted along x, by about the
   // overlap plus the solids' surface band.
-  const std::vector<CollisionDepth> depth = collisionDepths(objs, kFloor, pitch, 0.01f);
+  const std::vector<CollisionDepth> depth = collisionDepths(objs, kFloor, {}, pitch, 0.01f);
   REQUIRE(depth.size() == 2);
   CHECK(depth[0].deepest >= 0.30f);
   CHECK(depth[0].deepest <= 0.30f + 2 * pitch + 1e-4f);
@@ -313,12 +313,12 @@ TEST_CASE("separation: a deep collision is parted at its depth, never to a place
   std::vector<SettleObject> apart = objs;
   const Box away = box("loveseat", {1.24f, 0.4f, 0.f}, {0.7f, 0.4f, 0.45f});
   apart[1] = {boxMesh(away), away};
-  for (const CollisionDepth& d : collisionDepths(apart, kFloor, pitch, 0.01f)) {
+  for (const CollisionDepth& d : collisionDepths(apart, kFloor, {}, pitch, 0.01f)) {
     CHECK(d.deepest == 0.f);
     CHECK(d.clear == 0.f);
   }
   const Box through = box("cabinet", {4.9f, 0.4f, 0.f}, {0.22f, 0.4f, 0.2f});
-  const std::vector<CollisionDepth> wall = collisionDepths({{boxMesh(through), through}}, kFloor, pitch, 0.01f);
+  const std::vector<CollisionDepth> wall = collisionDepths({{boxMesh(through), through}}, kFloor, {}, pitch, 0.01f);
   CHECK(wall[0].deepest >= 0.11f);
   CHECK(wall[0].deepest <= 0.12f + 2 * pitch);
   // A table deep in two: in x it would leave one and enter the other's way; freeing it
@@ -326,7 +326,7 @@ TEST_CASE("separation: a deep collision is parted at its depth, never to a place
   const Box left = box("armchair", {-0.8f, 0.4f, 0.f}, {0.4f, 0.4f, 0.4f});
   const Box wide = box("sofa", {0.f, 0.4f, 0.6f}, {1.2f, 0.4f, 0.4f});
   const std::vector<CollisionDepth> two =
-      collisionDepths({{boxMesh(table), table}, {boxMesh(left), left}, {boxMesh(wide), wide}}, kFloor, pitch, 0.01f);
+      collisionDepths({{boxMesh(table), table}, {boxMesh(left), left}, {boxMesh(wide), wide}}, kFloor, {}, pitch, 0.01f);
   CHECK(two[0].deepest >= 0.1f);  // 10 cm into the armchair in x, 5 cm into the sofa in z
   CHECK(two[0].deepest <= 0.1f + 2 * pitch + 1e-4f);
   // The shortest way out of both: in -z past the armchair's 40 cm (+x stays in the sofa).
@@ -344,9 +344,9 @@ TEST_CASE("separation: a deep collision is parted at its depth, never to a place
   CHECK(moves[0].translation.x < -0.29f);
   CHECK(glm::length(moves[0].translation) <= depth[0].clear + pitch + 1e-5f);
   CHECK(moves[0].cost_after + moves[1].cost_after == 0);
-  // Two such pairs, 3 m apart, on a board each solid meets wherever it stands (as a
-  // shelf item's meets its board): both are parted; one freed where it stands once the
-  // other moved does not hold the rounds.
+  // Two such pairs, 3 m apart, on a board whose surface each solid's meets wherever it
+  // stands (as a shelf item's meets its board): both are parted; one freed where it
+  // stands once the other moved does not hold the rounds.
   std::vector<SettleObject> pairs = objs;
   for (std::size_t k = 0; k < 2; ++k) {
     Box b = objs[k].box;
@@ -354,7 +354,7 @@ TEST_CASE("separation: a deep collision is parted at its depth, never to a place
     pairs.push_back({boxMesh(b), b});
     pairs.back().max_move = objs[k].max_move;
   }
-  const std::vector<Mesh> board = {boxMesh(box("board", {0.f, 0.01f, 0.f}, {4.9f, 0.01f, 4.9f}))};
+  const std::vector<Mesh> board = {boxMesh(box("board", {0.f, -0.01f, 0.f}, {4.9f, 0.01f, 4.9f}))};
   const auto both =
       settleObjects(pairs, kFloor, board, separationOptions(SettleOptions{}, depth[0].clear + pitch, 4));
   CHECK(both[0].translation.x < -0.29f);
@@ -380,7 +380,7 @@ TEST_CASE("separation: a shallow collision whose way out is blocked is parted be
   const Box cabinet = box("cabinet", {1.26f, 0.4f, 1.19f}, {0.6f, 0.4f, 0.25f});
   const Box wardrobe = box("wardrobe", {0.8f, 1.f, 1.8f}, {1.f, 1.f, 0.3f});
   std::vector<SettleObject> objs = {{boxMesh(bed), bed}, {boxMesh(cabinet), cabinet}, {boxMesh(wardrobe), wardrobe}};
-  const std::vector<CollisionDepth> depth = collisionDepths(objs, kFloor, pitch, 0.01f);
+  const std::vector<CollisionDepth> depth = collisionDepths(objs, kFloor, {}, pitch, 0.01f);
   REQUIRE(depth[1].deepest > 0.f);
   CHECK(depth[1].deepest < 0.15f);  // shallow
   CHECK(depth[2].deepest == 0.f);    // the wardrobe collides with nothing
@@ -400,7 +400,7 @@ TEST_CASE("separation: a shallow collision whose way out is blocked is parted be
   CHECK(glm::length(moves[1].translation) <= objs[1].max_move + 1e-5f);
 }
 
-TEST_CASE("support: an item sunk into a board rises onto it, one above it drops onto it", "[fit]") {
+TEST_CASE("support: an item sunk into a board rises onto it, one above it drops onto it, one inside it onto its top", "[fit]") {
   // A board 2 cm thick, top at y = 0.30, 1 m x 0.4 m.
   const Mesh board = boxMesh(box("board", {0.f, 0.29f, 0.f}, {0.5f, 0.01f, 0.2f}));
   const std::vector<const Mesh*> boards{&board};
@@ -418,6 +418,10 @@ TEST_CASE("support: an item sunk into a board rises onto it, one above it drops 
   Box under = box("cup", {0.f, 0.20f, 0.f}, half);  // below the board: nothing under it
   CHECK_FALSE(standOnSupport(under, boards));
   CHECK(under.position.y == 0.20f);
+  Box plate = box("plate", {0.3f, 0.297f, 0.f}, {0.1f, 0.005f, 0.1f});  // centre inside the board
+  CHECK(standOnSupport(plate, boards));
+  CHECK(plate.position.y - plate.size.y == Approx(0.30f).margin(1e-5));  // on its top, not its underside
+  CHECK(supportHeight(boards, {0.3f, 0.f}, 0.297f) == Approx(0.28f));    // the evaluation's support: unchanged
   Box beside = box("cup", {0.8f, 0.33f, 0.f}, half);  // nothing under its centre
   CHECK_FALSE(standOnSupport(beside, boards));
   CHECK(beside.position.y == 0.33f);
@@ -716,4 +720,38 @@ TEST_CASE("settle: with stay_supported an item is not moved off its board, the o
   }
   const auto unheld = settleObjects(lifted, kFloor, {board}, lastResortMoveOptions(base, 0.05f, 2));
   CHECK(unheld[0].translation.x > 0.f);
+}
+
+TEST_CASE("separation: a shelf item sunk into a panel comes out beside it, one touching a panel stays", "[settle]") {
+  // A board 2 cm thick, top at y = 0.30, in a shelf body 1 m x 0.3 m, and a side panel
+  // 6 cm thick (x 0.20 to 0.26) standing on it. A cup stands on the board 3 cm into the
+  // panel; a second cup touches the panel's other face.
+  const float pitch = 0.01f;
+  const std::vector<Mesh> shelf = {boxMesh(box("board", {0.f, 0.29f, 0.f}, {0.5f, 0.01f, 0.15f})),
+                                   boxMesh(box("panel", {0.23f, 0.45f, 0.f}, {0.03f, 0.15f, 0.15f}))};
+  const Polygon2 body = {{-0.5f, -0.15f}, {0.5f, -0.15f}, {0.5f, 0.15f}, {-0.5f, 0.15f}};
+  const Box sunk = box("cup", {0.19f, 0.34f, 0.f}, {0.04f, 0.04f, 0.04f});
+  const Box touching = box("cup", {0.30f, 0.34f, 0.f}, {0.04f, 0.04f, 0.04f});
+  std::vector<SettleObject> cups = {{boxMesh(sunk), sunk}, {boxMesh(touching), touching}};
+  // Standing on the board and touching a panel are contact; 3 cm into one is that deep.
+  const std::vector<CollisionDepth> depth = collisionDepths(cups, body, shelf, pitch, 0.01f);
+  CHECK(depth[0].deepest >= 0.02f);
+  CHECK(depth[0].deepest <= 0.03f + 2 * pitch + 1e-4f);
+  CHECK(depth[1].deepest == 0.f);
+  CHECK(collisionDepths(cups, body, {}, pitch, 0.01f)[0].deepest == 0.f);  // without the shelf: free
+  // As on a shelf: only cores meet the structure, and items stay on their boards.
+  SettleOptions base;
+  base.pitch = pitch;
+  base.structure_contact_ok = true;
+  base.stay_supported = true;
+  for (std::size_t k = 0; k < cups.size(); ++k) cups[k].max_move = separationReach(depth[k], pitch);
+  const auto moves = settleObjects(cups, body, shelf, separationOptions(base, cups[0].max_move, cups.size()));
+  CHECK(moves[0].translation.x <= -0.02f);  // out of the panel, towards the open board
+  CHECK(moves[0].translation.y == 0.f);
+  CHECK(glm::length(moves[0].translation) <= cups[0].max_move + 1e-5f);
+  CHECK(moves[0].cost_after < moves[0].cost_before);
+  CHECK(moves[1].translation == glm::vec3(0.f));  // touching is no reason to move
+  std::vector<SettleObject> moved = cups;
+  moved[0].mesh = settledMeshes(cups, moves)[0];
+  CHECK(collisionDepths(moved, body, shelf, pitch, 0.01f)[0].deepest == 0.f);
 }

@@ -57,9 +57,12 @@ double Mesh::surfaceArea() const {
   return s;
 }
 
-std::optional<float> supportHeight(const std::vector<const Mesh*>& supports, const glm::vec2& xz, float from_y) {
+namespace {
+
+// The heights at which the vertical line through (x, z) = `xz` meets `supports`, sorted.
+std::vector<double> verticalCrossings(const std::vector<const Mesh*>& supports, const glm::vec2& xz) {
   constexpr double kEps = 1e-9;
-  std::optional<double> best;
+  std::vector<double> ys;
   const double px = xz.x, pz = xz.y;
   for (const Mesh* m : supports)
     for (const auto& t : m->triangles) {
@@ -74,18 +77,37 @@ std::optional<float> supportHeight(const std::vector<const Mesh*>& supports, con
       const double wx = px - a.x, wz = pz - a.z;
       const double s = (wx * vz - wz * vx) / den, r = (ux * wz - uz * wx) / den;
       if (s < -kEps || r < -kEps || s + r > 1.0 + kEps) continue;
-      const double y = a.y + s * (b.y - a.y) + r * (c.y - a.y);
-      if (y <= static_cast<double>(from_y) + 1e-7 && (!best || y > *best)) best = y;
+      ys.push_back(a.y + s * (b.y - a.y) + r * (c.y - a.y));
     }
-  if (!best) return std::nullopt;
-  return static_cast<float>(*best);
+  std::sort(ys.begin(), ys.end());
+  // A point on a shared edge is met by both triangles: one crossing.
+  ys.erase(std::unique(ys.begin(), ys.end(), [](double p, double q) { return q - p < 1e-6; }), ys.end());
+  return ys;
+}
+
+}  // namespace
+
+std::optional<float> supportHeight(const std::vector<const Mesh*>& supports, const glm::vec2& xz, float from_y) {
+  const std::vector<double> ys = verticalCrossings(supports, xz);
+  const auto above = std::upper_bound(ys.begin(), ys.end(), static_cast<double>(from_y) + 1e-7);
+  if (above == ys.begin()) return std::nullopt;
+  return static_cast<float>(*std::prev(above));
 }
 
 bool standOnSupport(Box& box, const std::vector<const Mesh*>& supports) {
   if (supports.empty()) return false;
-  const auto h = supportHeight(supports, {box.position.x, box.position.z}, box.position.y);
-  if (!h) return false;
-  box.position.y = *h + box.size.y;
+  const std::vector<double> ys = verticalCrossings(supports, {box.position.x, box.position.z});
+  const auto above = std::upper_bound(ys.begin(), ys.end(), static_cast<double>(box.position.y) + 1e-7);
+  // A centre inside a board (an odd number of its surfaces above it) rises onto the
+  // board's top, where that is within the box's height: the highest surface below it
+  // would be the board's underside, and the item would be left inside the board.
+  const bool inside = (ys.end() - above) % 2 == 1;
+  if (inside && *above <= static_cast<double>(box.position.y + box.size.y)) {
+    box.position.y = static_cast<float>(*above) + box.size.y;
+    return true;
+  }
+  if (above == ys.begin()) return false;
+  box.position.y = static_cast<float>(*std::prev(above)) + box.size.y;
   return true;
 }
 

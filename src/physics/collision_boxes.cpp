@@ -138,9 +138,7 @@ CollisionCompound collisionCompound(const Mesh& mesh, float pitch, int max_boxes
   if (mesh.empty()) return c;
   const Aabb b = mesh.bounds();
   const Lattice lattice{pitch, b.lo};
-  VoxelizeOptions surface_only;
-  surface_only.parity = surface_only.hole_fill = false;
-  const OccupancyGrid fine = fill_interior ? solidVoxels(mesh, lattice) : voxelizeMesh(mesh, lattice, surface_only);
+  const OccupancyGrid fine = fill_interior ? solidVoxels(mesh, lattice) : shellVoxels(mesh, lattice);
   // Merged at k times the pitch until the boxes fit the cap, then each box trimmed to the
   // fine voxels it holds (the faces stay as exact as the pitch wherever the shape is
   // boxy), and the boxes holding the most air made exact while the cap allows.

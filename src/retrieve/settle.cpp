@@ -91,20 +91,25 @@ float remainingShrink(const glm::vec3& scale, float max_shrink) {
 }
 
 std::vector<CollisionDepth> collisionDepths(const std::vector<SettleObject>& objects, const Polygon2& floor,
-                                            float pitch, float floor_margin) {
+                                            const std::vector<Mesh>& structure, float pitch, float floor_margin) {
   const Lattice lattice{pitch, glm::vec3(0.f)};
   const std::size_t n = objects.size();
+  struct Point {
+    glm::ivec3 v;
+    bool interior;  // all six neighbours solid: what meets the structure's interior
+  };
   std::vector<OccupancyGrid> solids(n);
-  std::vector<std::vector<glm::ivec3>> points(n);
+  std::vector<std::vector<Point>> points(n);
   glm::ivec3 lo(std::numeric_limits<int>::max()), hi(std::numeric_limits<int>::min());  // (x, z) of all solids
   int widest = 0;
   for (std::size_t i = 0; i < n; ++i) {
     solids[i] = solidVoxels(objects[i].mesh, lattice);
     const OccupancyGrid& g = solids[i];
+    const OccupancyGrid core = erodeOnce(g);
     for (int z = 0; z < g.dims.z; ++z)
       for (int y = 0; y < g.dims.y; ++y)
         for (int x = 0; x < g.dims.x; ++x)
-          if (g.data[g.offset(x, y, z)]) points[i].push_back(g.lo + glm::ivec3(x, y, z));
+          if (g.data[g.offset(x, y, z)]) points[i].push_back({g.lo + glm::ivec3(x, y, z), core.data[g.offset(x, y, z)] != 0});
     if (points[i].empty()) continue;
     lo = glm::min(lo, g.lo);
     hi = glm::max(hi, g.lo + g.dims);
@@ -112,6 +117,13 @@ std::vector<CollisionDepth> collisionDepths(const std::vector<SettleObject>& obj
   }
   std::vector<CollisionDepth> depth(n);
   if (lo.x > hi.x) return depth;
+  // The structure's interior (its shell's, as the settle's free places see it): an
+  // object's interior there is sunk into a panel past contact.
+  std::vector<OccupancyGrid> panels;
+  for (const Mesh& m : structure) panels.push_back(erodeOnce(shellVoxels(m, lattice)));
+  auto in_panel = [&](const glm::ivec3& c) {
+    return std::any_of(panels.begin(), panels.end(), [&](const OccupancyGrid& g) { return g.get(c) != 0; });
+  };
   // Columns outside the floor dilated by the margin, over every solid's reach (two
   // solids' extents: past those no pair shares a voxel); beyond it all is outside.
   const int pad = 2 * widest + 2;
@@ -124,42 +136,49 @@ std::vector<CollisionDepth> collisionDepths(const std::vector<SettleObject>& obj
   };
   const std::array<glm::ivec3, 4> dirs = {glm::ivec3(1, 0, 0), glm::ivec3(-1, 0, 0), glm::ivec3(0, 0, 1),
                                           glm::ivec3(0, 0, -1)};
-  // The fewest steps along one of `dirs` after which `hit` holds for none of `pts`,
-  // trying at most `most` steps; `most` where none frees it within them.
-  auto steps = [&](const std::vector<glm::ivec3>& pts, int most, const auto& hit) {
+  // The fewest steps along one of `dirs` after which `hit(point, voxel)` holds for none
+  // of `pts`, trying at most `most` steps; `most` where none frees it within them.
+  auto steps = [&](const std::vector<Point>& pts, int most, const auto& hit) {
     int best = most;
     for (const glm::ivec3& d : dirs)
       for (int k = 1; k < best; ++k)
-        if (std::none_of(pts.begin(), pts.end(), [&](const glm::ivec3& p) { return hit(p + k * d); })) {
+        if (std::none_of(pts.begin(), pts.end(), [&](const Point& p) { return hit(p, p.v + k * d); })) {
           best = k;
           break;
         }
     return best;
   };
+  auto in_structure = [&](const Point& p, const glm::ivec3& c) { return p.interior && in_panel(c); };
   for (std::size_t i = 0; i < n; ++i) {
     if (points[i].empty()) continue;
     std::vector<std::size_t> partners;
     int deepest = 0, most = 0;
     for (std::size_t j = 0; j < n; ++j) {
       if (j == i || points[j].empty()) continue;
-      auto in_j = [&](const glm::ivec3& c) { return solids[j].get(c) != 0; };
-      if (std::none_of(points[i].begin(), points[i].end(), in_j)) continue;
+      auto in_j = [&](const Point&, const glm::ivec3& c) { return solids[j].get(c) != 0; };
+      if (std::none_of(points[i].begin(), points[i].end(), [&](const Point& p) { return in_j(p, p.v); })) continue;
       partners.push_back(j);
       // Past the two solids' extents along the axis, none is left shared.
       const glm::ivec3 span = solids[i].dims + solids[j].dims;
       most = std::max(most, std::max(span.x, span.z) + 1);
       deepest = std::max(deepest, steps(points[i], most, in_j));
     }
-    const bool out = std::any_of(points[i].begin(), points[i].end(), outside);
+    auto out_at = [&](const Point&, const glm::ivec3& c) { return outside(c); };
+    const bool out = std::any_of(points[i].begin(), points[i].end(), [&](const Point& p) { return outside(p.v); });
     if (out) {
       most = std::max(most, pad);
-      deepest = std::max(deepest, steps(points[i], pad, outside));
+      deepest = std::max(deepest, steps(points[i], pad, out_at));
     }
-    if (partners.empty() && !out) continue;
+    const bool sunk = std::any_of(points[i].begin(), points[i].end(), [&](const Point& p) { return in_structure(p, p.v); });
+    if (sunk) {  // past its own extent, a panel thinner than it is left behind
+      most = std::max(most, 2 * std::max(solids[i].dims.x, solids[i].dims.z) + 1);
+      deepest = std::max(deepest, steps(points[i], most, in_structure));
+    }
+    if (partners.empty() && !out && !sunk) continue;
     depth[i].deepest = static_cast<float>(deepest) * pitch;
-    const int clear = steps(points[i], most, [&](const glm::ivec3& c) {
-      return outside(c) || std::any_of(partners.begin(), partners.end(),
-                                       [&](std::size_t j) { return solids[j].get(c) != 0; });
+    const int clear = steps(points[i], most, [&](const Point& p, const glm::ivec3& c) {
+      return outside(c) || (sunk && in_structure(p, c)) ||
+             std::any_of(partners.begin(), partners.end(), [&](std::size_t j) { return solids[j].get(c) != 0; });
     });
     depth[i].clear = static_cast<float>(clear) * pitch;
   }

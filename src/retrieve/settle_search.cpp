@@ -50,14 +50,16 @@ void SettleSearch::voxelizeObjects() {
   const Lattice lattice{pitch_, glm::vec3(0.f)};
   for (std::size_t i = 0; i < n_; ++i) {
     const OccupancyGrid g = solidVoxels(objects_[i].mesh, lattice);  // the evaluation's solids
-    const OccupancyGrid core = opt_.contact_ok || opt_.structure_contact_ok ? erodeOnce(g) : g;
+    const OccupancyGrid core = erodeOnce(g);
     for (int z = 0; z < g.dims.z; ++z)
       for (int y = 0; y < g.dims.y; ++y)
         for (int x = 0; x < g.dims.x; ++x) {
           const std::size_t k = g.offset(x, y, z);
-          if (g.data[k])
-            points_[i].push_back({g.lo + glm::ivec3(x, y, z), glm::vec3(0.f), !opt_.contact_ok || core.data[k] != 0,
-                                  !opt_.structure_contact_ok || core.data[k] != 0});
+          if (g.data[k]) {
+            const bool interior = core.data[k] != 0;
+            points_[i].push_back({g.lo + glm::ivec3(x, y, z), glm::vec3(0.f), !opt_.contact_ok || interior,
+                                  !opt_.structure_contact_ok || interior, interior});
+          }
         }
     if (!g.data.empty()) {
       all_.add(glm::vec3(g.lo));
@@ -72,10 +74,16 @@ void SettleSearch::buildOccupancy(const std::vector<Mesh>& structure) {
   lo_ = glm::ivec3(all_.lo) - reach;
   const glm::ivec3 hi = glm::ivec3(all_.hi) + reach;
   count_ = DenseGrid<std::uint16_t>(lo_, hi - lo_, 0);
-  fixed_ = DenseGrid<std::uint8_t>(lo_, hi - lo_, 0);  // structure solid
+  // The structure's shell (as the physics engine sees it; filled, every item in a closed
+  // compartment collided everywhere and no move could part it from a panel), and
+  // where the shell is thick, its interior.
+  fixed_ = DenseGrid<std::uint8_t>(lo_, hi - lo_, 0);
   for (const Mesh& m : structure) {
-    const OccupancyGrid g = solidVoxels(m, lattice);
-    forEachShared(fixed_, g, [&](const glm::ivec3& p) { fixed_.at(p) |= g.at(p); });
+    const OccupancyGrid g = shellVoxels(m, lattice);
+    const OccupancyGrid in = erodeOnce(g);
+    forEachShared(fixed_, g, [&](const glm::ivec3& p) {
+      if (g.at(p)) fixed_.at(p) = std::max(fixed_.at(p), in.at(p) ? kStructureInterior : kStructureShell);
+    });
   }
   // Columns outside the floor dilated by the margin (x, z over the grid).
   nx_ = hi.x - lo_.x;
@@ -249,7 +257,8 @@ bool SettleSearch::supportedAfter(std::size_t i, const Move& m) {
 
 // With free_only, a place is free where the object's solid meets no other object's
 // and nothing outside the floor, and the structure no more than where it stands (a
-// shelf item's solid meets the board it stands on wherever it stands on it).
+// shelf item's solid meets the board it stands on wherever it stands on it) and never
+// interior in interior (an item sunk into a panel beyond the contact of two surfaces).
 std::size_t SettleSearch::structureCost(std::size_t i, const Move& m) const {
   std::size_t c = 0;
   for (const auto& p : risky_[i]) {
@@ -270,6 +279,7 @@ bool SettleSearch::freeAt(std::size_t i, const Move& m, std::size_t tolerated) c
     if ((p.core && count_.at(c) > 0) ||
         (!outside_.empty() && outside_[static_cast<std::size_t>(c.z - lo_.z) * nx_ + (c.x - lo_.x)]))
       return false;
+    if (p.interior && fixed_.at(c) == kStructureInterior) return false;  // in a panel, past contact
     structure += p.inner && fixed_.at(c);
     if (structure > tolerated) return false;
   }

@@ -39,7 +39,11 @@ struct SolidVoxel {
   glm::vec3 local{0.f};  // its centre in the box's frame about the pivot (Mapper::local)
   bool core = true;      // meets other objects (with contact_ok: only where all six neighbours are solid)
   bool inner = true;     // meets the structure (with structure_contact_ok: likewise)
+  bool interior = false;  // all six neighbours solid, whatever the options
 };
+
+// fixed_'s values: the structure's shell, and the shell's interior (six neighbours in it).
+constexpr std::uint8_t kStructureShell = 1, kStructureInterior = 2;
 
 struct Move {
   glm::ivec2 step{0};  // translation in lattice steps (x, z)
@@ -80,7 +84,7 @@ class SettleSearch {
   // 1. points_ (and their core/inner flags), all_: the lattice box of every solid.
   void voxelizeObjects();
   // 2. count_ (objects' cores per voxel, each placed as it stands), fixed_ (the
-  // structure's solid), outside_ (columns outside the floor), over all_ grown by the reach.
+  // structure's shell and its interior), outside_ (columns outside the floor), over all_ grown by the reach.
   void buildOccupancy(const std::vector<Mesh>& structure);
   // 3. mappers_ and moves_: the translations within each object's bound times the
   // shrinks within its bound, times the turns that square it with a wall; sorted by
@@ -116,8 +120,8 @@ class SettleSearch {
   // after move m (cached per translation).
   bool supportedAfter(std::size_t i, const Move& m);
   // With free_only: its risky voxels in the structure under m; whether under m it meets
-  // no other object and nothing outside the floor, and the structure in at most
-  // `tolerated` voxels.
+  // no other object and nothing outside the floor, the structure in at most `tolerated`
+  // voxels, and the structure's interior with none of its own.
   std::size_t structureCost(std::size_t i, const Move& m) const;
   bool freeAt(std::size_t i, const Move& m, std::size_t tolerated) const;
   float swingOf(std::size_t i) const;

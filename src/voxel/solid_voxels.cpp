@@ -17,6 +17,12 @@ OccupancyGrid solidVoxels(const Mesh& mesh, const Lattice& lattice) {
   return voxelizeMesh(mesh, lattice, opt);
 }
 
+OccupancyGrid shellVoxels(const Mesh& mesh, const Lattice& lattice) {
+  VoxelizeOptions opt;
+  opt.parity = opt.hole_fill = false;
+  return voxelizeMesh(mesh, lattice, opt);
+}
+
 std::vector<OccupancyGrid> solidVoxelSets(const std::vector<Mesh>& meshes, const Lattice& lattice, int threads) {
   std::vector<OccupancyGrid> out(meshes.size());
   const int n = threadsOr(threads);

@@ -48,7 +48,9 @@ std::optional<float> supportHeight(const std::vector<const Mesh*>& supports, con
 // Moves `box` up or down so that its bottom rests on the highest point of `supports`
 // under its centre, at or below that centre (supportHeight), where there is one;
 // returns whether there was. An object sunk into a board (by less than half its height)
-// rises onto it, one floating above it drops onto it, however high.
+// rises onto it, one floating above it drops onto it, however high; one whose centre is
+// inside a board (an odd number of the supports' surfaces above it) rises onto the
+// board's top where that is within its height (else the board's underside would hold it).
 bool standOnSupport(Box& box, const std::vector<const Mesh*>& supports);
 
 }  // namespace voxscene

@@ -70,8 +70,9 @@ struct SettleOptions {
   // With jumps and free_only, an object moves only to a place where it is free: its
   // solid meets no other object's and nothing outside the floor, and the structure no
   // more than where it stands (a shelf item meets the board it stands on wherever it
-  // stands on it). A move beyond the bounded passes' reach is worth it only where it
-  // ends the collision.
+  // stands on it) and never with its interior in the interior of the structure's shell
+  // (sunk into a panel: then it is not free where it stands either). A move beyond the
+  // bounded passes' reach is worth it only where it ends the collision.
   bool free_only = false;
 };
 
@@ -135,8 +136,9 @@ float remainingShrink(const glm::vec3& scale, float max_shrink);
 
 // How deep each object's solid (the evaluation's, at `pitch`) is in collision, metres
 // (0, 0 where it collides with nothing). What it collides with: each other object it
-// shares voxels with, and outside `floor` dilated by `floor_margin` (empty: no floor);
-// the structure is left out (x/z moves do not part an item from its board).
+// shares voxels with, outside `floor` dilated by `floor_margin` (empty: no floor), and
+// `structure` where the solid's interior meets the interior of the structure's shell
+// (an item sunk into a panel; standing on a board or touching one is contact).
 struct CollisionDepth {
   // Of what it collides with, the deepest: per partner, the shortest translation along
   // a lattice axis (±x or ±z) that frees the solid from it.
@@ -147,7 +149,7 @@ struct CollisionDepth {
   float clear = 0.f;
 };
 std::vector<CollisionDepth> collisionDepths(const std::vector<SettleObject>& objects, const Polygon2& floor,
-                                            float pitch, float floor_margin);
+                                            const std::vector<Mesh>& structure, float pitch, float floor_margin);
 
 // How far the separation may move a model that still collides: twice the shortest way
 // out of everything it collides with (`depth.clear`; that way often ends in a wall or a

@@ -15,6 +15,10 @@ namespace voxscene {
 // The solid voxel set of one mesh (room frame, metres) on `lattice`: the evaluation's
 // voxelisation, which the settle's costs must match voxel for voxel.
 OccupancyGrid solidVoxels(const Mesh& mesh, const Lattice& lattice);
+// Its surface band only, unfilled: what a structure (a shelf's body) is to what stands in
+// it. Filled, a cabinet's closed compartment (glass doors) would be solid where its
+// items stand.
+OccupancyGrid shellVoxels(const Mesh& mesh, const Lattice& lattice);
 // Solid voxel sets of meshes (room frame, metres) on one lattice (the evaluation's:
 // origin 0 unless a scorer's phase is imitated), so that sets of different objects can
 // be intersected voxel by voxel. `threads` 0: one per hardware thread.
