@@ -248,9 +248,17 @@ bool SettleSearch::supportedAfter(std::size_t i, const Move& m) {
   auto it = supported_steps_[i].find(key);
   if (it == supported_steps_[i].end()) {
     const Box& b = objects_[i].box;
-    const auto h =
-        supportHeight(supports_, {b.position.x + m.step.x * pitch_, b.position.z + m.step.y * pitch_}, b.position.y);
-    it = supported_steps_[i].emplace(key, h && std::abs(*h - *stands_at_[i]) <= pitch_).first;
+    const glm::vec2 c(b.position.x + m.step.x * pitch_, b.position.z + m.step.y * pitch_);
+    // Firmly: the board is under the centre and a margin beyond it each way (room x and
+    // z), so that the centre of mass is not at the board's edge, where it tips over.
+    const float margin = std::min(pitch_, 0.5f * std::min(b.size.x, b.size.z));
+    bool firm = true;
+    for (const glm::vec2 d : {glm::vec2(0.f), glm::vec2(margin, 0.f), glm::vec2(-margin, 0.f), glm::vec2(0.f, margin),
+                              glm::vec2(0.f, -margin)}) {
+      const auto h = supportHeight(supports_, c + d, b.position.y);
+      firm = firm && h && std::abs(*h - *stands_at_[i]) <= pitch_;
+    }
+    it = supported_steps_[i].emplace(key, firm).first;
   }
   return it->second;
 }

@@ -51,7 +51,9 @@ struct SettleOptions {
   bool structure_contact_ok = false;
   // With stay_supported, an object that stands on the structure (its bottom within a
   // pitch of the structure's highest point under its centre: a shelf item on its board)
-  // takes no translation after which it would not: an item is not moved off its board.
+  // takes no translation after which it would not stand on it firmly (the board under
+  // its centre and a margin of a pitch, at most half its half-width, each way): an item
+  // is not moved off its board, nor to its edge, and one at the edge steps in from it.
   bool stay_supported = false;
   // The shrinks tried per axis: `shrink_levels` below 1, evenly spaced down to
   // 1 − max_shrink (2: 1 − max_shrink/2 and 1 − max_shrink).
