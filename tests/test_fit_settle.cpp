@@ -326,7 +326,8 @@ TEST_CASE("separation: a deep collision is parted at its depth, never to a place
   const Box left = box("armchair", {-0.8f, 0.4f, 0.f}, {0.4f, 0.4f, 0.4f});
   const Box wide = box("sofa", {0.f, 0.4f, 0.6f}, {1.2f, 0.4f, 0.4f});
   const std::vector<CollisionDepth> two =
-      collisionDepths({{boxMesh(table), table}, {boxMesh(left), left}, {boxMesh(wide), wide}}, kFloor, {}, pitch, 0.01f);
+      collisionDepths({{boxMesh(table), table}, {boxMesh(left), left}, {boxMesh(wide), wide}}, kFloor, {}, pitch,
+                      0.01f);
   CHECK(two[0].deepest >= 0.1f);  // 10 cm into the armchair in x, 5 cm into the sofa in z
   CHECK(two[0].deepest <= 0.1f + 2 * pitch + 1e-4f);
   // The shortest way out of both: in -z past the armchair's 40 cm (+x stays in the sofa).
@@ -400,7 +401,8 @@ TEST_CASE("separation: a shallow collision whose way out is blocked is parted be
   CHECK(glm::length(moves[1].translation) <= objs[1].max_move + 1e-5f);
 }
 
-TEST_CASE("support: an item sunk into a board rises onto it, one above it drops onto it, one inside it onto its top", "[fit]") {
+TEST_CASE("support: an item sunk into a board rises onto it, one above it drops onto it, one inside it onto its top",
+          "[fit]") {
   // A board 2 cm thick, top at y = 0.30, 1 m x 0.4 m.
   const Mesh board = boxMesh(box("board", {0.f, 0.29f, 0.f}, {0.5f, 0.01f, 0.2f}));
   const std::vector<const Mesh*> boards{&board};

@@ -347,7 +347,8 @@ void ScenePlacement::separate() {
   std::vector<std::size_t> of;
   std::vector<SettleObject> at = settledTowardsAnchors(of);
   if (at.empty()) return;
-  const std::vector<CollisionDepth> depth = collisionDepths(at, bounds_, structureMeshes(), sopt_.pitch, sopt_.floor_margin);
+  const std::vector<CollisionDepth> depth =
+      collisionDepths(at, bounds_, structureMeshes(), sopt_.pitch, sopt_.floor_margin);
   float reach = 0.f;
   for (std::size_t k = 0; k < at.size(); ++k) {
     at[k].max_move = stuck(of[k]) ? separationReach(depth[k], sopt_.pitch) : 0.f;

@@ -109,7 +109,8 @@ std::vector<CollisionDepth> collisionDepths(const std::vector<SettleObject>& obj
     for (int z = 0; z < g.dims.z; ++z)
       for (int y = 0; y < g.dims.y; ++y)
         for (int x = 0; x < g.dims.x; ++x)
-          if (g.data[g.offset(x, y, z)]) points[i].push_back({g.lo + glm::ivec3(x, y, z), core.data[g.offset(x, y, z)] != 0});
+          if (g.data[g.offset(x, y, z)])
+            points[i].push_back({g.lo + glm::ivec3(x, y, z), core.data[g.offset(x, y, z)] != 0});
     if (points[i].empty()) continue;
     lo = glm::min(lo, g.lo);
     hi = glm::max(hi, g.lo + g.dims);
@@ -169,7 +170,8 @@ std::vector<CollisionDepth> collisionDepths(const std::vector<SettleObject>& obj
       most = std::max(most, pad);
       deepest = std::max(deepest, steps(points[i], pad, out_at));
     }
-    const bool sunk = std::any_of(points[i].begin(), points[i].end(), [&](const Point& p) { return in_structure(p, p.v); });
+    const bool sunk =
+        std::any_of(points[i].begin(), points[i].end(), [&](const Point& p) { return in_structure(p, p.v); });
     if (sunk) {  // past its own extent, a panel thinner than it is left behind
       most = std::max(most, 2 * std::max(solids[i].dims.x, solids[i].dims.z) + 1);
       deepest = std::max(deepest, steps(points[i], most, in_structure));

@@ -53,7 +53,7 @@ struct SettleOptions {
   // pitch of the structure's highest point under its centre: a shelf item on its board)
   // takes no translation after which it would not stand on it firmly (the board under
   // its centre and a margin of a pitch, at most half its half-width, each way): an item
-  // is not moved off its board, nor to its edge, and one at the edge steps in from it.
+  // is not moved off its board, nor to its edge, where it would tip over.
   bool stay_supported = false;
   // The shrinks tried per axis: `shrink_levels` below 1, evenly spaced down to
   // 1 − max_shrink (2: 1 − max_shrink/2 and 1 − max_shrink).
