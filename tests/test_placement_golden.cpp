@@ -4,7 +4,6 @@
 // its anchor's box (`--generator anchor-box`, so no model numerics are involved),
 // retrieved from the installed Sweet Home 3D catalogs and placed, must give the
 // objects.json recorded in tests/data/golden/ exactly (provenance and the CAD folder's
-// absolute paths aside).
 // absolute paths aside). A deliberate change to placement records the new files with
 //   VOXSCENE_UPDATE_GOLDEN=1 build/tests/voxscene_tests "[golden]"
 // and the diff of the golden files then shows what it changed.
