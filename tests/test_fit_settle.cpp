@@ -693,13 +693,18 @@ TEST_CASE("settle: with structure_contact_ok an item's surface on its board is n
   CHECK(two[1].translation.x > 0.f);
 }
 
-TEST_CASE("settle: with stay_supported an item is not moved off its board, the other gives way", "[settle]") {
-  // A board 1 cm thick, top at y = 0.30, ending at x = 0.5; a cup whose centre is 5 mm
-  // from that edge, and a wider box beside it, 5 mm into it along x.
+TEST_CASE("settle: with stay_supported an item is not moved off its board nor to its edge, the other gives way",
+          "[settle]") {
+  // A board 1 cm thick, top at y = 0.30, ending at x = 0.5; a cup whose centre is
+  // `cup_x`, and a wider box beside it, 5 mm into it along x.
   const Mesh board = boxMesh(box("board", {0.f, 0.295f, 0.f}, {0.5f, 0.005f, 0.15f}));
-  const Box cup = box("cup", {0.495f, 0.34f, 0.f}, {0.04f, 0.04f, 0.04f});
-  const Box wide = box("box", {0.37f, 0.34f, 0.f}, {0.09f, 0.04f, 0.04f});
-  const std::vector<SettleObject> items = {{boxMesh(cup), cup}, {boxMesh(wide), wide}};
+  auto cupBesideBox = [](float cup_x, float box_x, float box_half_x) {
+    const Box cup = box("cup", {cup_x, 0.34f, 0.f}, {0.04f, 0.04f, 0.04f});
+    const Box wide = box("box", {box_x, 0.34f, 0.f}, {box_half_x, 0.04f, 0.04f});
+    return std::vector<SettleObject>{{boxMesh(cup), cup}, {boxMesh(wide), wide}};
+  };
+  // The cup's centre 5 mm from the edge.
+  const std::vector<SettleObject> items = cupBesideBox(0.495f, 0.37f, 0.09f);
   SettleOptions base;
   base.pitch = 0.01f;
   base.structure_contact_ok = true;
@@ -722,6 +727,18 @@ TEST_CASE("settle: with stay_supported an item is not moved off its board, the o
   }
   const auto unheld = settleObjects(lifted, kFloor, {board}, lastResortMoveOptions(base, 0.05f, 2));
   CHECK(unheld[0].translation.x > 0.f);
+  // The cup's centre 1.2 cm from the edge: its way out, a step along +x, keeps its centre
+  // on the board but 2 mm from the edge, where it would tip over.
+  const std::vector<SettleObject> near_edge = cupBesideBox(0.488f, 0.36f, 0.093f);
+  base.stay_supported = false;
+  const auto loose = settleObjects(near_edge, kFloor, {board}, lastResortMoveOptions(base, 0.05f, 2));
+  REQUIRE(loose[0].cost_before > loose[0].cost_after);
+  CHECK(loose[0].translation.x > 0.f);  // to the edge
+  base.stay_supported = true;
+  const auto firm = settleObjects(near_edge, kFloor, {board}, lastResortMoveOptions(base, 0.05f, 2));
+  CHECK(firm[0].translation.x <= 0.f);  // not past a pitch from the edge
+  CHECK(firm[1].translation.x < 0.f);   // the box gives way
+  CHECK(firm[0].cost_after + firm[1].cost_after < firm[0].cost_before + firm[1].cost_before);
 }
 
 TEST_CASE("separation: a shelf item sunk into a panel comes out beside it, one touching a panel stays", "[settle]") {
@@ -756,26 +773,4 @@ TEST_CASE("separation: a shelf item sunk into a panel comes out beside it, one t
   std::vector<SettleObject> moved = cups;
   moved[0].mesh = settledMeshes(cups, moves)[0];
   CHECK(collisionDepths(moved, body, shelf, pitch, 0.01f)[0].deepest == 0.f);
-}
-
-TEST_CASE("settle: with stay_supported an item does not go to its board's edge, where it would tip over",
-          "[settle]") {
-  // A board 1 cm thick, top at y = 0.30, ending at x = 0.5; a cup whose centre is 1.2 cm
-  // from that edge, and a wider box beside it, 5 mm into it along x. The cup's way out,
-  // a step along +x, keeps its centre on the board but 2 mm from the edge.
-  const Mesh board = boxMesh(box("board", {0.f, 0.295f, 0.f}, {0.5f, 0.005f, 0.15f}));
-  const Box cup = box("cup", {0.488f, 0.34f, 0.f}, {0.04f, 0.04f, 0.04f});
-  const Box wide = box("box", {0.36f, 0.34f, 0.f}, {0.093f, 0.04f, 0.04f});
-  const std::vector<SettleObject> items = {{boxMesh(cup), cup}, {boxMesh(wide), wide}};
-  SettleOptions base;
-  base.pitch = 0.01f;
-  base.structure_contact_ok = true;
-  const auto loose = settleObjects(items, kFloor, {board}, lastResortMoveOptions(base, 0.05f, 2));
-  REQUIRE(loose[0].cost_before > loose[0].cost_after);
-  CHECK(loose[0].translation.x > 0.f);  // to the edge
-  base.stay_supported = true;
-  const auto firm = settleObjects(items, kFloor, {board}, lastResortMoveOptions(base, 0.05f, 2));
-  CHECK(firm[0].translation.x <= 0.f);  // not past a pitch from the edge
-  CHECK(firm[1].translation.x < 0.f);   // the box gives way
-  CHECK(firm[0].cost_after + firm[1].cost_after < firm[0].cost_before + firm[1].cost_before);
 }

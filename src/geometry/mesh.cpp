@@ -85,11 +85,16 @@ std::vector<double> verticalCrossings(const std::vector<const Mesh*>& supports, 
   return ys;
 }
 
+// The first of the sorted crossings `ys` above height `y` (a crossing at `y` is below it).
+std::vector<double>::const_iterator firstAbove(const std::vector<double>& ys, float y) {
+  return std::upper_bound(ys.begin(), ys.end(), static_cast<double>(y) + 1e-7);
+}
+
 }  // namespace
 
 std::optional<float> supportHeight(const std::vector<const Mesh*>& supports, const glm::vec2& xz, float from_y) {
   const std::vector<double> ys = verticalCrossings(supports, xz);
-  const auto above = std::upper_bound(ys.begin(), ys.end(), static_cast<double>(from_y) + 1e-7);
+  const auto above = firstAbove(ys, from_y);
   if (above == ys.begin()) return std::nullopt;
   return static_cast<float>(*std::prev(above));
 }
@@ -97,7 +102,7 @@ std::optional<float> supportHeight(const std::vector<const Mesh*>& supports, con
 bool standOnSupport(Box& box, const std::vector<const Mesh*>& supports) {
   if (supports.empty()) return false;
   const std::vector<double> ys = verticalCrossings(supports, {box.position.x, box.position.z});
-  const auto above = std::upper_bound(ys.begin(), ys.end(), static_cast<double>(box.position.y) + 1e-7);
+  const auto above = firstAbove(ys, box.position.y);
   // A centre inside a board (an odd number of its surfaces above it) rises onto the
   // board's top, where that is within the box's height: the highest surface below it
   // would be the board's underside, and the item would be left inside the board.
