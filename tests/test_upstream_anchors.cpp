@@ -365,6 +365,10 @@ TEST_CASE("upstream anchors: errors name the file, scene and field", "[anchors]"
   refusedWith("nan.npz", "translations.npy", npy("<f8", {3, 3}, std::vector<double>{0, nan, 0, 1, 0, 1, 0, 0, 0}),
               "Bedroom-803", "translations[0][1] is not finite");
 
+  // Strings where numbers belong (a '<U1' array of the right shape).
+  const std::vector<std::uint32_t> letters = {'a', 'b', 'c'};
+  refusedWith("text.npz", "angles.npy", npy("<U1", {3, 1}, letters), "angles", "expected numbers, got strings");
+
   // Bad .npy headers: no magic, fortran order, big-endian, a header that is no dict.
   const std::vector<float> nine(9, 0.5f);
   refusedWith("magic.npz", "sizes.npy", "not an npy file at all", "sizes.npy", "bad .npy header");

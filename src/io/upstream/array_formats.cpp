@@ -18,6 +18,13 @@ const NdArray& requireArray(const Fields& f, const std::string& key, const std::
   return it->second;
 }
 
+// `key`'s array, which must hold numbers (strings, '<U', would be read as an empty one).
+const NdArray& requireNumbers(const Fields& f, const std::string& key, const std::string& where) {
+  const NdArray& a = requireArray(f, key, where);
+  if (a.is_text && a.count() > 0) throw FormatError(where + ": " + key + ": expected numbers, got strings");
+  return a;
+}
+
 // Checks that `a` has `n` rows (n = the rows of translations) of one of `widths` values
 // ([N] counts as width 1); no widths: any row shape.
 void checkRows(const NdArray& a, const std::string& key, std::size_t n, const std::string& where,
@@ -47,12 +54,12 @@ AnchorScene arrayScene(Context& ctx, const Fields& f, const std::string& scene_i
   const ClassTable& table = ctx.table(s.room_type);
   const auto& classes = table.classes();
 
-  const NdArray& t = requireArray(f, "translations", where);
+  const NdArray& t = requireNumbers(f, "translations", where);
   const std::size_t n = t.count() == 0 ? 0 : t.rows();
   checkRows(t, "translations", n, where, {3});
-  const NdArray& sz = requireArray(f, "sizes", where);
+  const NdArray& sz = requireNumbers(f, "sizes", where);
   checkRows(sz, "sizes", n, where, {3});
-  const NdArray& an = requireArray(f, "angles", where);
+  const NdArray& an = requireNumbers(f, "angles", where);
   checkRows(an, "angles", n, where, {1, 2});
   // Classes by the planner's name (class_names), or by one-hot class_labels whose
   // columns are the classes of the room type or, where the file names them, the
@@ -63,7 +70,7 @@ AnchorScene arrayScene(Context& ctx, const Fields& f, const std::string& scene_i
   const bool by_name = use_names || columns;
   const NdArray* obj = nullptr;
   if (ctx.fmt == AnchorFormat::kPhyScene) {
-    obj = &requireArray(f, "objectness", where);
+    obj = &requireNumbers(f, "objectness", where);
     checkRows(*obj, "objectness", n, where, {1});
     checkFinite(*obj, where + ": objectness");
   }
