@@ -96,6 +96,40 @@ TEST_CASE("physics: a compound keeps the mesh's bounds, the gap under a table an
   CHECK(capped.pitch > 0.01f);
 }
 
+TEST_CASE("physics: a compound's outer faces lie on the model's surface, not a voxel beyond it", "[physics]") {
+  // Legs 1.2 cm thick stand in 2 cm voxel columns: their boxes are 1.2 cm, where the legs are.
+  Mesh table = testmesh::box({-0.5f, 0.7f, -0.3f}, {0.5f, 0.75f, 0.3f});
+  for (float x : {-0.45f, 0.4f})
+    for (float z : {-0.25f, 0.2f}) table.append(testmesh::box({x, 0.f, z}, {x + 0.012f, 0.7f, z + 0.012f}));
+  const CollisionCompound c = collisionCompound(table, 0.02f, 48);
+  int legs = 0;
+  for (const CollisionBox& b : c.boxes) {
+    const glm::vec3 lo = b.centre - b.half, hi = b.centre + b.half;
+    if (lo.y > 0.01f) continue;  // not a leg's foot
+    ++legs;
+    const float x = lo.x < 0.f ? -0.45f : 0.4f, z = lo.z < 0.f ? -0.25f : 0.2f;
+    CHECK(lo.x == Approx(x).margin(1e-4));
+    CHECK(hi.x == Approx(x + 0.012f).margin(1e-4));
+    CHECK(lo.z == Approx(z).margin(1e-4));
+    CHECK(hi.z == Approx(z + 0.012f).margin(1e-4));
+  }
+  CHECK(legs == 4);
+  // A shelf's shell: its board's top (0.305 m, off the lattice) is not the shell's top, and
+  // what stands on it does not start inside it; the board is still there under it.
+  Mesh shelf = testmesh::box({0.f, 0.285f, 0.f}, {0.5f, 0.305f, 0.3f});
+  shelf.append(testmesh::box({0.f, 0.f, 0.3f}, {0.5f, 0.8f, 0.32f}));  // the back
+  const CollisionCompound s = collisionCompound(shelf, 0.02f, 48, false);
+  float board_top = 0.f;
+  bool holds_board = false;
+  for (const CollisionBox& b : s.boxes) {
+    if (b.centre.z + b.half.z > 0.29f) continue;  // the back
+    board_top = std::max(board_top, b.centre.y + b.half.y);
+    holds_board = holds_board || glm::all(glm::lessThan(glm::abs(glm::vec3(0.2f, 0.303f, 0.15f) - b.centre), b.half));
+  }
+  CHECK(board_top == Approx(0.305f).margin(1e-5));
+  CHECK(holds_board);
+}
+
 TEST_CASE("physics: walls stand outside the floor, and move out of what pokes into them", "[physics]") {
   const Polygon2 floor = {{0.f, 0.f}, {4.f, 0.f}, {4.f, 3.f}, {0.f, 3.f}};
   for (const Polygon2& f : {floor, Polygon2(floor.rbegin(), floor.rend())}) {

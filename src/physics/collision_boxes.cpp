@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "voxscene/error.h"
+#include "voxscene/geometry/surface_in_box.h"
 #include "voxscene/voxel/solid_voxels.h"
 #include "voxscene/voxel/voxelizer.h"
 
@@ -15,8 +16,10 @@ struct VoxelRange {
 };
 
 // Disjoint boxes covering exactly the occupied voxels: from the lowest voxel up (supports
-// before what they carry), each grown along x, then z, then y.
-std::vector<VoxelRange> mergeRanges(const OccupancyGrid& solid) {
+// before what they carry), each grown along x, then z, then y. With `split_columns` a box
+// grows up only while what surrounds it stays the same (a leg stops where the table's top
+// begins), so that its sides, with nothing beyond them, can lie on the surface.
+std::vector<VoxelRange> mergeRanges(const OccupancyGrid& solid, bool split_columns = false) {
   const glm::ivec3 d = solid.dims;
   std::vector<std::uint8_t> taken(solid.size(), 0);
   auto free = [&](int x, int y, int z) {
@@ -42,8 +45,18 @@ std::vector<VoxelRange> mergeRanges(const OccupancyGrid& solid) {
             if (!rowFree(yy, zz)) return false;
           return true;
         };
+        auto ring = [&](int yy) {
+          std::vector<std::uint8_t> r;
+          for (int zz = z - 1; zz <= z1; ++zz)
+            for (int xx = x - 1; xx <= x1; ++xx) {
+              const bool edge = zz < z || zz >= z1 || xx < x || xx >= x1;
+              if (edge) r.push_back(zz >= 0 && zz < d.z && xx >= 0 && xx < d.x && solid.data[solid.offset(xx, yy, zz)]);
+            }
+          return r;
+        };
+        const std::vector<std::uint8_t> around = split_columns ? ring(y) : std::vector<std::uint8_t>{};
         int y1 = y + 1;
-        while (y1 < d.y && layerFree(y1)) ++y1;
+        while (y1 < d.y && layerFree(y1) && (!split_columns || ring(y1) == around)) ++y1;
         for (int yy = y; yy < y1; ++yy)
           for (int zz = z; zz < z1; ++zz)
             for (int xx = x; xx < x1; ++xx) taken[solid.offset(xx, yy, zz)] = 1;
@@ -88,7 +101,7 @@ OccupancyGrid cropped(const OccupancyGrid& fine, const VoxelRange& r) {
 // Coarse boxes (fine indices, trimmed) hold air where the shape is not boxy: under a
 // bed's frame, between a chair's legs. While the cap allows, the box holding the most air
 // is replaced by the exact boxes of its fine voxels.
-void refineEmptiest(const OccupancyGrid& fine, int max_boxes, std::vector<VoxelRange>& ranges) {
+void refineEmptiest(const OccupancyGrid& fine, int max_boxes, bool split_columns, std::vector<VoxelRange>& ranges) {
   struct Candidate {
     std::size_t index;
     long long air;
@@ -106,7 +119,7 @@ void refineEmptiest(const OccupancyGrid& fine, int max_boxes, std::vector<VoxelR
   for (const Candidate& c : order) {
     if (c.air <= 0) break;
     const VoxelRange& r = ranges[c.index];
-    std::vector<VoxelRange> exact = mergeRanges(cropped(fine, r));
+    std::vector<VoxelRange> exact = mergeRanges(cropped(fine, r), split_columns);
     if (count - 1 + exact.size() > static_cast<std::size_t>(max_boxes)) continue;
     count += exact.size() - 1;
     replaced[c.index] = true;
@@ -117,6 +130,20 @@ void refineEmptiest(const OccupancyGrid& fine, int max_boxes, std::vector<VoxelR
     if (!replaced[i]) out.push_back(ranges[i]);
   out.insert(out.end(), added.begin(), added.end());
   ranges = std::move(out);
+}
+
+// Whether no voxel of `fine` lies just beyond the face of `r` on `axis` (its upper face
+// where `upper`), over the face's whole extent.
+bool nothingBeyond(const OccupancyGrid& fine, const VoxelRange& r, int axis, bool upper) {
+  const int layer = upper ? r.hi[axis] : r.lo[axis] - 1;
+  if (layer < 0 || layer >= fine.dims[axis]) return true;
+  glm::ivec3 lo = r.lo, hi = r.hi;
+  lo[axis] = layer, hi[axis] = layer + 1;
+  for (int z = lo.z; z < hi.z; ++z)
+    for (int y = lo.y; y < hi.y; ++y)
+      for (int x = lo.x; x < hi.x; ++x)
+        if (fine.data[fine.offset(x, y, z)]) return false;
+  return true;
 }
 
 }  // namespace
@@ -142,27 +169,51 @@ CollisionCompound collisionCompound(const Mesh& mesh, float pitch, int max_boxes
   // Merged at k times the pitch until the boxes fit the cap, then each box trimmed to the
   // fine voxels it holds (the faces stay as exact as the pitch wherever the shape is
   // boxy), and the boxes holding the most air made exact while the cap allows.
+  // Columns split where their surroundings change for objects only: a shelf's shell would
+  // get 60 % more static boxes, and take half as long again to simulate, for no more
+  // that stands.
+  const bool split_columns = fill_interior;
   std::vector<VoxelRange> ranges;
   for (int k = 1;; ++k) {
-    ranges = mergeRanges(k == 1 ? fine : coarsened(fine, k));
+    ranges = mergeRanges(k == 1 ? fine : coarsened(fine, k), split_columns);
     if (static_cast<int>(ranges.size()) <= max_boxes) {
       for (VoxelRange& r : ranges) r = occupiedBounds(fine, {r.lo * k, glm::min(r.hi * k, fine.dims)});
-      if (k > 1) refineEmptiest(fine, max_boxes, ranges);
+      if (k > 1) refineEmptiest(fine, max_boxes, split_columns, ranges);
       c.pitch = pitch * static_cast<float>(k);
       break;
     }
   }
-  // Surface voxels stand out of the surface by half a voxel on average: each face is
-  // drawn in by that much (keeping a box at least a voxel thick), except where the mesh's
-  // own bounds clip it, which are exact. So neighbours that touch do not overlap.
+  // Surface voxels stand out of the surface by up to a voxel, which is how deep touching
+  // neighbours' compounds would start inside each other (a physics engine throws them
+  // apart). Where nothing of the model lies beyond a face, the face goes where the
+  // model's surface inside the box ends (the triangles clipped to it: a leg 1.2 cm thick
+  // in a 2 cm column is 1.2 cm). Of a shell, whose unfilled inside is empty too, only the
+  // top is known to be outside: the top a board's items stand on. Other faces are drawn
+  // in by half a voxel (keeping a box at least a voxel thick); the mesh's own bounds clip
+  // every face.
+  const SurfaceInBox surface(mesh);
+  const float thinnest = 0.25f * pitch;
   for (const VoxelRange& r : ranges) {
-    glm::vec3 lo = lattice.origin + glm::vec3(fine.lo + r.lo) * pitch;
-    glm::vec3 hi = lattice.origin + glm::vec3(fine.lo + r.hi) * pitch;
+    const glm::vec3 voxel_lo = lattice.origin + glm::vec3(fine.lo + r.lo) * pitch;
+    const glm::vec3 voxel_hi = lattice.origin + glm::vec3(fine.lo + r.hi) * pitch;
+    const Aabb inside = surface.boundsInside({voxel_lo, voxel_hi});
+    glm::vec3 lo = voxel_lo, hi = voxel_hi;
     for (int a = 0; a < 3; ++a) {
       if (b.hi[a] - b.lo[a] < pitch) continue;  // a flat mesh keeps its one voxel
-      const float in = std::max(0.f, std::min(0.5f * pitch, 0.5f * (hi[a] - lo[a] - pitch)));
-      lo[a] = lo[a] <= b.lo[a] ? b.lo[a] : lo[a] + in;
-      hi[a] = hi[a] >= b.hi[a] ? b.hi[a] : hi[a] - in;
+      const float in = std::max(0.f, std::min(0.5f * pitch, 0.5f * (voxel_hi[a] - voxel_lo[a] - pitch)));
+      lo[a] = voxel_lo[a] <= b.lo[a] ? b.lo[a] : voxel_lo[a] + in;
+      hi[a] = voxel_hi[a] >= b.hi[a] ? b.hi[a] : voxel_hi[a] - in;
+      if (inside.empty()) continue;
+      if ((fill_interior || a == 1) && nothingBeyond(fine, r, a, true)) hi[a] = inside.hi[a];
+      if (fill_interior && nothingBeyond(fine, r, a, false)) lo[a] = inside.lo[a];
+      if (hi[a] - lo[a] < thinnest) {  // a sheet (an open mesh): thin, not gone
+        if (fill_interior) {
+          const float mid = 0.5f * (lo[a] + hi[a]);
+          lo[a] = mid - 0.5f * thinnest, hi[a] = mid + 0.5f * thinnest;
+        } else {
+          lo[a] = hi[a] - thinnest;  // a shell's top: the board is under it
+        }
+      }
     }
     if (!(hi.x > lo.x && hi.y > lo.y && hi.z > lo.z)) continue;
     c.boxes.push_back({0.5f * (lo + hi), 0.5f * (hi - lo)});

@@ -32,12 +32,15 @@ std::vector<CollisionBox> mergeVoxelBoxes(const OccupancyGrid& solid, const Latt
 // corner, merged into at most `max_boxes` boxes: merged at k times the pitch for the
 // smallest k that fits (`pitch` of the result), each box then trimmed to the solid voxels
 // it holds at `pitch` (and, while the cap allows, those holding the most air replaced by
-// the exact boxes of their voxels), its faces drawn in by half a voxel (surface voxels stand out that
-// much) and clipped to the mesh's bounds (so the compound's bottom is the mesh's bottom;
-// along an axis where the mesh is thinner than a voxel the boxes keep one voxel). An
-// empty mesh gives no box. `fill_interior` false: the surface voxels only (no hole
-// filling), for structure that encloses space meant for objects (a shelf's compartments
-// behind doors or a closed front would fill up).
+// the exact boxes of their voxels). A face with no voxel of the model beyond it is put where
+// the mesh's surface inside the box ends (its triangles clipped to the box), so that
+// models that touch do not start inside each other; other faces are drawn in by half a
+// voxel. All are clipped to the mesh's bounds (so the compound's bottom is the mesh's
+// bottom; along an axis where the mesh is thinner than a voxel the boxes keep one
+// voxel). An empty mesh gives no box. `fill_interior` false: the surface voxels only (no
+// hole filling), for structure that encloses space meant for objects (a shelf's
+// compartments behind doors or a closed front would fill up); of such a shell only the
+// tops are put on the surface (its empty inside is not outside).
 CollisionCompound collisionCompound(const Mesh& mesh, float pitch, int max_boxes, bool fill_interior = true);
 
 }  // namespace voxscene
