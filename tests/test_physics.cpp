@@ -128,6 +128,12 @@ TEST_CASE("physics: a compound's outer faces lie on the model's surface, not a v
   }
   CHECK(board_top == Approx(0.305f).margin(1e-5));
   CHECK(holds_board);
+  // Nor does it meet a ledge of air: the band's voxels beyond the surface, with no surface
+  // in them (a board's top at 0.318 m, its front edge at 0.29 m, both off the lattice).
+  Mesh ledge = testmesh::box({0.f, 0.298f, 0.f}, {0.5f, 0.318f, 0.29f});
+  ledge.append(testmesh::box({0.f, 0.f, 0.3f}, {0.5f, 0.8f, 0.32f}));
+  for (const CollisionBox& b : collisionCompound(ledge, 0.02f, 48, false).boxes)
+    if (b.centre.z + b.half.z < 0.295f) CHECK(b.centre.y - b.half.y < 0.318f);
 }
 
 TEST_CASE("physics: walls stand outside the floor, and move out of what pokes into them", "[physics]") {

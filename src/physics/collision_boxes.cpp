@@ -146,6 +146,15 @@ bool nothingBeyond(const OccupancyGrid& fine, const VoxelRange& r, int axis, boo
   return true;
 }
 
+// Whether some face of `r` has nothing of `fine` beyond it. Such a box with no surface
+// inside it is not inside the model: the surface band reaches up to a voxel past the
+// surface, and a box of only those voxels is air (a 5 mm ledge on a board's front edge).
+bool hasOuterFace(const OccupancyGrid& fine, const VoxelRange& r) {
+  for (int a = 0; a < 3; ++a)
+    if (nothingBeyond(fine, r, a, true) || nothingBeyond(fine, r, a, false)) return true;
+  return false;
+}
+
 }  // namespace
 
 std::vector<CollisionBox> mergeVoxelBoxes(const OccupancyGrid& solid, const Lattice& lattice) {
@@ -197,6 +206,7 @@ CollisionCompound collisionCompound(const Mesh& mesh, float pitch, int max_boxes
     const glm::vec3 voxel_lo = lattice.origin + glm::vec3(fine.lo + r.lo) * pitch;
     const glm::vec3 voxel_hi = lattice.origin + glm::vec3(fine.lo + r.hi) * pitch;
     const Aabb inside = surface.boundsInside({voxel_lo, voxel_hi});
+    if (inside.empty() && (!fill_interior || hasOuterFace(fine, r))) continue;  // air the band took in
     glm::vec3 lo = voxel_lo, hi = voxel_hi;
     for (int a = 0; a < 3; ++a) {
       if (b.hi[a] - b.lo[a] < pitch) continue;  // a flat mesh keeps its one voxel
