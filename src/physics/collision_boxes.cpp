@@ -1,6 +1,7 @@
 #include "voxscene/physics/collision_boxes.h"
 
 #include <algorithm>
+#include <optional>
 
 #include "voxscene/error.h"
 #include "voxscene/geometry/surface_in_box.h"
@@ -155,6 +156,44 @@ bool hasOuterFace(const OccupancyGrid& fine, const VoxelRange& r) {
   return false;
 }
 
+// The box of the voxels `r` as the physics engine gets it, or nullopt where it is air.
+// Surface voxels stand out of the surface by up to a voxel, which is how deep touching
+// neighbours' compounds would start inside each other (a physics engine throws them
+// apart). Where nothing of the model lies beyond a face, the face goes where the model's
+// surface inside the box ends (the triangles clipped to it: a leg 1.2 cm thick in a 2 cm
+// column is 1.2 cm). Of a shell, whose unfilled inside is empty too, only the top is known
+// to be outside: the top a board's items stand on. Other faces are drawn in by half a
+// voxel (keeping a box at least a voxel thick); the mesh's `bounds` clip every face.
+std::optional<Aabb> boxOnSurface(const VoxelRange& r, const OccupancyGrid& fine, const Lattice& lattice,
+                                 const Aabb& bounds, const SurfaceInBox& surface, bool fill_interior) {
+  const float pitch = lattice.voxel_size;
+  const glm::vec3 voxel_lo = lattice.origin + glm::vec3(fine.lo + r.lo) * pitch;
+  const glm::vec3 voxel_hi = lattice.origin + glm::vec3(fine.lo + r.hi) * pitch;
+  const Aabb inside = surface.boundsInside({voxel_lo, voxel_hi});
+  if (inside.empty() && (!fill_interior || hasOuterFace(fine, r))) return std::nullopt;  // air the band took in
+  const float thinnest = 0.25f * pitch;
+  glm::vec3 lo = voxel_lo, hi = voxel_hi;
+  for (int a = 0; a < 3; ++a) {
+    if (bounds.hi[a] - bounds.lo[a] < pitch) continue;  // a flat mesh keeps its one voxel
+    const float in = std::max(0.f, std::min(0.5f * pitch, 0.5f * (voxel_hi[a] - voxel_lo[a] - pitch)));
+    lo[a] = voxel_lo[a] <= bounds.lo[a] ? bounds.lo[a] : voxel_lo[a] + in;
+    hi[a] = voxel_hi[a] >= bounds.hi[a] ? bounds.hi[a] : voxel_hi[a] - in;
+    if (inside.empty()) continue;
+    if ((fill_interior || a == 1) && nothingBeyond(fine, r, a, true)) hi[a] = inside.hi[a];
+    if (fill_interior && nothingBeyond(fine, r, a, false)) lo[a] = inside.lo[a];
+    if (hi[a] - lo[a] < thinnest) {  // a sheet (an open mesh): thin, not gone
+      if (fill_interior) {
+        const float mid = 0.5f * (lo[a] + hi[a]);
+        lo[a] = mid - 0.5f * thinnest, hi[a] = mid + 0.5f * thinnest;
+      } else {
+        lo[a] = hi[a] - thinnest;  // a shell's top: the board is under it
+      }
+    }
+  }
+  if (!(hi.x > lo.x && hi.y > lo.y && hi.z > lo.z)) return std::nullopt;
+  return Aabb{lo, hi};
+}
+
 }  // namespace
 
 std::vector<CollisionBox> mergeVoxelBoxes(const OccupancyGrid& solid, const Lattice& lattice) {
@@ -192,40 +231,11 @@ CollisionCompound collisionCompound(const Mesh& mesh, float pitch, int max_boxes
       break;
     }
   }
-  // Surface voxels stand out of the surface by up to a voxel, which is how deep touching
-  // neighbours' compounds would start inside each other (a physics engine throws them
-  // apart). Where nothing of the model lies beyond a face, the face goes where the
-  // model's surface inside the box ends (the triangles clipped to it: a leg 1.2 cm thick
-  // in a 2 cm column is 1.2 cm). Of a shell, whose unfilled inside is empty too, only the
-  // top is known to be outside: the top a board's items stand on. Other faces are drawn
-  // in by half a voxel (keeping a box at least a voxel thick); the mesh's own bounds clip
-  // every face.
   const SurfaceInBox surface(mesh);
-  const float thinnest = 0.25f * pitch;
   for (const VoxelRange& r : ranges) {
-    const glm::vec3 voxel_lo = lattice.origin + glm::vec3(fine.lo + r.lo) * pitch;
-    const glm::vec3 voxel_hi = lattice.origin + glm::vec3(fine.lo + r.hi) * pitch;
-    const Aabb inside = surface.boundsInside({voxel_lo, voxel_hi});
-    if (inside.empty() && (!fill_interior || hasOuterFace(fine, r))) continue;  // air the band took in
-    glm::vec3 lo = voxel_lo, hi = voxel_hi;
-    for (int a = 0; a < 3; ++a) {
-      if (b.hi[a] - b.lo[a] < pitch) continue;  // a flat mesh keeps its one voxel
-      const float in = std::max(0.f, std::min(0.5f * pitch, 0.5f * (voxel_hi[a] - voxel_lo[a] - pitch)));
-      lo[a] = voxel_lo[a] <= b.lo[a] ? b.lo[a] : voxel_lo[a] + in;
-      hi[a] = voxel_hi[a] >= b.hi[a] ? b.hi[a] : voxel_hi[a] - in;
-      if (inside.empty()) continue;
-      if ((fill_interior || a == 1) && nothingBeyond(fine, r, a, true)) hi[a] = inside.hi[a];
-      if (fill_interior && nothingBeyond(fine, r, a, false)) lo[a] = inside.lo[a];
-      if (hi[a] - lo[a] < thinnest) {  // a sheet (an open mesh): thin, not gone
-        if (fill_interior) {
-          const float mid = 0.5f * (lo[a] + hi[a]);
-          lo[a] = mid - 0.5f * thinnest, hi[a] = mid + 0.5f * thinnest;
-        } else {
-          lo[a] = hi[a] - thinnest;  // a shell's top: the board is under it
-        }
-      }
-    }
-    if (!(hi.x > lo.x && hi.y > lo.y && hi.z > lo.z)) continue;
+    const std::optional<Aabb> box = boxOnSurface(r, fine, lattice, b, surface, fill_interior);
+    if (!box) continue;
+    const glm::vec3 lo = box->lo, hi = box->hi;
     c.boxes.push_back({0.5f * (lo + hi), 0.5f * (hi - lo)});
     c.volume += double(hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z);
   }
