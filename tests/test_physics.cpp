@@ -12,6 +12,7 @@
 #include "test_meshes.h"
 #include "test_scratch.h"
 #include "voxscene/error.h"
+#include "voxscene/geometry/surface_in_box.h"
 #include "voxscene/io/atomic_file.h"
 #include "voxscene/io/json_io.h"
 #include "voxscene/io/obj_io.h"
@@ -94,6 +95,24 @@ TEST_CASE("physics: a compound keeps the mesh's bounds, the gap under a table an
   const CollisionCompound capped = collisionCompound(tableMesh(), 0.01f, 3);
   CHECK(capped.boxes.size() <= 3);
   CHECK(capped.pitch > 0.01f);
+}
+
+TEST_CASE("physics: the surface in a box is the triangles' part inside it", "[physics]") {
+  Mesh m;
+  m.vertices = {{-1.f, 0.f, 0.f}, {1.f, 0.f, 0.f}, {0.f, 2.f, 0.f}};  // x from -1 to 1 at y = 0, apex at y = 2
+  m.triangles = {{0, 1, 2}};
+  m.triangle_material = {-1};
+  const SurfaceInBox surface(m);
+  // Cut at y = 1, the triangle is 1 wide (x in [-0.5, 0.5]); the box clips it further at x = 0.25.
+  const Aabb in = surface.boundsInside({{-5.f, 1.f, -1.f}, {0.25f, 3.f, 1.f}});
+  CHECK(in.lo.x == Approx(-0.5f));
+  CHECK(in.hi.x == Approx(0.25f));
+  CHECK(in.lo.y == Approx(1.f));
+  CHECK(in.hi.y == Approx(2.f));
+  CHECK(in.lo.z == Approx(0.f).margin(1e-6));
+  CHECK(surface.boundsInside({{2.f, 0.f, -1.f}, {3.f, 1.f, 1.f}}).empty());                // beside it
+  CHECK(surface.boundsInside({{-5.f, -1.f, 0.5f}, {5.f, 5.f, 1.f}}).empty());              // off its plane
+  CHECK(surface.boundsInside({{-5.f, -1.f, -1.f}, {5.f, 5.f, 1.f}}).hi.y == Approx(2.f));  // whole
 }
 
 TEST_CASE("physics: a compound's outer faces lie on the model's surface, not a voxel beyond it", "[physics]") {
