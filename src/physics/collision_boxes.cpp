@@ -179,15 +179,16 @@ std::optional<Aabb> boxOnSurface(const VoxelRange& r, const OccupancyGrid& fine,
     lo[a] = voxel_lo[a] <= bounds.lo[a] ? bounds.lo[a] : voxel_lo[a] + in;
     hi[a] = voxel_hi[a] >= bounds.hi[a] ? bounds.hi[a] : voxel_hi[a] - in;
     if (inside.empty()) continue;
-    if ((fill_interior || a == 1) && nothingBeyond(fine, r, a, true)) hi[a] = inside.hi[a];
+    const bool top = (fill_interior || a == 1) && nothingBeyond(fine, r, a, true);
+    if (top) hi[a] = inside.hi[a];
     if (fill_interior && nothingBeyond(fine, r, a, false)) lo[a] = inside.lo[a];
-    if (hi[a] - lo[a] < thinnest) {  // a sheet (an open mesh): thin, not gone
-      if (fill_interior) {
-        const float mid = 0.5f * (lo[a] + hi[a]);
-        lo[a] = mid - 0.5f * thinnest, hi[a] = mid + 0.5f * thinnest;
-      } else {
-        lo[a] = hi[a] - thinnest;  // a shell's top: the board is under it
-      }
+    if (!fill_interior) {
+      // A shell's top keeps a voxel of board under it: on a static box a millimetre or
+      // two thick, what stands there jitters.
+      if (top) lo[a] = std::min(lo[a], hi[a] - pitch);
+    } else if (hi[a] - lo[a] < thinnest) {  // a sheet (an open mesh): thin, not gone
+      const float mid = 0.5f * (lo[a] + hi[a]);
+      lo[a] = mid - 0.5f * thinnest, hi[a] = mid + 0.5f * thinnest;
     }
   }
   if (!(hi.x > lo.x && hi.y > lo.y && hi.z > lo.z)) return std::nullopt;
