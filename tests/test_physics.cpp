@@ -144,6 +144,7 @@ TEST_CASE("physics: a compound's outer faces lie on the model's surface, not a v
     if (b.centre.z + b.half.z > 0.29f) continue;  // the back
     board_top = std::max(board_top, b.centre.y + b.half.y);
     holds_board = holds_board || glm::all(glm::lessThan(glm::abs(glm::vec3(0.2f, 0.303f, 0.15f) - b.centre), b.half));
+    if (b.centre.y + b.half.y > 0.3049f) CHECK(2.f * b.half.y >= Approx(0.02f));  // a voxel thick: static, not a film
   }
   CHECK(board_top == Approx(0.305f).margin(1e-5));
   CHECK(holds_board);
